@@ -1,0 +1,206 @@
+#include "coverage/arena.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace aerie::coverage {
+namespace {
+
+using nlohmann::json;
+
+struct Reader {
+  std::string source;
+
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    throw ArenaError(source + ": " + where + (where.empty() ? "" : ": ") + what);
+  }
+
+  Geodetic position(const json& p, const std::string& where) const {
+    if (!p.is_array() || p.size() < 2 || p.size() > 3) {
+      fail(where, "a position must be [longitude, latitude] or [longitude, latitude, height]");
+    }
+    for (const auto& v : p) {
+      if (!v.is_number()) fail(where, "a position holds numbers only");
+    }
+    Geodetic g{p[1].get<double>(), p[0].get<double>(), p.size() == 3 ? p[2].get<double>() : 0.0};
+    if (!(g.longitude_deg >= -180 && g.longitude_deg <= 180)) {
+      fail(where, "longitude " + std::to_string(g.longitude_deg) + " is outside -180..180");
+    }
+    if (!(g.latitude_deg >= -90 && g.latitude_deg <= 90)) {
+      fail(where, "latitude " + std::to_string(g.latitude_deg) + " is outside -90..90");
+    }
+    return g;
+  }
+
+  std::vector<Geodetic> ring(const json& r, const std::string& where) const {
+    if (!r.is_array()) fail(where, "a ring must be an array of positions");
+    std::vector<Geodetic> pts;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      pts.push_back(position(r[i], where + ", position " + std::to_string(i)));
+    }
+    if (pts.size() < 4)
+      fail(where, "a ring needs at least 4 positions (3 points and the first again)");
+    const Geodetic& a = pts.front();
+    const Geodetic& b = pts.back();
+    if (a.latitude_deg != b.latitude_deg || a.longitude_deg != b.longitude_deg) {
+      fail(where, "the ring is not closed (RFC 7946: the last position repeats the first)");
+    }
+    pts.pop_back();
+    return pts;
+  }
+};
+
+std::string describe(std::size_t index, const json& props) {
+  std::string s = "feature " + std::to_string(index);
+  if (props.is_object() && props.contains("role") && props["role"].is_string()) {
+    s += " (" + props["role"].get<std::string>();
+    if (props.contains("name") && props["name"].is_string()) {
+      s += " '" + props["name"].get<std::string>() + "'";
+    }
+    s += ")";
+  }
+  return s;
+}
+
+Ring to_enu(const LocalFrame& frame, const std::vector<Geodetic>& pts, bool ccw) {
+  Ring ring;
+  for (const Geodetic& g : pts) ring.push_back(frame.to_enu(g).head<2>());
+  orient(ring, ccw);
+  return ring;
+}
+
+}  // namespace
+
+Arena parse_arena_geojson(const std::string& text, const std::string& source) {
+  Reader rd{source};
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    rd.fail("", std::string("not valid JSON: ") + e.what());
+  }
+  if (!doc.is_object() || doc.value("type", "") != "FeatureCollection" ||
+      !doc.contains("features") || !doc["features"].is_array()) {
+    rd.fail("", "expected a GeoJSON FeatureCollection with a \"features\" array");
+  }
+
+  struct RawPolygon {
+    std::string where;
+    std::vector<std::vector<Geodetic>> rings;
+  };
+  std::optional<RawPolygon> arena;
+  std::vector<std::pair<std::string, RawPolygon>> keepouts;
+  std::optional<Geodetic> dropbox;
+  std::map<int, Geodetic> launches;
+
+  const json& features = doc["features"];
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    const json& f = features[i];
+    const json props = f.is_object() ? f.value("properties", json::object()) : json();
+    const std::string where = describe(i, props);
+    if (!f.is_object() || f.value("type", "") != "Feature" || !f.contains("geometry") ||
+        !f["geometry"].is_object()) {
+      rd.fail(where, "expected a Feature with a geometry");
+    }
+    if (!props.is_object() || !props.contains("role") || !props["role"].is_string()) {
+      rd.fail(where, "properties.role is missing (arena, keepout, dropbox or launch)");
+    }
+    const std::string role = props["role"];
+    const json& geom = f["geometry"];
+    const std::string type = geom.value("type", "");
+    if (!geom.contains("coordinates")) rd.fail(where, "geometry has no coordinates");
+    const json& coords = geom["coordinates"];
+    if (role == "arena" || role == "keepout") {
+      if (type != "Polygon") rd.fail(where, "a " + role + " must be a Polygon, not '" + type + "'");
+      if (!coords.is_array() || coords.empty()) rd.fail(where, "a Polygon needs an outer ring");
+      RawPolygon poly{where, {}};
+      for (std::size_t r = 0; r < coords.size(); ++r) {
+        poly.rings.push_back(rd.ring(coords[r], where + ", ring " + std::to_string(r)));
+      }
+      if (role == "arena") {
+        if (arena) rd.fail(where, "a second arena polygon (the first is " + arena->where + ")");
+        arena = std::move(poly);
+      } else {
+        if (poly.rings.size() > 1) rd.fail(where, "a keep-out polygon may not have holes");
+        const std::string name = props.contains("name") && props["name"].is_string()
+                                     ? props["name"].get<std::string>()
+                                     : "keepout " + std::to_string(keepouts.size() + 1);
+        keepouts.emplace_back(name, std::move(poly));
+      }
+    } else if (role == "dropbox" || role == "launch") {
+      if (type != "Point") rd.fail(where, "a " + role + " must be a Point, not '" + type + "'");
+      const Geodetic g = rd.position(coords, where);
+      if (role == "dropbox") {
+        if (dropbox) rd.fail(where, "a second drop box");
+        dropbox = g;
+      } else {
+        if (!props.contains("agent") || !props["agent"].is_number_integer() ||
+            props["agent"].get<long long>() < 1 ||
+            props["agent"].get<long long>() > std::numeric_limits<int>::max()) {
+          rd.fail(where, "a launch point needs a positive integer properties.agent");
+        }
+        const int agent = props["agent"].get<int>();
+        if (!launches.emplace(agent, g).second) {
+          rd.fail(where, "a second launch point for agent " + std::to_string(agent));
+        }
+      }
+    } else {
+      rd.fail(where, "unknown role '" + role + "' (arena, keepout, dropbox or launch)");
+    }
+  }
+  if (!arena) rd.fail("", "no Polygon feature with \"role\": \"arena\"");
+
+  double lon_min = 180, lon_max = -180, lat_min = 90, lat_max = -90;
+  for (const Geodetic& g : arena->rings.front()) {
+    lon_min = std::min(lon_min, g.longitude_deg);
+    lon_max = std::max(lon_max, g.longitude_deg);
+    lat_min = std::min(lat_min, g.latitude_deg);
+    lat_max = std::max(lat_max, g.latitude_deg);
+  }
+  Arena out;
+  out.origin = Geodetic{(lat_min + lat_max) / 2, (lon_min + lon_max) / 2, 0.0};
+  const LocalFrame frame(out.origin);
+
+  // Degenerate rings are found in longitude/latitude, where collinear input stays exactly
+  // collinear (in enu the earth's curvature gives it a sliver of area).
+  auto check_ring = [&](const std::vector<Geodetic>& pts, const std::string& where) {
+    Ring deg;
+    double extent = 0;
+    for (const Geodetic& g : pts) {
+      deg.emplace_back(g.longitude_deg - pts.front().longitude_deg,
+                       g.latitude_deg - pts.front().latitude_deg);
+      extent = std::max(extent, deg.back().norm());
+    }
+    if (std::abs(signed_area(deg)) <= 1e-9 * extent * extent) {
+      rd.fail(where, "the ring encloses no area");
+    }
+  };
+  check_ring(arena->rings.front(), arena->where + ", ring 0");
+  for (std::size_t r = 1; r < arena->rings.size(); ++r) {
+    check_ring(arena->rings[r], arena->where + ", ring " + std::to_string(r));
+  }
+  for (const auto& [name, poly] : keepouts) check_ring(poly.rings.front(), poly.where);
+  out.boundary.outer = to_enu(frame, arena->rings.front(), true);
+  for (std::size_t r = 1; r < arena->rings.size(); ++r) {
+    out.boundary.holes.push_back(to_enu(frame, arena->rings[r], false));
+  }
+  for (const auto& [name, poly] : keepouts) {
+    out.keepouts.push_back(Keepout{name, to_enu(frame, poly.rings.front(), true)});
+  }
+  if (dropbox) out.dropbox = frame.to_enu(*dropbox).head<2>();
+  for (const auto& [agent, g] : launches) out.launches[agent] = frame.to_enu(g).head<2>();
+  return out;
+}
+
+Arena load_arena_geojson(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ArenaError(file.string() + ": cannot open file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_arena_geojson(text.str(), file.string());
+}
+
+}  // namespace aerie::coverage

@@ -1,0 +1,52 @@
+// An arena as an operator sets it up: the flyable area, keep-out zones, the drop box and the
+// launch points, read from RFC 7946 GeoJSON (see tests/data/polygons/README.md for the roles) and
+// expressed in the shared `enu` frame around the arena's centre.
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "coverage/polygon.hpp"
+#include "protocol/geodesy.hpp"
+
+namespace aerie::coverage {
+
+// Thrown for any arena file that cannot be used; the message names the file, the feature
+// (index and role/name) and what is wrong.
+class ArenaError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Keepout {
+  std::string name;
+  Ring ring;  // [m] [enu], counter-clockwise
+};
+
+struct Arena {
+  // Geodetic origin of `enu`: the centre of the arena's longitude/latitude bounding box, at
+  // height 0 unless the file says otherwise.
+  Geodetic origin;
+  PolygonWithHoles boundary;                // [m] [enu]
+  std::vector<Keepout> keepouts;            // [m] [enu]
+  std::optional<Eigen::Vector2d> dropbox;   // [m] [enu]
+  std::map<int, Eigen::Vector2d> launches;  // agent id -> [m] [enu]
+};
+
+// Reads an arena from GeoJSON text. Rules: a FeatureCollection; exactly one Polygon feature with
+// "role": "arena"; Polygon features with "role": "keepout" (optional "name"); Point features with
+// "role": "dropbox" (at most one) or "role": "launch" with an integer "agent" (unique). Rings must
+// be closed (first position repeated last) with at least three distinct points; positions are
+// [longitude, latitude(, height)] in range. Rings are re-oriented as needed.
+// @param source names the input in errors. @throws ArenaError.
+Arena parse_arena_geojson(const std::string& text, const std::string& source);
+
+// As parse_arena_geojson, from a file. @throws ArenaError (also for an unreadable file).
+Arena load_arena_geojson(const std::filesystem::path& file);
+
+}  // namespace aerie::coverage

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Installs every Debian package Aerie needs to build, test and run. Idempotent: packages that are
+# already installed are skipped, and nothing is fetched when all are present. Works as root and
+# uses sudo otherwise.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake ninja-build pkg-config ccache clang-format
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # messaging: LCM (lcm-gen, lcm-logger, lcm-logplayer); its pkg-config file needs glib
+  liblcm-dev liblcm-bin libglib2.0-dev
+  # runtime libraries
+  libboost-dev libssl-dev libgeographiclib-dev libeigen3-dev libyaml-cpp-dev
+  nlohmann-json3-dev libcli11-dev libspdlog-dev libsqlite3-dev
+  # planning, perception, operator console
+  libcgal-dev libgmp-dev libmpfr-dev libopencv-dev libnanoflann-dev libimgui-dev libstb-dev
+  # multicast route set-up for the udpm tests
+  iproute2
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null 2>&1; then
+    SUDO="sudo"
+  else
+    echo "install-deps: not root and no sudo; install these packages: ${missing[*]}" >&2
+    exit 1
+  fi
+fi
+
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

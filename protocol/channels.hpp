@@ -1,0 +1,35 @@
+// Every LCM channel name Aerie uses, defined once. Fleet-wide channels carry the agent id in the
+// message; per-agent channels end in the agent id so an agent subscribes to its own only.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+namespace aerie::channels {
+
+// Fleet-wide
+inline constexpr std::string_view kHeartbeat = "AERIE_HEARTBEAT";  // heartbeat_t, all nodes
+inline constexpr std::string_view kAgentStatus = "AERIE_STATUS";   // agent_status_t
+inline constexpr std::string_view kOdometry = "AERIE_ODOMETRY";    // odometry_t, 5 Hz each
+inline constexpr std::string_view kAck = "AERIE_ACK";              // ack_t, agents -> gs
+inline constexpr std::string_view kCommand = "AERIE_COMMAND";      // command_t, gs -> agents
+inline constexpr std::string_view kObjectReport = "AERIE_OBJECT";  // object_report_t
+inline constexpr std::string_view kRtcm = "AERIE_RTCM";            // rtcm_t, gs -> agents
+inline constexpr std::string_view kDropboxRequest = "AERIE_DROPBOX_REQUEST";  // agents -> gs
+inline constexpr std::string_view kDropboxRelease = "AERIE_DROPBOX_RELEASE";  // agents -> gs
+inline constexpr std::string_view kDropboxGrant = "AERIE_DROPBOX_GRANT";      // gs -> agents
+inline constexpr std::string_view kDropboxDeny = "AERIE_DROPBOX_DENY";        // gs -> agents
+inline constexpr std::string_view kSimClock = "AERIE_SIM_CLOCK";              // sim_clock_t
+inline constexpr std::string_view kSimGroundTruth = "AERIE_SIM_TRUTH";        // sim only
+
+// Per agent: mission_t from the ground station to agent `agent_id`.
+inline constexpr std::string_view kMissionPrefix = "AERIE_MISSION_";
+inline std::string mission(std::int32_t agent_id) {
+  return std::string(kMissionPrefix) + std::to_string(agent_id);
+}
+
+// Pattern (LCM regular expression) matching every Aerie channel.
+inline constexpr std::string_view kAll = "AERIE_.*";
+
+}  // namespace aerie::channels

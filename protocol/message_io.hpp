@@ -1,0 +1,110 @@
+// Typed publishing and subscribing on a Bus: headers stamped, control messages signed, bytes
+// decoded and checked before a node sees them.
+#pragma once
+
+#include <spdlog/spdlog.h>
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <utility>
+
+#include "protocol/bus.hpp"
+#include "protocol/codec.hpp"
+#include "protocol/executor.hpp"
+#include "protocol/signing.hpp"
+
+namespace aerie {
+
+template <class T>
+concept HasHeader = requires(T m) {
+  m.header.utime;
+};
+
+// Publishes messages of one type on one channel for one sender. Stamps header.utime from the
+// executor's clock, header.sender and a header.seq that starts at 1 and grows by one per message;
+// signs the message when constructed with a Signer (and the type has a signature).
+// @pre bus, executor and signer outlive the publisher.
+template <LcmMessage T>
+requires HasHeader<T>
+class Publisher {
+ public:
+  Publisher(Bus& bus, const Executor& executor, std::string channel, std::int32_t sender,
+            const Signer* signer = nullptr)
+      : bus_(&bus),
+        executor_(&executor),
+        channel_(std::move(channel)),
+        sender_(sender),
+        signer_(signer) {}
+
+  // Stamps and (if set up) signs `msg` in place, then publishes it. Returns what Bus::publish
+  // returns.
+  bool publish(T& msg) {
+    msg.header.utime = to_utime(executor_->now());
+    msg.header.sender = sender_;
+    msg.header.seq = ++seq_;
+    if constexpr (SignedMessage<T>) {
+      if (signer_ != nullptr) signer_->sign(msg);
+    }
+    return bus_->publish(channel_, encode(msg));
+  }
+
+  const std::string& channel() const { return channel_; }
+  std::int64_t last_seq() const { return seq_; }
+
+ private:
+  Bus* bus_;
+  const Executor* executor_;
+  std::string channel_;
+  std::int32_t sender_;
+  const Signer* signer_;
+  std::int64_t seq_ = 0;
+};
+
+// Counts what a typed subscription refused, so nothing is dropped unseen.
+struct DropCounter {
+  std::uint64_t undecodable = 0;
+  std::uint64_t unauthenticated = 0;
+};
+
+// Subscribes `handler(const T&, std::string_view channel)` to `pattern`. Bytes that do not decode
+// as T are logged (with the channel and the reason) and counted in `drops` if given.
+// @pre drops, if given, outlives the subscription.
+template <LcmMessage T, class Fn>
+[[nodiscard]] Subscription subscribe(Bus& bus, std::string pattern, Fn handler,
+                                     DropCounter* drops = nullptr) {
+  return bus.subscribe(
+      std::move(pattern), [handler = std::move(handler), drops](const BusMessage& m) mutable {
+        auto msg = decode<T>(m.data);
+        if (!msg) {
+          if (drops != nullptr) ++drops->undecodable;
+          spdlog::warn("dropped a message on {}: {}", m.channel, msg.error().message);
+          return;
+        }
+        handler(*msg, m.channel);
+      });
+}
+
+// As subscribe(), but only messages that `verifier` accepts reach the handler; the others are
+// logged with the verifier's reason and counted as unauthenticated.
+// @pre verifier and executor (and drops, if given) outlive the subscription.
+template <SignedMessage T, class Fn>
+[[nodiscard]] Subscription subscribe_signed(Bus& bus, std::string pattern, Verifier& verifier,
+                                            const Executor& executor, Fn handler,
+                                            DropCounter* drops = nullptr) {
+  return subscribe<T>(
+      bus, std::move(pattern),
+      [handler = std::move(handler), &verifier, &executor, drops](
+          const T& msg, std::string_view channel) mutable {
+        const Verification v = verifier.verify(msg, channel, executor.now());
+        if (!v.ok()) {
+          if (drops != nullptr) ++drops->unauthenticated;
+          spdlog::warn("rejected {}", v.reason);
+          return;
+        }
+        handler(msg, channel);
+      },
+      drops);
+}
+
+}  // namespace aerie

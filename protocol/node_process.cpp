@@ -1,0 +1,34 @@
+#include "protocol/node_process.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <boost/asio/signal_set.hpp>
+#include <csignal>
+#include <exception>
+
+namespace aerie {
+
+int run_node_process(const NodeProcessOptions& options, const NodeSetup& setup) {
+  try {
+    RealtimeExecutor executor;
+    LcmBus bus(options.bus_url);
+    bus.attach(executor);
+    const std::shared_ptr<void> nodes = setup(bus, executor);
+    boost::asio::signal_set signals(executor.io_context(), SIGINT, SIGTERM);
+    signals.async_wait([&](const boost::system::error_code& ec, int signo) {
+      if (!ec) spdlog::info("signal {}: stopping", signo);
+      executor.stop();
+    });
+    if (options.duration_s) {
+      executor.run_for(from_seconds(*options.duration_s));
+    } else {
+      executor.run();
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}
+
+}  // namespace aerie

@@ -1,0 +1,28 @@
+// What every Aerie daemon does around its nodes: a real-time executor with the LCM bus attached,
+// stopped cleanly by SIGINT or SIGTERM (or after a given time), errors reported in one line.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "protocol/lcm_bus.hpp"
+#include "protocol/realtime_executor.hpp"
+
+namespace aerie {
+
+struct NodeProcessOptions {
+  std::string bus_url = LcmBus::kDefaultUrl;
+  std::optional<double> duration_s;  // stop after this much wall time; run until a signal if unset
+};
+
+// Creates the process's nodes on the bus and executor; what it returns owns them.
+using NodeSetup = std::function<std::shared_ptr<void>(Bus&, RealtimeExecutor&)>;
+
+// Opens the bus, lets `setup` create the process's nodes on it (they live until run returns),
+// runs the executor, and returns the exit code: 0 after a signal or the duration, 1 when the bus
+// cannot be opened or setup throws (the reason is logged).
+int run_node_process(const NodeProcessOptions& options, const NodeSetup& setup);
+
+}  // namespace aerie

@@ -1,0 +1,19 @@
+// aerie-sim: the software-in-the-loop world.
+#include <CLI/CLI.hpp>
+
+#include "aerie_msgs/header_t.hpp"
+#include "aerie_msgs/heartbeat_t.hpp"
+#include "protocol/heartbeat.hpp"
+#include "protocol/node_process.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"aerie-sim: the software-in-the-loop world of MAVs, objects and platform"};
+  aerie::NodeProcessOptions options;
+  app.add_option("--bus", options.bus_url, "LCM URL of the fleet bus")->capture_default_str();
+  app.add_option("--duration", options.duration_s, "stop after this many seconds [s]");
+  CLI11_PARSE(app, argc, argv);
+  return aerie::run_node_process(options, [&](aerie::Bus& bus, aerie::RealtimeExecutor& ex) {
+    return std::make_shared<aerie::HeartbeatNode>(bus, ex, aerie_msgs::header_t::SIMULATOR,
+                                                  aerie_msgs::heartbeat_t::ROLE_SIMULATOR);
+  });
+}

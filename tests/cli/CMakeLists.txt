@@ -1,0 +1,14 @@
+# Every program answers --help and exits 0.
+foreach(prog aerie aerie-gs aerie-agent aerie-sim)
+  add_test(NAME cli.${prog}.help COMMAND ${prog} --help)
+endforeach()
+
+# The operator CLI reads the task arena and prints its parts.
+add_test(NAME cli.aerie.arena
+  COMMAND aerie arena ${PROJECT_SOURCE_DIR}/tests/data/polygons/mbzirc_ch3.geojson)
+set_tests_properties(cli.aerie.arena PROPERTIES
+  PASS_REGULAR_EXPRESSION "extent +90.0 m east x 60.0 m north")
+# ... and refuses a bad one with the reason and a non-zero exit.
+add_test(NAME cli.aerie.arena_bad
+  COMMAND aerie arena ${PROJECT_SOURCE_DIR}/tests/data/polygons/README.md)
+set_tests_properties(cli.aerie.arena_bad PROPERTIES WILL_FAIL TRUE)

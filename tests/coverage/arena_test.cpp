@@ -1,0 +1,95 @@
+#include "coverage/arena.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace aerie::coverage {
+namespace {
+
+const std::string kData = std::string(AERIE_SOURCE_DIR) + "/tests/data/polygons/";
+
+TEST(Arena, ReadsTheTaskArena) {
+  const Arena a = load_arena_geojson(kData + "mbzirc_ch3.geojson");
+  EXPECT_NEAR(a.origin.latitude_deg, 24.4672, 1e-6);
+  EXPECT_NEAR(a.origin.longitude_deg, 54.6031, 1e-6);
+  ASSERT_EQ(a.boundary.outer.size(), 4u);
+  EXPECT_NEAR(area(a.boundary), 90.0 * 60.0, 0.5);
+  EXPECT_GT(signed_area(a.boundary.outer), 0);
+  ASSERT_EQ(a.keepouts.size(), 2u);
+  EXPECT_EQ(a.keepouts[0].name, "DZ");
+  EXPECT_EQ(a.keepouts[1].name, "LZ");
+  ASSERT_TRUE(a.dropbox.has_value());
+  EXPECT_LT(a.dropbox->norm(), 1.0);  // the drop box is in the middle
+  ASSERT_EQ(a.launches.size(), 3u);
+  for (const auto& [id, p] : a.launches)
+    EXPECT_LT(p.x(), -40) << "launch " << id << " on the west edge";
+}
+
+TEST(Arena, ReadsHolesWithClockwiseOrientation) {
+  const Arena a = load_arena_geojson(kData + "rect_two_holes.geojson");
+  ASSERT_EQ(a.boundary.holes.size(), 2u);
+  for (const auto& h : a.boundary.holes) EXPECT_LT(signed_area(h), 0);
+  EXPECT_LT(area(a.boundary), 160.0 * 100.0);
+}
+
+TEST(Arena, ReadsEveryShippedArena) {
+  for (const char* f : {"l_field", "cup_octagon", "collinear_2575"}) {
+    const Arena a = load_arena_geojson(kData + f + ".geojson");
+    EXPECT_GT(area(a.boundary), 100) << f;
+  }
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_arena_geojson(text, "in.geojson");
+  } catch (const ArenaError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+const std::string kSquare =
+    R"({"type":"Feature","properties":{"role":"arena"},"geometry":{"type":"Polygon",
+    "coordinates":[[[54.6,24.4],[54.601,24.4],[54.601,24.401],[54.6,24.401],[54.6,24.4]]]}})";
+
+TEST(Arena, BadInputSaysWhatAndWhere) {
+  EXPECT_EQ(error_of("{"), error_of("{").substr(0, 27) + error_of("{").substr(27));
+  EXPECT_NE(error_of("{").find("in.geojson: not valid JSON"), std::string::npos);
+  EXPECT_EQ(error_of(R"({"type":"FeatureCollection","features":[]})"),
+            "in.geojson: no Polygon feature with \"role\": \"arena\"");
+  EXPECT_EQ(
+      error_of(R"({"type":"FeatureCollection","features":[)" + kSquare + "," + kSquare + "]}"),
+      "in.geojson: feature 1 (arena): a second arena polygon (the first is feature 0 (arena))");
+  EXPECT_EQ(
+      error_of(
+          R"({"type":"FeatureCollection","features":[{"type":"Feature","properties":{"role":"keepout","name":"DZ"},"geometry":{"type":"Polygon","coordinates":[[[54.6,24.4],[54.601,24.4],[54.601,24.401],[54.6,24.402]]]}}]})"),
+      "in.geojson: feature 0 (keepout 'DZ'), ring 0: the ring is not closed (RFC 7946: the last "
+      "position repeats the first)");
+  EXPECT_EQ(
+      error_of(
+          R"({"type":"FeatureCollection","features":[{"type":"Feature","properties":{"role":"arena"},"geometry":{"type":"Polygon","coordinates":[[[54.6,24.4],[254.601,24.4],[54.601,24.401],[54.6,24.4]]]}}]})"),
+      "in.geojson: feature 0 (arena), ring 0, position 1: longitude 254.601000 is outside "
+      "-180..180");
+  EXPECT_EQ(
+      error_of(
+          R"({"type":"FeatureCollection","features":[)" + kSquare +
+          R"(,{"type":"Feature","properties":{"role":"launch"},"geometry":{"type":"Point","coordinates":[54.6,24.4]}}]})"),
+      "in.geojson: feature 1 (launch): a launch point needs a positive integer properties.agent");
+  EXPECT_EQ(
+      error_of(
+          R"({"type":"FeatureCollection","features":[{"type":"Feature","properties":{"role":"lake"},"geometry":{"type":"Point","coordinates":[54.6,24.4]}}]})"),
+      "in.geojson: feature 0 (lake): unknown role 'lake' (arena, keepout, dropbox or launch)");
+  EXPECT_EQ(
+      error_of(
+          R"({"type":"FeatureCollection","features":[{"type":"Feature","properties":{"role":"arena"},"geometry":{"type":"Polygon","coordinates":[[[54.6,24.4],[54.601,24.4],[54.602,24.4],[54.6,24.4]]]}}]})"),
+      "in.geojson: feature 0 (arena), ring 0: the ring encloses no area");
+  EXPECT_NE(
+      error_of(
+          R"({"type":"FeatureCollection","features":[{"type":"Feature","properties":null,"geometry":{"type":"Point","coordinates":[1,2]}}]})")
+          .find("properties.role is missing"),
+      std::string::npos);
+}
+
+}  // namespace
+}  // namespace aerie::coverage

@@ -1,0 +1,27 @@
+aerie_test(protocol_test
+  SOURCES
+    config_test.cpp
+    geodesy_test.cpp
+    heartbeat_test.cpp
+    inprocess_bus_test.cpp
+    lockstep_executor_test.cpp
+    message_io_test.cpp
+    messages_test.cpp
+    realtime_executor_test.cpp
+    signing_test.cpp
+  LIBS aerie_protocol)
+
+# Tests on real LCM over UDP multicast, across real processes. Each test process moves itself
+# into a network namespace of its own (as root) with a multicast route on its loopback, so tests
+# never send on a real interface and cannot hear each other; see udpm_main.cpp.
+add_executable(aerie-test-bus-peer bus_peer.cpp)
+target_link_libraries(aerie-test-bus-peer PRIVATE aerie_protocol CLI11::CLI11 aerie_warnings)
+
+add_executable(lcm_udpm_test lcm_bus_test.cpp lcm_interop_test.cpp udpm_main.cpp udpm_env.cpp)
+target_link_libraries(lcm_udpm_test PRIVATE aerie_protocol GTest::gtest aerie_warnings)
+target_include_directories(lcm_udpm_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(lcm_udpm_test PRIVATE
+  AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  LCM_LOGGER="${LCM_LOGGER}" LCM_LOGPLAYER="${LCM_LOGPLAYER}")
+add_dependencies(lcm_udpm_test aerie-test-bus-peer)
+gtest_discover_tests(lcm_udpm_test DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)
