@@ -1,5 +1,6 @@
 #include "coverage/arena.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -174,6 +175,7 @@ Arena parse_arena_geojson(const std::string& text, const std::string& source) {
                        g.latitude_deg - pts.front().latitude_deg);
       extent = std::max(extent, deg.back().norm());
     }
+    if (!is_simple(deg)) rd.fail(where, "the ring intersects itself");
     if (std::abs(signed_area(deg)) <= 1e-9 * extent * extent) {
       rd.fail(where, "the ring encloses no area");
     }
@@ -192,6 +194,25 @@ Arena parse_arena_geojson(const std::string& text, const std::string& source) {
   }
   if (dropbox) out.dropbox = frame.to_enu(*dropbox).head<2>();
   for (const auto& [agent, g] : launches) out.launches[agent] = frame.to_enu(g).head<2>();
+  return out;
+}
+
+Arena snapped(const Arena& arena, double grid) {
+  auto snap = [grid](Eigen::Vector2d& p) {
+    p.x() = std::round(p.x() / grid) * grid;
+    p.y() = std::round(p.y() / grid) * grid;
+  };
+  auto snap_ring = [&](Ring& r) {
+    for (auto& p : r) snap(p);
+    r.erase(std::unique(r.begin(), r.end()), r.end());
+    while (r.size() > 1 && r.front() == r.back()) r.pop_back();
+  };
+  Arena out = arena;
+  snap_ring(out.boundary.outer);
+  for (Ring& h : out.boundary.holes) snap_ring(h);
+  for (Keepout& k : out.keepouts) snap_ring(k.ring);
+  if (out.dropbox) snap(*out.dropbox);
+  for (auto& [id, p] : out.launches) snap(p);
   return out;
 }
 

@@ -38,6 +38,11 @@ struct Arena {
   std::map<int, Eigen::Vector2d> launches;  // agent id -> [m] [enu]
 };
 
+// The arena with every enu coordinate rounded to a multiple of `grid` [m]. Planning works on the
+// snapped arena: WGS84 input comes back to enu with micrometre noise, which would otherwise leave
+// slivers between edges meant to coincide (a keep-out drawn along the arena's edge).
+Arena snapped(const Arena& arena, double grid = 1e-3);
+
 // Reads an arena from GeoJSON text. Rules: a FeatureCollection; exactly one Polygon feature with
 // "role": "arena"; Polygon features with "role": "keepout" (optional "name"); Point features with
 // "role": "dropbox" (at most one) or "role": "launch" with an integer "agent" (unique). Rings must

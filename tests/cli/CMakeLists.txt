@@ -12,3 +12,14 @@ set_tests_properties(cli.aerie.arena PROPERTIES
 add_test(NAME cli.aerie.arena_bad
   COMMAND aerie arena ${PROJECT_SOURCE_DIR}/tests/data/polygons/README.md)
 set_tests_properties(cli.aerie.arena_bad PROPERTIES WILL_FAIL TRUE)
+
+# The planner on the task arena writes every output file.
+add_test(NAME cli.aerie.plan
+  COMMAND aerie plan ${PROJECT_SOURCE_DIR}/tests/data/polygons/mbzirc_ch3.geojson --agents 3
+          --out ${CMAKE_CURRENT_BINARY_DIR}/plan_out)
+set_tests_properties(cli.aerie.plan PROPERTIES
+  PASS_REGULAR_EXPRESSION "wrote plan.json, plan.geojson, plan.svg and 3 .plan files")
+# ... and refuses bad input with exit code 2 and nothing written.
+add_test(NAME cli.aerie.plan_bad_input
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/plan_bad_input.sh $<TARGET_FILE:aerie>
+          ${PROJECT_SOURCE_DIR}/tests/data/polygons)

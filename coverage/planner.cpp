@@ -1,0 +1,651 @@
+#include "coverage/planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numeric>
+
+#include "coverage/decomposition.hpp"
+#include "coverage/lawnmower.hpp"
+
+namespace aerie::coverage {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180;
+
+double footprint(double altitude, const PlanParams& p) {
+  return 2 * altitude * std::tan(p.fov_deg * kDegToRad / 2);
+}
+
+double spacing(double altitude, const PlanParams& p) {
+  return max_sweep_spacing(altitude, p.fov_deg * kDegToRad, p.overlap);
+}
+
+// A convex piece with the sweep direction it was split along.
+struct Piece {
+  Ring ring;
+  double area;
+  Point center;
+};
+
+Piece make_piece(Ring r) {
+  Piece p;
+  p.area = std::abs(signed_area(r));
+  p.center = centroid(r);
+  p.ring = std::move(r);
+  return p;
+}
+
+// The part of convex `piece` on the low side (dot(x, axis) <= t) and the rest.
+std::pair<Ring, Ring> split_at(const Ring& piece, const Point& along, double t) {
+  const Point axis(-along.y(), along.x());
+  return {clip_left(piece, axis * t, -along), clip_left(piece, axis * t, along)};
+}
+
+// Splits `piece` across `axis` (perpendicular to `along`) so that the first part has `need` m^2,
+// taken from the side nearer `near`.
+std::pair<Ring, Ring> split_area(const Ring& piece, const Point& along, double need,
+                                 const Point& near) {
+  const Point axis(-along.y(), along.x());
+  const auto [lo, hi] = extent_along(piece, axis);
+  auto low_area = [&](double t) {
+    const Ring r = split_at(piece, along, t).first;
+    return r.empty() ? 0.0 : std::abs(signed_area(r));
+  };
+  const double total = std::abs(signed_area(piece));
+  auto solve = [&](double target) {
+    double a = lo, b = hi;
+    for (int i = 0; i < 48; ++i) {
+      const double m = (a + b) / 2;
+      (low_area(m) < target ? a : b) = m;
+    }
+    return (a + b) / 2;
+  };
+  const bool low_first = near.dot(axis) <= (lo + hi) / 2;
+  const double t = solve(low_first ? need : total - need);
+  auto [low, high] = split_at(piece, along, t);
+  return low_first ? std::make_pair(low, high) : std::make_pair(high, low);
+}
+
+// Visiting order of pieces: nearest neighbour from `start`, then 2-opt on centre distances.
+std::vector<std::size_t> tour(const std::vector<Piece>& pieces, const Point& start) {
+  const std::size_t n = pieces.size();
+  std::vector<std::size_t> order;
+  std::vector<char> used(n, 0);
+  Point at = start;
+  for (std::size_t k = 0; k < n; ++k) {
+    std::size_t best = 0;
+    double bd = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!used[i] && (pieces[i].center - at).norm() < bd) {
+        bd = (pieces[i].center - at).norm();
+        best = i;
+      }
+    }
+    used[best] = 1;
+    order.push_back(best);
+    at = pieces[best].center;
+  }
+  auto pos = [&](std::size_t k) { return k == 0 ? start : pieces[order[k - 1]].center; };
+  bool improved = true;
+  for (int round = 0; improved && round < 50; ++round) {
+    improved = false;
+    for (std::size_t i = 1; i + 1 <= n; ++i) {
+      for (std::size_t j = i + 1; j <= n; ++j) {
+        // Reverse order[i-1 .. j-1]: edges (pos(i-1), pos(i)) and (pos(j), pos(j+1)).
+        const Point a = pos(i - 1), b = pos(i), c = pos(j);
+        const double before = (b - a).norm() + (j < n ? (pieces[order[j]].center - c).norm() : 0);
+        const double after = (c - a).norm() + (j < n ? (pieces[order[j]].center - b).norm() : 0);
+        if (after < before - 1e-9) {
+          std::reverse(order.begin() + static_cast<std::ptrdiff_t>(i - 1),
+                       order.begin() + static_cast<std::ptrdiff_t>(j));
+          improved = true;
+        }
+      }
+    }
+  }
+  return order;
+}
+
+struct Context {
+  const FreeSpace& space;
+  const PlanParams& params;
+  double d_ref;
+};
+
+// Sweep direction of each piece at the reference spacing: pieces are split along it.
+Point sweep_direction(const Ring& ring, const Context& ctx) {
+  return best_sweeps(ring, ctx.d_ref, &ctx.space, ctx.params.kinematics).along;
+}
+
+// Cuts the ordered pieces into consecutive groups holding `fractions` of the area.
+std::vector<std::vector<Ring>> share(const std::vector<Piece>& ordered,
+                                     const std::vector<double>& fractions,
+                                     const std::vector<Point>& group_starts, const Context& ctx) {
+  double total = 0;
+  for (const Piece& p : ordered) total += p.area;
+  std::vector<std::vector<Ring>> groups(fractions.size());
+  std::vector<Ring> queue;
+  for (auto it = ordered.rbegin(); it != ordered.rend(); ++it) queue.push_back(it->ring);
+  const double min_part = 1e-3 * total / static_cast<double>(fractions.size());
+  for (std::size_t g = 0; g < fractions.size(); ++g) {
+    const bool last = g + 1 == fractions.size();
+    double need = fractions[g] * total;
+    Point near = group_starts[g];
+    while (!queue.empty()) {
+      Ring r = std::move(queue.back());
+      queue.pop_back();
+      const double a = std::abs(signed_area(r));
+      if (last || a <= need + min_part) {
+        need -= a;
+        near = centroid(r);
+        groups[g].push_back(std::move(r));
+        if (!last && need <= min_part) break;
+        continue;
+      }
+      if (need <= min_part) {
+        queue.push_back(std::move(r));
+        break;
+      }
+      auto [mine, rest] = split_area(r, sweep_direction(r, ctx), need, near);
+      if (!mine.empty()) groups[g].push_back(std::move(mine));
+      if (!rest.empty()) queue.push_back(std::move(rest));
+      break;
+    }
+  }
+  return groups;
+}
+
+// Cuts every piece with lines parallel to `along` into consecutive bands holding `fractions` of
+// the area (bands ordered by their offset across `along`).
+std::vector<std::vector<Ring>> bands(const std::vector<Piece>& pieces, const Point& along,
+                                     const std::vector<double>& fractions) {
+  const Point axis(-along.y(), along.x());
+  double lo = INFINITY, hi = -INFINITY, total = 0;
+  for (const Piece& p : pieces) {
+    const auto [a, b] = extent_along(p.ring, axis);
+    lo = std::min(lo, a);
+    hi = std::max(hi, b);
+    total += p.area;
+  }
+  auto below = [&](double t) {
+    double a = 0;
+    for (const Piece& p : pieces) {
+      const Ring r = split_at(p.ring, along, t).first;
+      if (!r.empty()) a += std::abs(signed_area(r));
+    }
+    return a;
+  };
+  std::vector<double> cuts{lo - 1};
+  double acc = 0;
+  for (std::size_t g = 0; g + 1 < fractions.size(); ++g) {
+    acc += fractions[g] * total;
+    double a = cuts.back() < lo ? lo : cuts.back(), b = hi;
+    for (int i = 0; i < 48; ++i) {
+      const double m = (a + b) / 2;
+      (below(m) < acc ? a : b) = m;
+    }
+    cuts.push_back((a + b) / 2);
+  }
+  cuts.push_back(hi + 1);
+  std::vector<std::vector<Ring>> groups(fractions.size());
+  for (const Piece& p : pieces) {
+    Ring rest = p.ring;
+    for (std::size_t g = 0; g < fractions.size() && !rest.empty(); ++g) {
+      auto [low, high] = split_at(rest, along, cuts[g + 1]);
+      if (!low.empty() && std::abs(signed_area(low)) > 1e-9) groups[g].push_back(std::move(low));
+      rest = std::move(high);
+    }
+  }
+  return groups;
+}
+
+// Appends a free path from the path's last point to `to` (the first point included only when
+// the path is empty).
+void go_to(std::vector<Point>& path, const Point& to, const FreeSpace& space,
+           const FreeSpace::Ignore& ignore = {}) {
+  if (path.empty()) {
+    path.push_back(to);
+    return;
+  }
+  if ((path.back() - to).norm() < 1e-9) return;
+  std::vector<Point> leg = space.shortest_path(path.back(), to, ignore);
+  if (leg.size() < 2) leg = {path.back(), to};  // no free path: validate_plan reports it
+  path.insert(path.end(), leg.begin() + 1, leg.end());
+}
+
+// Flight plan of one agent over its regions.
+AgentPlan route(const AgentSpec& agent, std::vector<Ring> regions, const Context& ctx) {
+  const PlanParams& p = ctx.params;
+  AgentPlan out;
+  out.id = agent.id;
+  out.altitude_m = agent.altitude_m;
+  out.swath_m = footprint(agent.altitude_m, p);
+  out.footprint_length_m = p.aspect * out.swath_m;
+  const double reach = out.footprint_length_m / 2;
+  out.spacing_m = spacing(agent.altitude_m, p);
+  out.launch = agent.launch;
+  const Kinematics& k = p.kinematics;
+
+  // Merge the agent's own neighbouring pieces where one lawnmower over the union is faster.
+  auto lawn_time = [&](const Ring& r) {
+    return path_time(lawnmower_path(best_sweeps(r, out.spacing_m, &ctx.space, k, reach), 0), k);
+  };
+  regions = merge_convex(std::move(regions), [&](const Ring& a, const Ring& b, const Ring& m) {
+    return lawn_time(m) <= lawn_time(a) + lawn_time(b);
+  });
+
+  FreeSpace::Ignore launch_zone;
+  if (auto o = ctx.space.obstacle_at(agent.launch)) launch_zone.insert(*o);
+  const Point start = agent.start.value_or(agent.launch);
+  FreeSpace::Ignore start_zone;
+  if (auto o = ctx.space.obstacle_at(start)) start_zone.insert(*o);
+
+  std::vector<Point> path{start};
+  std::size_t first_sweep = SIZE_MAX, last_sweep = 0;
+  std::vector<char> done(regions.size(), 0);
+  std::vector<Sweeps> sweeps;
+  for (const Ring& r : regions)
+    sweeps.push_back(best_sweeps(r, out.spacing_m, &ctx.space, k, reach));
+  for (std::size_t n = 0; n < regions.size(); ++n) {
+    // Next: the region and variant whose first waypoint is nearest.
+    std::size_t bi = 0;
+    int bv = 0;
+    double bd = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < regions.size(); ++i) {
+      if (done[i] || sweeps[i].lines.empty()) continue;
+      for (int v = 0; v < 4; ++v) {
+        const std::vector<Point> lp = lawnmower_path(sweeps[i], v);
+        const double d = (lp.front() - path.back()).norm();
+        if (d < bd) {
+          bd = d;
+          bi = i;
+          bv = v;
+        }
+      }
+    }
+    if (!std::isfinite(bd)) break;
+    done[bi] = 1;
+    const std::vector<Point> lp = lawnmower_path(sweeps[bi], bv);
+    go_to(path, lp.front(), ctx.space, path.size() == 1 ? start_zone : FreeSpace::Ignore{});
+    first_sweep = std::min(first_sweep, path.size() - 1);
+    for (std::size_t i = 1; i < lp.size(); ++i) go_to(path, lp[i], ctx.space);
+    last_sweep = path.size() - 1;
+    out.sweeps += sweeps[bi].count;
+  }
+  go_to(path, agent.launch, ctx.space, launch_zone);
+  out.path = std::move(path);
+  for (const Ring& r : regions) out.area_m2 += std::abs(signed_area(r));
+  out.regions = std::move(regions);
+  out.length_m = path_length(out.path);
+  if (first_sweep <= last_sweep) {
+    const std::vector<Point> sweep(out.path.begin() + static_cast<std::ptrdiff_t>(first_sweep),
+                                   out.path.begin() + static_cast<std::ptrdiff_t>(last_sweep) + 1);
+    out.sweep_length_m = path_length(sweep);
+    out.sweep_time_s = path_time(sweep, k);
+  }
+  const double climb = agent.start ? 0 : segment_time(agent.altitude_m, k);
+  out.time_s = climb + path_time(out.path, k) + segment_time(agent.altitude_m, k);
+  return out;
+}
+
+void summarize(Plan& plan) {
+  plan.makespan_s = 0;
+  plan.total_length_m = 0;
+  plan.sweep_makespan_s = 0;
+  plan.total_sweep_length_m = 0;
+  double sum = 0;
+  for (const AgentPlan& a : plan.agents) {
+    plan.makespan_s = std::max(plan.makespan_s, a.time_s);
+    plan.total_length_m += a.length_m;
+    plan.sweep_makespan_s = std::max(plan.sweep_makespan_s, a.sweep_time_s);
+    plan.total_sweep_length_m += a.sweep_length_m;
+    sum += a.time_s;
+  }
+  const double mean = plan.agents.empty() ? 0 : sum / static_cast<double>(plan.agents.size());
+  plan.imbalance = mean > 0 ? plan.makespan_s / mean : 1;
+}
+
+// Agent for group g, chosen to keep launch-to-share distances small (exhaustive up to 8 agents).
+std::vector<std::size_t> assign(const std::vector<AgentSpec>& agents,
+                                const std::vector<Point>& group_centers) {
+  const std::size_t n = agents.size();
+  std::vector<std::size_t> perm(n), best;
+  std::iota(perm.begin(), perm.end(), 0);
+  auto cost = [&](const std::vector<std::size_t>& p) {
+    double c = 0;
+    for (std::size_t g = 0; g < n; ++g) {
+      c += (agents[p[g]].start.value_or(agents[p[g]].launch) - group_centers[g]).norm();
+    }
+    return c;
+  };
+  if (n <= 8) {
+    double bc = std::numeric_limits<double>::infinity();
+    do {
+      const double c = cost(perm);
+      if (c < bc - 1e-9) {
+        bc = c;
+        best = perm;
+      }
+    } while (std::next_permutation(perm.begin(), perm.end()));
+    return best;
+  }
+  std::vector<char> used(n, 0);
+  best.assign(n, 0);
+  for (std::size_t g = 0; g < n; ++g) {
+    double bd = std::numeric_limits<double>::infinity();
+    for (std::size_t a = 0; a < n; ++a) {
+      const double d = (agents[a].start.value_or(agents[a].launch) - group_centers[g]).norm();
+      if (!used[a] && d < bd) {
+        bd = d;
+        best[g] = a;
+      }
+    }
+    used[best[g]] = 1;
+  }
+  return best;
+}
+
+// Agents' points on the same grid as the snapped arena (see arena.hpp).
+std::vector<AgentSpec> snapped(std::vector<AgentSpec> agents) {
+  auto snap = [](Point& p) {
+    p.x() = std::round(p.x() * 1e3) / 1e3;
+    p.y() = std::round(p.y() * 1e3) / 1e3;
+  };
+  for (AgentSpec& a : agents) {
+    snap(a.launch);
+    if (a.start) snap(*a.start);
+  }
+  return agents;
+}
+
+}  // namespace
+
+void check_params(const PlanParams& p, int agents) {
+  if (agents < 1 || agents > 16) {
+    throw PlanError("number of agents must be 1..16, got " + std::to_string(agents));
+  }
+  if (!(p.fov_deg > 0 && p.fov_deg < 180)) {
+    throw PlanError("field of view must be in (0, 180) degrees, got " + std::to_string(p.fov_deg));
+  }
+  if (!(p.aspect > 0 && p.aspect <= 1)) {
+    throw PlanError("footprint aspect must be in (0, 1], got " + std::to_string(p.aspect));
+  }
+  if (!(p.overlap >= 0 && p.overlap < 1)) {
+    throw PlanError("overlap must be in [0, 1), got " + std::to_string(p.overlap));
+  }
+  if (!(p.kinematics.speed > 0) || !(p.kinematics.acceleration > 0)) {
+    throw PlanError("speed and acceleration must be positive");
+  }
+  if (!(p.altitude_m > 0)) throw PlanError("altitude must be positive");
+  if (!(p.altitude_step_m >= 0)) throw PlanError("altitude step must not be negative");
+}
+
+std::vector<AgentSpec> default_agents(const Arena& arena, int n, const PlanParams& params,
+                                      const std::vector<double>& altitudes) {
+  check_params(params, n);
+  if (altitudes.size() > 1 && altitudes.size() != static_cast<std::size_t>(n)) {
+    throw PlanError("give one altitude or one per agent (" + std::to_string(n) + "), not " +
+                    std::to_string(altitudes.size()));
+  }
+  Point fallback = arena.boundary.outer.front();
+  for (const Point& p : arena.boundary.outer) {
+    if (p.x() + p.y() < fallback.x() + fallback.y()) fallback = p;
+  }
+  std::vector<AgentSpec> out;
+  for (int i = 0; i < n; ++i) {
+    AgentSpec a;
+    a.id = i + 1;
+    a.altitude_m = altitudes.size() == 1 ? altitudes[0] + i * params.altitude_step_m
+                   : altitudes.empty()   ? params.altitude_m + i * params.altitude_step_m
+                                         : altitudes[static_cast<std::size_t>(i)];
+    if (!(a.altitude_m > 0))
+      throw PlanError("altitude of agent " + std::to_string(a.id) + " must be positive");
+    auto it = arena.launches.find(a.id);
+    a.launch = it != arena.launches.end() ? it->second : fallback;
+    out.push_back(a);
+  }
+  return out;
+}
+
+FreeSpace flyable_space(const Arena& input) {
+  const Arena arena = snapped(input);
+  std::vector<Ring> obstacles = arena.boundary.holes;
+  for (const Keepout& k : arena.keepouts) obstacles.push_back(k.ring);
+  return FreeSpace(arena.boundary.outer, std::move(obstacles));
+}
+
+Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
+               const std::vector<AgentSpec>& agents, const PlanParams& params) {
+  const auto t0 = std::chrono::steady_clock::now();
+  check_params(params, static_cast<int>(agents.size()));
+  double d_ref = std::numeric_limits<double>::infinity();
+  for (const AgentSpec& a : agents) d_ref = std::min(d_ref, spacing(a.altitude_m, params));
+  const Context ctx{space, params, d_ref};
+  const Kinematics& k = params.kinematics;
+
+  Plan plan;
+  plan.area = to_cover;
+  // 1. Convex regions, the cheapest decomposition of each component.
+  std::vector<Piece> pieces;
+  std::vector<std::string> methods;
+  for (const PolygonWithHoles& c : to_cover.components) {
+    const Decomposition dec = convex_decomposition(c, [&](const std::vector<Ring>& parts) {
+      double t = 0;
+      for (const Ring& r : parts) {
+        t += path_time(lawnmower_path(best_sweeps(r, d_ref, &space, k), 0), k) +
+             segment_time(2 * d_ref, k);
+      }
+      return t;
+    });
+    methods.push_back(dec.method);
+    for (const Ring& r : dec.pieces) pieces.push_back(make_piece(r));
+  }
+  for (const std::string& m : methods) {
+    if (plan.decomposition.find(m) == std::string::npos) {
+      plan.decomposition += (plan.decomposition.empty() ? "" : "; ") + m;
+    }
+  }
+
+  // 2. A visiting order from the agents' mean start.
+  Point mean_start = Point::Zero();
+  for (const AgentSpec& a : agents) mean_start += a.start.value_or(a.launch);
+  mean_start /= static_cast<double>(agents.size());
+  std::vector<Piece> ordered;
+  for (std::size_t i : tour(pieces, mean_start)) ordered.push_back(pieces[i]);
+
+  // 3. Share. A strategy cuts the pieces into one group per agent holding given fractions of the
+  // area: along the visiting order (cutting the piece where a share ends), or in parallel bands.
+  // Groups go to agents by distance from their start; the fractions start at the agents' coverage
+  // rates (sweep spacing) and are corrected by measured flight times until balanced. The
+  // strategy with the shortest makespan wins.
+  const std::size_t n = agents.size();
+  using Strategy = std::function<std::vector<std::vector<Ring>>(const std::vector<double>&,
+                                                                const std::vector<Point>&)>;
+  std::vector<std::pair<std::string, Strategy>> strategies;
+  strategies.emplace_back("visiting order",
+                          [&](const std::vector<double>& f, const std::vector<Point>& starts) {
+                            return share(ordered, f, starts, ctx);
+                          });
+  if (n > 1) {
+    std::vector<Point> directions;
+    for (const PolygonWithHoles& c : to_cover.components) {
+      for (std::size_t i = 0; i < c.outer.size(); ++i) {
+        const Point e = c.outer[(i + 1) % c.outer.size()] - c.outer[i];
+        if (e.norm() < 1e-6) continue;
+        const Point d = e.normalized();
+        bool seen = false;
+        for (const Point& o : directions) seen |= std::abs(o.x() * d.y() - o.y() * d.x()) < 1e-6;
+        if (!seen && directions.size() < 4) directions.push_back(d);
+      }
+    }
+    for (const Point& d : directions) {
+      strategies.emplace_back("bands",
+                              [&, d](const std::vector<double>& f, const std::vector<Point>&) {
+                                return bands(pieces, d, f);
+                              });
+    }
+  }
+
+  Plan best;
+  best.makespan_s = std::numeric_limits<double>::infinity();
+  for (const auto& [name, split] : strategies) {
+    std::vector<Point> starts(n, mean_start);
+    const std::vector<double> equal(n, 1.0 / static_cast<double>(n));
+    std::vector<Point> centers;
+    for (const auto& g : split(equal, starts)) {
+      Point c = Point::Zero();
+      double a = 0;
+      for (const Ring& r : g) {
+        const double ar = std::abs(signed_area(r));
+        c += centroid(r) * ar;
+        a += ar;
+      }
+      centers.push_back(a > 0 ? Point(c / a) : mean_start);
+    }
+    const std::vector<std::size_t> who = assign(agents, centers);
+    std::vector<double> fractions(n);
+    double rate_sum = 0;
+    for (std::size_t g = 0; g < n; ++g) {
+      fractions[g] = spacing(agents[who[g]].altitude_m, params);
+      rate_sum += fractions[g];
+      starts[g] = agents[who[g]].start.value_or(agents[who[g]].launch);
+    }
+    for (double& f : fractions) f /= rate_sum;
+    for (int iter = 0; iter < (n == 1 ? 1 : 30); ++iter) {
+      const auto groups = split(fractions, starts);
+      Plan trial;
+      for (std::size_t g = 0; g < n; ++g)
+        trial.agents.push_back(route(agents[who[g]], groups[g], ctx));
+      summarize(trial);
+      if (trial.makespan_s < best.makespan_s - 1e-9) {
+        best = std::move(trial);
+        best.strategy = name;
+      }
+      double mean = 0;
+      for (const AgentPlan& a : trial.agents.empty() ? best.agents : trial.agents) mean += a.time_s;
+      mean /= static_cast<double>(n);
+      const Plan& seen = trial.agents.empty() ? best : trial;
+      if (seen.imbalance < 1.002) break;
+      // Move share from slow agents to fast ones, damped.
+      std::vector<double> next(n);
+      double sum = 0;
+      for (std::size_t g = 0; g < n; ++g) {
+        const double t = std::max(1e-3, seen.agents[g].time_s);
+        next[g] = fractions[g] * std::pow(mean / t, 0.7);
+        sum += next[g];
+      }
+      for (std::size_t g = 0; g < n; ++g) fractions[g] = next[g] / sum;
+    }
+  }
+  plan.strategy = best.strategy;
+  std::sort(best.agents.begin(), best.agents.end(),
+            [](const AgentPlan& a, const AgentPlan& b) { return a.id < b.id; });
+  plan.agents = std::move(best.agents);
+  summarize(plan);
+  plan.planning_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return plan;
+}
+
+Plan plan_coverage(const Arena& input, const std::vector<AgentSpec>& agents,
+                   const PlanParams& params) {
+  const auto t0 = std::chrono::steady_clock::now();
+  check_params(params, static_cast<int>(agents.size()));
+  const Arena arena = snapped(input);
+  std::vector<std::string> warnings;
+  const FreeArea free = compute_free_area(arena, &warnings);
+  Plan plan = plan_area(free, flyable_space(arena), snapped(agents), params);
+  plan.warnings = std::move(warnings);
+  plan.planning_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return plan;
+}
+
+std::vector<Swath> agent_swaths(const AgentPlan& agent, std::size_t upto) {
+  std::vector<Swath> out;
+  for (std::size_t i = 1; i < agent.path.size() && i < upto; ++i) {
+    out.push_back(Swath{agent.path[i - 1], agent.path[i], agent.swath_m, agent.footprint_length_m});
+  }
+  return out;
+}
+
+std::vector<Swath> plan_swaths(const Plan& plan) {
+  std::vector<Swath> out;
+  for (const AgentPlan& a : plan.agents) {
+    const auto s = agent_swaths(a, a.path.size());
+    out.insert(out.end(), s.begin(), s.end());
+  }
+  return out;
+}
+
+Plan replan_remaining(const Arena& input, const std::vector<Swath>& flown,
+                      const std::vector<AgentSpec>& alive, const PlanParams& params) {
+  const Arena arena = snapped(input);
+  std::vector<Ring> covered;
+  for (const Swath& s : flown) {
+    if ((s.b - s.a).norm() > 1e-9) covered.push_back(swath_polygon(s));
+  }
+  const FreeArea free = compute_free_area(arena);
+  // Slivers thinner than a millimetre are left: they are below any camera's resolution.
+  const FreeArea left = subtract(free, covered, 1e-3);
+  if (left.components.empty()) {
+    Plan done;
+    done.area = left;
+    for (const AgentSpec& a : alive) {
+      AgentPlan p;
+      p.id = a.id;
+      p.altitude_m = a.altitude_m;
+      p.launch = a.launch;
+      p.path = {a.start.value_or(a.launch), a.launch};
+      done.agents.push_back(p);
+    }
+    return done;
+  }
+  return plan_area(left, flyable_space(arena), snapped(alive), params);
+}
+
+std::vector<std::string> validate_plan(const Plan& plan, const FreeSpace& space) {
+  std::vector<std::string> problems;
+  std::vector<Ring> all;
+  for (const AgentPlan& a : plan.agents) {
+    for (const Ring& r : a.regions) {
+      if (!is_convex(r, kConvexTolerance))
+        problems.push_back("agent " + std::to_string(a.id) + ": a region is not convex");
+      all.push_back(r);
+    }
+    FreeSpace::Ignore launch_zone;
+    if (auto o = space.obstacle_at(a.launch)) launch_zone.insert(*o);
+    FreeSpace::Ignore start_zone;
+    if (!a.path.empty()) {
+      if (auto o = space.obstacle_at(a.path.front())) start_zone.insert(*o);
+    }
+    for (std::size_t i = 1; i < a.path.size(); ++i) {
+      FreeSpace::Ignore ignore = i == 1 ? start_zone : FreeSpace::Ignore{};
+      if (i + 1 == a.path.size()) ignore.insert(launch_zone.begin(), launch_zone.end());
+      if (!space.segment_free(a.path[i - 1], a.path[i], ignore)) {
+        problems.push_back("agent " + std::to_string(a.id) + ": path segment " + std::to_string(i) +
+                           " crosses an obstacle");
+      }
+    }
+  }
+  double sum = 0;
+  for (const Ring& r : all) sum += std::abs(signed_area(r));
+  if (std::abs(sum - plan.area.area_m2) > 1e-9 * plan.area.area_m2) {
+    problems.push_back("regions cover " + std::to_string(sum) + " m^2 of " +
+                       std::to_string(plan.area.area_m2) + " m^2");
+  }
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    for (std::size_t j = i + 1; j < all.size(); ++j) {
+      if (!convex_interiors_disjoint(all[i], all[j], kConvexTolerance)) {
+        problems.push_back("regions " + std::to_string(i) + " and " + std::to_string(j) +
+                           " overlap");
+      }
+    }
+  }
+  return problems;
+}
+
+}  // namespace aerie::coverage
