@@ -33,6 +33,8 @@ add_library(aerie_protocol
   node_process.cpp
   lockstep_executor.cpp
   realtime_executor.cpp
+  rtcm3.cpp
+  rtcm_dedup.cpp
   signing.cpp)
 target_include_directories(aerie_protocol PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerie_protocol

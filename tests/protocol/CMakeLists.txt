@@ -8,6 +8,8 @@ aerie_test(protocol_test
     message_io_test.cpp
     messages_test.cpp
     realtime_executor_test.cpp
+    rtcm3_test.cpp
+    rtcm_dedup_test.cpp
     signing_test.cpp
   LIBS aerie_protocol)
 
