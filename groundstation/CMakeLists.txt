@@ -1,6 +1,10 @@
 # Ground station services.
-add_library(aerie_groundstation INTERFACE)
-target_link_libraries(aerie_groundstation INTERFACE aerie_protocol aerie_coverage aerie_semaphore)
+add_library(aerie_groundstation
+  rtcm_relay.cpp)
+target_include_directories(aerie_groundstation PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(aerie_groundstation
+  PUBLIC aerie_protocol aerie_coverage aerie_semaphore
+  PRIVATE aerie_warnings)
 
 add_executable(aerie-gs main.cpp)
 target_link_libraries(aerie-gs PRIVATE aerie_groundstation CLI11::CLI11 aerie_warnings)

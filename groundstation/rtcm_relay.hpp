@@ -1,0 +1,194 @@
+// RTK correction relay: reads the RTCM 3 byte stream of the base receiver, frames it, and sends
+// every valid frame to the agents on two independent links at once:
+//   - LCM: rtcm_t on channels::kRtcm with link = LINK_LCM, through the fleet Bus;
+//   - UDP broadcast: one datagram per frame whose payload is the LCM encoding of the same
+//     rtcm_t (same header, same relay_seq) with link = LINK_UDP_BROADCAST.
+// Agents pass each relay_seq once (protocol/rtcm_dedup.hpp), so either link alone suffices.
+//
+// A source that errs, closes or stays silent for `stall_timeout` is closed and opened again
+// after a backoff (doubling from `backoff_initial` up to `backoff_max`, back to the initial
+// value once a valid frame arrives). Everything runs on the executor's io_context: no threads,
+// no blocking calls (a regular file is read in small pieces from timers).
+#pragma once
+
+#include <array>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/ip/udp.hpp>
+#include <boost/asio/posix/stream_descriptor.hpp>
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "aerie_msgs/header_t.hpp"
+#include "aerie_msgs/rtcm_t.hpp"
+#include "protocol/bus.hpp"
+#include "protocol/message_io.hpp"
+#include "protocol/realtime_executor.hpp"
+#include "protocol/rtcm3.hpp"
+
+namespace aerie {
+
+// Where the RTCM 3 stream comes from. Written as a URL:
+//   tcp://IP:PORT            TCP client of the base receiver, RTKLIB str2str (tcpsvr) or a caster
+//   udp://[IP]:PORT          datagrams received on a local port (IP defaults to 0.0.0.0)
+//   serial:///dev/ttyUSB0[?baud=115200]   a serial device, raw 8N1 at the given baud rate
+//   file://PATH[?rate=BYTES_PER_S][&loop=1]  a recorded stream replayed at `rate` [bytes/s]
+//                                         (0 or unset: as fast as the relay can), once or looped
+// IP addresses are numeric (IPv4 or IPv6): the relay never blocks on name resolution.
+struct RtcmSource {
+  enum class Kind { kTcpClient, kUdpListen, kSerial, kFile };
+  Kind kind = Kind::kTcpClient;
+  std::string address;          // tcp: server address; udp: local address to bind
+  std::uint16_t port = 0;       // tcp: server port; udp: local port (0: any, see udp_port())
+  std::string path;             // serial device or file
+  int baud = 115200;            // [bit/s] serial only
+  double rate_bytes_per_s = 0;  // [bytes/s] file only; 0 = unthrottled
+  bool loop = false;            // file only: start again at the end
+
+  // @throws std::invalid_argument naming `url` and what is wrong with it.
+  static RtcmSource parse(std::string_view url);
+  // The source as a URL, for logs and the health view.
+  std::string url() const;
+};
+
+struct RtcmRelayOptions {
+  RtcmSource source;
+  // IPv4 address the UDP link sends to: the subnet's broadcast address (192.168.1.255) or
+  // 255.255.255.255; a unicast address works too.
+  std::string udp_address = "255.255.255.255";
+  std::uint16_t udp_port = 7702;
+  bool udp_enabled = true;
+  Duration stall_timeout = std::chrono::seconds(10);  // no bytes for this long: reconnect
+  Duration backoff_initial = std::chrono::milliseconds(500);
+  Duration backoff_max = std::chrono::seconds(10);
+  Duration file_tick = std::chrono::milliseconds(10);  // file replay: one read per tick
+  Duration rate_window = std::chrono::seconds(5);      // rates are averaged over this long
+  std::int32_t sender = aerie_msgs::header_t::GROUND_STATION;
+};
+
+enum class RtcmSourceState { kConnecting, kConnected, kWaitingToReconnect, kFinished };
+std::string_view name_of(RtcmSourceState state);
+
+// Health of the input side, for the ground-station view.
+struct RtcmSourceHealth {
+  std::string url;
+  RtcmSourceState state = RtcmSourceState::kConnecting;
+  std::string last_error;                  // why the source was last closed; empty if never
+  double bytes_per_s = 0;                  // [bytes/s] over the rate window
+  double frames_per_s = 0;                 // [1/s] valid frames, over the rate window
+  std::optional<Duration> last_frame_age;  // since the last valid frame; unset before the first
+  std::uint64_t bytes = 0;                 // [bytes] received in total
+  std::uint64_t frames = 0;                // valid frames in total
+  std::uint64_t crc_errors = 0;            // candidate frames refused by CRC-24Q
+  std::uint64_t skipped_bytes = 0;         // [bytes] outside valid frames (garbage, cut frames)
+  std::uint64_t reconnects = 0;            // times the source was opened again after the first
+};
+
+// Health of one output link.
+struct RtcmLinkHealth {
+  bool enabled = true;
+  double bytes_per_s = 0;   // [bytes/s] of RTCM frames sent, over the rate window
+  double frames_per_s = 0;  // [1/s]
+  std::optional<Duration> last_frame_age;
+  std::uint64_t bytes = 0;  // [bytes] of RTCM frames sent (not counting the rtcm_t envelope)
+  std::uint64_t frames = 0;
+  std::uint64_t send_failures = 0;  // frames the transport refused
+};
+
+struct RtcmRelayHealth {
+  RtcmSourceHealth source;
+  RtcmLinkHealth lcm;
+  RtcmLinkHealth udp;
+  std::int64_t last_relay_seq = 0;
+};
+
+class RtcmRelay {
+ public:
+  // Opens the UDP link and starts reading the source.
+  // @throws std::invalid_argument naming the address when options.udp_address is not an IPv4
+  //         address, or when a timeout/backoff option is not positive;
+  //         std::runtime_error naming the path or address when the file or serial device cannot
+  //         be opened or the UDP socket or listen port cannot be set up. Failures after start
+  //         (refused connection, device gone) are logged and retried, never thrown.
+  // @pre bus and executor outlive the relay.
+  RtcmRelay(Bus& bus, RealtimeExecutor& executor, RtcmRelayOptions options);
+  ~RtcmRelay();
+  RtcmRelay(const RtcmRelay&) = delete;
+  RtcmRelay& operator=(const RtcmRelay&) = delete;
+
+  RtcmRelayHealth health() const;
+
+  // The local port of a udp:// source (useful when it was given as 0); 0 otherwise.
+  std::uint16_t udp_port() const { return udp_in_port_; }
+
+ private:
+  struct Counters {
+    std::uint64_t bytes = 0;
+    std::uint64_t frames = 0;
+  };
+  struct Sample {
+    Time t;
+    Counters source, lcm, udp;
+  };
+
+  void open();
+  void open_tcp();
+  void open_udp();
+  void open_serial();
+  void open_file();
+  void read_stream();
+  void read_datagram();
+  void file_tick();
+  void on_bytes(std::span<const std::uint8_t> bytes);
+  void on_frame(std::span<const std::uint8_t> frame);
+  void fail(const std::string& reason);
+  void close();
+  void watchdog();
+  void sample();
+  template <class Handler>
+  auto guard(Handler h);
+
+  Bus& bus_;
+  RealtimeExecutor& executor_;
+  RtcmRelayOptions options_;
+  Publisher<aerie_msgs::rtcm_t> publisher_;
+
+  boost::asio::ip::tcp::endpoint tcp_endpoint_;
+  boost::asio::ip::udp::endpoint udp_in_endpoint_;
+  boost::asio::ip::udp::endpoint udp_out_endpoint_;
+  boost::asio::ip::tcp::socket tcp_;
+  boost::asio::ip::udp::socket udp_in_;
+  boost::asio::ip::udp::socket udp_out_;
+  boost::asio::posix::stream_descriptor serial_;
+  int file_fd_ = -1;
+  double file_carry_ = 0;  // [bytes] of the file rate not read yet (fraction of a byte)
+  std::uint16_t udp_in_port_ = 0;
+
+  rtcm3::Framer framer_;
+  rtcm3::Framer::FrameHandler frame_handler_;
+  std::array<std::uint8_t, 65536> buffer_{};
+  aerie_msgs::rtcm_t msg_{};
+  std::vector<std::uint8_t> datagram_;
+
+  RtcmSourceState state_ = RtcmSourceState::kConnecting;
+  std::string last_error_;
+  std::uint64_t generation_ = 0;  // bumped on close: completions of an older source are ignored
+  std::uint64_t opens_ = 0;
+  Duration backoff_;
+  Time last_rx_{};
+  std::optional<Time> last_frame_, last_lcm_, last_udp_;
+  Counters source_, lcm_, udp_;
+  std::uint64_t lcm_failures_ = 0, udp_failures_ = 0;
+  std::int64_t relay_seq_ = 0;
+  std::deque<Sample> samples_;
+
+  TimerHandle watchdog_timer_, sample_timer_, reopen_timer_, file_timer_;
+  std::shared_ptr<bool> alive_ = std::make_shared<bool>(true);
+};
+
+}  // namespace aerie
