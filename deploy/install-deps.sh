@@ -9,6 +9,8 @@ packages=(
   build-essential cmake ninja-build pkg-config ccache clang-format
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # RTKLIB str2str: the RTCM relay is tested and benchmarked against it
+  rtklib
   # messaging: LCM (lcm-gen, lcm-logger, lcm-logplayer); its pkg-config file needs glib
   liblcm-dev liblcm-bin libglib2.0-dev
   # runtime libraries
