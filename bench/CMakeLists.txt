@@ -2,3 +2,11 @@ find_package(benchmark REQUIRED)
 add_executable(protocol_bench protocol_bench.cpp)
 target_link_libraries(protocol_bench PRIVATE aerie_protocol benchmark::benchmark aerie_warnings)
 target_include_directories(protocol_bench PRIVATE ${PROJECT_SOURCE_DIR})
+
+# RTCM framer throughput and relay latency, with RTKLIB's str2str in the same run when present.
+find_program(STR2STR str2str)
+add_executable(rtcm_bench rtcm_bench.cpp ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp)
+target_link_libraries(rtcm_bench PRIVATE aerie_groundstation benchmark::benchmark aerie_warnings)
+target_include_directories(rtcm_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(rtcm_bench PRIVATE
+  AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" STR2STR="${STR2STR}")
