@@ -275,9 +275,9 @@ RtcmRelay::RtcmRelay(Bus& bus, RealtimeExecutor& executor, RtcmRelayOptions opti
   }
 
   open();
-  // A failure to set up a udp:// or file:// source on the first try is a configuration error.
-  if (state_ == RtcmSourceState::kWaitingToReconnect &&
-      (src.kind == RtcmSource::Kind::kUdpListen || src.kind == RtcmSource::Kind::kFile)) {
+  // A udp://, serial:// or file:// source that cannot be set up on the first try is a
+  // configuration error (a TCP server that is not up yet is not: it is retried).
+  if (state_ == RtcmSourceState::kWaitingToReconnect && src.kind != RtcmSource::Kind::kTcpClient) {
     const std::string why = last_error_;
     close();
     throw std::runtime_error("rtcm source " + src.url() + ": " + why);

@@ -86,7 +86,7 @@ struct RtcmSourceHealth {
   std::uint64_t frames = 0;                // valid frames in total
   std::uint64_t crc_errors = 0;            // candidate frames refused by CRC-24Q
   std::uint64_t skipped_bytes = 0;         // [bytes] outside valid frames (garbage, cut frames)
-  std::uint64_t reconnects = 0;            // times the source was opened again after the first
+  std::uint64_t reconnects = 0;  // times the source was opened again after the first (attempts)
 };
 
 // Health of one output link.
@@ -110,11 +110,13 @@ struct RtcmRelayHealth {
 class RtcmRelay {
  public:
   // Opens the UDP link and starts reading the source.
-  // @throws std::invalid_argument naming the address when options.udp_address is not an IPv4
-  //         address, or when a timeout/backoff option is not positive;
-  //         std::runtime_error naming the path or address when the file or serial device cannot
-  //         be opened or the UDP socket or listen port cannot be set up. Failures after start
-  //         (refused connection, device gone) are logged and retried, never thrown.
+  // @throws std::invalid_argument naming the address when options.udp_address or the source's
+  //         address is not a numeric IP address, or when a timeout/backoff option is not
+  //         positive; std::runtime_error naming the path or address when the file or serial
+  //         device cannot be opened (or is not a terminal), or the UDP link socket or the
+  //         udp:// listen port cannot be set up. A TCP server that refuses or is not up yet, and
+  //         every failure after the start (device gone, connection closed, stall), is logged
+  //         and retried, never thrown.
   // @pre bus and executor outlive the relay.
   RtcmRelay(Bus& bus, RealtimeExecutor& executor, RtcmRelayOptions options);
   ~RtcmRelay();
