@@ -491,9 +491,17 @@ TEST(RtcmRelayConfig, BadInputIsRefusedWithAClearError) {
             std::string::npos);
   o.source = RtcmSource::parse("serial:///dev/no-such-tty");
   EXPECT_NE(message([&] { RtcmRelay r(bus, ex, o); }).find("/dev/no-such-tty"), std::string::npos);
-  o.source = RtcmSource::parse("serial://" + capture_path("standard_examples.rtcm3"));
-  EXPECT_NE(message([&] { RtcmRelay r(bus, ex, o); }).find("is not a serial device"),
-            std::string::npos);
+  {
+    // A writable regular file is no terminal.
+    char not_a_tty[] = "/tmp/aerie-not-a-tty-XXXXXX";
+    const int fd = mkstemp(not_a_tty);
+    ASSERT_GE(fd, 0);
+    ::close(fd);
+    o.source = RtcmSource::parse(std::string("serial://") + not_a_tty);
+    EXPECT_NE(message([&] { RtcmRelay r(bus, ex, o); }).find("is not a serial device"),
+              std::string::npos);
+    std::filesystem::remove(not_a_tty);
+  }
   o.source = RtcmSource::parse("file://" + capture_path("standard_examples.rtcm3"));
   o.udp_address = "192.168.1.256";
   EXPECT_NE(message([&] { RtcmRelay r(bus, ex, o); }).find("192.168.1.256"), std::string::npos);
