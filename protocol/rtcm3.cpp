@@ -11,20 +11,29 @@ namespace {
 
 constexpr std::uint32_t kPoly = 0x1864CFB;
 
-constexpr std::array<std::uint32_t, 256> make_table() {
-  std::array<std::uint32_t, 256> t{};
+// Slicing-by-8 tables of CRC-24Q run in the top 24 bits of a 32-bit register (polynomial
+// kPoly << 8), so eight input bytes cost eight table look-ups and no per-bit work.
+// kTables[0][b] is the CRC register after byte b alone; kTables[k][b] is that register advanced
+// by k more zero bytes.
+using Tables = std::array<std::array<std::uint32_t, 256>, 8>;
+
+constexpr Tables make_tables() {
+  Tables t{};
+  constexpr std::uint32_t poly = kPoly << 8;
   for (std::uint32_t i = 0; i < 256; ++i) {
-    std::uint32_t c = i << 16;
-    for (int b = 0; b < 8; ++b) {
-      c <<= 1;
-      if (c & 0x1000000) c ^= kPoly;
+    std::uint32_t c = i << 24;
+    for (int b = 0; b < 8; ++b) c = (c & 0x80000000u) ? (c << 1) ^ poly : c << 1;
+    t[0][i] = c;
+  }
+  for (std::size_t k = 1; k < 8; ++k) {
+    for (std::uint32_t i = 0; i < 256; ++i) {
+      t[k][i] = (t[k - 1][i] << 8) ^ t[0][t[k - 1][i] >> 24];
     }
-    t[i] = c & 0xFFFFFF;
   }
   return t;
 }
 
-constexpr std::array<std::uint32_t, 256> kTable = make_table();
+constexpr Tables kTables = make_tables();
 
 std::size_t length_field(const std::uint8_t* header) {
   return (static_cast<std::size_t>(header[1] & 0x03) << 8) | header[2];
@@ -33,11 +42,20 @@ std::size_t length_field(const std::uint8_t* header) {
 }  // namespace
 
 std::uint32_t crc24q(std::span<const std::uint8_t> bytes, std::uint32_t crc) {
-  crc &= 0xFFFFFF;
-  for (const std::uint8_t b : bytes) {
-    crc = ((crc << 8) & 0xFFFFFF) ^ kTable[((crc >> 16) ^ b) & 0xFF];
+  std::uint32_t c = (crc & 0xFFFFFF) << 8;
+  const std::uint8_t* p = bytes.data();
+  std::size_t n = bytes.size();
+  const auto& t = kTables;
+  while (n >= 8) {
+    c ^= (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
+         p[3];
+    c = t[7][c >> 24] ^ t[6][(c >> 16) & 0xFF] ^ t[5][(c >> 8) & 0xFF] ^ t[4][c & 0xFF] ^
+        t[3][p[4]] ^ t[2][p[5]] ^ t[1][p[6]] ^ t[0][p[7]];
+    p += 8;
+    n -= 8;
   }
-  return crc;
+  for (; n > 0; --n, ++p) c = (c << 8) ^ t[0][(c >> 24) ^ *p];
+  return c >> 8;
 }
 
 std::vector<std::uint8_t> build_frame(std::span<const std::uint8_t> payload) {

@@ -169,6 +169,27 @@ TEST(Rtcm3, Crc24qCheckValue) {
   EXPECT_EQ(crc24q(std::span(p + 4, 5), crc24q(std::span(p, 4))), 0xCDE703u);
 }
 
+TEST(Rtcm3, Crc24qMatchesTheBitwiseDefinition) {
+  const auto bitwise = [](const Bytes& data) {
+    std::uint32_t crc = 0;
+    for (const std::uint8_t b : data) {
+      crc ^= std::uint32_t{b} << 16;
+      for (int i = 0; i < 8; ++i) {
+        crc <<= 1;
+        if (crc & 0x1000000) crc ^= 0x1864CFB;
+      }
+    }
+    return crc & 0xFFFFFF;
+  };
+  std::mt19937 rng(17);
+  std::uniform_int_distribution<int> byte(0, 255);
+  for (std::size_t len = 0; len < 100; ++len) {
+    Bytes data(len);
+    for (auto& b : data) b = static_cast<std::uint8_t>(byte(rng));
+    ASSERT_EQ(crc24q(data), bitwise(data)) << "length " << len;
+  }
+}
+
 TEST(Rtcm3, StandardExamplesAreTypes1029And1005) {
   const auto frames = frame_whole(read_capture("standard_examples.rtcm3"));
   ASSERT_EQ(frames.size(), 2u);
