@@ -14,4 +14,5 @@ endfunction()
 
 add_subdirectory(protocol)
 add_subdirectory(coverage)
+add_subdirectory(semaphore)
 add_subdirectory(cli)
