@@ -12,3 +12,11 @@ set_tests_properties(cli.aerie.arena PROPERTIES
 add_test(NAME cli.aerie.arena_bad
   COMMAND aerie arena ${PROJECT_SOURCE_DIR}/tests/data/polygons/README.md)
 set_tests_properties(cli.aerie.arena_bad PROPERTIES WILL_FAIL TRUE)
+
+# The ground station refuses a semaphore database it cannot open, naming the file.
+add_test(NAME cli.aerie-gs.semaphore_bad_db
+  COMMAND ${CMAKE_COMMAND} -E env sh -c
+    "$<TARGET_FILE:aerie> keygen --force \"$1\" >/dev/null && $<TARGET_FILE:aerie-gs> --bus memq:// --keys \"$1\" --semaphore-db /no/such/dir/semaphore.db --duration 1 2>&1; test $? -eq 1"
+    sh ${CMAKE_CURRENT_BINARY_DIR}/gs_keys.txt)
+set_tests_properties(cli.aerie-gs.semaphore_bad_db PROPERTIES
+  PASS_REGULAR_EXPRESSION "/no/such/dir/semaphore.db")
