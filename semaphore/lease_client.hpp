@@ -84,7 +84,8 @@ class LeaseClient {
   std::int64_t request_id() const { return request_id_; }
   std::int32_t agent_id() const { return agent_id_; }
 
-  // Called after every state change, with the new state. May call request() or release().
+  // Called after every state change, with the new state. May call request() or release();
+  // must not destroy the client.
   void on_state_change(StateHandler handler) { handler_ = std::move(handler); }
 
   const DropCounter& drops() const { return drops_; }
