@@ -193,8 +193,12 @@ class SemaphoreHammer : public ::testing::Test {
   spdlog::level::level_enum level_;
 };
 
-TEST_F(SemaphoreHammer, NeverTwoHoldersUnderLossCrashesAndRestarts) {
-  const Scenario sc;
+class SemaphoreHammerSeeds : public SemaphoreHammer,
+                             public ::testing::WithParamInterface<std::uint64_t> {};
+
+TEST_P(SemaphoreHammerSeeds, NeverTwoHoldersUnderLossCrashesAndRestarts) {
+  Scenario sc;
+  sc.seed = GetParam();
   const Outcome out = run_scenario(sc, dir.path() / "hammer.db");
   const Duration margin = LeaseClientOptions{}.safety_margin;
 
@@ -251,6 +255,8 @@ TEST_F(SemaphoreHammer, NeverTwoHoldersUnderLossCrashesAndRestarts) {
       static_cast<unsigned long long>(out.server_restarts),
       static_cast<unsigned long long>(out.lost));
 }
+
+INSTANTIATE_TEST_SUITE_P(Seeds, SemaphoreHammerSeeds, ::testing::Range<std::uint64_t>(1, 6));
 
 using LogRow = std::tuple<std::int64_t, std::int32_t, std::int64_t, std::int64_t, std::int64_t,
                           std::int64_t, std::string>;
