@@ -10,3 +10,7 @@ target_link_libraries(rtcm_bench PRIVATE aerie_groundstation benchmark::benchmar
 target_include_directories(rtcm_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(rtcm_bench PRIVATE
   AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" STR2STR="${STR2STR}")
+add_executable(semaphore_bench semaphore_bench.cpp)
+target_link_libraries(semaphore_bench PRIVATE aerie_semaphore_server benchmark::benchmark
+                      aerie_warnings)
+target_include_directories(semaphore_bench PRIVATE ${PROJECT_SOURCE_DIR})

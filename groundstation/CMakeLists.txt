@@ -3,7 +3,7 @@ add_library(aerie_groundstation
   rtcm_relay.cpp)
 target_include_directories(aerie_groundstation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerie_groundstation
-  PUBLIC aerie_protocol aerie_coverage aerie_semaphore
+  PUBLIC aerie_protocol aerie_coverage aerie_semaphore aerie_semaphore_server
   PRIVATE aerie_warnings)
 
 add_executable(aerie-gs main.cpp)

@@ -14,5 +14,6 @@ endfunction()
 
 add_subdirectory(protocol)
 add_subdirectory(coverage)
+add_subdirectory(semaphore)
 add_subdirectory(cli)
 add_subdirectory(groundstation)
