@@ -14,3 +14,9 @@ add_executable(semaphore_bench semaphore_bench.cpp)
 target_link_libraries(semaphore_bench PRIVATE aerie_semaphore_server benchmark::benchmark
                       aerie_warnings)
 target_include_directories(semaphore_bench PRIVATE ${PROJECT_SOURCE_DIR})
+
+# Coverage planning time (task arena, N = 3; 40 vertices with 8 holes, N = 8).
+add_executable(coverage_bench coverage_bench.cpp)
+target_link_libraries(coverage_bench PRIVATE aerie_coverage benchmark::benchmark aerie_warnings)
+target_include_directories(coverage_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(coverage_bench PRIVATE AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -133,35 +133,48 @@ std::optional<Ring> exact_union(const Ring& a, const Ring& b) {
 std::vector<Ring> merge_convex(
     std::vector<Ring> pieces,
     const std::function<bool(const Ring&, const Ring&, const Ring&)>& accept) {
-  while (pieces.size() > 1) {
-    std::vector<Box> boxes;
-    for (const Ring& r : pieces) boxes.push_back(box_of(r));
-    // Candidates: pairs whose convex hull is (nearly) their union, largest first.
-    std::vector<std::tuple<double, std::size_t, std::size_t>> candidates;
-    for (std::size_t i = 0; i < pieces.size(); ++i) {
-      for (std::size_t j = i + 1; j < pieces.size(); ++j) {
-        if (!touch(boxes[i], boxes[j], 1e-6)) continue;
-        std::vector<Point> pts(pieces[i]);
-        pts.insert(pts.end(), pieces[j].begin(), pieces[j].end());
-        const Ring hull = convex_hull(std::move(pts));
-        const double sum = abs_area(pieces[i]) + abs_area(pieces[j]);
-        if (hull.size() >= 3 && abs_area(hull) - sum <= 1e-6 * sum)
-          candidates.emplace_back(sum, i, j);
-      }
+  // Alive pieces and, for each touching pair whose convex hull is (nearly) their union, a
+  // candidate; a merge replaces two pieces by one and adds that one's candidates.
+  std::vector<char> alive(pieces.size(), 1);
+  std::vector<Box> boxes;
+  for (const Ring& r : pieces) boxes.push_back(box_of(r));
+  using Candidate = std::tuple<double, std::size_t, std::size_t>;
+  std::vector<Candidate> heap;
+  auto consider = [&](std::size_t i, std::size_t j) {
+    if (!touch(boxes[i], boxes[j], 1e-6)) return;
+    std::vector<Point> pts(pieces[i]);
+    pts.insert(pts.end(), pieces[j].begin(), pieces[j].end());
+    const Ring hull = convex_hull(std::move(pts));
+    const double sum = abs_area(pieces[i]) + abs_area(pieces[j]);
+    if (hull.size() >= 3 && abs_area(hull) - sum <= 1e-6 * sum) {
+      heap.emplace_back(sum, std::min(i, j), std::max(i, j));
+      std::push_heap(heap.begin(), heap.end());
     }
-    std::sort(candidates.begin(), candidates.end(), std::greater<>());
-    bool merged = false;
-    for (const auto& [sum, i, j] : candidates) {
-      std::optional<Ring> u = exact_union(pieces[i], pieces[j]);
-      if (!u || !is_convex(*u, kConvexTolerance) || !accept(pieces[i], pieces[j], *u)) continue;
-      pieces[i] = std::move(*u);
-      pieces.erase(pieces.begin() + static_cast<std::ptrdiff_t>(j));
-      merged = true;
-      break;
-    }
-    if (!merged) break;
+  };
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    for (std::size_t j = i + 1; j < pieces.size(); ++j) consider(i, j);
   }
-  return pieces;
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end());
+    const auto [sum, i, j] = heap.back();
+    heap.pop_back();
+    if (!alive[i] || !alive[j]) continue;
+    std::optional<Ring> u = exact_union(pieces[i], pieces[j]);
+    if (!u || !is_convex(*u, kConvexTolerance) || !accept(pieces[i], pieces[j], *u)) continue;
+    alive[i] = alive[j] = 0;
+    pieces.push_back(std::move(*u));
+    boxes.push_back(box_of(pieces.back()));
+    alive.push_back(1);
+    const std::size_t k = pieces.size() - 1;
+    for (std::size_t m = 0; m < k; ++m) {
+      if (alive[m]) consider(m, k);
+    }
+  }
+  std::vector<Ring> out;
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    if (alive[i]) out.push_back(std::move(pieces[i]));
+  }
+  return out;
 }
 
 std::string validate_decomposition(const PolygonWithHoles& region,
@@ -232,14 +245,21 @@ Decomposition convex_decomposition(const PolygonWithHoles& region, const Decompo
   };
   add_angle(0);
   add_angle(M_PI / 2);
+  // Then the directions of the longest edges, longest first.
+  std::vector<std::pair<double, double>> edges;  // (length, angle)
   auto edges_of = [&](const Ring& r) {
-    for (std::size_t i = 0; i < r.size() && angles.size() < 16; ++i) {
+    for (std::size_t i = 0; i < r.size(); ++i) {
       const Point e = r[(i + 1) % r.size()] - r[i];
-      if (e.norm() > 1e-6) add_angle(std::atan2(e.y(), e.x()));
+      if (e.norm() > 1e-6) edges.emplace_back(e.norm(), std::atan2(e.y(), e.x()));
     }
   };
   edges_of(region.outer);
   for (const Ring& h : region.holes) edges_of(h);
+  std::sort(edges.begin(), edges.end(), std::greater<>());
+  for (const auto& [len, angle] : edges) {
+    if (angles.size() >= 8) break;
+    add_angle(angle);
+  }
   for (double cut : angles) {
     // Rotating by (pi/2 - cut) makes the cut direction vertical.
     candidates.push_back(

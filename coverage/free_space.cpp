@@ -12,7 +12,7 @@ namespace {
 // ends of a collinear overlap). Returns false when they cross properly (a transversal crossing
 // away from all four end points), which the caller treats as "leaves free space".
 bool touch_params(const Point& a, const Point& b, const Point& c, const Point& d, double tol,
-                  std::vector<double>& ts) {
+                  std::vector<double>& ts, double* cross_at = nullptr) {
   const Point ab = b - a;
   const double len = ab.norm();
   if (len == 0) return true;
@@ -32,7 +32,10 @@ bool touch_params(const Point& a, const Point& b, const Point& c, const Point& d
     return true;
   }
   if ((dc > tol && dd < -tol) || (dc < -tol && dd > tol)) {
-    if ((da > tol && db < -tol) || (da < -tol && db > tol)) return false;  // proper crossing
+    if ((da > tol && db < -tol) || (da < -tol && db > tol)) {  // proper crossing
+      if (cross_at != nullptr) *cross_at = std::min(*cross_at, da / (da - db));
+      return false;
+    }
   }
   // Touching: an end point of one lies on the other.
   if (std::abs(dc) <= tol && distance_to_segment(c, a, b) <= tol) ts.push_back(param(c));
@@ -44,8 +47,20 @@ bool touch_params(const Point& a, const Point& b, const Point& c, const Point& d
 
 }  // namespace
 
+FreeSpace::Box FreeSpace::box_of(const Ring& r) {
+  Box b{INFINITY, INFINITY, -INFINITY, -INFINITY};
+  for (const Point& p : r) {
+    b.x0 = std::min(b.x0, p.x());
+    b.y0 = std::min(b.y0, p.y());
+    b.x1 = std::max(b.x1, p.x());
+    b.y1 = std::max(b.y1, p.y());
+  }
+  return b;
+}
+
 FreeSpace::FreeSpace(Ring boundary, std::vector<Ring> obstacles)
     : boundary_(std::move(boundary)), obstacles_(std::move(obstacles)) {
+  for (const Ring& o : obstacles_) boxes_.push_back(box_of(o));
   for (const Point& p : boundary_) nodes_.push_back(p);
   for (const Ring& o : obstacles_) {
     for (const Point& p : o) {
@@ -64,7 +79,7 @@ bool FreeSpace::strictly_inside(const Ring& ring, const Point& p, double tol) co
 
 std::optional<std::size_t> FreeSpace::obstacle_at(const Point& p) const {
   for (std::size_t i = 0; i < obstacles_.size(); ++i) {
-    if (strictly_inside(obstacles_[i], p, 1e-6)) return i;
+    if (boxes_[i].near(p, 0) && strictly_inside(obstacles_[i], p, 1e-6)) return i;
   }
   return std::nullopt;
 }
@@ -72,26 +87,37 @@ std::optional<std::size_t> FreeSpace::obstacle_at(const Point& p) const {
 bool FreeSpace::contains(const Point& p, const Ignore& ignore, double tol) const {
   if (!in_ring(boundary_, p, tol)) return false;
   for (std::size_t i = 0; i < obstacles_.size(); ++i) {
-    if (!ignore.contains(i) && strictly_inside(obstacles_[i], p, tol)) return false;
+    if (boxes_[i].near(p, 0) && !ignore.contains(i) && strictly_inside(obstacles_[i], p, tol)) {
+      return false;
+    }
   }
   return true;
+}
+
+bool FreeSpace::meeting_params(const Point& a, const Point& b, const Ignore& ignore, double tol,
+                               std::vector<double>& ts, double* cross) const {
+  bool ok = true;
+  auto scan = [&](const Ring& r) {
+    for (std::size_t i = 0, n = r.size(); i < n; ++i) {
+      if (!touch_params(a, b, r[i], r[(i + 1) % n], tol, ts, cross)) {
+        ok = false;
+        if (cross == nullptr) return;
+      }
+    }
+  };
+  scan(boundary_);
+  for (std::size_t i = 0; i < obstacles_.size() && (ok || cross != nullptr); ++i) {
+    if (boxes_[i].meets(a, b, tol) && !ignore.contains(i)) scan(obstacles_[i]);
+  }
+  return ok;
 }
 
 bool FreeSpace::segment_free(const Point& a, const Point& b, const Ignore& ignore,
                              double tol) const {
   if (!contains(a, ignore, tol) || !contains(b, ignore, tol)) return false;
   std::vector<double> ts{0.0, 1.0};
-  auto scan = [&](const Ring& r) {
-    for (std::size_t i = 0, n = r.size(); i < n; ++i) {
-      if (!touch_params(a, b, r[i], r[(i + 1) % n], tol, ts)) return false;
-    }
-    return true;
-  };
-  if (!scan(boundary_)) return false;
-  for (std::size_t i = 0; i < obstacles_.size(); ++i) {
-    if (!ignore.contains(i) && !scan(obstacles_[i])) return false;
-  }
-  // Between two consecutive touching points the segment is entirely on one side: test the middle.
+  if (!meeting_params(a, b, ignore, tol, ts, nullptr)) return false;
+  // Between two consecutive meeting points the segment is entirely on one side: test the middle.
   std::sort(ts.begin(), ts.end());
   for (std::size_t i = 1; i < ts.size(); ++i) {
     if (ts[i] - ts[i - 1] < 1e-12) continue;
@@ -99,6 +125,24 @@ bool FreeSpace::segment_free(const Point& a, const Point& b, const Ignore& ignor
     if (!contains(m, ignore, tol)) return false;
   }
   return true;
+}
+
+double FreeSpace::free_fraction(const Point& a, const Point& b, const Ignore& ignore,
+                                double tol) const {
+  if (!contains(a, ignore, tol)) return 0;
+  double cross = 1;
+  std::vector<double> ts{0.0, 1.0};
+  meeting_params(a, b, ignore, tol, ts, &cross);
+  ts.push_back(cross);
+  std::sort(ts.begin(), ts.end());
+  double reach = 0;
+  for (std::size_t i = 1; i < ts.size() && ts[i] <= cross; ++i) {
+    if (ts[i] - ts[i - 1] < 1e-12) continue;
+    const Point m = a + (b - a) * ((ts[i] + ts[i - 1]) / 2);
+    if (!contains(m, ignore, tol)) break;
+    reach = ts[i];
+  }
+  return reach;
 }
 
 const FreeSpace::Graph& FreeSpace::graph(const Ignore& ignore) const {
@@ -124,45 +168,59 @@ std::vector<Point> FreeSpace::shortest_path(const Point& a, const Point& b,
   if (!contains(a, ignore) || !contains(b, ignore)) return {};
   const Graph& g = graph(ignore);
   const std::size_t n = nodes_.size();
-  const std::size_t src = n, dst = n + 1;
-  std::vector<double> dist(n + 2, std::numeric_limits<double>::infinity());
-  std::vector<std::size_t> prev(n + 2, SIZE_MAX);
-  std::vector<char> a_sees(n), b_sees(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    a_sees[i] = segment_free(a, nodes_[i], ignore);
-    b_sees[i] = segment_free(nodes_[i], b, ignore);
-  }
-  using Item = std::pair<double, std::size_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-  dist[src] = 0;
-  queue.emplace(0, src);
-  auto point = [&](std::size_t i) { return i == src ? a : i == dst ? b : nodes_[i]; };
-  while (!queue.empty()) {
-    const auto [d, u] = queue.top();
-    queue.pop();
-    if (d > dist[u]) continue;
-    if (u == dst) break;
-    auto relax = [&](std::size_t v, double w) {
-      if (dist[u] + w < dist[v]) {
-        dist[v] = dist[u] + w;
-        prev[v] = u;
-        queue.emplace(dist[v], v);
-      }
-    };
-    if (u == src) {
-      for (std::size_t i = 0; i < n; ++i) {
-        if (a_sees[i]) relax(i, (a - nodes_[i]).norm());
-      }
-    } else {
-      for (const auto& [v, w] : g.adjacency[u]) relax(v, w);
-      if (b_sees[u]) relax(dst, (nodes_[u] - b).norm());
+  // Detours rarely go far from the straight line: search the corners near it first, then all.
+  const double margin = 0.5 * (b - a).norm() + 10;
+  const Box near{std::min(a.x(), b.x()) - margin, std::min(a.y(), b.y()) - margin,
+                 std::max(a.x(), b.x()) + margin, std::max(a.y(), b.y()) + margin};
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<char> use(n, 1);
+    if (pass == 0) {
+      for (std::size_t i = 0; i < n; ++i) use[i] = near.near(nodes_[i], 0);
     }
+    const std::size_t src = n, dst = n + 1;
+    std::vector<double> dist(n + 2, std::numeric_limits<double>::infinity());
+    std::vector<std::size_t> prev(n + 2, SIZE_MAX);
+    std::vector<char> a_sees(n, 0), b_sees(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!use[i]) continue;
+      a_sees[i] = segment_free(a, nodes_[i], ignore);
+      b_sees[i] = segment_free(nodes_[i], b, ignore);
+    }
+    using Item = std::pair<double, std::size_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    dist[src] = 0;
+    queue.emplace(0, src);
+    auto point = [&](std::size_t i) { return i == src ? a : i == dst ? b : nodes_[i]; };
+    while (!queue.empty()) {
+      const auto [d, u] = queue.top();
+      queue.pop();
+      if (d > dist[u]) continue;
+      if (u == dst) break;
+      auto relax = [&](std::size_t v, double w) {
+        if (dist[u] + w < dist[v]) {
+          dist[v] = dist[u] + w;
+          prev[v] = u;
+          queue.emplace(dist[v], v);
+        }
+      };
+      if (u == src) {
+        for (std::size_t i = 0; i < n; ++i) {
+          if (a_sees[i]) relax(i, (a - nodes_[i]).norm());
+        }
+      } else {
+        for (const auto& [v, w] : g.adjacency[u]) {
+          if (use[v]) relax(v, w);
+        }
+        if (b_sees[u]) relax(dst, (nodes_[u] - b).norm());
+      }
+    }
+    if (prev[dst] == SIZE_MAX) continue;
+    std::vector<Point> path;
+    for (std::size_t v = dst; v != SIZE_MAX; v = prev[v]) path.push_back(point(v));
+    std::reverse(path.begin(), path.end());
+    return path;
   }
-  if (prev[dst] == SIZE_MAX) return {};
-  std::vector<Point> path;
-  for (std::size_t v = dst; v != SIZE_MAX; v = prev[v]) path.push_back(point(v));
-  std::reverse(path.begin(), path.end());
-  return path;
+  return {};
 }
 
 }  // namespace aerie::coverage

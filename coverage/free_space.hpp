@@ -4,6 +4,7 @@
 // Touching an obstacle's boundary is allowed; entering its interior is not.
 #pragma once
 
+#include <algorithm>
 #include <map>
 #include <optional>
 #include <set>
@@ -33,6 +34,11 @@ class FreeSpace {
   bool segment_free(const Point& a, const Point& b, const Ignore& ignore = {},
                     double tol = 1e-6) const;
 
+  // The largest t in [0, 1] such that the segment from a to a + t (b - a) is in free space
+  // (0 when a itself is not).
+  double free_fraction(const Point& a, const Point& b, const Ignore& ignore = {},
+                       double tol = 1e-6) const;
+
   // Shortest polyline from a to b through free space, both ends included; a straight segment
   // when that is free. Empty when no path exists (an end outside free space, or enclosed).
   std::vector<Point> shortest_path(const Point& a, const Point& b, const Ignore& ignore = {}) const;
@@ -46,9 +52,26 @@ class FreeSpace {
   };
   const Graph& graph(const Ignore& ignore) const;
   bool strictly_inside(const Ring& ring, const Point& p, double tol) const;
+  // Parameters along ab where it meets the boundary or an obstacle's edge; false when it crosses
+  // one properly (then `cross` holds the smallest such parameter).
+  bool meeting_params(const Point& a, const Point& b, const Ignore& ignore, double tol,
+                      std::vector<double>& ts, double* cross) const;
+
+  struct Box {
+    double x0, y0, x1, y1;
+    bool near(const Point& p, double tol) const {
+      return p.x() >= x0 - tol && p.x() <= x1 + tol && p.y() >= y0 - tol && p.y() <= y1 + tol;
+    }
+    bool meets(const Point& a, const Point& b, double tol) const {
+      return std::max(a.x(), b.x()) >= x0 - tol && std::min(a.x(), b.x()) <= x1 + tol &&
+             std::max(a.y(), b.y()) >= y0 - tol && std::min(a.y(), b.y()) <= y1 + tol;
+    }
+  };
+  static Box box_of(const Ring& r);
 
   Ring boundary_;
   std::vector<Ring> obstacles_;
+  std::vector<Box> boxes_;    // of the obstacles
   std::vector<Point> nodes_;  // candidate corners of shortest paths
   mutable std::map<Ignore, Graph> graphs_;
 };

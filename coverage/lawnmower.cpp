@@ -12,19 +12,10 @@ double max_sweep_spacing(double altitude_m, double fov_rad, double overlap) {
 
 namespace {
 
-// Moves from `inner` (free) towards `outer` as far as free space allows, in 20 halvings.
+// Moves from `inner` (free) towards `outer` as far as free space allows.
 Point cut_back(const Point& inner, const Point& outer, const FreeSpace* space) {
-  if (space == nullptr || space->segment_free(inner, outer)) return outer;
-  double lo = 0, hi = 1;
-  for (int i = 0; i < 20; ++i) {
-    const double mid = (lo + hi) / 2;
-    if (space->segment_free(inner, inner + (outer - inner) * mid)) {
-      lo = mid;
-    } else {
-      hi = mid;
-    }
-  }
-  return inner + (outer - inner) * lo;
+  if (space == nullptr || (outer - inner).squaredNorm() < 1e-18) return outer;
+  return inner + (outer - inner) * space->free_fraction(inner, outer);
 }
 
 }  // namespace

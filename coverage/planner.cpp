@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <map>
 #include <numeric>
 
 #include "coverage/decomposition.hpp"
@@ -170,10 +171,17 @@ std::vector<std::vector<Ring>> bands(const std::vector<Piece>& pieces, const Poi
     hi = std::max(hi, b);
     total += p.area;
   }
+  std::vector<std::pair<double, double>> extents;
+  for (const Piece& p : pieces) extents.push_back(extent_along(p.ring, axis));
   auto below = [&](double t) {
     double a = 0;
-    for (const Piece& p : pieces) {
-      const Ring r = split_at(p.ring, along, t).first;
+    for (std::size_t i = 0; i < pieces.size(); ++i) {
+      if (t <= extents[i].first) continue;
+      if (t >= extents[i].second) {
+        a += pieces[i].area;
+        continue;
+      }
+      const Ring r = split_at(pieces[i].ring, along, t).first;
       if (!r.empty()) a += std::abs(signed_area(r));
     }
     return a;
@@ -229,13 +237,10 @@ AgentPlan route(const AgentSpec& agent, std::vector<Ring> regions, const Context
   out.launch = agent.launch;
   const Kinematics& k = p.kinematics;
 
-  // Merge the agent's own neighbouring pieces where one lawnmower over the union is faster.
-  auto lawn_time = [&](const Ring& r) {
-    return path_time(lawnmower_path(best_sweeps(r, out.spacing_m, &ctx.space, k, reach), 0), k);
-  };
-  regions = merge_convex(std::move(regions), [&](const Ring& a, const Ring& b, const Ring& m) {
-    return lawn_time(m) <= lawn_time(a) + lawn_time(b);
-  });
+  // Merge the agent's own neighbouring pieces where their union is convex: one lawnmower over
+  // the union has no more sweeps and fewer transits.
+  regions =
+      merge_convex(std::move(regions), [](const Ring&, const Ring&, const Ring&) { return true; });
 
   FreeSpace::Ignore launch_zone;
   if (auto o = ctx.space.obstacle_at(agent.launch)) launch_zone.insert(*o);
@@ -271,7 +276,14 @@ AgentPlan route(const AgentSpec& agent, std::vector<Ring> regions, const Context
     const std::vector<Point> lp = lawnmower_path(sweeps[bi], bv);
     go_to(path, lp.front(), ctx.space, path.size() == 1 ? start_zone : FreeSpace::Ignore{});
     first_sweep = std::min(first_sweep, path.size() - 1);
-    for (std::size_t i = 1; i < lp.size(); ++i) go_to(path, lp[i], ctx.space);
+    for (std::size_t i = 1; i < lp.size(); ++i) {
+      // Inside the convex region a straight leg is free; elsewhere (sweep extensions) check.
+      if (in_ring(regions[bi], path.back(), 1e-6) && in_ring(regions[bi], lp[i], 1e-6)) {
+        path.push_back(lp[i]);
+      } else {
+        go_to(path, lp[i], ctx.space);
+      }
+    }
     last_sweep = path.size() - 1;
     out.sweeps += sweeps[bi].count;
   }
@@ -470,17 +482,21 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
                             return share(ordered, f, starts, ctx);
                           });
   if (n > 1) {
-    std::vector<Point> directions;
+    // Bands along the longest edge of the largest component, and across it.
+    const PolygonWithHoles* largest = &to_cover.components.front();
     for (const PolygonWithHoles& c : to_cover.components) {
-      for (std::size_t i = 0; i < c.outer.size(); ++i) {
-        const Point e = c.outer[(i + 1) % c.outer.size()] - c.outer[i];
-        if (e.norm() < 1e-6) continue;
-        const Point d = e.normalized();
-        bool seen = false;
-        for (const Point& o : directions) seen |= std::abs(o.x() * d.y() - o.y() * d.x()) < 1e-6;
-        if (!seen && directions.size() < 4) directions.push_back(d);
+      if (area(c) > area(*largest)) largest = &c;
+    }
+    Point longest(1, 0);
+    double longest_len = 0;
+    for (std::size_t i = 0; i < largest->outer.size(); ++i) {
+      const Point e = largest->outer[(i + 1) % largest->outer.size()] - largest->outer[i];
+      if (e.norm() > longest_len) {
+        longest_len = e.norm();
+        longest = e / e.norm();
       }
     }
+    const std::vector<Point> directions{longest, Point(-longest.y(), longest.x())};
     for (const Point& d : directions) {
       strategies.emplace_back("bands",
                               [&, d](const std::vector<double>& f, const std::vector<Point>&) {
@@ -514,27 +530,31 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
       starts[g] = agents[who[g]].start.value_or(agents[who[g]].launch);
     }
     for (double& f : fractions) f /= rate_sum;
-    for (int iter = 0; iter < (n == 1 ? 1 : 30); ++iter) {
+    // Stops when balanced, or when five rounds in a row found nothing better.
+    double strategy_best = std::numeric_limits<double>::infinity();
+    int stale = 0;
+    for (int iter = 0; iter < (n == 1 ? 1 : 30) && stale < 5; ++iter) {
       const auto groups = split(fractions, starts);
       Plan trial;
-      for (std::size_t g = 0; g < n; ++g)
+      for (std::size_t g = 0; g < n; ++g) {
         trial.agents.push_back(route(agents[who[g]], groups[g], ctx));
+      }
       summarize(trial);
+      stale = trial.makespan_s < strategy_best - 1e-6 ? 0 : stale + 1;
+      strategy_best = std::min(strategy_best, trial.makespan_s);
       if (trial.makespan_s < best.makespan_s - 1e-9) {
-        best = std::move(trial);
+        best = trial;
         best.strategy = name;
       }
+      if (trial.imbalance < 1.002) break;
       double mean = 0;
-      for (const AgentPlan& a : trial.agents.empty() ? best.agents : trial.agents) mean += a.time_s;
+      for (const AgentPlan& ap : trial.agents) mean += ap.time_s;
       mean /= static_cast<double>(n);
-      const Plan& seen = trial.agents.empty() ? best : trial;
-      if (seen.imbalance < 1.002) break;
       // Move share from slow agents to fast ones, damped.
       std::vector<double> next(n);
       double sum = 0;
       for (std::size_t g = 0; g < n; ++g) {
-        const double t = std::max(1e-3, seen.agents[g].time_s);
-        next[g] = fractions[g] * std::pow(mean / t, 0.7);
+        next[g] = fractions[g] * std::pow(mean / std::max(1e-3, trial.agents[g].time_s), 0.7);
         sum += next[g];
       }
       for (std::size_t g = 0; g < n; ++g) fractions[g] = next[g] / sum;

@@ -150,7 +150,13 @@ bool in_ring(const Ring& ring, const Point& p, double tolerance) {
   for (std::size_t i = 0, n = ring.size(); i < n; ++i) {
     const Point& a = ring[i];
     const Point& b = ring[(i + 1) % n];
-    if (distance_to_segment(p, a, b) <= tolerance) return true;
+    // The distance only matters near the edge: a box test first.
+    if (p.x() >= std::min(a.x(), b.x()) - tolerance &&
+        p.x() <= std::max(a.x(), b.x()) + tolerance &&
+        p.y() >= std::min(a.y(), b.y()) - tolerance &&
+        p.y() <= std::max(a.y(), b.y()) + tolerance && distance_to_segment(p, a, b) <= tolerance) {
+      return true;
+    }
     if ((a.y() > p.y()) != (b.y() > p.y())) {
       const double x = a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
       if (x > p.x()) inside = !inside;
