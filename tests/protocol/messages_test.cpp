@@ -98,14 +98,14 @@ TEST(MessageLengths, HugeArrayLengthIsRefusedBeforeAllocating) {
 }
 
 TEST(MessageLengths, NegativeStringLengthIsRefused) {
-  aerie_msgs::ack_t m{};
-  m.reason = "ok";
+  aerie_msgs::agent_status_t m{};  // its last field is a string
+  m.detail = "ok";
   std::vector<std::uint8_t> bytes = encode(m);
   const std::size_t at = bytes.size() - 3 - 4;  // the string's int32 length, before "ok\0"
   bytes[at] = bytes[at + 1] = bytes[at + 2] = bytes[at + 3] = 0xFF;
-  EXPECT_FALSE(decode<aerie_msgs::ack_t>(bytes).ok());
+  EXPECT_FALSE(decode<aerie_msgs::agent_status_t>(bytes).ok());
   bytes[at] = bytes[at + 1] = bytes[at + 2] = bytes[at + 3] = 0;
-  EXPECT_FALSE(decode<aerie_msgs::ack_t>(bytes).ok());
+  EXPECT_FALSE(decode<aerie_msgs::agent_status_t>(bytes).ok());
 }
 
 TEST(MessageEncode, ArrayShorterThanItsLengthFieldThrows) {
@@ -121,14 +121,14 @@ TEST(MessageEncode, ArrayShorterThanItsLengthFieldThrows) {
 }
 
 TEST(MessageLengths, StringWithoutTerminatorOrWithEmbeddedNulIsRefused) {
-  aerie_msgs::ack_t m{};
-  m.reason = "ok";
+  aerie_msgs::agent_status_t m{};  // its last field is a string
+  m.detail = "ok";
   std::vector<std::uint8_t> bytes = encode(m);
   bytes.back() = 'x';  // terminator overwritten
-  EXPECT_FALSE(decode<aerie_msgs::ack_t>(bytes).ok());
+  EXPECT_FALSE(decode<aerie_msgs::agent_status_t>(bytes).ok());
   bytes.back() = 0;
   bytes[bytes.size() - 2] = 0;  // "o\0\0"
-  EXPECT_FALSE(decode<aerie_msgs::ack_t>(bytes).ok());
+  EXPECT_FALSE(decode<aerie_msgs::agent_status_t>(bytes).ok());
 }
 
 TEST(EnumNames, ComeFromTheLcmFiles) {

@@ -168,6 +168,7 @@ inline aerie_msgs::ack_t sample(Rng& rng) {
   m.ref_id = integer(rng, 1, 1000);
   m.accepted = integer(rng, 0, 1) == 1;
   m.reason = text(rng);
+  m.signature = sample<aerie_msgs::signature_t>(rng);
   return m;
 }
 template <>
