@@ -1,0 +1,119 @@
+#include "groundstation/fleet_config.hpp"
+
+#include <map>
+
+#include "protocol/config.hpp"
+
+namespace aerie {
+
+namespace {
+
+void positive(const Config& c, std::string_view key, double v) {
+  if (!(v > 0)) throw c.error(key, "must be positive");
+}
+
+FleetConfig from_config(const Config& cfg) {
+  FleetConfig f;
+  f.source = cfg.source();
+  coverage::PlanParams& p = f.params;
+  if (auto cam = cfg.child_if("camera")) {
+    p.fov_deg = cam->get_or<double>("fov_deg", p.fov_deg);
+    if (!(p.fov_deg > 0 && p.fov_deg < 180)) throw cam->error("fov_deg", "must be in (0, 180)");
+    p.aspect = cam->get_or<double>("aspect", p.aspect);
+    if (!(p.aspect > 0 && p.aspect <= 1)) throw cam->error("aspect", "must be in (0, 1]");
+    p.overlap = cam->get_or<double>("overlap", p.overlap);
+    if (!(p.overlap >= 0 && p.overlap < 1)) throw cam->error("overlap", "must be in [0, 1)");
+  }
+  p.kinematics.speed = cfg.get_or<double>("speed_mps", p.kinematics.speed);
+  positive(cfg, "speed_mps", p.kinematics.speed);
+  p.kinematics.acceleration = cfg.get_or<double>("acceleration_mps2", p.kinematics.acceleration);
+  positive(cfg, "acceleration_mps2", p.kinematics.acceleration);
+  p.altitude_m = cfg.get_or<double>("altitude_m", p.altitude_m);
+  positive(cfg, "altitude_m", p.altitude_m);
+  p.altitude_step_m = cfg.get_or<double>("altitude_step_m", p.altitude_step_m);
+  if (!(p.altitude_step_m >= 0)) throw cfg.error("altitude_step_m", "must not be negative");
+
+  const std::vector<Config> agents = cfg.children("agents");
+  if (agents.empty()) throw cfg.error("agents", "needs at least one agent");
+  std::map<int, std::size_t> seen;
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    const Config& a = agents[i];
+    FleetAgent agent;
+    agent.id = a.get<int>("id");
+    if (agent.id < 1 || agent.id > 999) throw a.error("id", "must be in 1..999");
+    if (auto [it, fresh] = seen.emplace(agent.id, i); !fresh) {
+      throw a.error("id", "duplicate agent id " + std::to_string(agent.id) + " (also agents[" +
+                              std::to_string(it->second) + "])");
+    }
+    if (a.has("altitude_m")) {
+      agent.altitude_m = a.get<double>("altitude_m");
+      positive(a, "altitude_m", *agent.altitude_m);
+    }
+    if (auto l = a.child_if("launch")) {
+      const bool enu = l->has("east") || l->has("north");
+      const bool geo = l->has("latitude") || l->has("longitude");
+      if (enu == geo) {
+        throw a.error("launch", "give either east and north [m] or latitude and longitude [deg]");
+      }
+      if (enu) {
+        agent.launch_enu = coverage::Point(l->get<double>("east"), l->get<double>("north"));
+      } else {
+        Geodetic g;
+        g.latitude_deg = l->get<double>("latitude");
+        g.longitude_deg = l->get<double>("longitude");
+        if (!(g.latitude_deg >= -90 && g.latitude_deg <= 90))
+          throw l->error("latitude", "must be in -90..90");
+        if (!(g.longitude_deg >= -180 && g.longitude_deg <= 180))
+          throw l->error("longitude", "must be in -180..180");
+        agent.launch_wgs84 = g;
+      }
+    }
+    f.agents.push_back(agent);
+  }
+  cfg.reject_unknown();
+  return f;
+}
+
+}  // namespace
+
+FleetConfig load_fleet(const std::filesystem::path& file) {
+  return from_config(Config::load(file));
+}
+
+FleetConfig parse_fleet(const std::string& text, const std::string& source) {
+  return from_config(Config::parse(text, source));
+}
+
+std::vector<coverage::AgentSpec> agent_specs(const FleetConfig& fleet,
+                                             const coverage::Arena& arena) {
+  // default_agents gives the shared default launch point (and checks the count).
+  coverage::Arena no_launches = arena;
+  no_launches.launches.clear();
+  const std::vector<coverage::AgentSpec> defaults =
+      coverage::default_agents(no_launches, 1, fleet.params);
+  const LocalFrame frame(arena.origin);
+  std::vector<coverage::AgentSpec> out;
+  for (std::size_t i = 0; i < fleet.agents.size(); ++i) {
+    const FleetAgent& a = fleet.agents[i];
+    coverage::AgentSpec s;
+    s.id = a.id;
+    s.altitude_m = a.altitude_m.value_or(fleet.params.altitude_m +
+                                         static_cast<double>(i) * fleet.params.altitude_step_m);
+    if (a.launch_enu) {
+      s.launch = *a.launch_enu;
+    } else if (a.launch_wgs84) {
+      Geodetic g = *a.launch_wgs84;
+      g.height_m = arena.origin.height_m;
+      const Eigen::Vector3d e = frame.to_enu(g);
+      s.launch = coverage::Point(e.x(), e.y());
+    } else if (auto it = arena.launches.find(a.id); it != arena.launches.end()) {
+      s.launch = it->second;
+    } else {
+      s.launch = defaults.front().launch;
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace aerie
