@@ -1,6 +1,9 @@
 # Ground station services.
 add_library(aerie_groundstation
-  rtcm_relay.cpp)
+  rtcm_relay.cpp
+  fleet_config.cpp
+  mission_manager.cpp
+  fleet_view.cpp)
 target_include_directories(aerie_groundstation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerie_groundstation
   PUBLIC aerie_protocol aerie_coverage aerie_semaphore aerie_semaphore_server

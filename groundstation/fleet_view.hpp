@@ -1,0 +1,146 @@
+// The one view model of the fleet that every operator interface reads (web dashboard, ImGui
+// console): per MAV link, mission, position, velocity, battery, RTK, estimator, progress, objects
+// and drop-box holder; fleet totals; RTK relay link health; the event log.
+//
+// A node on the executor: it keeps the newest agent_status_t, odometry_t and heartbeat_t of every
+// MAV and rebuilds an immutable Snapshot every `snapshot_period`. snapshot() may be called from
+// any thread (a UI thread): it hands out a shared_ptr<const Snapshot> that stays valid and never
+// changes.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "aerie_msgs/agent_status_t.hpp"
+#include "aerie_msgs/odometry_t.hpp"
+#include "groundstation/event_log.hpp"
+#include "groundstation/rtcm_relay.hpp"
+#include "protocol/bus.hpp"
+#include "protocol/executor.hpp"
+#include "protocol/message_io.hpp"
+
+namespace aerie {
+
+class MissionManager;
+class LeaseServer;
+
+struct FleetViewOptions {
+  Duration snapshot_period = std::chrono::milliseconds(200);
+  Duration lost_after = std::chrono::seconds(3);  // used when there is no MissionManager
+  std::size_t event_capacity = 200;               // events copied into each snapshot
+};
+
+struct MavView {
+  int id = 0;
+  std::string link;                  // "UP", "LOST", "NEVER_HEARD"
+  std::optional<double> link_age_s;  // [s] since anything was heard from it
+  std::string mission_state;         // the agent's own name ("EXPLORE"); "" before any status
+  std::int64_t mission_id = 0;       // reported by the agent
+  std::int64_t mission_sent = 0;     // sent by the ground station (0: none)
+  bool mission_acked = false;
+  Eigen::Vector3d position{0, 0, 0};  // [m] [enu]
+  Eigen::Vector3d velocity{0, 0, 0};  // [m/s] [enu]
+  bool has_odometry = false;
+  std::optional<double> odometry_age_s;  // [s]
+  double battery_voltage = 0;            // [V]
+  double battery_remaining = 0;          // [-] 0..1
+  std::string rtk_fix;                   // "FIXED", ...
+  int rtk_satellites = 0;
+  double rtk_correction_age_s = -1;  // [s]; negative = never received
+  std::string estimator_health;      // "OK", ...
+  int waypoint_index = 0;
+  int waypoint_count = 0;
+  int objects_carried = 0;
+  int objects_delivered = 0;
+  bool autonomous_fallback = false;
+  bool semaphore_holder = false;
+  std::string detail;
+};
+
+struct FleetTotals {
+  int mavs = 0;
+  int up = 0;
+  int lost = 0;
+  int never_heard = 0;
+  int exploring = 0;
+  int missions_acked = 0;
+  int objects_carried = 0;
+  int objects_delivered = 0;
+  int waypoints_done = 0;   // sum of waypoint_index
+  int waypoints_total = 0;  // sum of waypoint_count
+  int replans = 0;
+  std::uint64_t refused_messages = 0;  // undecodable + unauthenticated seen by the ground station
+};
+
+struct FleetSnapshot {
+  Time at;
+  std::uint64_t version = 0;  // 1, 2, ... one per rebuild
+  std::vector<MavView> mavs;  // by id
+  FleetTotals totals;
+  std::optional<int> semaphore_holder;
+  std::optional<RtcmRelayHealth> rtk;  // when a relay runs
+  bool replan_enabled = false;
+  std::vector<Event> events;  // newest `event_capacity`, oldest first
+  std::uint64_t events_total = 0;
+
+  const MavView* mav(int id) const;
+  // One line for the periodic status log.
+  std::string summary() const;
+};
+
+class FleetView {
+ public:
+  using RtkHealthFn = std::function<RtcmRelayHealth()>;
+
+  // `manager` (link states, missions, replan), `lease` (drop-box holder) and `rtk` are optional.
+  // @pre bus, executor, log, manager and lease outlive the view.
+  FleetView(Bus& bus, Executor& executor, EventLog& log, const MissionManager* manager = nullptr,
+            const LeaseServer* lease = nullptr, RtkHealthFn rtk = {},
+            FleetViewOptions options = {});
+  FleetView(const FleetView&) = delete;
+  FleetView& operator=(const FleetView&) = delete;
+
+  // The newest snapshot; thread-safe. Never null (an empty one before the first rebuild).
+  std::shared_ptr<const FleetSnapshot> snapshot() const;
+
+  // Builds a new snapshot now (on the executor thread); the timer calls this.
+  void rebuild();
+
+  std::uint64_t messages() const { return messages_; }
+
+ private:
+  struct Mav {
+    std::optional<aerie_msgs::agent_status_t> status;
+    std::optional<Time> status_at, odometry_at, heard_at;
+    Eigen::Vector3d position{0, 0, 0}, velocity{0, 0, 0};
+  };
+  Mav& mav(int id);
+  void on_status(const aerie_msgs::agent_status_t& s);
+
+  Bus& bus_;
+  Executor& executor_;
+  EventLog& log_;
+  const MissionManager* manager_;
+  const LeaseServer* lease_;
+  RtkHealthFn rtk_;
+  FleetViewOptions options_;
+  std::map<int, Mav> mavs_;
+  DropCounter drops_;
+  std::uint64_t messages_ = 0;
+  std::uint64_t version_ = 0;
+
+  mutable std::mutex mutex_;  // guards snapshot_ (the pointer only)
+  std::shared_ptr<const FleetSnapshot> snapshot_;
+
+  Subscription status_sub_, odometry_sub_, heartbeat_sub_;
+  TimerHandle timer_;
+};
+
+}  // namespace aerie
