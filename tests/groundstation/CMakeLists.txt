@@ -9,3 +9,8 @@ aerie_test(groundstation_test
     ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp
   LIBS aerie_groundstation)
 target_compile_definitions(groundstation_test PRIVATE STR2STR="${STR2STR}")
+
+# Mission distribution and fleet view, on the lockstep executor with test agents.
+aerie_test(mission_manager_test
+  SOURCES mission_manager_test.cpp
+  LIBS aerie_groundstation)
