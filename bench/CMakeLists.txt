@@ -14,3 +14,9 @@ add_executable(semaphore_bench semaphore_bench.cpp)
 target_link_libraries(semaphore_bench PRIVATE aerie_semaphore_server benchmark::benchmark
                       aerie_warnings)
 target_include_directories(semaphore_bench PRIVATE ${PROJECT_SOURCE_DIR})
+
+# Ground-station cost of 100 MAVs' odometry, status and heartbeats (mission manager + fleet view).
+add_executable(fleet_bench fleet_bench.cpp)
+target_link_libraries(fleet_bench PRIVATE aerie_groundstation benchmark::benchmark aerie_warnings)
+target_include_directories(fleet_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(fleet_bench PRIVATE AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
