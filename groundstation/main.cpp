@@ -1,4 +1,6 @@
 // aerie-gs: the ground station daemon.
+#include <spdlog/spdlog.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <filesystem>
@@ -9,6 +11,10 @@
 
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/heartbeat_t.hpp"
+#include "groundstation/event_log.hpp"
+#include "groundstation/fleet_config.hpp"
+#include "groundstation/fleet_view.hpp"
+#include "groundstation/mission_manager.hpp"
 #include "groundstation/rtcm_relay.hpp"
 #include "protocol/heartbeat.hpp"
 #include "protocol/node_process.hpp"
@@ -27,6 +33,10 @@ struct GroundStation {
   std::optional<aerie::Verifier> verifier;
   std::optional<aerie::LeaseServer> semaphore;
   std::unique_ptr<aerie::RtcmRelay> rtcm;
+  aerie::EventLog events;
+  std::unique_ptr<aerie::MissionManager> missions;
+  std::unique_ptr<aerie::FleetView> view;
+  aerie::TimerHandle status_log;
 };
 
 }  // namespace
@@ -65,19 +75,32 @@ int main(int argc, char** argv) {
   app.add_flag("--rtcm-no-udp", no_udp, "send RTCM on LCM only");
   app.add_option("--rtcm-stall", stall_s, "reconnect a source silent for this long [s]")
       ->capture_default_str();
+  std::filesystem::path arena_file, fleet_file;
+  bool no_replan = false;
+  double status_period_s = 5;
+  app.add_option("--arena", arena_file, "arena GeoJSON to plan and distribute (needs --fleet)");
+  app.add_option("--fleet", fleet_file, "fleet YAML: MAV ids, launch points, altitudes, camera");
+  app.add_flag("--no-replan", no_replan, "do not re-plan the remainder of a lost MAV");
+  app.add_option("--status-period", status_period_s, "period of the one-line fleet status log [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   semaphore.lease = aerie::from_seconds(lease_s);
 
   return aerie::run_node_process(options, [&](aerie::Bus& bus, aerie::RealtimeExecutor& ex) {
     auto gs = std::make_shared<GroundStation>(bus, ex);
-    if (!semaphore.database.empty()) {
-      if (key_file.empty()) throw std::runtime_error("--semaphore-db needs --keys");
+    if (arena_file.empty() != fleet_file.empty())
+      throw std::runtime_error("--arena and --fleet go together");
+    if (!key_file.empty()) {
       std::vector<aerie::SigningKey> keys = aerie::load_keys(key_file);
       auto own = std::find_if(keys.begin(), keys.end(), [](const aerie::SigningKey& k) {
         return k.id == aerie_msgs::header_t::GROUND_STATION;
       });
       gs->signer.emplace(own != keys.end() ? *own : keys.front());
       gs->verifier.emplace(std::move(keys));
+    }
+    if (!semaphore.database.empty()) {
+      if (!gs->signer) throw std::runtime_error("--semaphore-db needs --keys");
       gs->semaphore.emplace(bus, ex, *gs->signer, *gs->verifier, semaphore);
     }
     if (!rtcm_source.empty()) {
@@ -86,6 +109,23 @@ int main(int argc, char** argv) {
       rtcm.udp_enabled = !no_udp;
       gs->rtcm = std::make_unique<aerie::RtcmRelay>(bus, ex, rtcm);
     }
+    if (!arena_file.empty()) {
+      if (!gs->signer) throw std::runtime_error("--arena needs --keys");
+      aerie::MissionManagerOptions mo;
+      mo.replan = !no_replan;
+      gs->missions = std::make_unique<aerie::MissionManager>(
+          bus, ex, *gs->signer, *gs->verifier, aerie::coverage::load_arena_geojson(arena_file),
+          aerie::load_fleet(fleet_file), gs->events, mo);
+      gs->missions->start();
+    }
+    aerie::FleetView::RtkHealthFn rtk_health;
+    if (gs->rtcm) rtk_health = [relay = gs->rtcm.get()] { return relay->health(); };
+    gs->view = std::make_unique<aerie::FleetView>(bus, ex, gs->events, gs->missions.get(),
+                                                  gs->semaphore ? &*gs->semaphore : nullptr,
+                                                  std::move(rtk_health));
+    gs->status_log = ex.every(aerie::from_seconds(status_period_s), [view = gs->view.get()] {
+      spdlog::info("{}", view->snapshot()->summary());
+    });
     return gs;
   });
 }
