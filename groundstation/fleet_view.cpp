@@ -21,12 +21,13 @@ const MavView* FleetSnapshot::mav(int id) const {
 
 std::string FleetSnapshot::summary() const {
   std::string s = fmt::format(
-      "fleet: {} MAVs, {} up, {} lost, {} exploring; missions acked {}/{}; waypoints {}/{}; "
-      "objects carried {} delivered {}; box {}; replans {}; refused {}",
-      totals.mavs, totals.up, totals.lost, totals.exploring, totals.missions_acked, totals.mavs,
-      totals.waypoints_done, totals.waypoints_total, totals.objects_carried,
-      totals.objects_delivered, semaphore_holder ? std::to_string(*semaphore_holder) : "free",
-      totals.replans, totals.refused_messages);
+      "fleet: {} MAVs, {} up, {} lost, {} never heard, {} exploring; missions acked {}/{}; "
+      "waypoints {}/{}; objects carried {} delivered {}; box {}; replans {}; refused {}",
+      totals.mavs, totals.up, totals.lost, totals.never_heard, totals.exploring,
+      totals.missions_acked, totals.mavs, totals.waypoints_done, totals.waypoints_total,
+      totals.objects_carried, totals.objects_delivered,
+      semaphore_holder ? std::to_string(*semaphore_holder) : "free", totals.replans,
+      totals.refused_messages);
   if (rtk) {
     s += fmt::format("; rtk {} {:.1f} frames/s", name_of(rtk->source.state),
                      rtk->source.frames_per_s);
@@ -177,6 +178,12 @@ void FleetView::rebuild() {
     tot.waypoints_done += v.waypoint_index;
     tot.waypoints_total += v.waypoint_count;
     snap->mavs.push_back(std::move(v));
+  }
+  if (drops_.undecodable > undecodable_logged_) {
+    log_.add(now, EventLevel::kWarning, 0,
+             fmt::format("{} undecodable status/odometry/heartbeat message(s) refused",
+                         drops_.undecodable - undecodable_logged_));
+    undecodable_logged_ = drops_.undecodable;
   }
   tot.refused_messages = drops_.undecodable + drops_.unauthenticated;
   if (manager_ != nullptr) {

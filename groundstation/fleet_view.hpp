@@ -135,6 +135,7 @@ class FleetView {
   DropCounter drops_;
   std::uint64_t messages_ = 0;
   std::uint64_t version_ = 0;
+  std::uint64_t undecodable_logged_ = 0;
 
   mutable std::mutex mutex_;  // guards snapshot_ (the pointer only)
   std::shared_ptr<const FleetSnapshot> snapshot_;

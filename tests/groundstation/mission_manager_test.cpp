@@ -419,6 +419,34 @@ TEST(FleetView, ShowsTheStateNamesAgentsReport) {
   EXPECT_FALSE(rig.view.snapshot()->summary().empty());
 }
 
+TEST(FleetView, ShowsRelayHealthAndAgentsOutsideTheFleet) {
+  LockstepExecutor ex;
+  InProcessBus bus(ex);
+  EventLog log;
+  RtcmRelayHealth health;
+  health.source.url = "tcp://127.0.0.1:2101";
+  health.lcm.frames = 42;
+  FleetView view(bus, ex, log, nullptr, nullptr, [&] { return health; });
+  TestAgent a(bus, ex, 3);
+  a.state = mission_state_t::TAKEOFF;
+  ex.run_for(1500ms);
+  auto snap = view.snapshot();
+  ASSERT_TRUE(snap->rtk.has_value());
+  EXPECT_EQ(snap->rtk->lcm.frames, 42u);
+  ASSERT_NE(snap->mav(3), nullptr);
+  EXPECT_EQ(snap->mav(3)->link, "UP");
+  EXPECT_EQ(snap->mav(3)->mission_state, "TAKEOFF");
+  const std::vector<std::uint8_t> garbage = {1, 2, 3};
+  bus.publish(channels::kAgentStatus, garbage);
+  a.silent = true;
+  ex.run_for(4s);
+  EXPECT_EQ(view.snapshot()->totals.refused_messages, 1u);
+  EXPECT_EQ(view.snapshot()->events.back().text,
+            "1 undecodable status/odometry/heartbeat message(s) refused");
+  EXPECT_EQ(view.snapshot()->mav(3)->link, "LOST");
+  EXPECT_GT(*view.snapshot()->mav(3)->link_age_s, 3.0);
+}
+
 std::string fleet_error(const std::string& text) {
   try {
     parse_fleet(text, "fleet.yaml");
