@@ -24,7 +24,7 @@ test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 demo: build
-	$(BUILD)/bin/aerie arena tests/data/polygons/mbzirc_ch3.geojson
+	$(BUILD)/bin/aerie plan deploy/arenas/mbzirc_ch3.yaml --agents 3 --out $(BUILD)/demo
 
 bench: build
 	$(BUILD)/bin/protocol_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true

@@ -14,13 +14,14 @@
 #include "coverage/plan_io.hpp"
 #include "coverage/planner.hpp"
 #include "coverage/polygon.hpp"
+#include "protocol/config.hpp"
 #include "protocol/signing.hpp"
 
 namespace {
 
 int show_arena(const std::filesystem::path& file) {
   using namespace aerie::coverage;
-  const Arena arena = load_arena_geojson(file);
+  const Arena arena = load_arena(file);
   fmt::print("arena {}\n", file.string());
   fmt::print("  enu origin      lat {:.7f}  lon {:.7f}  h {:.1f} m\n", arena.origin.latitude_deg,
              arena.origin.longitude_deg, arena.origin.height_m);
@@ -60,7 +61,7 @@ struct PlanOptions {
 int plan(const PlanOptions& o) {
   using namespace aerie::coverage;
   const auto t0 = std::chrono::steady_clock::now();
-  const Arena arena = load_arena_geojson(o.arena);
+  const Arena arena = load_arena(o.arena);
   const int n = o.agents.value_or(std::max<int>(1, static_cast<int>(arena.launches.size())));
   const std::vector<AgentSpec> agents = default_agents(arena, n, o.params, o.altitudes);
   const Plan plan = plan_coverage(arena, agents, o.params);
@@ -127,7 +128,7 @@ int main(int argc, char** argv) {
 
   PlanOptions po;
   auto* plan_cmd = app.add_subcommand("plan", "plan the coverage of an arena by N MAVs");
-  plan_cmd->add_option("ARENA", po.arena, "arena GeoJSON file")->required();
+  plan_cmd->add_option("ARENA", po.arena, "arena file (GeoJSON, or YAML: see README)")->required();
   plan_cmd->add_option("--agents,-n", po.agents,
                        "number of MAVs 1..16 (default: one per launch point)");
   plan_cmd->add_option("--altitude", po.altitudes,
@@ -167,6 +168,9 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "aerie plan: {}\n", e.what());
         return 2;
       } catch (const aerie::coverage::PlanError& e) {
+        fmt::print(stderr, "aerie plan: {}\n", e.what());
+        return 2;
+      } catch (const aerie::ConfigError& e) {
         fmt::print(stderr, "aerie plan: {}\n", e.what());
         return 2;
       }

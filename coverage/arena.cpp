@@ -1,5 +1,7 @@
 #include "coverage/arena.hpp"
 
+#include "protocol/config.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -222,6 +224,136 @@ Arena load_arena_geojson(const std::filesystem::path& file) {
   std::ostringstream text;
   text << in.rdbuf();
   return parse_arena_geojson(text.str(), file.string());
+}
+
+namespace {
+
+// Points of `cfg` (a map holding "enu" or "wgs84"): WGS84 ones are kept as geodetic until the
+// origin is known.
+struct YamlPoints {
+  bool wgs84 = false;
+  std::vector<Eigen::Vector2d> xy;  // enu metres, or (longitude, latitude)
+};
+
+YamlPoints yaml_points(const Config& cfg, bool ring) {
+  const bool enu = cfg.has("enu"), wgs = cfg.has("wgs84");
+  if (enu == wgs) throw cfg.error("", "give exactly one of 'enu' or 'wgs84'");
+  const char* key = enu ? "enu" : "wgs84";
+  YamlPoints out;
+  out.wgs84 = wgs;
+  std::vector<std::vector<double>> pts;
+  if (ring) {
+    pts = cfg.get<std::vector<std::vector<double>>>(key);
+  } else {
+    pts.push_back(cfg.get<std::vector<double>>(key));
+  }
+  for (const auto& p : pts) {
+    if (p.size() != 2 || !std::isfinite(p[0]) || !std::isfinite(p[1])) {
+      throw cfg.error(key, "every point is [x, y] (enu metres) or [longitude, latitude]");
+    }
+    out.xy.emplace_back(p[0], p[1]);
+  }
+  if (ring) {
+    if (out.xy.size() > 1 && out.xy.front() == out.xy.back()) out.xy.pop_back();
+    if (out.xy.size() < 3) throw cfg.error(key, "a ring needs at least 3 points");
+  }
+  return out;
+}
+
+}  // namespace
+
+Arena load_arena_yaml(const std::filesystem::path& file) {
+  const Config cfg = Config::load(file);
+  if (cfg.has("geojson")) {
+    std::filesystem::path g = cfg.get<std::string>("geojson");
+    if (g.is_relative()) g = file.parent_path() / g;
+    cfg.reject_unknown();
+    return load_arena_geojson(g);
+  }
+  const Config arena_cfg = cfg.child("arena");
+  struct Named {
+    std::string name;
+    YamlPoints pts;
+  };
+  const YamlPoints outer = yaml_points(arena_cfg, true);
+  std::vector<YamlPoints> holes;
+  if (arena_cfg.has("holes")) {
+    for (const Config& h : arena_cfg.children("holes")) holes.push_back(yaml_points(h, true));
+  }
+  std::vector<Named> keepouts;
+  if (cfg.has("keepouts")) {
+    for (const Config& k : cfg.children("keepouts")) {
+      keepouts.push_back(
+          {k.get_or<std::string>("name", "keepout " + std::to_string(keepouts.size() + 1)),
+           yaml_points(k, true)});
+    }
+  }
+  std::optional<YamlPoints> dropbox;
+  if (auto d = cfg.child_if("dropbox")) dropbox = yaml_points(*d, false);
+  std::map<int, YamlPoints> launches;
+  if (cfg.has("launches")) {
+    for (const Config& l : cfg.children("launches")) {
+      const int agent = l.get<int>("agent");
+      if (agent < 1) throw l.error("agent", "agent ids start at 1");
+      if (!launches.emplace(agent, yaml_points(l, false)).second) {
+        throw l.error("agent", "a second launch point for agent " + std::to_string(agent));
+      }
+    }
+  }
+  Arena out;
+  if (auto o = cfg.child_if("origin")) {
+    out.origin = Geodetic{o->get<double>("latitude"), o->get<double>("longitude"),
+                          o->get_or<double>("height", 0.0)};
+    if (!(std::abs(out.origin.latitude_deg) <= 90 && std::abs(out.origin.longitude_deg) <= 180)) {
+      throw o->error("", "latitude must be in -90..90 and longitude in -180..180");
+    }
+  } else {
+    if (!outer.wgs84) throw cfg.error("", "an arena given in enu needs an 'origin'");
+    double lo0 = 180, lo1 = -180, la0 = 90, la1 = -90;
+    for (const auto& p : outer.xy) {
+      lo0 = std::min(lo0, p.x());
+      lo1 = std::max(lo1, p.x());
+      la0 = std::min(la0, p.y());
+      la1 = std::max(la1, p.y());
+    }
+    out.origin = Geodetic{(la0 + la1) / 2, (lo0 + lo1) / 2, 0};
+  }
+  cfg.reject_unknown();
+  const LocalFrame frame(out.origin);
+  auto to_xy = [&](const YamlPoints& y) {
+    Ring r;
+    for (const auto& p : y.xy) {
+      if (!y.wgs84) {
+        r.push_back(p);
+        continue;
+      }
+      if (!(std::abs(p.y()) <= 90 && std::abs(p.x()) <= 180)) {
+        throw ArenaError(file.string() + ": WGS84 point [" + std::to_string(p.x()) + ", " +
+                         std::to_string(p.y()) + "] is out of range ([longitude, latitude])");
+      }
+      r.push_back(frame.to_enu(Geodetic{p.y(), p.x(), 0}).head<2>());
+    }
+    return r;
+  };
+  out.boundary.outer = to_xy(outer);
+  orient(out.boundary.outer, true);
+  for (const auto& h : holes) {
+    out.boundary.holes.push_back(to_xy(h));
+    orient(out.boundary.holes.back(), false);
+  }
+  for (const auto& k : keepouts) {
+    out.keepouts.push_back(Keepout{k.name, to_xy(k.pts)});
+    orient(out.keepouts.back().ring, true);
+  }
+  if (dropbox) out.dropbox = to_xy(*dropbox).front();
+  for (const auto& [agent, p] : launches) out.launches[agent] = to_xy(p).front();
+  return out;
+}
+
+Arena load_arena(const std::filesystem::path& file) {
+  const std::string ext = file.extension().string();
+  if (ext == ".yaml" || ext == ".yml") return load_arena_yaml(file);
+  return load_arena_geojson(file);
 }
 
 }  // namespace aerie::coverage

@@ -54,4 +54,19 @@ Arena parse_arena_geojson(const std::string& text, const std::string& source);
 // As parse_arena_geojson, from a file. @throws ArenaError (also for an unreadable file).
 Arena load_arena_geojson(const std::filesystem::path& file);
 
+// Reads Aerie's arena YAML (see the README, "Arenas"): either `geojson: FILE` (relative to the
+// YAML file) or the parts listed in enu metres around `origin` or in WGS84:
+//   origin: {latitude: 24.4672, longitude: 54.6031, height: 0}
+//   arena: {enu: [[-45, -30], [45, -30], [45, 30], [-45, 30]], holes: [{enu: [...]}]}
+//   keepouts: [{name: DZ, enu: [[-5, -5], [5, -5], [5, 5], [-5, 5]]}]
+//   dropbox: {enu: [0, 0]}
+//   launches: [{agent: 1, enu: [-41, -3]}]
+// ("wgs84: [[lon, lat], ...]" wherever "enu:" is allowed; without an origin, the centre of the
+// arena's bounding box). Rings need not repeat their first point.
+// @throws aerie::ConfigError (file:line:column, key) or ArenaError.
+Arena load_arena_yaml(const std::filesystem::path& file);
+
+// load_arena_yaml for .yaml/.yml files, load_arena_geojson otherwise.
+Arena load_arena(const std::filesystem::path& file);
+
 }  // namespace aerie::coverage

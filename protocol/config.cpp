@@ -190,5 +190,9 @@ template <>
 std::string Config::type_name<std::vector<std::string>>() {
   return "a list of strings";
 }
+template <>
+std::string Config::type_name<std::vector<std::vector<double>>>() {
+  return "a list of lists of numbers";
+}
 
 }  // namespace aerie

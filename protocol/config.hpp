@@ -127,5 +127,7 @@ template <>
 std::string Config::type_name<std::vector<int>>();
 template <>
 std::string Config::type_name<std::vector<std::string>>();
+template <>
+std::string Config::type_name<std::vector<std::vector<double>>>();
 
 }  // namespace aerie

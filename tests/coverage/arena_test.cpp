@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 namespace aerie::coverage {
 namespace {
@@ -88,6 +91,76 @@ TEST(Arena, BadInputSaysWhatAndWhere) {
       error_of(
           R"({"type":"FeatureCollection","features":[{"type":"Feature","properties":null,"geometry":{"type":"Point","coordinates":[1,2]}}]})")
           .find("properties.role is missing"),
+      std::string::npos);
+}
+
+class ArenaYaml : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("aerie_arena_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::filesystem::path write(const std::string& name, const std::string& text) {
+    const auto p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(ArenaYaml, TheShippedYamlMatchesTheGeojson) {
+  const Arena y = load_arena(std::string(AERIE_SOURCE_DIR) + "/deploy/arenas/mbzirc_ch3.yaml");
+  const Arena g = load_arena(kData + "mbzirc_ch3.geojson");
+  EXPECT_NEAR(area(y.boundary), area(g.boundary), 0.01);
+  ASSERT_EQ(y.keepouts.size(), g.keepouts.size());
+  for (std::size_t i = 0; i < y.keepouts.size(); ++i) {
+    EXPECT_EQ(y.keepouts[i].name, g.keepouts[i].name);
+    EXPECT_NEAR(std::abs(signed_area(y.keepouts[i].ring)),
+                std::abs(signed_area(g.keepouts[i].ring)), 0.01);
+  }
+  ASSERT_EQ(y.launches.size(), 3u);
+  EXPECT_LT((y.launches.at(2) - g.launches.at(2)).norm(), 0.01);
+}
+
+TEST_F(ArenaYaml, PointsAtAGeojsonOrListsWgs84Corners) {
+  const auto p = write("a.yaml", "geojson: " + kData + "l_field.geojson\n");
+  EXPECT_NEAR(area(load_arena(p).boundary), area(load_arena(kData + "l_field.geojson").boundary),
+              1e-9);
+  const auto w = write("w.yaml",
+                       "arena:\n  wgs84: [[54.600, 24.400], [54.601, 24.400], [54.601, 24.401], "
+                       "[54.600, 24.401]]\n");
+  const Arena a = load_arena(w);
+  EXPECT_NEAR(a.origin.latitude_deg, 24.4005, 1e-9);
+  EXPECT_GT(area(a.boundary), 100 * 100);
+  EXPECT_GT(signed_area(a.boundary.outer), 0);
+}
+
+TEST_F(ArenaYaml, BadYamlNamesFileLineAndKey) {
+  auto error_of = [&](const std::string& text) {
+    try {
+      load_arena(write("bad.yaml", text));
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_NE(error_of("arena:\n  enu: [[0, 0], [1, 0], [1, 1]]\n").find("needs an 'origin'"),
+            std::string::npos);
+  EXPECT_NE(error_of("origin: {latitude: 1, longitude: 2}\narena:\n  enu: [[0, 0], [1, 0]]\n")
+                .find("bad.yaml:3:8: key 'arena.enu': a ring needs at least 3 points"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of("origin: {latitude: 1, longitude: 2}\narena:\n  enu: [[0, 0], [9, 0], [9, 9]]\n"
+               "keepout: []\n")
+          .find("bad.yaml:4:1: key 'keepout': unknown key"),
+      std::string::npos);
+  EXPECT_NE(
+      error_of("origin: {latitude: 1, longitude: 2}\narena:\n  enu: [[0, 0], [9, 0], [9, 9]]\n"
+               "launches: [{agent: 1, enu: [1, 1]}, {agent: 1, enu: [2, 2]}]\n")
+          .find("a second launch point for agent 1"),
       std::string::npos);
 }
 
