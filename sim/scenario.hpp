@@ -1,0 +1,179 @@
+// Scenario of a simulated world, read from YAML (keys documented in README.md, "Simulator", and
+// in deploy/scenarios/ch3.yaml). Every field has a default taken from ../shared/data/MBZIRC.md or
+// the paper; a key nobody reads is refused (aerie::Config::reject_unknown).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "protocol/config.hpp"
+#include "protocol/geodesy.hpp"
+
+namespace aerie::sim {
+
+// A time window in which a sensor delivers nothing (or, for GNSS, reports no fix).
+struct Outage {
+  double start_s = 0;     // [s] simulated time since the start of the run
+  double duration_s = 0;  // [s]
+  bool contains(double t) const { return t >= start_s && t < start_s + duration_s; }
+};
+
+struct MavModel {
+  double mass_kg = 3.5;
+  double roll_tau_s = 0.257, pitch_tau_s = 0.259;  // first-order attitude response
+  double roll_gain = 0.75, pitch_gain = 0.78;      // steady-state angle / reference
+  double yaw_rate_tau_s = 0.1;                     // first-order yaw-rate response
+  double yaw_p_gain = 2.0;                         // [1/s] absolute yaw reference -> rate
+  double yaw_rate_max = 1.5;                       // [rad/s]
+  double drag = 0.01;                              // [1/s] linear drag on air-relative velocity
+  double thrust_min = 5.0, thrust_max = 20.0;      // [m/s^2] mass-normalised, when armed
+  double tilt_max_deg = 25.0;
+  double crash_speed_mps = 2.0;     // impact speed above which a ground contact is a crash
+  double collision_radius_m = 1.0;  // MAV-MAV centre distance below which they collide
+  double leg_height_m = 0.35;       // body origin above the surface when standing on it
+};
+
+struct BatteryModel {
+  int cells = 4;
+  double capacity_ah = 10.0;
+  double internal_resistance_ohm = 0.015;
+  double idle_current_a = 1.0;                   // [A] armed at zero thrust (and avionics)
+  double current_coeff = 0.15;                   // [A/N^1.5] current = idle + coeff * thrust_N^1.5
+  double initial_charge = 1.0;                   // [-] state of charge at the start
+  double cell_full_v = 4.2, cell_empty_v = 3.3;  // [V] open-circuit voltage at 100 % / 0 %
+};
+
+struct Wind {
+  Eigen::Vector3d mean_mps = Eigen::Vector3d::Zero();  // [m/s] [enu]
+  double gust_std_mps = 0.0;  // [m/s] standard deviation of each horizontal gust component
+  double gust_tau_s = 2.0;    // [s] correlation time of the gusts (first-order filtered noise)
+};
+
+struct MavStart {
+  int id = 1;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // [m] [enu]
+  double yaw_deg = 0;
+};
+
+struct Objects {
+  int static_count = 10;  // red, green, blue in turn
+  int moving_count = 6;   // yellow
+  int large_count = 3;    // orange
+  double moving_speed_max_mps = 5.0 / 3.6;
+  double moving_speed_min_mps = 0.3;
+  double small_diameter_m = 0.2, small_mass_kg = 0.5, large_mass_kg = 2.0;
+  double margin_m = 3.0;  // placement keeps this far from the arena edge and the drop box
+  Eigen::Vector2d dropbox = Eigen::Vector2d::Zero();  // [m] [enu] centre of the drop box
+  double dropbox_size_m = 1.0;                        // side of the square box opening
+  bool enabled = true;
+};
+
+struct SpeedStep {
+  double until_s = 0;  // [s] this speed holds until this time
+  double speed_mps = 0;
+};
+
+struct Platform {
+  bool enabled = false;
+  double radius_m = 20.0;
+  double centre_distance_m = 55.0;
+  double deck_height_m = 1.5;
+  double size_m = 1.5;
+  std::vector<SpeedStep> schedule{{360, 15 / 3.6}, {720, 10 / 3.6}, {1200, 5 / 3.6}};
+};
+
+struct ImuParams {
+  double rate_hz = 200;
+  double accel_noise_std = 0.02;   // [m/s^2] per sample
+  double gyro_noise_std = 0.002;   // [rad/s] per sample
+  double accel_bias_std = 0.05;    // [m/s^2] initial bias, per axis
+  double gyro_bias_std = 0.005;    // [rad/s] initial bias, per axis
+  double accel_bias_walk = 0.001;  // [m/s^2/sqrt(s)] bias random walk
+  double gyro_bias_walk = 0.0001;  // [rad/s/sqrt(s)]
+  std::vector<Outage> outages;
+};
+
+struct VioParams {
+  double rate_hz = 30;
+  double position_noise_std = 0.01;  // [m] per sample
+  double velocity_noise_std = 0.02;  // [m/s]
+  double yaw_noise_std = 0.002;      // [rad]
+  double position_drift = 0.01;      // [m/sqrt(s)] random walk of the odom origin
+  double yaw_drift = 0.0005;         // [rad/sqrt(s)] random walk of the odom yaw
+  std::vector<Outage> outages;
+};
+
+struct GnssParams {
+  double rate_hz = 10;
+  double fixed_h_std = 0.02, fixed_v_std = 0.10;  // [m] RTK fixed
+  double float_h_std = 0.3, float_v_std = 0.6;    // [m] RTK float
+  double single_h_std = 1.5, single_v_std = 3.0;  // [m] no corrections
+  double bias_tau_s = 60;        // [s] the float/single error is a slowly varying bias
+  double fix_acquire_s = 3.0;    // [s] of fresh corrections before FIXED (float meanwhile)
+  double float_after_s = 5.0;    // [s] corrections older than this: FIXED degrades to FLOAT
+  double single_after_s = 30.0;  // [s] corrections older than this: SINGLE
+  int satellites = 16;
+  std::vector<Outage> outages;  // no fix at all (kNone)
+};
+
+struct LidarParams {
+  double rate_hz = 100, noise_std = 0.02, max_range_m = 40, dropout_prob = 0.0;
+  std::vector<Outage> outages;
+};
+
+struct BatterySensorParams {
+  double rate_hz = 10, noise_std = 0.02;
+};
+
+struct GripperParams {
+  double rate_hz = 50;
+  double pad_offset_m = 0.3;           // [m] magnet pad below the body origin
+  double contact_distance_m = 0.05;    // [m] pad-to-object-top distance that counts as contact
+  double pickup_prob = 0.9;            // [-] at perfect alignment and slow descent
+  double misalignment_scale_m = 0.08;  // [m] probability falls as exp(-(d/scale)^2)
+  double descent_scale_mps = 0.5;      // [m/s] and as exp(-(v/scale)^2)
+  double weak_magnet_rate = 0.0;       // [1/s] chance per second of losing a held object
+  double false_contact_prob = 0.0;     // [-] per sample, contact reported with nothing there
+};
+
+struct BaseStation {
+  Geodetic position{};  // antenna reference point; defaults to the origin
+  bool position_set = false;
+  int station_id = 0;
+  double arp_period_s = 5.0;          // 1005
+  double observation_period_s = 1.0;  // 1077 + 1087 + 1097 MSM7
+};
+
+struct Scenario {
+  std::string name = "unnamed";
+  std::uint64_t seed = 1;
+  Geodetic origin{24.4672, 54.6031, 0};
+  Eigen::Vector2d arena_size_m{90, 60};  // [m] east x north, centred on the origin
+  double physics_rate_hz = 400;
+  double truth_rate_hz = 50;  // sim_ground_truth_t on the bus
+  double clock_rate_hz = 10;  // sim_clock_t on the bus
+  MavModel mav;
+  BatteryModel battery;
+  Wind wind;
+  std::vector<MavStart> mavs{MavStart{}};
+  Objects objects;
+  Platform platform;
+  ImuParams imu;
+  VioParams vio;
+  GnssParams gnss;
+  LidarParams lidar;
+  BatterySensorParams battery_sensor;
+  GripperParams gripper;
+  BaseStation base;
+
+  // @throws ConfigError naming file, line, column and key for a bad or unknown key.
+  static Scenario from_config(const Config& cfg);
+  static Scenario load(const std::filesystem::path& file) {
+    return from_config(Config::load(file));
+  }
+};
+
+}  // namespace aerie::sim

@@ -1,0 +1,96 @@
+// The simulated backend of the agent's hardware interface (agent/hal/hal.hpp), and the node that
+// publishes the simulator's clock and ground truth on the bus.
+//
+// SimHal: one per MAV. Its sensors sample the world's true state on their own executor timers at
+// their configured rates, add noise, bias, drift and failures (each sensor has its own
+// std::mt19937_64 seeded from the scenario seed, the MAV id and the sensor), and call the agent's
+// handlers from those timer reactions. The GNSS receiver holds RTK FIXED only while RTCM frames
+// with a valid CRC keep arriving through send_rtcm(); its fix changes are logged as world events.
+#pragma once
+
+#include <memory>
+#include <random>
+
+#include "agent/hal/hal.hpp"
+#include "protocol/bus.hpp"
+#include "protocol/executor.hpp"
+#include "protocol/rtcm3.hpp"
+#include "sim/world.hpp"
+
+namespace aerie::sim {
+
+class SimHal final : public hal::Hal {
+ public:
+  // @pre world and executor outlive the HAL; the world has a MAV `mav_id`.
+  // @throws std::invalid_argument when it has not.
+  SimHal(World& world, Executor& ex, int mav_id);
+  ~SimHal() override;
+
+  void on_imu(Handler<hal::ImuSample> h) override { imu_handler_ = std::move(h); }
+  void on_odometry(Handler<hal::VioOdometry> h) override { vio_handler_ = std::move(h); }
+  void on_gnss(Handler<hal::GnssFix> h) override { gnss_handler_ = std::move(h); }
+  void on_range(Handler<hal::RangeSample> h) override { range_handler_ = std::move(h); }
+  void on_battery(Handler<hal::BatterySample> h) override { battery_handler_ = std::move(h); }
+  void on_gripper(Handler<hal::GripperState> h) override { gripper_handler_ = std::move(h); }
+
+  void send_rtcm(std::span<const std::uint8_t> bytes) override;
+  void command(const hal::AttitudeThrustCommand& cmd) override;
+  bool arm(bool armed) override;
+  bool armed() const override;
+  void set_magnet(bool on) override;
+
+  // For tests: the receiver's current fix state and the true sensor biases.
+  hal::FixType fix() const { return fix_; }
+  const Eigen::Vector3d& accel_bias() const { return accel_bias_; }
+  const Eigen::Vector3d& gyro_bias() const { return gyro_bias_; }
+  double vio_yaw_offset() const { return vio_yaw_; }
+  const Eigen::Vector3d& vio_position_offset() const { return vio_offset_; }
+  const rtcm3::FramerStats& rtcm_stats() const { return framer_.stats(); }
+
+ private:
+  const MavState& mav() const;
+  Time stamp() const { return ex_.now(); }
+  void sample_imu(double dt);
+  void sample_vio(double dt);
+  void sample_gnss(double dt);
+  void sample_range();
+  void sample_battery();
+  void sample_gripper();
+
+  World& world_;
+  Executor& ex_;
+  int id_;
+  std::size_t index_;
+  Time start_;
+  std::mt19937_64 imu_rng_, vio_rng_, gnss_rng_, lidar_rng_, battery_rng_, gripper_rng_;
+  Eigen::Vector3d accel_bias_, gyro_bias_;
+  Eigen::Vector3d vio_offset_ = Eigen::Vector3d::Zero();
+  double vio_yaw_ = 0;
+  Eigen::Vector3d gnss_bias_ = Eigen::Vector3d::Zero();
+  hal::FixType fix_ = hal::FixType::kSingle;
+  std::optional<Time> last_rtcm_;
+  std::optional<Time> corrections_since_;  // start of the current run of fresh corrections
+  rtcm3::Framer framer_;
+  Handler<hal::ImuSample> imu_handler_;
+  Handler<hal::VioOdometry> vio_handler_;
+  Handler<hal::GnssFix> gnss_handler_;
+  Handler<hal::RangeSample> range_handler_;
+  Handler<hal::BatterySample> battery_handler_;
+  Handler<hal::GripperState> gripper_handler_;
+  TimerHandle imu_timer_, vio_timer_, gnss_timer_, range_timer_, battery_timer_, gripper_timer_;
+};
+
+// Publishes sim_clock_t (AERIE_SIM_CLOCK) and sim_ground_truth_t (AERIE_SIM_TRUTH) of `world` on
+// the bus at the scenario's clock and truth rates.
+class WorldPublisher {
+ public:
+  // @param rate the speed factor reported in sim_clock_t (0: as fast as possible).
+  WorldPublisher(const World& world, Bus& bus, Executor& ex, double rate);
+  ~WorldPublisher();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace aerie::sim

@@ -1,0 +1,503 @@
+#include "sim/world.hpp"
+
+#include <fmt/format.h>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "aerie_msgs/body_state_t.hpp"
+#include "aerie_msgs/object_color_t.hpp"
+
+namespace aerie::sim {
+namespace {
+
+constexpr double kG = 9.80665;
+constexpr double kPi = std::numbers::pi;
+constexpr double kSmallTop = 0.05;  // [m] height of a small disc's top face
+constexpr double kLargeTop = 0.15;  // [m] height of a large object's top face
+
+double wrap_pi(double a) { return std::remainder(a, 2 * kPi); }
+
+}  // namespace
+
+std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t component, std::uint64_t index) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (component * 1000003ull + index + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+Eigen::Quaterniond MavState::orientation() const {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                            Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                            Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
+}
+
+// --- figure eight -------------------------------------------------------------------------
+
+FigureEight::FigureEight(double radius, double centre_distance) : r_(radius) {
+  d_ = centre_distance / 2;
+  alpha_ = std::asin(r_ / d_);
+  l_ = std::sqrt(d_ * d_ - r_ * r_);  // origin to a tangent point
+  arc_ = r_ * (kPi + 2 * alpha_);
+  length_ = 4 * l_ + 2 * arc_;
+}
+
+// Lap: straight through the origin along u = (cos a, sin a) from -l u to l u; clockwise around
+// the east circle; straight along -w (w = (cos a, -sin a)) from l w to -l w; counter-clockwise
+// around the west circle back to -l u.
+Eigen::Vector2d FigureEight::point(double s, Eigen::Vector2d* tangent) const {
+  s = std::fmod(s, length_);
+  if (s < 0) s += length_;
+  const Eigen::Vector2d u(std::cos(alpha_), std::sin(alpha_));
+  const Eigen::Vector2d w(std::cos(alpha_), -std::sin(alpha_));
+  Eigen::Vector2d p, t;
+  if (s < 2 * l_) {
+    p = -l_ * u + s * u;
+    t = u;
+  } else if ((s -= 2 * l_) < arc_) {
+    const double th = kPi / 2 + alpha_ - s / r_;
+    p = Eigen::Vector2d(d_, 0) + r_ * Eigen::Vector2d(std::cos(th), std::sin(th));
+    t = Eigen::Vector2d(std::sin(th), -std::cos(th));
+  } else if ((s -= arc_) < 2 * l_) {
+    p = l_ * w - s * w;
+    t = -w;
+  } else {
+    s -= 2 * l_;
+    const double th = kPi / 2 - alpha_ + s / r_;
+    p = Eigen::Vector2d(-d_, 0) + r_ * Eigen::Vector2d(std::cos(th), std::sin(th));
+    t = Eigen::Vector2d(-std::sin(th), std::cos(th));
+  }
+  if (tangent != nullptr) *tangent = t;
+  return p;
+}
+
+double FigureEight::distance_to(const Eigen::Vector2d& p) const {
+  auto seg = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& q) {
+    const Eigen::Vector2d ab = b - a;
+    const double k = std::clamp((q - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    return (a + k * ab - q).norm();
+  };
+  const Eigen::Vector2d u(std::cos(alpha_), std::sin(alpha_));
+  const Eigen::Vector2d w(std::cos(alpha_), -std::sin(alpha_));
+  double best = std::min(seg(-l_ * u, l_ * u, p), seg(-l_ * w, l_ * w, p));
+  for (double cx : {d_, -d_}) {
+    const Eigen::Vector2d c(cx, 0);
+    const Eigen::Vector2d q = p - c;
+    // The arc covers every direction except the wedge facing the origin (|angle| < pi/2 - a
+    // measured from the direction to the origin).
+    const double toward = std::atan2(q.y(), cx > 0 ? -q.x() : q.x());
+    if (std::abs(toward) >= kPi / 2 - alpha_) best = std::min(best, std::abs(q.norm() - r_));
+  }
+  return best;
+}
+
+double schedule_distance(const std::vector<SpeedStep>& schedule, double t_s) {
+  double s = 0, t0 = 0, v = 0;
+  for (const SpeedStep& st : schedule) {
+    v = st.speed_mps;
+    if (t_s <= st.until_s) return s + v * (t_s - t0);
+    s += v * (st.until_s - t0);
+    t0 = st.until_s;
+  }
+  return s + v * (t_s - t0);
+}
+
+double schedule_speed(const std::vector<SpeedStep>& schedule, double t_s) {
+  for (const SpeedStep& st : schedule)
+    if (t_s < st.until_s) return st.speed_mps;
+  return schedule.empty() ? 0 : schedule.back().speed_mps;
+}
+
+// --- world ---------------------------------------------------------------------------------
+
+World::World(Scenario scenario)
+    : scenario_(std::move(scenario)),
+      frame_(scenario_.origin),
+      figure_eight_(scenario_.platform.radius_m, scenario_.platform.centre_distance_m),
+      wind_rng_(derive_seed(scenario_.seed, 1)),
+      object_rng_(derive_seed(scenario_.seed, 2)),
+      gripper_rng_(derive_seed(scenario_.seed, 3)) {
+  const MavModel& mm = scenario_.mav;
+  for (const MavStart& st : scenario_.mavs) {
+    MavState m;
+    m.id = st.id;
+    m.position = st.position;
+    m.yaw = st.yaw_deg * kPi / 180;
+    m.charge_ah = scenario_.battery.capacity_ah * scenario_.battery.initial_charge;
+    const double ground = ground_height(m.position.head<2>()) + mm.leg_height_m;
+    m.on_ground = m.position.z() <= ground + 1e-9;
+    if (m.on_ground) m.position.z() = ground;
+    mavs_.push_back(m);
+  }
+  in_contact_.assign(mavs_.size(), std::vector<bool>(mavs_.size(), false));
+  pad_touching_.assign(mavs_.size(), false);
+  if (scenario_.objects.enabled) place_objects();
+  if (scenario_.platform.enabled) {
+    platform_ = PlatformState{};
+    step_objects(0);
+  }
+  // The battery's voltage before the first step.
+  for (MavState& m : mavs_) step_mav(m, 0);
+}
+
+MavState* World::mav(int id) {
+  for (MavState& m : mavs_)
+    if (m.id == id) return &m;
+  return nullptr;
+}
+
+void World::place_objects() {
+  const Objects& o = scenario_.objects;
+  const double hx = scenario_.arena_size_m.x() / 2 - o.margin_m;
+  const double hy = scenario_.arena_size_m.y() / 2 - o.margin_m;
+  if (hx <= 0 || hy <= 0) throw std::invalid_argument("objects.margin_m leaves no arena");
+  std::uniform_real_distribution<double> ux(-hx, hx), uy(-hy, hy), uh(-kPi, kPi);
+  std::uniform_real_distribution<double> us(o.moving_speed_min_mps, o.moving_speed_max_mps);
+  auto free_spot = [&](double clearance) {
+    for (int attempt = 0; attempt < 10000; ++attempt) {
+      const Eigen::Vector2d p(ux(object_rng_), uy(object_rng_));
+      if ((p - o.dropbox).norm() < o.margin_m + o.dropbox_size_m) continue;
+      bool clear = true;
+      for (const ObjectState& other : objects_)
+        if (other.kind != aerie_msgs::body_state_t::KIND_DROPBOX &&
+            (other.position.head<2>() - p).norm() < clearance)
+          clear = false;
+      if (clear) return p;
+    }
+    throw std::invalid_argument("objects: cannot place every object (arena too small)");
+  };
+  using B = aerie_msgs::body_state_t;
+  using C = aerie_msgs::object_color_t;
+  int next_id = 101;
+  ObjectState box;
+  box.id = 100;
+  box.kind = B::KIND_DROPBOX;
+  box.position = Eigen::Vector3d(o.dropbox.x(), o.dropbox.y(), 0);
+  box.mass_kg = 0;
+  objects_.push_back(box);
+  const std::int8_t statics[] = {C::RED, C::GREEN, C::BLUE};
+  for (int i = 0; i < o.static_count; ++i) {
+    ObjectState s;
+    s.id = next_id++;
+    s.kind = B::KIND_SMALL_OBJECT;
+    s.color = statics[i % 3];
+    s.position << free_spot(1.0), kSmallTop;
+    s.mass_kg = o.small_mass_kg;
+    objects_.push_back(s);
+  }
+  for (int i = 0; i < o.moving_count; ++i) {
+    ObjectState s;
+    s.id = next_id++;
+    s.kind = B::KIND_SMALL_OBJECT;
+    s.color = C::YELLOW;
+    s.position << free_spot(1.0), kSmallTop;
+    s.moving = true;
+    s.heading = uh(object_rng_);
+    s.speed = us(object_rng_);
+    s.mass_kg = o.small_mass_kg;
+    objects_.push_back(s);
+  }
+  for (int i = 0; i < o.large_count; ++i) {
+    ObjectState s;
+    s.id = next_id++;
+    s.kind = B::KIND_LARGE_OBJECT;
+    s.color = C::ORANGE;
+    s.position << free_spot(2.5), kLargeTop;
+    s.heading = uh(object_rng_);
+    s.mass_kg = o.large_mass_kg;
+    objects_.push_back(s);
+  }
+}
+
+double World::ground_height(const Eigen::Vector2d& p) const {
+  if (platform_) {
+    const Eigen::Vector2d d = p - platform_->position.head<2>();
+    const double c = std::cos(platform_->heading), s = std::sin(platform_->heading);
+    const double along = c * d.x() + s * d.y(), across = -s * d.x() + c * d.y();
+    const double half = scenario_.platform.size_m / 2;
+    if (std::abs(along) <= half && std::abs(across) <= half) return platform_->position.z();
+  }
+  return 0;
+}
+
+double World::total_mass(const MavState& m) const {
+  double mass = scenario_.mav.mass_kg;
+  if (m.carrying >= 0) mass += objects_[static_cast<std::size_t>(m.carrying)].mass_kg;
+  return mass;
+}
+
+void World::start(Executor& ex) {
+  const Duration period = from_seconds(1.0 / scenario_.physics_rate_hz);
+  const double dt = to_seconds(period);
+  timer_ = ex.every(period, [this, dt] { step(dt); });
+}
+
+void World::command(int mav_id, const hal::AttitudeThrustCommand& cmd) {
+  if (MavState* m = mav(mav_id)) m->command = cmd;
+}
+
+bool World::arm(int mav_id, bool armed) {
+  MavState* m = mav(mav_id);
+  if (m == nullptr) return false;
+  if (armed && (m->crashed || m->charge_ah <= 0)) return false;
+  if (m->armed != armed) log({t_, armed ? "armed" : "disarmed", mav_id, 0, 0, ""});
+  m->armed = armed;
+  return true;
+}
+
+void World::set_magnet(int mav_id, bool on) {
+  MavState* m = mav(mav_id);
+  if (m == nullptr || m->magnet_on == on) return;
+  m->magnet_on = on;
+  if (!on && m->carrying >= 0) {
+    ObjectState& o = objects_[static_cast<std::size_t>(m->carrying)];
+    o.carried_by = 0;
+    o.falling = true;
+    m->carrying = -1;
+    log({t_, "drop", m->id, o.id, m->position.z(), ""});
+  }
+}
+
+Eigen::Vector3d World::pad_position(const MavState& m) const {
+  return m.position - m.orientation() * Eigen::Vector3d(0, 0, scenario_.gripper.pad_offset_m);
+}
+
+bool World::pad_contact(int mav_id) const {
+  for (std::size_t i = 0; i < mavs_.size(); ++i)
+    if (mavs_[i].id == mav_id) return mavs_[i].carrying >= 0 || pad_touching_[i];
+  return false;
+}
+
+void World::log(Event e) {
+  events_.push_back(std::move(e));
+  if (on_event) on_event(events_.back());
+}
+
+void World::write_log(std::ostream& out) const {
+  for (const Event& e : events_)
+    out << fmt::format("{:.4f} {} {} {} {:.4f} {}\n", e.t_s, e.kind, e.body, e.other, e.value,
+                       e.detail);
+}
+
+void World::step(double dt) {
+  const double e = std::exp(-dt / scenario_.wind.gust_tau_s);
+  if (scenario_.wind.gust_std_mps > 0) {
+    std::normal_distribution<double> n(0, 1);
+    const double k = scenario_.wind.gust_std_mps * std::sqrt(1 - e * e);
+    gust_.x() = gust_.x() * e + k * n(wind_rng_);
+    gust_.y() = gust_.y() * e + k * n(wind_rng_);
+  }
+  t_ += dt;
+  ++steps_;
+  step_objects(dt);
+  for (MavState& m : mavs_) step_mav(m, dt);
+  for (MavState& m : mavs_) step_gripper(m, dt);
+  check_collisions();
+}
+
+void World::step_mav(MavState& m, double dt) {
+  const MavModel& mm = scenario_.mav;
+  const BatteryModel& bm = scenario_.battery;
+  const Eigen::Quaterniond q_before = m.orientation();
+  const bool powered = m.armed && !m.crashed && m.charge_ah > 0;
+
+  // Attitude loop (the autopilot): first order towards gain * reference, exact discretisation.
+  const double tilt = mm.tilt_max_deg * kPi / 180;
+  auto first_order = [dt](double x, double target, double tau) {
+    return target + (x - target) * std::exp(-dt / tau);
+  };
+  if (powered && !m.on_ground) {
+    const double rr = std::clamp(m.command.roll_rad, -tilt, tilt);
+    const double pr = std::clamp(m.command.pitch_rad, -tilt, tilt);
+    m.roll = std::clamp(first_order(m.roll, mm.roll_gain * rr, mm.roll_tau_s), -tilt, tilt);
+    m.pitch = std::clamp(first_order(m.pitch, mm.pitch_gain * pr, mm.pitch_tau_s), -tilt, tilt);
+    double rate_ref = m.command.yaw_rate_rad_s;
+    if (m.command.yaw_rad) rate_ref = mm.yaw_p_gain * wrap_pi(*m.command.yaw_rad - m.yaw);
+    rate_ref = std::clamp(rate_ref, -mm.yaw_rate_max, mm.yaw_rate_max);
+    m.yaw_rate = first_order(m.yaw_rate, rate_ref, mm.yaw_rate_tau_s);
+    m.yaw = wrap_pi(m.yaw + m.yaw_rate * dt);
+  } else if (m.on_ground) {
+    m.roll = m.pitch = 0;
+    m.yaw_rate = 0;
+  }
+
+  // Thrust, drag, gravity.
+  const double mass = total_mass(m);
+  m.thrust_force_n =
+      powered ? std::clamp(m.command.thrust_mps2, mm.thrust_min, mm.thrust_max) * mm.mass_kg : 0.0;
+  const Eigen::Quaterniond q = m.orientation();
+  const Eigen::Vector3d air = m.velocity - wind();
+  Eigen::Vector3d a = q * Eigen::Vector3d(0, 0, m.thrust_force_n / mass) -
+                      Eigen::Vector3d(0, 0, kG) - mm.drag * air;
+
+  if (dt > 0) {
+    const double surface = ground_height(m.position.head<2>());
+    if (m.on_ground && a.z() <= 0) {
+      a.setZero();
+      m.velocity.setZero();
+      if (platform_ && surface > 0) m.velocity = platform_->velocity;
+      m.position += m.velocity * dt;
+      m.position.z() = surface + mm.leg_height_m;
+    } else {
+      if (m.on_ground) log({t_, "takeoff", m.id, 0, 0, ""});
+      m.on_ground = false;
+      m.velocity += a * dt;
+      m.position += m.velocity * dt;
+      const double floor = ground_height(m.position.head<2>()) + mm.leg_height_m;
+      if (m.position.z() < floor) {
+        Eigen::Vector3d rel = m.velocity;
+        if (platform_ && floor > mm.leg_height_m) rel -= platform_->velocity;
+        const double impact = rel.norm();
+        m.position.z() = floor;
+        m.velocity.setZero();
+        m.on_ground = true;
+        m.roll = m.pitch = 0;
+        if (impact > mm.crash_speed_mps) {
+          m.crashed = true;
+          m.armed = false;
+          log({t_, "crash", m.id, 0, impact, floor > mm.leg_height_m ? "platform" : "ground"});
+        } else {
+          log({t_, "landed", m.id, 0, impact, floor > mm.leg_height_m ? "platform" : "ground"});
+        }
+      }
+    }
+    m.accel = a;
+    // Body angular velocity from the attitude change over the step.
+    const Eigen::AngleAxisd d(q_before.conjugate() * m.orientation());
+    m.omega_body = d.axis() * d.angle() / dt;
+    if (!std::isfinite(m.omega_body.x())) m.omega_body.setZero();
+  }
+
+  // Battery: current from thrust, open-circuit voltage linear in the state of charge.
+  m.current_a = bm.idle_current_a + bm.current_coeff * std::pow(m.thrust_force_n, 1.5);
+  const bool had_charge = m.charge_ah > 0;
+  m.charge_ah = std::max(0.0, m.charge_ah - m.current_a * dt / 3600);
+  if (had_charge && m.charge_ah <= 0) log({t_, "battery_empty", m.id, 0, 0, ""});
+  const double soc = m.charge_ah / bm.capacity_ah;
+  m.voltage_v = bm.cells * (bm.cell_empty_v + (bm.cell_full_v - bm.cell_empty_v) * soc) -
+                m.current_a * bm.internal_resistance_ohm;
+}
+
+void World::step_objects(double dt) {
+  const double hx = scenario_.arena_size_m.x() / 2, hy = scenario_.arena_size_m.y() / 2;
+  for (ObjectState& o : objects_) {
+    if (o.carried_by != 0) {
+      const MavState* m = mav(o.carried_by);
+      o.position = pad_position(*m);
+      o.velocity = m->velocity;
+    } else if (o.falling) {
+      o.velocity.z() -= kG * dt;
+      o.position += o.velocity * dt;
+      const double top =
+          o.kind == aerie_msgs::body_state_t::KIND_LARGE_OBJECT ? kLargeTop : kSmallTop;
+      const double floor = ground_height(o.position.head<2>()) + top;
+      if (o.position.z() <= floor) {
+        o.position.z() = floor;
+        o.velocity.setZero();
+        o.falling = false;
+        const Objects& cfg = scenario_.objects;
+        const Eigen::Vector2d rel = o.position.head<2>() - cfg.dropbox;
+        const bool in_box = scenario_.objects.enabled &&
+                            std::abs(rel.x()) <= cfg.dropbox_size_m / 2 &&
+                            std::abs(rel.y()) <= cfg.dropbox_size_m / 2;
+        o.delivered = in_box;
+        o.moving = false;
+        log({t_, "landed_object", 0, o.id, 0, in_box ? "in_box" : "outside"});
+      }
+    } else if (o.moving && !o.delivered) {
+      o.velocity = Eigen::Vector3d(std::cos(o.heading), std::sin(o.heading), 0) * o.speed;
+      o.position += o.velocity * dt;
+      // Turn at the arena edges: reflect the heading.
+      if (std::abs(o.position.x()) > hx) {
+        o.position.x() = std::copysign(2 * hx, o.position.x()) - o.position.x();
+        o.heading = kPi - o.heading;
+      }
+      if (std::abs(o.position.y()) > hy) {
+        o.position.y() = std::copysign(2 * hy, o.position.y()) - o.position.y();
+        o.heading = -o.heading;
+      }
+      o.heading = wrap_pi(o.heading);
+    }
+  }
+  if (platform_) {
+    const auto& sched = scenario_.platform.schedule;
+    platform_->s = schedule_distance(sched, t_);
+    Eigen::Vector2d tangent;
+    const Eigen::Vector2d p = figure_eight_.point(platform_->s, &tangent);
+    platform_->position << p, scenario_.platform.deck_height_m;
+    platform_->velocity << tangent * schedule_speed(sched, t_), 0;
+    platform_->heading = std::atan2(tangent.y(), tangent.x());
+  }
+}
+
+void World::step_gripper(MavState& m, double dt) {
+  const GripperParams& g = scenario_.gripper;
+  const std::size_t mi = static_cast<std::size_t>(&m - mavs_.data());
+  if (m.carrying >= 0) {
+    if (g.weak_magnet_rate > 0) {
+      std::bernoulli_distribution lose(std::min(1.0, g.weak_magnet_rate * dt));
+      if (lose(gripper_rng_)) {
+        ObjectState& o = objects_[static_cast<std::size_t>(m.carrying)];
+        o.carried_by = 0;
+        o.falling = true;
+        m.carrying = -1;
+        log({t_, "lost", m.id, o.id, m.position.z(), "weak_magnet"});
+      }
+    }
+    return;
+  }
+  const Eigen::Vector3d pad = pad_position(m);
+  int touched = -1;
+  double misalignment = 0;
+  for (std::size_t i = 0; i < objects_.size(); ++i) {
+    const ObjectState& o = objects_[i];
+    if (o.kind == aerie_msgs::body_state_t::KIND_DROPBOX || o.carried_by != 0 || o.falling)
+      continue;
+    const double radius = o.kind == aerie_msgs::body_state_t::KIND_LARGE_OBJECT
+                              ? 0.3
+                              : scenario_.objects.small_diameter_m / 2;
+    const double horiz = (pad.head<2>() - o.position.head<2>()).norm();
+    const double above = pad.z() - o.position.z();
+    if (horiz <= radius && above <= g.contact_distance_m && above >= -0.1) {
+      touched = static_cast<int>(i);
+      misalignment = horiz;
+      break;
+    }
+  }
+  const bool was = pad_touching_[mi];
+  pad_touching_[mi] = touched >= 0;
+  if (touched < 0 || !m.magnet_on || was) return;
+  ObjectState& o = objects_[static_cast<std::size_t>(touched)];
+  if (o.kind == aerie_msgs::body_state_t::KIND_LARGE_OBJECT) {
+    log({t_, "pickup_failed", m.id, o.id, 0, "large_object"});
+    return;
+  }
+  const double descent = std::max(0.0, -(m.velocity.z() - o.velocity.z()));
+  const double p = g.pickup_prob * std::exp(-std::pow(misalignment / g.misalignment_scale_m, 2)) *
+                   std::exp(-std::pow(descent / g.descent_scale_mps, 2));
+  std::bernoulli_distribution pick(std::clamp(p, 0.0, 1.0));
+  if (pick(gripper_rng_)) {
+    m.carrying = touched;
+    o.carried_by = m.id;
+    o.moving = false;
+    o.delivered = false;
+    log({t_, "pickup", m.id, o.id, misalignment, fmt::format("p={:.3f}", p)});
+  } else {
+    log({t_, "pickup_failed", m.id, o.id, misalignment, fmt::format("p={:.3f}", p)});
+  }
+}
+
+void World::check_collisions() {
+  const double r = scenario_.mav.collision_radius_m;
+  for (std::size_t i = 0; i < mavs_.size(); ++i)
+    for (std::size_t j = i + 1; j < mavs_.size(); ++j) {
+      const double d = (mavs_[i].position - mavs_[j].position).norm();
+      const bool close = d < r;
+      if (close && !in_contact_[i][j]) log({t_, "collision", mavs_[i].id, mavs_[j].id, d, ""});
+      in_contact_[i][j] = close;
+    }
+}
+
+}  // namespace aerie::sim

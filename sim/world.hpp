@@ -1,0 +1,167 @@
+// The simulated world: MAVs (rigid bodies with an attitude loop standing in for the autopilot),
+// wind, Challenge 3 objects and the drop box, the Challenge 1 platform on its figure eight, and
+// the event log. It advances in fixed physics steps on an executor timer (start()), or by step()
+// in tests. Each random component has its own std::mt19937_64 seeded from the scenario seed, so
+// a run is a function of (scenario, seed, commands).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <ostream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "agent/hal/hal.hpp"
+#include "protocol/executor.hpp"
+#include "protocol/geodesy.hpp"
+#include "sim/scenario.hpp"
+
+namespace aerie::sim {
+
+// A seed for component `component` (and `index`) derived from the scenario seed (splitmix64).
+std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t component, std::uint64_t index = 0);
+
+struct Event {
+  double t_s = 0;      // [s] since the start
+  std::string kind;    // crash, landed, collision, pickup, pickup_failed, drop, lost, fix ...
+  int body = 0;        // MAV id (or first body)
+  int other = 0;       // second body (object id, other MAV), 0 if none
+  double value = 0;    // impact speed [m/s], distance [m], ... (kind-specific)
+  std::string detail;  // e.g. "FIXED->FLOAT", "in_box"
+};
+
+struct MavState {
+  int id = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();    // [m] [enu]
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();    // [m/s] [enu]
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero();       // [m/s^2] [enu] kinematic, last step
+  double roll = 0, pitch = 0, yaw = 0;                   // [rad] Z-Y-X
+  double yaw_rate = 0;                                   // [rad/s]
+  Eigen::Vector3d omega_body = Eigen::Vector3d::Zero();  // [rad/s] [body]
+  Eigen::Quaterniond orientation() const;
+  hal::AttitudeThrustCommand command;
+  bool armed = false;
+  bool on_ground = true;
+  bool crashed = false;
+  double thrust_force_n = 0;  // [N] actual, last step
+  double charge_ah = 0;       // [Ah] left in the battery
+  double current_a = 0;       // [A]
+  double voltage_v = 0;       // [V] terminal
+  bool magnet_on = false;
+  int carrying = -1;  // object index, -1 if none
+};
+
+struct ObjectState {
+  int id = 0;                                          // 100 + index
+  std::int8_t kind = 1;                                // body_state_t::KIND_*
+  std::int8_t color = 0;                               // object_color_t
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // [m] [enu] centre of its top face
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // [m/s] [enu]
+  double heading = 0;                                  // [rad] for moving objects
+  double speed = 0;                                    // [m/s] for moving objects
+  bool moving = false;
+  int carried_by = 0;  // MAV id, 0 if none
+  bool falling = false;
+  bool delivered = false;
+  double mass_kg = 0.5;
+};
+
+struct PlatformState {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // [m] [enu] deck centre
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  double heading = 0;  // [rad]
+  double s = 0;        // [m] arc length along the figure eight
+};
+
+// The figure eight of Challenge 1: two circles of radius r whose centres are d apart (on the
+// east axis, symmetric about the origin), joined by two straights crossing at the origin.
+class FigureEight {
+ public:
+  FigureEight(double radius, double centre_distance);
+  double length() const { return length_; }
+  // Position [m] and unit tangent at arc length s (wrapped into one lap).
+  Eigen::Vector2d point(double s, Eigen::Vector2d* tangent = nullptr) const;
+  // Distance [m] from p to the track centre line.
+  double distance_to(const Eigen::Vector2d& p) const;
+
+ private:
+  double r_, d_, alpha_, l_, arc_, length_;
+};
+
+// Arc length travelled by the platform after t seconds on the speed schedule (the last speed
+// holds after the schedule's end).
+double schedule_distance(const std::vector<SpeedStep>& schedule, double t_s);
+double schedule_speed(const std::vector<SpeedStep>& schedule, double t_s);
+
+class World {
+ public:
+  explicit World(Scenario scenario);
+
+  // Steps the physics on `ex` every 1/physics_rate_hz. @pre ex outlives the world (or stop()).
+  void start(Executor& ex);
+  void stop() { timer_.reset(); }
+  // One physics step of dt seconds (what the timer calls with dt = 1/physics_rate_hz).
+  void step(double dt);
+
+  const Scenario& scenario() const { return scenario_; }
+  const LocalFrame& frame() const { return frame_; }
+  double time_s() const { return t_; }
+  std::uint64_t steps() const { return steps_; }
+
+  std::vector<MavState>& mavs() { return mavs_; }
+  const std::vector<MavState>& mavs() const { return mavs_; }
+  MavState* mav(int id);
+  const std::vector<ObjectState>& objects() const { return objects_; }
+  std::vector<ObjectState>& objects() { return objects_; }
+  const std::optional<PlatformState>& platform() const { return platform_; }
+  const FigureEight& figure_eight() const { return figure_eight_; }
+  Eigen::Vector3d wind() const { return scenario_.wind.mean_mps + gust_; }
+
+  // Ground (or deck, or object top) height [m] under a horizontal position.
+  double ground_height(const Eigen::Vector2d& p) const;
+  // Mass [kg] of a MAV with what it carries.
+  double total_mass(const MavState& m) const;
+
+  // Actuation (what the HAL's command/arm/set_magnet reach).
+  void command(int mav_id, const hal::AttitudeThrustCommand& cmd);
+  bool arm(int mav_id, bool armed);
+  void set_magnet(int mav_id, bool on);
+  // Whether the Hall sensors of `mav_id` see an object at the pad (truth; the sensor adds noise).
+  bool pad_contact(int mav_id) const;
+
+  void log(Event e);
+  const std::vector<Event>& events() const { return events_; }
+  // One line per event, fixed formatting: byte-identical for identical runs.
+  void write_log(std::ostream& out) const;
+  // Called for every event as it is logged (e.g. to print it).
+  std::function<void(const Event&)> on_event;
+
+ private:
+  void place_objects();
+  void step_mav(MavState& m, double dt);
+  void step_objects(double dt);
+  void step_gripper(MavState& m, double dt);
+  void check_collisions();
+  Eigen::Vector3d pad_position(const MavState& m) const;
+
+  Scenario scenario_;
+  LocalFrame frame_;
+  FigureEight figure_eight_;
+  double t_ = 0;
+  std::uint64_t steps_ = 0;
+  std::vector<MavState> mavs_;
+  std::vector<ObjectState> objects_;
+  std::optional<PlatformState> platform_;
+  Eigen::Vector3d gust_ = Eigen::Vector3d::Zero();
+  std::mt19937_64 wind_rng_, object_rng_, gripper_rng_;
+  std::vector<std::vector<bool>> in_contact_;  // MAV pair currently closer than the radius
+  std::vector<bool> pad_touching_;             // per MAV: pad touched an object last step
+  std::vector<Event> events_;
+  TimerHandle timer_;
+};
+
+}  // namespace aerie::sim
