@@ -65,6 +65,7 @@ SimHal::SimHal(World& world, Executor& ex, int mav_id)
   accel_bias_ = normal3(imu_rng_) * s.imu.accel_bias_std;
   gyro_bias_ = normal3(imu_rng_) * s.imu.gyro_bias_std;
   gnss_bias_ = normal3(gnss_rng_);
+  vio_position_ = vio_last_true_ = mav().position;
 
   auto every = [&](double rate_hz, auto fn) {
     const Duration period = from_seconds(1.0 / rate_hz);
@@ -124,20 +125,24 @@ void SimHal::sample_vio(double dt) {
   const VioParams& p = world_.scenario().vio;
   std::normal_distribution<double> n(0, 1);
   const MavState& m = mav();
-  // The odom frame drifts only while the MAV moves or flies (a VIO at rest on the ground
-  // holds still).
+  // Odometry integrates the true motion rotated by the drifting yaw, plus a position random
+  // walk: locally accurate, globally drifting. It drifts only while the MAV flies (a VIO at rest
+  // on the ground holds still).
   if (!m.on_ground) {
-    vio_offset_ += normal3(vio_rng_) * (p.position_drift * std::sqrt(dt));
     vio_yaw_ += n(vio_rng_) * p.yaw_drift * std::sqrt(dt);
+    vio_position_ += normal3(vio_rng_) * (p.position_drift * std::sqrt(dt));
   }
+  const Eigen::AngleAxisd drift(vio_yaw_, Eigen::Vector3d::UnitZ());
+  vio_position_ += drift * (m.position - vio_last_true_);
+  vio_last_true_ = m.position;
+  vio_offset_ = vio_position_ - m.position;
   const Eigen::Vector3d pn = normal3(vio_rng_) * p.position_noise_std;
   const Eigen::Vector3d vn = normal3(vio_rng_) * p.velocity_noise_std;
   const double yn = n(vio_rng_) * p.yaw_noise_std;
   if (!vio_handler_ || in_outage(p.outages, world_.time_s())) return;
-  const Eigen::AngleAxisd drift(vio_yaw_, Eigen::Vector3d::UnitZ());
   hal::VioOdometry o;
   o.stamp = stamp();
-  o.position = drift * m.position + vio_offset_ + pn;
+  o.position = vio_position_ + pn;
   o.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(vio_yaw_ + yn, Eigen::Vector3d::UnitZ())) *
                   m.orientation();
   o.velocity = drift * m.velocity + vn;

@@ -64,7 +64,8 @@ class SimHal final : public hal::Hal {
   Time start_;
   std::mt19937_64 imu_rng_, vio_rng_, gnss_rng_, lidar_rng_, battery_rng_, gripper_rng_;
   Eigen::Vector3d accel_bias_, gyro_bias_;
-  Eigen::Vector3d vio_offset_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d vio_offset_ = Eigen::Vector3d::Zero();  // odom position - true position
+  Eigen::Vector3d vio_position_, vio_last_true_;
   double vio_yaw_ = 0;
   Eigen::Vector3d gnss_bias_ = Eigen::Vector3d::Zero();
   hal::FixType fix_ = hal::FixType::kSingle;

@@ -1,0 +1,68 @@
+# MBZIRC Challenge 3 (search, pick and deliver) with three MAVs. Every key is optional; the
+# defaults are the values below unless noted. Units in the key names; frame: enu around `origin`.
+name: ch3
+seed: 1                      # scenario seed: objects, wind, every sensor (std::mt19937_64 each)
+origin: {latitude_deg: 24.4672, longitude_deg: 54.6031, height_m: 0}  # arena centre
+arena: {size_m: [90, 60]}    # east x north, centred on the origin
+physics: {rate_hz: 400, truth_rate_hz: 50, clock_rate_hz: 10}
+mav_model:
+  mass_kg: 3.5
+  roll_tau_s: 0.257
+  pitch_tau_s: 0.259
+  roll_gain: 0.75
+  pitch_gain: 0.78
+  yaw_rate_tau_s: 0.1
+  yaw_p_gain: 2.0            # [1/s] absolute yaw reference -> rate
+  yaw_rate_max: 1.5          # [rad/s]
+  drag: 0.01                 # [1/s] linear drag on air-relative velocity
+  thrust_min: 5.0            # [m/s^2] mass-normalised (nominal mass), while armed
+  thrust_max: 20.0
+  tilt_max_deg: 25
+  crash_speed_mps: 2.0       # ground contact faster than this is a crash
+  collision_radius_m: 1.0    # MAV centres closer than this collide
+  leg_height_m: 0.35
+battery: {cells: 4, capacity_ah: 10, internal_resistance_ohm: 0.015, idle_current_a: 1.0,
+          current_coeff: 0.15, initial_charge: 1.0, cell_full_v: 4.2, cell_empty_v: 3.3}
+wind: {mean_mps: [2.0, 1.0, 0.0], gust_std_mps: 1.0, gust_tau_s: 2.0}
+mavs:                        # launch points in the landing zone (south-west edge)
+  - {id: 1, position: [-40, -26, 0], yaw_deg: 0}
+  - {id: 2, position: [-36, -26, 0], yaw_deg: 0}
+  - {id: 3, position: [-32, -26, 0], yaw_deg: 0}
+objects:
+  static_count: 10           # red, green, blue in turn
+  moving_count: 6            # yellow, random speed and heading, turning at the arena edges
+  large_count: 3             # orange
+  moving_speed_min_mps: 0.3
+  moving_speed_max_mps: 1.3889   # 5 km/h
+  small_diameter_m: 0.2
+  small_mass_kg: 0.5
+  large_mass_kg: 2.0
+  margin_m: 3.0
+  dropbox: [0, 0]            # [m] enu centre of the drop box (the DZ at the arena centre)
+  dropbox_size_m: 1.0
+sensors:
+  imu: {rate_hz: 200, accel_noise_std: 0.02, gyro_noise_std: 0.002, accel_bias_std: 0.05,
+        gyro_bias_std: 0.005, accel_bias_walk: 0.001, gyro_bias_walk: 0.0001}
+  vio: {rate_hz: 30, position_noise_std: 0.01, velocity_noise_std: 0.02, yaw_noise_std: 0.002,
+        position_drift: 0.01, yaw_drift: 0.0005}
+  gnss:
+    rate_hz: 10
+    fixed_h_std: 0.02
+    fixed_v_std: 0.10
+    float_h_std: 0.3
+    float_v_std: 0.6
+    single_h_std: 1.5
+    single_v_std: 3.0
+    bias_tau_s: 60
+    fix_acquire_s: 3.0       # fresh corrections this long before FIXED
+    float_after_s: 5.0       # corrections older than this: FLOAT
+    single_after_s: 30.0     # older than this: SINGLE
+    satellites: 16
+    outages: []              # e.g. [{start_s: 120, duration_s: 30}]: no fix at all
+  lidar: {rate_hz: 100, noise_std: 0.02, max_range_m: 40, dropout_prob: 0.0}
+  battery: {rate_hz: 10, noise_std: 0.02}
+  gripper: {rate_hz: 50, pad_offset_m: 0.3, contact_distance_m: 0.05, pickup_prob: 0.9,
+            misalignment_scale_m: 0.08, descent_scale_mps: 0.5, weak_magnet_rate: 0.002,
+            false_contact_prob: 0.001}
+base: {station_id: 17, arp_period_s: 5, observation_period_s: 1,
+       position: {latitude_deg: 24.4670, longitude_deg: 54.6029, height_m: 2.0}}

@@ -1,0 +1,281 @@
+// Physics of the simulated world: hover equilibrium, attitude step response, limits, free fall,
+// ground contact and crashes, battery drain, collisions, gripper, moving objects, platform.
+#include "sim/world.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "aerie_msgs/body_state_t.hpp"
+
+namespace aerie::sim {
+namespace {
+
+constexpr double kG = 9.80665;
+
+Scenario bare(Eigen::Vector3d start = {0, 0, 10}) {
+  Scenario s;
+  s.objects.enabled = false;
+  s.mavs = {MavStart{1, start, 0}};
+  return s;
+}
+
+void run(World& w, double seconds) {
+  const double dt = 1.0 / w.scenario().physics_rate_hz;
+  const auto n = static_cast<int>(std::lround(seconds / dt));
+  for (int i = 0; i < n; ++i) w.step(dt);
+}
+
+hal::AttitudeThrustCommand thrust(double t, double roll = 0, double pitch = 0) {
+  hal::AttitudeThrustCommand c;
+  c.thrust_mps2 = t;
+  c.roll_rad = roll;
+  c.pitch_rad = pitch;
+  return c;
+}
+
+const Event* find(const World& w, const std::string& kind) {
+  for (const Event& e : w.events())
+    if (e.kind == kind) return &e;
+  return nullptr;
+}
+
+TEST(SimWorld, HoverNeedsThrustEqualToG) {
+  for (double t : {kG * 0.99, kG, kG * 1.01}) {
+    World w(bare());
+    ASSERT_TRUE(w.arm(1, true));
+    w.command(1, thrust(t));
+    run(w, 5);
+    const MavState& m = w.mavs()[0];
+    if (t == kG) {
+      EXPECT_NEAR(m.position.z(), 10, 1e-6);
+      EXPECT_NEAR(m.velocity.norm(), 0, 1e-6);
+      EXPECT_NEAR(m.thrust_force_n, 3.5 * kG, 1e-9);
+    } else {
+      EXPECT_GT(std::abs(m.position.z() - 10), 1.0) << t;
+    }
+  }
+}
+
+TEST(SimWorld, RollAndPitchStepFollowTheFirstOrderModel) {
+  World w(bare());
+  ASSERT_TRUE(w.arm(1, true));
+  const double ref = 0.2;
+  w.command(1, thrust(kG, ref, -ref));
+  const double dt = 1.0 / w.scenario().physics_rate_hz;
+  for (int i = 1; i <= 800; ++i) {
+    w.step(dt);
+    const double t = i * dt;
+    const MavState& m = w.mavs()[0];
+    EXPECT_NEAR(m.roll, 0.75 * ref * (1 - std::exp(-t / 0.257)), 1e-9) << t;
+    EXPECT_NEAR(m.pitch, -0.78 * ref * (1 - std::exp(-t / 0.259)), 1e-9) << t;
+  }
+  // After 2 s the MAV accelerates sideways as the tilt says: roll > 0 pushes towards -y.
+  EXPECT_LT(w.mavs()[0].velocity.y(), -1.0);
+  EXPECT_LT(w.mavs()[0].velocity.x(), -1.0);
+}
+
+TEST(SimWorld, TiltAndThrustAreLimited) {
+  World w(bare({0, 0, 50}));
+  ASSERT_TRUE(w.arm(1, true));
+  w.command(1, thrust(100, 1.5, 0));
+  run(w, 3);
+  const MavState& m = w.mavs()[0];
+  EXPECT_LE(std::abs(m.roll), 25 * M_PI / 180 + 1e-12);
+  EXPECT_NEAR(m.thrust_force_n, 20 * 3.5, 1e-9);
+  w.command(1, thrust(0));
+  run(w, 0.01);
+  EXPECT_NEAR(w.mavs()[0].thrust_force_n, 5 * 3.5, 1e-9);
+}
+
+TEST(SimWorld, FreeFallThenCrashWithImpactSpeed) {
+  Scenario s = bare({0, 0, 20});
+  s.mav.drag = 0;
+  World w(s);
+  run(w, 1.0);
+  EXPECT_NEAR(w.mavs()[0].position.z(), 20 - kG / 2, 0.02);  // semi-implicit Euler at 400 Hz
+  run(w, 3.0);
+  const Event* crash = find(w, "crash");
+  ASSERT_NE(crash, nullptr);
+  const double h = 20 - s.mav.leg_height_m;
+  EXPECT_NEAR(crash->value, std::sqrt(2 * kG * h), 0.05);
+  EXPECT_NEAR(crash->t_s, std::sqrt(2 * h / kG), 0.01);
+  EXPECT_TRUE(w.mavs()[0].crashed);
+  EXPECT_TRUE(w.mavs()[0].on_ground);
+  EXPECT_NEAR(w.mavs()[0].position.z(), s.mav.leg_height_m, 1e-12);
+  EXPECT_FALSE(w.arm(1, true)) << "a crashed MAV does not arm";
+}
+
+TEST(SimWorld, SoftTouchdownIsALandingNotACrash) {
+  World w(bare({0, 0, 2}));
+  ASSERT_TRUE(w.arm(1, true));
+  w.command(1, thrust(kG - 0.3));
+  run(w, 6);
+  const Event* landed = find(w, "landed");
+  ASSERT_NE(landed, nullptr);
+  EXPECT_LT(landed->value, 2.0);
+  EXPECT_EQ(find(w, "crash"), nullptr);
+  EXPECT_TRUE(w.mavs()[0].on_ground);
+  EXPECT_NEAR(w.mavs()[0].velocity.norm(), 0, 1e-12);
+  // Resting on the ground: no sinking, then take-off with thrust above g.
+  w.command(1, thrust(kG + 1));
+  run(w, 1);
+  EXPECT_NE(find(w, "takeoff"), nullptr);
+  EXPECT_GT(w.mavs()[0].position.z(), 0.6);
+}
+
+TEST(SimWorld, BatteryDrainsWithThrust) {
+  World w(bare());
+  const double v0 = w.mavs()[0].voltage_v;
+  EXPECT_NEAR(v0, 4 * 4.2 - 1.0 * 0.015, 1e-9);
+  ASSERT_TRUE(w.arm(1, true));
+  w.command(1, thrust(kG));
+  run(w, 60);
+  const MavState& m = w.mavs()[0];
+  const double current = 1.0 + 0.15 * std::pow(3.5 * kG, 1.5);
+  EXPECT_NEAR(m.current_a, current, 1e-9);
+  EXPECT_NEAR(10 - m.charge_ah, current * 60 / 3600, 1e-6);
+  EXPECT_LT(m.voltage_v, v0 - 0.4);  // sag under load plus the charge used
+}
+
+TEST(SimWorld, CollisionBetweenMavsIsRecorded) {
+  Scenario s = bare();
+  s.mavs = {MavStart{1, {-5, 0, 10}, 0}, MavStart{2, {5, 0, 10}, 0}};
+  s.mav.collision_radius_m = 1.0;
+  World w(s);
+  ASSERT_TRUE(w.arm(1, true));
+  ASSERT_TRUE(w.arm(2, true));
+  w.command(1, thrust(kG / std::cos(0.2 * 0.78), 0, 0.2));
+  w.command(2, thrust(kG / std::cos(0.2 * 0.78), 0, -0.2));
+  run(w, 5);
+  const Event* c = find(w, "collision");
+  ASSERT_NE(c, nullptr);
+  EXPECT_EQ(c->body, 1);
+  EXPECT_EQ(c->other, 2);
+  EXPECT_LT(c->value, 1.0);
+}
+
+TEST(SimWorld, GripperPicksCarriesAndDrops) {
+  Scenario s = bare({0, 0, 0.8});
+  s.objects.enabled = true;
+  s.objects.static_count = 1;
+  s.objects.moving_count = 0;
+  s.objects.large_count = 0;
+  s.gripper.pickup_prob = 1.0;
+  s.gripper.descent_scale_mps = 100;
+  World w(s);
+  // Put the MAV right over the one disc.
+  const ObjectState& disc = w.objects()[1];
+  w.mavs()[0].position = disc.position + Eigen::Vector3d(0, 0, 0.6);
+  ASSERT_TRUE(w.arm(1, true));
+  w.set_magnet(1, true);
+  w.command(1, thrust(kG - 0.5));
+  run(w, 3);
+  const Event* pick = find(w, "pickup");
+  std::ostringstream log;
+  w.write_log(log);
+  ASSERT_NE(pick, nullptr) << log.str();
+  EXPECT_EQ(w.mavs()[0].carrying, 1);
+  EXPECT_NEAR(w.total_mass(w.mavs()[0]), 4.0, 1e-12);
+  EXPECT_TRUE(w.pad_contact(1));
+  // Climb with the disc: a loaded MAV needs more than g of nominal thrust to hover.
+  w.command(1, thrust(kG * 4.0 / 3.5 + 1));
+  run(w, 2);
+  EXPECT_GT(w.objects()[1].position.z(), 1.0);
+  w.command(1, thrust(kG * 4.0 / 3.5));
+  w.set_magnet(1, false);
+  run(w, 2);
+  ASSERT_NE(find(w, "drop"), nullptr);
+  const Event* landed = find(w, "landed_object");
+  ASSERT_NE(landed, nullptr);
+  EXPECT_EQ(landed->detail, "outside");
+  EXPECT_NEAR(w.objects()[1].position.z(), 0.05, 1e-9);
+}
+
+TEST(SimWorld, MovingObjectsStayInTheArenaBelowFiveKmh) {
+  Scenario s;
+  s.seed = 7;
+  World w(s);
+  int moving = 0;
+  for (const ObjectState& o : w.objects()) moving += o.moving ? 1 : 0;
+  ASSERT_EQ(moving, 6);
+  ASSERT_EQ(w.objects().size(), 1u + 10 + 6 + 3);
+  std::vector<Eigen::Vector3d> start;
+  for (const ObjectState& o : w.objects()) start.push_back(o.position);
+  int turns_seen = 0;
+  std::vector<double> heading0;
+  for (const ObjectState& o : w.objects()) heading0.push_back(o.heading);
+  for (int sec = 0; sec < 1200; ++sec) {
+    run(w, 1.0);
+    for (const ObjectState& o : w.objects()) {
+      ASSERT_LE(std::abs(o.position.x()), 45.0) << o.id;
+      ASSERT_LE(std::abs(o.position.y()), 30.0) << o.id;
+      ASSERT_LT(o.velocity.norm(), 5 / 3.6) << o.id;
+    }
+  }
+  for (std::size_t i = 0; i < w.objects().size(); ++i) {
+    const ObjectState& o = w.objects()[i];
+    if (o.moving) {
+      EXPECT_GT((o.position - start[i]).norm(), 0.5);
+      if (o.heading != heading0[i]) ++turns_seen;
+    } else {
+      EXPECT_EQ(o.position, start[i]);
+    }
+  }
+  EXPECT_GE(turns_seen, 5) << "moving objects turn at the edges";
+}
+
+TEST(SimWorld, ObjectsArePlacedBySeed) {
+  Scenario a, b, c;
+  a.seed = b.seed = 3;
+  c.seed = 4;
+  World wa(a), wb(b), wc(c);
+  for (std::size_t i = 0; i < wa.objects().size(); ++i)
+    EXPECT_EQ(wa.objects()[i].position, wb.objects()[i].position);
+  EXPECT_NE(wa.objects()[1].position, wc.objects()[1].position);
+}
+
+TEST(SimWorld, FigureEightGeometry) {
+  FigureEight f(20, 55);
+  EXPECT_NEAR(f.length(), 266.3, 0.1);  // MBZIRC.md: about 266 m per lap
+  Eigen::Vector2d prev = f.point(0);
+  for (double s = 0.1; s < 2 * f.length(); s += 0.1) {
+    Eigen::Vector2d t;
+    const Eigen::Vector2d p = f.point(s, &t);
+    ASSERT_NEAR((p - prev).norm(), 0.1, 1e-3) << s;  // continuous, unit speed
+    ASSERT_NEAR(t.norm(), 1, 1e-12);
+    ASSERT_LT(f.distance_to(p), 1e-9) << s;
+    prev = p;
+  }
+  EXPECT_NEAR(f.point(0).norm(), 18.87, 0.01);
+  EXPECT_LT(f.distance_to({0, 0}), 1e-9);  // the straights cross at the origin
+  EXPECT_NEAR(f.distance_to({27.5, 0}), 20, 1e-9);
+}
+
+TEST(SimWorld, PlatformFollowsTheFigureEightOnSchedule) {
+  Scenario s = bare({0, -28, 0});
+  s.platform.enabled = true;
+  World w(s);
+  ASSERT_TRUE(w.platform());
+  double t = 0;
+  for (double check : {100.0, 400.0, 800.0, 1300.0}) {
+    run(w, check - t - 1);
+    const Eigen::Vector3d p0 = w.platform()->position;
+    run(w, 1);
+    t = check;
+    const Eigen::Vector3d p1 = w.platform()->position;
+    const double expected = check < 360 ? 15 / 3.6 : check < 720 ? 10 / 3.6 : 5 / 3.6;
+    EXPECT_NEAR((p1 - p0).norm(), expected, 0.02) << check;  // chord of a 20 m circle
+    EXPECT_NEAR(w.platform()->velocity.norm(), expected, 1e-9);
+    EXPECT_LT(w.figure_eight().distance_to(p1.head<2>()), 1e-6);
+    EXPECT_NEAR(p1.z(), 1.5, 1e-12);
+  }
+  EXPECT_NEAR(schedule_distance(s.platform.schedule, 1300),
+              360 * 15 / 3.6 + 360 * 10 / 3.6 + 580 * 5 / 3.6, 1e-6);
+  // A MAV over the deck stands on it.
+  EXPECT_NEAR(w.ground_height(w.platform()->position.head<2>()), 1.5, 1e-12);
+}
+
+}  // namespace
+}  // namespace aerie::sim
