@@ -14,3 +14,8 @@ add_executable(semaphore_bench semaphore_bench.cpp)
 target_link_libraries(semaphore_bench PRIVATE aerie_semaphore_server benchmark::benchmark
                       aerie_warnings)
 target_include_directories(semaphore_bench PRIVATE ${PROJECT_SOURCE_DIR})
+# Real-time factor of a lockstep Challenge 3 world with 3 MAVs, sensors on, cameras off.
+add_executable(sim_bench sim_bench.cpp)
+target_link_libraries(sim_bench PRIVATE aerie_sim benchmark::benchmark aerie_warnings)
+target_include_directories(sim_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(sim_bench PRIVATE AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

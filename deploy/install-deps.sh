@@ -11,6 +11,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # RTKLIB str2str: the RTCM relay is tested and benchmarked against it
   rtklib
+  # gpsd's gpsdecode: the simulated base's RTCM 3 stream is checked with it (tests/sim)
+  gpsd-clients
   # messaging: LCM (lcm-gen, lcm-logger, lcm-logplayer); its pkg-config file needs glib
   liblcm-dev liblcm-bin libglib2.0-dev
   # runtime libraries

@@ -252,6 +252,7 @@ struct WorldPublisher::Impl {
       : world(w),
         executor(ex),
         rate(r),
+        epoch(ex.now() - w.elapsed()),
         clock(bus, ex, std::string(channels::kSimClock), aerie_msgs::header_t::SIMULATOR),
         truth(bus, ex, std::string(channels::kSimGroundTruth), aerie_msgs::header_t::SIMULATOR) {
     const Scenario& s = w.scenario();
@@ -262,7 +263,7 @@ struct WorldPublisher::Impl {
 
   void publish_clock() {
     aerie_msgs::sim_clock_t m{};
-    m.sim_utime = to_utime(executor.now());
+    m.sim_utime = to_utime(epoch + world.elapsed());
     m.rate = rate;
     m.paused = false;
     clock.publish(m);
@@ -312,6 +313,7 @@ struct WorldPublisher::Impl {
   const World& world;
   Executor& executor;
   double rate;
+  Time epoch;  // the executor's time at simulated time zero
   Publisher<aerie_msgs::sim_clock_t> clock;
   Publisher<aerie_msgs::sim_ground_truth_t> truth;
   TimerHandle clock_timer, truth_timer;

@@ -82,7 +82,9 @@ class SimHal final : public hal::Hal {
 };
 
 // Publishes sim_clock_t (AERIE_SIM_CLOCK) and sim_ground_truth_t (AERIE_SIM_TRUTH) of `world` on
-// the bus at the scenario's clock and truth rates.
+// the bus at the scenario's clock and truth rates (executor time; in real time the executor
+// runs the world `rate` times faster than the wall, see World::start). sim_clock_t.sim_utime is
+// the executor's time at the world's start plus the world's simulated time.
 class WorldPublisher {
  public:
   // @param rate the speed factor reported in sim_clock_t (0: as fast as possible).

@@ -119,6 +119,7 @@ World::World(Scenario scenario)
       wind_rng_(derive_seed(scenario_.seed, 1)),
       object_rng_(derive_seed(scenario_.seed, 2)),
       gripper_rng_(derive_seed(scenario_.seed, 3)) {
+  period_ = from_seconds(1.0 / scenario_.physics_rate_hz);
   const MavModel& mm = scenario_.mav;
   for (const MavStart& st : scenario_.mavs) {
     MavState m;
@@ -228,10 +229,12 @@ double World::total_mass(const MavState& m) const {
   return mass;
 }
 
-void World::start(Executor& ex) {
-  const Duration period = from_seconds(1.0 / scenario_.physics_rate_hz);
-  const double dt = to_seconds(period);
-  timer_ = ex.every(period, [this, dt] { step(dt); });
+void World::start(Executor& ex, double rate) {
+  if (!(rate > 0)) throw std::invalid_argument("world: rate must be positive");
+  period_ = from_seconds(1.0 / scenario_.physics_rate_hz);
+  const double dt = to_seconds(period_);
+  const Duration wall = rate == 1.0 ? period_ : from_seconds(dt / rate);
+  timer_ = ex.every(wall, [this, dt] { step(dt); });
 }
 
 void World::command(int mav_id, const hal::AttitudeThrustCommand& cmd) {

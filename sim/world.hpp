@@ -101,8 +101,10 @@ class World {
  public:
   explicit World(Scenario scenario);
 
-  // Steps the physics on `ex` every 1/physics_rate_hz. @pre ex outlives the world (or stop()).
-  void start(Executor& ex);
+  // Steps the physics on `ex`: a step of 1/physics_rate_hz simulated seconds every
+  // 1/(physics_rate_hz * rate) executor seconds (rate 1 in lockstep; the speed factor in real
+  // time). @pre ex outlives the world (or stop()), rate > 0.
+  void start(Executor& ex, double rate = 1.0);
   void stop() { timer_.reset(); }
   // One physics step of dt seconds (what the timer calls with dt = 1/physics_rate_hz).
   void step(double dt);
@@ -110,6 +112,8 @@ class World {
   const Scenario& scenario() const { return scenario_; }
   const LocalFrame& frame() const { return frame_; }
   double time_s() const { return t_; }
+  // Simulated time since the start as an exact multiple of the timer's physics period.
+  Duration elapsed() const { return period_ * static_cast<std::int64_t>(steps_); }
   std::uint64_t steps() const { return steps_; }
 
   std::vector<MavState>& mavs() { return mavs_; }
@@ -152,6 +156,7 @@ class World {
   LocalFrame frame_;
   FigureEight figure_eight_;
   double t_ = 0;
+  Duration period_{};
   std::uint64_t steps_ = 0;
   std::vector<MavState> mavs_;
   std::vector<ObjectState> objects_;

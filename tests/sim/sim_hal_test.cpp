@@ -281,7 +281,10 @@ TEST(SimHal, PublishesGroundTruthAndClock) {
   auto b =
       subscribe<aerie_msgs::sim_clock_t>(bus, std::string(channels::kSimClock),
                                          [&](const aerie_msgs::sim_clock_t& m, std::string_view) {
-                                           EXPECT_EQ(m.sim_utime, m.header.utime);
+                                           // The world's time after its last completed step: at
+                                           // most one physics step behind.
+                                           EXPECT_LE(m.header.utime - m.sim_utime, 2500);
+                                           EXPECT_GE(m.header.utime - m.sim_utime, 0);
                                            ++clocks;
                                          });
   ex.run_for(std::chrono::seconds(2));

@@ -1,0 +1,70 @@
+// Real-time factor of the lockstep simulator: a Challenge 3 world (20 objects, wind and gusts)
+// with 3 MAVs flying waypoints through their HALs, every sensor on (IMU 200 Hz, VIO 30 Hz,
+// GNSS 10 Hz with the base's RTCM, lidar, battery, gripper), ground truth and clock published
+// on an in-process bus; cameras off. `x_realtime` is simulated seconds per wall second.
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <vector>
+
+#include "protocol/inprocess_bus.hpp"
+#include "protocol/lockstep_executor.hpp"
+#include "sim/rtcm_base.hpp"
+#include "sim/sim_hal.hpp"
+#include "sim/world.hpp"
+#include "tests/sim/pilot.hpp"
+
+namespace {
+
+using namespace aerie;
+using namespace aerie::sim;
+
+void BM_LockstepCh3ThreeMavs(benchmark::State& state) {
+  const double sim_seconds = 60;
+  const bool with_bus = state.range(0) != 0;
+  const Scenario s = Scenario::load(AERIE_SOURCE_DIR "/deploy/scenarios/ch3.yaml");
+  for (auto _ : state) {
+    LockstepExecutor ex;
+    InProcessBus bus(ex);
+    World world(s);
+    world.start(ex);
+    std::unique_ptr<WorldPublisher> pub;
+    if (with_bus) pub = std::make_unique<WorldPublisher>(world, bus, ex, 0);
+    RtcmBase base(s.base.position, s.base.station_id, 5, 1, 7);
+    std::vector<std::unique_ptr<SimHal>> hals;
+    std::vector<std::unique_ptr<testing::Pilot>> pilots;
+    std::uint64_t imu = 0;
+    for (const MavStart& m : s.mavs) {
+      hals.push_back(std::make_unique<SimHal>(world, ex, m.id));
+      hals.back()->on_imu([&imu](const hal::ImuSample&) { ++imu; });
+      hals.back()->on_gnss([](const hal::GnssFix&) {});
+      hals.back()->on_range([](const hal::RangeSample&) {});
+      hals.back()->on_battery([](const hal::BatterySample&) {});
+      hals.back()->on_gripper([](const hal::GripperState&) {});
+    }
+    base.on_frame([&](std::span<const std::uint8_t> f) {
+      for (auto& h : hals) h->send_rtcm(f);
+    });
+    base.start(ex);
+    for (std::size_t i = 0; i < hals.size(); ++i) {
+      const Eigen::Vector3d p = s.mavs[i].position;
+      const double alt = 4 + static_cast<double>(i);
+      pilots.push_back(std::make_unique<testing::Pilot>(
+          *hals[i],
+          std::vector<Eigen::Vector3d>{p + Eigen::Vector3d(0, 0, alt),
+                                       {30, p.y() + 40, alt},
+                                       {-30, p.y() + 45, alt},
+                                       {30, p.y() + 50, alt}},
+          false, 2.0));
+    }
+    ex.run_for(from_seconds(sim_seconds));
+    benchmark::DoNotOptimize(imu);
+  }
+  state.counters["x_realtime"] = benchmark::Counter(
+      sim_seconds * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_LockstepCh3ThreeMavs)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
