@@ -5,3 +5,10 @@ aerie_test(sim_test
     sim_hal_test.cpp
     world_test.cpp
   LIBS aerie_sim)
+
+# aerie-sim in real time: 1 s of wall time at 10x on an in-process LCM URL, RTCM on a free port.
+add_test(NAME aerie_sim_realtime_smoke
+         COMMAND aerie-sim --scenario ${PROJECT_SOURCE_DIR}/deploy/scenarios/ch3.yaml --rate 10
+                 --duration 1 --bus memq:// --rtcm-port 0)
+set_tests_properties(aerie_sim_realtime_smoke PROPERTIES TIMEOUT 30
+                     PASS_REGULAR_EXPRESSION "simulated (9|10)\\.[0-9]+ s")
