@@ -13,6 +13,7 @@
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/message_io.hpp"
+#include "sim/lockstep_rig.hpp"
 #include "sim/rtcm_base.hpp"
 #include "tests/sim/pilot.hpp"
 
@@ -334,6 +335,37 @@ TEST(SimDeterminism, SameSeedSameLogDifferentSeedDiffers) {
   EXPECT_NE(a.find("landed"), std::string::npos) << a;
   EXPECT_NE(a.find("FLOAT->FIXED"), std::string::npos) << a;
   EXPECT_EQ(a.find("crash"), std::string::npos) << a;
+}
+
+}  // namespace
+}  // namespace aerie::sim
+
+namespace aerie::sim {
+namespace {
+
+TEST(SimLockstepRig, ThreeMavsGetFixesAndTruthOnTheBus) {
+  LockstepExecutor ex;
+  InProcessBus bus(ex);
+  LockstepRig rig(Scenario::load(AERIE_SOURCE_DIR "/deploy/scenarios/ch3.yaml"), ex, bus);
+  int truths = 0;
+  auto sub = subscribe<aerie_msgs::sim_ground_truth_t>(
+      bus, std::string(channels::kSimGroundTruth),
+      [&](const aerie_msgs::sim_ground_truth_t&, std::string_view) { ++truths; });
+  std::vector<std::unique_ptr<testing::Pilot>> pilots;
+  for (int id : {1, 2, 3})
+    pilots.push_back(std::make_unique<testing::Pilot>(
+        rig.hal(id), std::vector<Eigen::Vector3d>{rig.world().mav(id)->position +
+                                                  Eigen::Vector3d(0, 0, 3.0 + id)}));
+  ex.run_for(std::chrono::seconds(20));
+  for (int id : {1, 2, 3}) {
+    EXPECT_EQ(rig.hal(id).fix(), hal::FixType::kFixed);
+    // Target: the launch point (body origin on the legs) plus 3 + id metres.
+    EXPECT_NEAR(rig.world().mav(id)->position.z(), 0.35 + 3.0 + id, 0.3) << id;
+  }
+  EXPECT_NEAR(truths, 1000, 2);
+  rig.rtcm_link_up = false;
+  ex.run_for(std::chrono::seconds(6));
+  for (int id : {1, 2, 3}) EXPECT_EQ(rig.hal(id).fix(), hal::FixType::kFloat);
 }
 
 }  // namespace

@@ -277,5 +277,26 @@ TEST(SimWorld, PlatformFollowsTheFigureEightOnSchedule) {
   EXPECT_NEAR(w.ground_height(w.platform()->position.head<2>()), 1.5, 1e-12);
 }
 
+TEST(SimWorld, MavLandedOnThePlatformRidesIt) {
+  Scenario s = bare({0, 0, 3});
+  s.platform.enabled = true;
+  s.platform.schedule = {{5, 0}, {100, 15 / 3.6}};  // parked for 5 s, then 15 km/h
+  const Eigen::Vector2d deck = FigureEight(20, 55).point(0);
+  s.mavs[0].position << deck, 3.0;
+  World w(s);
+  ASSERT_TRUE(w.arm(1, true));
+  w.command(1, thrust(kG - 0.5));
+  run(w, 4.5);
+  const Event* landed = find(w, "landed");
+  ASSERT_NE(landed, nullptr);
+  EXPECT_EQ(landed->detail, "platform");
+  w.command(1, thrust(5));
+  run(w, 8);  // still on the first straight
+  const MavState& m = w.mavs()[0];
+  EXPECT_NEAR((m.position.head<2>() - w.platform()->position.head<2>()).norm(), 0, 0.05);
+  EXPECT_NEAR(m.position.z(), 1.5 + s.mav.leg_height_m, 1e-9);
+  EXPECT_EQ(find(w, "crash"), nullptr);
+}
+
 }  // namespace
 }  // namespace aerie::sim
