@@ -4,6 +4,7 @@
 // on an in-process bus; cameras off. `x_realtime` is simulated seconds per wall second.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -59,6 +60,15 @@ void BM_LockstepCh3ThreeMavs(benchmark::State& state) {
     }
     ex.run_for(from_seconds(sim_seconds));
     benchmark::DoNotOptimize(imu);
+    double lowest = 1e9, travelled = 1e9;
+    for (std::size_t i = 0; i < s.mavs.size(); ++i) {
+      lowest = std::min(lowest, world.mavs()[i].position.z());
+      travelled = std::min(travelled, (world.mavs()[i].position - s.mavs[i].position).norm());
+    }
+    // Evidence that all three fly: the lowest altitude and shortest distance from launch.
+    state.counters["min_alt_m"] = lowest;
+    state.counters["min_dist_m"] = travelled;
+    state.counters["events"] = static_cast<double>(world.events().size());
   }
   state.counters["x_realtime"] = benchmark::Counter(
       sim_seconds * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
