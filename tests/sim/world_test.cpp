@@ -139,6 +139,23 @@ TEST(SimWorld, BatteryDrainsWithThrust) {
   EXPECT_LT(m.voltage_v, v0 - 0.4);  // sag under load plus the charge used
 }
 
+TEST(SimWorld, EmptyBatteryCutsThrust) {
+  Scenario s = bare({0, 0, 1.5});
+  s.battery.capacity_ah = 0.01;  // ~1 s of hover
+  World w(s);
+  ASSERT_TRUE(w.arm(1, true));
+  w.command(1, thrust(kG));
+  run(w, 5);
+  const Event* empty = find(w, "battery_empty");
+  ASSERT_NE(empty, nullptr);
+  EXPECT_NEAR(empty->t_s, 0.01 * 3600 / (1.0 + 0.15 * std::pow(3.5 * kG, 1.5)), 0.01);
+  // No thrust from then on: it falls the 1.15 m to its legs and hits at ~4.7 m/s, a crash.
+  const Event* crash = find(w, "crash");
+  ASSERT_NE(crash, nullptr);
+  EXPECT_NEAR(crash->value, std::sqrt(2 * kG * 1.15), 0.1);
+  EXPECT_FALSE(w.arm(1, true));
+}
+
 TEST(SimWorld, CollisionBetweenMavsIsRecorded) {
   Scenario s = bare();
   s.mavs = {MavStart{1, {-5, 0, 10}, 0}, MavStart{2, {5, 0, 10}, 0}};
