@@ -1,10 +1,14 @@
 # Ground station services.
+find_package(SQLite3 REQUIRED)
+
 add_library(aerie_groundstation
+  flight_log.cpp
+  recorder.cpp
   rtcm_relay.cpp)
 target_include_directories(aerie_groundstation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerie_groundstation
   PUBLIC aerie_protocol aerie_coverage aerie_semaphore aerie_semaphore_server
-  PRIVATE aerie_warnings)
+  PRIVATE SQLite::SQLite3 aerie_warnings)
 
 add_executable(aerie-gs main.cpp)
 target_link_libraries(aerie-gs PRIVATE aerie_groundstation CLI11::CLI11 aerie_warnings)

@@ -9,3 +9,27 @@ aerie_test(groundstation_test
     ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp
   LIBS aerie_groundstation)
 target_compile_definitions(groundstation_test PRIVATE STR2STR="${STR2STR}")
+
+# The telemetry recorder: real SQLite files in a temp dir, the in-process bus on the lockstep
+# executor, and a writer process killed with SIGKILL mid-write (aerie-test-recorder-writer).
+find_package(SQLite3 REQUIRED)
+add_executable(aerie-test-recorder-writer recorder_writer.cpp)
+target_link_libraries(aerie-test-recorder-writer PRIVATE aerie_groundstation aerie_warnings)
+aerie_test(recorder_test
+  SOURCES
+    recorder_test.cpp
+    ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp
+  LIBS aerie_groundstation SQLite::SQLite3)
+add_dependencies(recorder_test aerie-test-recorder-writer)
+
+# The recorder on real LCM udpm (a private network namespace, as the protocol udpm tests):
+# record, export for the stock lcm-logplayer, and `aerie log replay`.
+add_executable(recorder_udpm_test recorder_udpm_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_main.cpp
+  ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp)
+target_link_libraries(recorder_udpm_test PRIVATE aerie_groundstation GTest::gtest aerie_warnings)
+target_include_directories(recorder_udpm_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(recorder_udpm_test PRIVATE
+  AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" LCM_LOGPLAYER="${LCM_LOGPLAYER}")
+add_dependencies(recorder_udpm_test aerie)
+gtest_discover_tests(recorder_udpm_test DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)
