@@ -5,7 +5,11 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <condition_variable>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -154,6 +158,7 @@ TelemetryDb::TelemetryDb(const std::filesystem::path& file, Mode mode) : file_(f
     }
     exec("PRAGMA synchronous=NORMAL");
     if (synchronous() != 1) fail("PRAGMA synchronous=NORMAL did not take");
+    exec("PRAGMA cache_size=-65536");  // 64 MiB: the indexes' hot pages stay in memory
     if (version < kSchemaVersion) {
       exec("BEGIN IMMEDIATE");
       try {
@@ -217,7 +222,72 @@ std::string TelemetryDb::journal_mode() const {
 int TelemetryDb::synchronous() const { return pragma_int(*this, "PRAGMA synchronous"); }
 int TelemetryDb::user_version() const { return pragma_int(*this, "PRAGMA user_version"); }
 
-// --- Recorder ----------------------------------------------------------------------------------
+// --- Recorder ---
+
+// Runs WAL checkpoints on a thread of its own with a second connection, when the writer's WAL
+// hook says the log has grown past the threshold (it waits on a condition variable, never on a
+// clock). PASSIVE checkpoints never block the writer.
+class Recorder::Checkpointer {
+ public:
+  Checkpointer(const std::filesystem::path& file, int pages) : pages_(pages) {
+    if (sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX, nullptr) !=
+        SQLITE_OK) {
+      const std::string why = sqlite3_errmsg(db_);
+      sqlite3_close(db_);
+      throw std::runtime_error("telemetry database '" + file.string() +
+                               "': cannot open the checkpoint connection: " + why);
+    }
+    sqlite3_exec(db_, "PRAGMA wal_autocheckpoint=0", nullptr, nullptr, nullptr);
+    thread_ = std::thread([this] { run(); });
+  }
+  ~Checkpointer() {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_one();
+    thread_.join();
+    sqlite3_close(db_);
+  }
+  // From the writer's WAL hook, after each commit.
+  void wal_grew(int frames) {
+    if (frames < pages_) return;
+    {
+      std::lock_guard lock(mutex_);
+      wanted_ = true;
+    }
+    cv_.notify_one();
+  }
+  std::uint64_t done() const { return done_.load(); }
+
+ private:
+  void run() {
+    std::unique_lock lock(mutex_);
+    while (true) {
+      cv_.wait(lock, [this] { return stop_ || wanted_; });
+      if (stop_) return;
+      wanted_ = false;
+      lock.unlock();
+      int log = 0, ckpt = 0;
+      const int rc =
+          sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_PASSIVE, &log, &ckpt);
+      if (rc != SQLITE_OK && rc != SQLITE_BUSY) {
+        spdlog::warn("telemetry checkpoint failed: {}", sqlite3_errmsg(db_));
+      }
+      ++done_;
+      lock.lock();
+    }
+  }
+
+  sqlite3* db_ = nullptr;
+  int pages_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool stop_ = false;
+  bool wanted_ = false;
+  std::atomic<std::uint64_t> done_{0};
+  std::thread thread_;
+};
 
 Recorder::Recorder(Bus& bus, Executor& executor, RecorderOptions options)
     : executor_(executor),
@@ -244,6 +314,17 @@ Recorder::Recorder(Bus& bus, Executor& executor, RecorderOptions options)
         "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
     insert_event_ = db_.prepare(
         "INSERT INTO events(flight, utime, agent, kind, text) VALUES (?1, ?2, ?3, ?4, ?5)");
+    if (options_.checkpoint_pages > 0) {
+      db_.exec("PRAGMA wal_autocheckpoint=0");
+      checkpointer_ = std::make_unique<Checkpointer>(db_.file(), options_.checkpoint_pages);
+      sqlite3_wal_hook(
+          db_.handle(),
+          [](void* self, sqlite3*, const char*, int frames) {
+            static_cast<Checkpointer*>(self)->wal_grew(frames);
+            return SQLITE_OK;
+          },
+          checkpointer_.get());
+    }
     sqlite3_bind_int64(insert_message_, 1, flight_id_);
     sqlite3_bind_int64(insert_event_, 1, flight_id_);
     sub_ = bus.subscribe(options_.pattern, [this](const BusMessage& m) {
@@ -272,6 +353,8 @@ Recorder::~Recorder() {
   } catch (const std::exception& e) {
     spdlog::error("recorder: {}", e.what());
   }
+  sqlite3_wal_hook(db_.handle(), nullptr, nullptr);
+  checkpointer_.reset();
   sqlite3_finalize(insert_message_);
   sqlite3_finalize(insert_event_);
 }
@@ -345,6 +428,7 @@ void Recorder::commit() {
   open_messages_ = 0;
   open_events_ = 0;
   ++stats_.commits;
+  if (checkpointer_) stats_.checkpoints = checkpointer_->done();
   if (on_commit) on_commit(stats_);
 }
 

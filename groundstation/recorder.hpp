@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -91,6 +92,10 @@ struct RecorderOptions {
   // The flights row of this session.
   std::string flight_name = "flight";
   std::string notes;
+  // WAL checkpoints (copying committed pages into the main file, with its fsync) run on a
+  // background thread with its own connection once the WAL holds this many pages, so the
+  // executor never waits for the disk. 0: SQLite's default automatic checkpoints, inline.
+  int checkpoint_pages = 4096;
 };
 
 struct RecorderStats {
@@ -99,6 +104,7 @@ struct RecorderStats {
   std::uint64_t committed_messages = 0;  // durable (in a committed transaction)
   std::uint64_t committed_events = 0;
   std::uint64_t commits = 0;
+  std::uint64_t checkpoints = 0;  // background checkpoints run
 };
 
 // Records bus messages and ground-station events into a TelemetryDb, on an executor.
@@ -149,6 +155,8 @@ class Recorder {
   std::uint64_t open_messages_ = 0;
   std::uint64_t open_events_ = 0;
   RecorderStats stats_;
+  class Checkpointer;
+  std::unique_ptr<Checkpointer> checkpointer_;
   Subscription sub_;
   TimerHandle timer_;
 };
