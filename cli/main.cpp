@@ -2,9 +2,12 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <boost/asio/signal_set.hpp>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <ctime>
 #include <exception>
 #include <filesystem>
 #include <optional>
@@ -14,6 +17,9 @@
 #include "coverage/plan_io.hpp"
 #include "coverage/planner.hpp"
 #include "coverage/polygon.hpp"
+#include "groundstation/flight_log.hpp"
+#include "protocol/lcm_bus.hpp"
+#include "protocol/realtime_executor.hpp"
 #include "protocol/signing.hpp"
 
 namespace {
@@ -105,6 +111,87 @@ int plan(const PlanOptions& o) {
   return problems.empty() ? 0 : 1;
 }
 
+// --- aerie log: the telemetry recorder's database ----------------------------------------------
+
+struct LogOptions {
+  std::filesystem::path db;
+  std::optional<std::int64_t> flight;
+  std::filesystem::path out;
+  std::string bus = aerie::LcmBus::kDefaultUrl;
+  double speed = 1.0;
+};
+
+std::string utc(std::int64_t utime) {
+  const std::time_t t = static_cast<std::time_t>(utime / 1'000'000);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  return fmt::format("{:04}-{:02}-{:02} {:02}:{:02}:{:02}.{:03}", tm.tm_year + 1900, tm.tm_mon + 1,
+                     tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, (utime / 1000) % 1000);
+}
+
+int log_list(const LogOptions& o) {
+  const aerie::TelemetryDb db = aerie::open_log(o.db);
+  fmt::print("{:>4}  {:<16}  {:<23}  {:>10}  {:>10}  {:>6}  {}\n", "id", "name", "start (UTC)",
+             "duration s", "messages", "events", "notes");
+  for (const aerie::FlightInfo& f : aerie::list_flights(db)) {
+    fmt::print("{:>4}  {:<16}  {:<23}  {:>10.1f}{} {:>10}  {:>6}  {}\n", f.id, f.name,
+               utc(f.start_utime), static_cast<double>(f.last_utime - f.start_utime) * 1e-6,
+               f.end_utime ? " " : "*", f.messages, f.events, f.notes);
+  }
+  fmt::print("(* the recorder did not stop cleanly: duration up to the last row)\n");
+  return 0;
+}
+
+int log_summary(const LogOptions& o) {
+  const aerie::TelemetryDb db = aerie::open_log(o.db);
+  const aerie::FlightSummary s = aerie::summarize(db, o.flight);
+  fmt::print("{} {}: {} messages", o.db.string(),
+             o.flight ? fmt::format("flight {}", *o.flight)
+                      : fmt::format("all {} flights", s.flights.size()),
+             s.messages);
+  if (s.messages > 0) {
+    fmt::print(", {} .. {} UTC ({:.3f} s)", utc(s.first_utime), utc(s.last_utime),
+               static_cast<double>(s.last_utime - s.first_utime) * 1e-6);
+  }
+  fmt::print("\n");
+  const auto table = [](const char* what, const std::vector<aerie::ChannelCount>& rows) {
+    fmt::print("  {:<24}  {:>10}  {:>12}  {:>10}  {:>10}\n", what, "messages", "bytes", "rate Hz",
+               "span s");
+    for (const auto& c : rows) {
+      fmt::print("  {:<24}  {:>10}  {:>12}  {:>10.2f}  {:>10.3f}\n", c.name, c.messages, c.bytes,
+                 c.rate_hz(), static_cast<double>(c.last_utime - c.first_utime) * 1e-6);
+    }
+  };
+  table("channel", s.channels);
+  table("sender", s.senders);
+  fmt::print("  {} events\n", s.events.size());
+  for (const auto& e : s.events) {
+    fmt::print("  {}  agent {:<4}  {:<16}  {}\n", utc(e.utime), e.agent, e.kind, e.text);
+  }
+  return 0;
+}
+
+int log_export(const LogOptions& o) {
+  const aerie::TelemetryDb db = aerie::open_log(o.db);
+  const std::uint64_t n = aerie::export_lcm_log(db, *o.flight, o.out);
+  fmt::print("wrote {} messages of flight {} to {}\n", n, *o.flight, o.out.string());
+  return 0;
+}
+
+int log_replay(const LogOptions& o) {
+  const aerie::TelemetryDb db = aerie::open_log(o.db);
+  aerie::RealtimeExecutor ex;
+  aerie::LcmBus bus(o.bus);
+  bus.attach(ex);
+  aerie::LogReplayer replay(db, bus, ex, {*o.flight, o.speed}, [&] { ex.stop(); });
+  boost::asio::signal_set signals(ex.io_context(), SIGINT, SIGTERM);
+  signals.async_wait([&](const boost::system::error_code&, int) { ex.stop(); });
+  ex.run();
+  fmt::print("replayed {} messages of flight {} on {}{}\n", replay.published(), *o.flight, o.bus,
+             replay.done() ? "" : " (interrupted)");
+  return replay.refused() == 0 ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -149,6 +236,28 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--out,-o", po.out,
                        "directory for plan.json, plan.geojson, plan.svg, *.plan");
 
+  LogOptions lo;
+  auto* log_cmd = app.add_subcommand("log", "inspect, export and replay a telemetry database");
+  log_cmd->require_subcommand(1);
+  auto* log_list_cmd = log_cmd->add_subcommand("list", "the flights: start, duration, counts");
+  log_list_cmd->add_option("DB", lo.db, "telemetry database (aerie-gs --record)")->required();
+  auto* log_summary_cmd =
+      log_cmd->add_subcommand("summary", "messages per channel and sender, rates, events");
+  log_summary_cmd->add_option("DB", lo.db, "telemetry database")->required();
+  log_summary_cmd->add_option("--flight", lo.flight, "only this flight (default: all)");
+  auto* log_export_cmd = log_cmd->add_subcommand("export", "write a flight as an LCM log file");
+  log_export_cmd->add_option("DB", lo.db, "telemetry database")->required();
+  log_export_cmd->add_option("--flight", lo.flight, "flight id")->required();
+  log_export_cmd->add_option("OUT", lo.out, "LCM log file to write (.lcmlog)")->required();
+  auto* log_replay_cmd =
+      log_cmd->add_subcommand("replay", "publish a flight on a bus with its original timing");
+  log_replay_cmd->add_option("DB", lo.db, "telemetry database")->required();
+  log_replay_cmd->add_option("--flight", lo.flight, "flight id")->required();
+  log_replay_cmd->add_option("--bus", lo.bus, "LCM URL to publish on")->capture_default_str();
+  log_replay_cmd->add_option("--speed", lo.speed, "time scale: 2 plays twice as fast")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -168,6 +277,17 @@ int main(int argc, char** argv) {
         return 2;
       } catch (const aerie::coverage::PlanError& e) {
         fmt::print(stderr, "aerie plan: {}\n", e.what());
+        return 2;
+      }
+    }
+    if (log_cmd->parsed()) {
+      try {
+        if (log_list_cmd->parsed()) return log_list(lo);
+        if (log_summary_cmd->parsed()) return log_summary(lo);
+        if (log_export_cmd->parsed()) return log_export(lo);
+        if (log_replay_cmd->parsed()) return log_replay(lo);
+      } catch (const std::exception& e) {
+        fmt::print(stderr, "aerie log: {}\n", e.what());
         return 2;
       }
     }

@@ -9,6 +9,7 @@
 
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/heartbeat_t.hpp"
+#include "groundstation/recorder.hpp"
 #include "groundstation/rtcm_relay.hpp"
 #include "protocol/heartbeat.hpp"
 #include "protocol/node_process.hpp"
@@ -27,6 +28,7 @@ struct GroundStation {
   std::optional<aerie::Verifier> verifier;
   std::optional<aerie::LeaseServer> semaphore;
   std::unique_ptr<aerie::RtcmRelay> rtcm;
+  std::unique_ptr<aerie::Recorder> recorder;
 };
 
 }  // namespace
@@ -65,11 +67,21 @@ int main(int argc, char** argv) {
   app.add_flag("--rtcm-no-udp", no_udp, "send RTCM on LCM only");
   app.add_option("--rtcm-stall", stall_s, "reconnect a source silent for this long [s]")
       ->capture_default_str();
+  aerie::RecorderOptions record;
+  app.add_option("--record", record.database,
+                 "record every AERIE_* message and ground-station event into this SQLite file "
+                 "(see aerie log)");
   CLI11_PARSE(app, argc, argv);
   semaphore.lease = aerie::from_seconds(lease_s);
 
   return aerie::run_node_process(options, [&](aerie::Bus& bus, aerie::RealtimeExecutor& ex) {
     auto gs = std::make_shared<GroundStation>(bus, ex);
+    if (!record.database.empty()) {
+      record.flight_name = "aerie-gs";
+      gs->recorder = std::make_unique<aerie::Recorder>(bus, ex, record);
+      gs->recorder->record_event(ex.now(), aerie_msgs::header_t::GROUND_STATION, "gs_started",
+                                 "aerie-gs started on " + options.bus_url);
+    }
     if (!semaphore.database.empty()) {
       if (key_file.empty()) throw std::runtime_error("--semaphore-db needs --keys");
       std::vector<aerie::SigningKey> keys = aerie::load_keys(key_file);

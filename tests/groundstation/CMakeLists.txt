@@ -33,3 +33,9 @@ target_compile_definitions(recorder_udpm_test PRIVATE
   AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" LCM_LOGPLAYER="${LCM_LOGPLAYER}")
 add_dependencies(recorder_udpm_test aerie)
 gtest_discover_tests(recorder_udpm_test DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)
+
+# aerie-gs --record and the `aerie log` subcommands on a real file; bad input refused.
+add_test(NAME recorder.log_cli
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/log_cli.sh $<TARGET_FILE:aerie> $<TARGET_FILE:aerie-gs>
+          ${CMAKE_CURRENT_BINARY_DIR}/log_cli_scratch)
+set_tests_properties(recorder.log_cli PROPERTIES PASS_REGULAR_EXPRESSION "PASS" TIMEOUT 60)
