@@ -14,3 +14,15 @@ add_executable(semaphore_bench semaphore_bench.cpp)
 target_link_libraries(semaphore_bench PRIVATE aerie_semaphore_server benchmark::benchmark
                       aerie_warnings)
 target_include_directories(semaphore_bench PRIVATE ${PROJECT_SOURCE_DIR})
+
+# Telemetry recorder: insert rate from an in-process feed, and end to end on LCM udpm against the
+# stock lcm-logger (see the file's header).
+find_package(SQLite3 REQUIRED)
+add_executable(recorder_bench recorder_bench.cpp ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp)
+target_link_libraries(recorder_bench PRIVATE aerie_groundstation SQLite::SQLite3
+                      benchmark::benchmark aerie_warnings)
+target_include_directories(recorder_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(recorder_bench PRIVATE
+  AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" AERIE_BENCH_DIR="${CMAKE_BINARY_DIR}"
+  LCM_LOGGER="${LCM_LOGGER}")
+add_dependencies(recorder_bench aerie-gs)
