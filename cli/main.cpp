@@ -133,12 +133,14 @@ int log_list(const LogOptions& o) {
   const aerie::TelemetryDb db = aerie::open_log(o.db);
   fmt::print("{:>4}  {:<16}  {:<23}  {:>10}  {:>10}  {:>6}  {}\n", "id", "name", "start (UTC)",
              "duration s", "messages", "events", "notes");
+  bool unclean = false;
   for (const aerie::FlightInfo& f : aerie::list_flights(db)) {
+    unclean |= !f.end_utime;
     fmt::print("{:>4}  {:<16}  {:<23}  {:>10.1f}{} {:>10}  {:>6}  {}\n", f.id, f.name,
                utc(f.start_utime), static_cast<double>(f.last_utime - f.start_utime) * 1e-6,
                f.end_utime ? " " : "*", f.messages, f.events, f.notes);
   }
-  fmt::print("(* the recorder did not stop cleanly: duration up to the last row)\n");
+  if (unclean) fmt::print("(* the recorder did not stop cleanly: duration up to the last row)\n");
   return 0;
 }
 

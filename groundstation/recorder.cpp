@@ -129,6 +129,12 @@ TelemetryDb::TelemetryDb(const std::filesystem::path& file, Mode mode) : file_(f
     sqlite3_extended_result_codes(db_, 1);
     sqlite3_busy_timeout(db_, 2000);
     // Reading first: a file that is not a database fails here, before anything is written.
+    if (sqlite3_exec(db_, "SELECT 1 FROM sqlite_master LIMIT 1", nullptr, nullptr, nullptr) !=
+        SQLITE_OK) {
+      throw std::runtime_error(
+          "telemetry database '" + file.string() +
+          "': not a database (corrupt, or not a SQLite file): " + sqlite3_errmsg(db_));
+    }
     const int version = pragma_int(*this, "PRAGMA user_version");
     const int app = pragma_int(*this, "PRAGMA application_id");
     const int tables = pragma_int(*this, "SELECT count(*) FROM sqlite_master");
