@@ -7,7 +7,7 @@
 // multicast route on lo, as the udpm tests): a publisher sends N messages on real LCM udpm at a
 // fixed rate while `aerie-gs --record DB` and the stock `lcm-logger` record the same traffic;
 // prints messages received / lost by each and the CPU each used (getrusage of the child).
-//   --e2e-rates=20000,50000,100000  --e2e-seconds=2  --no-e2e
+//   --e2e-rates=20000,50000,100000  --e2e-seconds=2  --e2e-no-logger (aerie-gs alone)  --no-e2e
 #include <benchmark/benchmark.h>
 #include <lcm/eventlog.h>
 #include <signal.h>
@@ -158,6 +158,7 @@ Proc spawn(const std::vector<std::string>& argv) {
 }
 
 void stop(Proc& p) {
+  if (p.pid < 0) return;
   kill(p.pid, SIGINT);
   wait4(p.pid, &p.status, 0, &p.ru);
 }
@@ -193,7 +194,7 @@ std::int64_t log_count(const fs::path& log, const char* channel) {
   return n;
 }
 
-void end_to_end(int rate, double seconds) {
+void end_to_end(int rate, double seconds, bool with_logger) {
   const std::string url = aerie::test::udpm_url(7700);
   const fs::path dir = scratch();
   const fs::path db = dir / ("e2e_" + std::to_string(rate) + ".db");
@@ -202,8 +203,11 @@ void end_to_end(int rate, double seconds) {
   fs::remove(log);
   Proc gs =
       spawn({std::string(AERIE_BIN_DIR) + "/aerie-gs", "--bus", url, "--record", db.string()});
-  Proc logger = spawn({LCM_LOGGER, "--lcm-url=" + url, "-c", "AERIE_.*", "-f", "-q",
-                       "--flush-interval=100", log.string()});
+  Proc logger;
+  if (with_logger) {
+    logger = spawn({LCM_LOGGER, "--lcm-url=" + url, "-c", "AERIE_.*", "-f", "-q",
+                    "--flush-interval=100", log.string()});
+  }
   aerie::LcmBus tx(url);
   // Warm up until both recorders have something of ours.
   const Bytes warm{0};
@@ -211,7 +215,8 @@ void end_to_end(int rate, double seconds) {
   for (int i = 0; i < 500 && !ready; ++i) {
     tx.publish("AERIE_WARMUP", warm);
     std::this_thread::sleep_for(20ms);
-    ready = db_count(db, "AERIE_WARMUP") > 0 && log_count(log, "AERIE_WARMUP") > 0;
+    ready =
+        db_count(db, "AERIE_WARMUP") > 0 && (!with_logger || log_count(log, "AERIE_WARMUP") > 0);
   }
   if (!ready) {
     std::printf("  %7d msg/s: recorders did not start\n", rate);
@@ -244,12 +249,14 @@ void end_to_end(int rate, double seconds) {
       static_cast<long long>(got_gs), static_cast<long long>(n - got_gs),
       100.0 * static_cast<double>(n - got_gs) / static_cast<double>(n), gs.cpu_s(),
       100.0 * gs.cpu_s() / took, took);
-  std::printf(
-      "      lcm-logger         received %8lld  lost %8lld (%5.2f %%)  CPU %.2f s (%.0f %% of %.2f "
-      "s)\n",
-      static_cast<long long>(got_logger), static_cast<long long>(n - got_logger),
-      100.0 * static_cast<double>(n - got_logger) / static_cast<double>(n), logger.cpu_s(),
-      100.0 * logger.cpu_s() / took, took);
+  if (with_logger)
+    std::printf(
+        "      lcm-logger         received %8lld  lost %8lld (%5.2f %%)  CPU %.2f s (%.0f %% of "
+        "%.2f "
+        "s)\n",
+        static_cast<long long>(got_logger), static_cast<long long>(n - got_logger),
+        100.0 * static_cast<double>(n - got_logger) / static_cast<double>(n), logger.cpu_s(),
+        100.0 * logger.cpu_s() / took, took);
   std::fflush(stdout);
 }
 
@@ -259,6 +266,7 @@ int main(int argc, char** argv) {
   std::vector<int> rates{20000, 50000, 100000};
   double seconds = 2.0;
   bool e2e = true;
+  bool with_logger = true;
   std::vector<char*> rest;
   for (int i = 0; i < argc; ++i) {
     if (std::strncmp(argv[i], "--e2e-rates=", 12) == 0) {
@@ -267,6 +275,8 @@ int main(int argc, char** argv) {
       for (std::string r; std::getline(ss, r, ',');) rates.push_back(std::stoi(r));
     } else if (std::strncmp(argv[i], "--e2e-seconds=", 14) == 0) {
       seconds = std::stod(argv[i] + 14);
+    } else if (std::strcmp(argv[i], "--e2e-no-logger") == 0) {
+      with_logger = false;
     } else if (std::strcmp(argv[i], "--no-e2e") == 0) {
       e2e = false;
     } else {
@@ -287,7 +297,7 @@ int main(int argc, char** argv) {
       "\nend to end on LCM udpm (private network namespace, lo), 200-byte messages, %.1f s "
       "per rate; the same traffic recorded by aerie-gs --record and lcm-logger\n",
       seconds);
-  for (int r : rates) end_to_end(r, seconds);
+  for (int r : rates) end_to_end(r, seconds, with_logger);
   fs::remove_all(scratch());
   return 0;
 }
