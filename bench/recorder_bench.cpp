@@ -16,6 +16,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -260,6 +261,44 @@ void end_to_end(int rate, double seconds, bool with_logger) {
   std::fflush(stdout);
 }
 
+// LCM udpm alone: a plain LcmBus subscriber (no SQLite) on a thread of this process counts what
+// arrives while the main thread publishes at `rate`: the ceiling any LCM recorder has here.
+void lcm_only(int rate, double seconds) {
+  const std::string url = aerie::test::udpm_url(7701);
+  std::atomic<std::int64_t> got{0};
+  std::atomic<bool> stop_rx{false};
+  std::atomic<bool> rx_ready{false};
+  std::thread rx([&] {
+    aerie::LcmBus bus(url);
+    auto sub = bus.subscribe("AERIE_BENCH", [&](const aerie::BusMessage&) { ++got; });
+    rx_ready = true;
+    while (!stop_rx) bus.handle(50ms);
+  });
+  while (!rx_ready) std::this_thread::sleep_for(1ms);
+  std::this_thread::sleep_for(100ms);
+  aerie::LcmBus tx(url);
+  const auto n = static_cast<std::int64_t>(rate * seconds);
+  const Bytes m = message(1);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::int64_t sent = 0;
+  for (std::int64_t tick = 1; sent < n; ++tick) {
+    const std::int64_t due = std::min<std::int64_t>(n, rate * tick / 1000);
+    for (; sent < due; ++sent) tx.publish("AERIE_BENCH", m);
+    std::this_thread::sleep_until(t0 + std::chrono::milliseconds(tick));
+  }
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::this_thread::sleep_for(1s);
+  stop_rx = true;
+  rx.join();
+  std::printf(
+      "  %7d msg/s  sent %8lld in %.2f s (%.0f msg/s)  plain LcmBus subscriber received "
+      "%8lld  lost %8lld (%5.2f %%)\n",
+      rate, static_cast<long long>(n), took, static_cast<double>(n) / took,
+      static_cast<long long>(got.load()), static_cast<long long>(n - got.load()),
+      100.0 * static_cast<double>(n - got.load()) / static_cast<double>(n));
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -298,6 +337,8 @@ int main(int argc, char** argv) {
       "per rate; the same traffic recorded by aerie-gs --record and lcm-logger\n",
       seconds);
   for (int r : rates) end_to_end(r, seconds, with_logger);
+  std::printf("\nLCM udpm alone (no recorder), same publisher\n");
+  for (int r : rates) lcm_only(r, seconds);
   fs::remove_all(scratch());
   return 0;
 }
