@@ -333,10 +333,12 @@ Recorder::Recorder(Bus& bus, Executor& executor, RecorderOptions options)
     }
     sqlite3_bind_int64(insert_message_, 1, flight_id_);
     sqlite3_bind_int64(insert_event_, 1, flight_id_);
+    // A database error (disk full, I/O error) must not stop the ground station: the handlers
+    // count it, log it (the first and every 1000th), drop the open batch and carry on.
     sub_ = bus.subscribe(options_.pattern, [this](const BusMessage& m) {
-      record_message(m.channel, m.data, executor_.now());
+      guarded([&] { record_message(m.channel, m.data, executor_.now()); });
     });
-    timer_ = executor_.every(options_.batch_period, [this] { flush(); });
+    timer_ = executor_.every(options_.batch_period, [this] { guarded([this] { flush(); }); });
   } catch (...) {
     sqlite3_finalize(insert_message_);
     sqlite3_finalize(insert_event_);
@@ -363,6 +365,26 @@ Recorder::~Recorder() {
   checkpointer_.reset();
   sqlite3_finalize(insert_message_);
   sqlite3_finalize(insert_event_);
+}
+
+void Recorder::guarded(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    if (stats_.write_errors++ % 1000 == 0) {
+      spdlog::error("recorder: {} ({} errors so far)", e.what(), stats_.write_errors);
+    }
+    if (in_transaction_) {
+      sqlite3_exec(db_.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
+      in_transaction_ = false;
+      stats_.lost_messages += open_messages_;
+      stats_.messages -= open_messages_;
+      stats_.events -= open_events_;
+      open_rows_ = 0;
+      open_messages_ = 0;
+      open_events_ = 0;
+    }
+  }
 }
 
 void Recorder::begin_if_needed() {

@@ -104,7 +104,9 @@ struct RecorderStats {
   std::uint64_t committed_messages = 0;  // durable (in a committed transaction)
   std::uint64_t committed_events = 0;
   std::uint64_t commits = 0;
-  std::uint64_t checkpoints = 0;  // background checkpoints run
+  std::uint64_t checkpoints = 0;    // background checkpoints run
+  std::uint64_t write_errors = 0;   // database errors met by the subscription or the timer
+  std::uint64_t lost_messages = 0;  // in batches rolled back after such an error
 };
 
 // Records bus messages and ground-station events into a TelemetryDb, on an executor.
@@ -140,6 +142,7 @@ class Recorder {
   std::function<void(const RecorderStats&)> on_commit;
 
  private:
+  void guarded(const std::function<void()>& f);
   void begin_if_needed();
   void row_added();
   void commit();

@@ -303,6 +303,25 @@ TEST_F(RecorderTest, BadFilesAreRefusedWithOneClearErrorAndLeftAlone) {
   EXPECT_FALSE(fs::exists(dir / "missing.db"));
 }
 
+TEST_F(RecorderTest, AFullDiskIsCountedNotFatalAndCommittedRowsStay) {
+  Recorder rec(bus, ex, options());  // 100 rows or 50 ms
+  const Bytes b(200, 1);
+  for (int i = 0; i < 300; ++i) bus.publish("AERIE_X", b);
+  ex.run_for(60ms);
+  ASSERT_EQ(rec.stats().committed_messages, 300u);
+  // Cap the file at its current size: the next pages cannot be written (SQLITE_FULL).
+  sqlite3_exec(rec.db().handle(), "PRAGMA max_page_count = 1", nullptr, nullptr, nullptr);
+  for (int i = 0; i < 3000; ++i) bus.publish("AERIE_X", b);
+  ex.run_for(200ms);  // no exception escapes the handlers or the timer
+  EXPECT_GT(rec.stats().write_errors, 0u);
+  EXPECT_GT(rec.stats().lost_messages, 0u);
+  EXPECT_EQ(rec.stats().messages, rec.stats().committed_messages);
+  EXPECT_EQ(count(db_path, "SELECT count(*) FROM messages"),
+            static_cast<std::int64_t>(rec.stats().committed_messages));
+  EXPECT_EQ(rows(db_path, "PRAGMA integrity_check"),
+            (std::vector<std::vector<std::string>>{{"ok"}}));
+}
+
 TEST_F(RecorderTest, UnknownFlightIsRefusedAndNothingIsWritten) {
   { Recorder r(bus, ex, options()); }
   const TelemetryDb db = open_log(db_path);
