@@ -15,6 +15,7 @@
 #include "groundstation/fleet_config.hpp"
 #include "groundstation/fleet_view.hpp"
 #include "groundstation/mission_manager.hpp"
+#include "groundstation/recorder.hpp"
 #include "groundstation/rtcm_relay.hpp"
 #include "protocol/heartbeat.hpp"
 #include "protocol/node_process.hpp"
@@ -37,6 +38,7 @@ struct GroundStation {
   std::unique_ptr<aerie::MissionManager> missions;
   std::unique_ptr<aerie::FleetView> view;
   aerie::TimerHandle status_log;
+  std::unique_ptr<aerie::Recorder> recorder;
 };
 
 }  // namespace
@@ -78,17 +80,27 @@ int main(int argc, char** argv) {
   std::filesystem::path arena_file, fleet_file;
   bool no_replan = false;
   double status_period_s = 5;
-  app.add_option("--arena", arena_file, "arena GeoJSON to plan and distribute (needs --fleet)");
+  app.add_option("--arena", arena_file, "arena (GeoJSON or YAML) to plan and distribute (needs --fleet)");
   app.add_option("--fleet", fleet_file, "fleet YAML: MAV ids, launch points, altitudes, camera");
   app.add_flag("--no-replan", no_replan, "do not re-plan the remainder of a lost MAV");
   app.add_option("--status-period", status_period_s, "period of the one-line fleet status log [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  aerie::RecorderOptions record;
+  app.add_option("--record", record.database,
+                 "record every AERIE_* message and ground-station event into this SQLite file "
+                 "(see aerie log)");
   CLI11_PARSE(app, argc, argv);
   semaphore.lease = aerie::from_seconds(lease_s);
 
   return aerie::run_node_process(options, [&](aerie::Bus& bus, aerie::RealtimeExecutor& ex) {
     auto gs = std::make_shared<GroundStation>(bus, ex);
+    if (!record.database.empty()) {
+      record.flight_name = "aerie-gs";
+      gs->recorder = std::make_unique<aerie::Recorder>(bus, ex, record);
+      gs->recorder->record_event(ex.now(), aerie_msgs::header_t::GROUND_STATION, "gs_started",
+                                 "aerie-gs started on " + options.bus_url);
+    }
     if (arena_file.empty() != fleet_file.empty())
       throw std::runtime_error("--arena and --fleet go together");
     if (!key_file.empty()) {
@@ -114,7 +126,7 @@ int main(int argc, char** argv) {
       aerie::MissionManagerOptions mo;
       mo.replan = !no_replan;
       gs->missions = std::make_unique<aerie::MissionManager>(
-          bus, ex, *gs->signer, *gs->verifier, aerie::coverage::load_arena_geojson(arena_file),
+          bus, ex, *gs->signer, *gs->verifier, aerie::coverage::load_arena(arena_file),
           aerie::load_fleet(fleet_file), gs->events, mo);
       gs->missions->start();
     }

@@ -14,3 +14,32 @@ target_compile_definitions(groundstation_test PRIVATE STR2STR="${STR2STR}")
 aerie_test(mission_manager_test
   SOURCES mission_manager_test.cpp
   LIBS aerie_groundstation)
+# The telemetry recorder: real SQLite files in a temp dir, the in-process bus on the lockstep
+# executor, and a writer process killed with SIGKILL mid-write (aerie-test-recorder-writer).
+find_package(SQLite3 REQUIRED)
+add_executable(aerie-test-recorder-writer recorder_writer.cpp)
+target_link_libraries(aerie-test-recorder-writer PRIVATE aerie_groundstation aerie_warnings)
+aerie_test(recorder_test
+  SOURCES
+    recorder_test.cpp
+    ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp
+  LIBS aerie_groundstation SQLite::SQLite3)
+add_dependencies(recorder_test aerie-test-recorder-writer)
+
+# The recorder on real LCM udpm (a private network namespace, as the protocol udpm tests):
+# record, export for the stock lcm-logplayer, and `aerie log replay`.
+add_executable(recorder_udpm_test recorder_udpm_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_main.cpp
+  ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp)
+target_link_libraries(recorder_udpm_test PRIVATE aerie_groundstation GTest::gtest aerie_warnings)
+target_include_directories(recorder_udpm_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(recorder_udpm_test PRIVATE
+  AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" LCM_LOGPLAYER="${LCM_LOGPLAYER}")
+add_dependencies(recorder_udpm_test aerie)
+gtest_discover_tests(recorder_udpm_test DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)
+
+# aerie-gs --record and the `aerie log` subcommands on a real file; bad input refused.
+add_test(NAME recorder.log_cli
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/log_cli.sh $<TARGET_FILE:aerie> $<TARGET_FILE:aerie-gs>
+          ${CMAKE_CURRENT_BINARY_DIR}/log_cli_scratch)
+set_tests_properties(recorder.log_cli PROPERTIES PASS_REGULAR_EXPRESSION "PASS" TIMEOUT 60)
