@@ -532,6 +532,7 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
     for (double& f : fractions) f /= rate_sum;
     // Stops when balanced, or when five rounds in a row found nothing better.
     double strategy_best = std::numeric_limits<double>::infinity();
+    std::vector<double> best_fractions = fractions;
     int stale = 0;
     for (int iter = 0; iter < (n == 1 ? 1 : 30) && stale < 5; ++iter) {
       const auto groups = split(fractions, starts);
@@ -545,6 +546,7 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
       if (trial.makespan_s < best.makespan_s - 1e-9) {
         best = trial;
         best.strategy = name;
+        best_fractions = fractions;
       }
       if (trial.imbalance < 1.002) break;
       double mean = 0;
@@ -558,6 +560,40 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
         sum += next[g];
       }
       for (std::size_t g = 0; g < n; ++g) fractions[g] = next[g] / sum;
+    }
+    // Sweep counts are whole numbers, so the correction above can stall between two of them:
+    // then move share from the slowest agent to the fastest in shrinking steps while it helps.
+    if (n > 1 && best.strategy == name && best.imbalance > 1.01) {
+      std::vector<double> f = best_fractions;
+      double step = 0.1;
+      Plan current = best;
+      for (int tries = 0; tries < 24 && step > 0.004; ++tries) {
+        std::size_t slow = 0, fast = 0;
+        for (std::size_t g = 0; g < n; ++g) {
+          if (current.agents[g].time_s > current.agents[slow].time_s) slow = g;
+          if (current.agents[g].time_s < current.agents[fast].time_s) fast = g;
+        }
+        std::vector<double> trial_f = f;
+        const double moved = step * trial_f[slow];
+        trial_f[slow] -= moved;
+        trial_f[fast] += moved;
+        const auto groups = split(trial_f, starts);
+        Plan trial;
+        for (std::size_t g = 0; g < n; ++g) {
+          trial.agents.push_back(route(agents[who[g]], groups[g], ctx));
+        }
+        summarize(trial);
+        if (trial.makespan_s < current.makespan_s - 1e-6) {
+          f = trial_f;
+          current = trial;
+          if (trial.makespan_s < best.makespan_s - 1e-9) {
+            best = trial;
+            best.strategy = name;
+          }
+        } else {
+          step /= 2;
+        }
+      }
     }
   }
   plan.strategy = best.strategy;
