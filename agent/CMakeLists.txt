@@ -1,6 +1,10 @@
 # On-board autonomy stack. The agent never links ground-station libraries.
-add_library(aerie_agent INTERFACE)
-target_link_libraries(aerie_agent INTERFACE aerie_protocol aerie_semaphore)
+add_library(aerie_agent
+  estimation/eskf.cpp
+  estimation/estimator_node.cpp)
+target_include_directories(aerie_agent PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(aerie_agent PUBLIC aerie_protocol aerie_semaphore Eigen3::Eigen
+                      PRIVATE aerie_warnings)
 
 add_executable(aerie-agent main.cpp)
 target_link_libraries(aerie-agent PRIVATE aerie_agent CLI11::CLI11 aerie_warnings)

@@ -1,0 +1,5 @@
+aerie_test(agent_test
+  SOURCES
+    eskf_test.cpp
+  LIBS aerie_agent aerie_sim
+  PROPERTIES TIMEOUT 300)
