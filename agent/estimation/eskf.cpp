@@ -188,7 +188,6 @@ bool Eskf::update(std::size_t i, const Eigen::Matrix<double, M, 1>& r,
   e.x.bg += dx.template segment<3>(BG);
   e.x.t += dx.template segment<3>(T_);
   e.x.psi += dx(PSI);
-  repropagate(i + 1);
   return true;
 }
 
@@ -198,6 +197,12 @@ void Eskf::repropagate(std::size_t from) {
     Entry& e = buffer_[k];
     const double dt = std::min(to_seconds(e.stamp - prev.stamp), 0.05);
     propagate(prev.x, prev.P, e.imu, dt, e.x, e.P);
+    // Accepted once, so re-applied (onto the gate if need be), never dropped.
+    for (const hal::VioOdometry& o : e.vio) apply_vio(k, o, true);
+    for (RtkMeasurement m : e.rtk) {
+      m.force = true;
+      apply_rtk(k, m);
+    }
   }
 }
 
@@ -208,7 +213,20 @@ void Eskf::add_vio(const hal::VioOdometry& o) {
   }
   const auto i = slot(o.stamp);
   if (!i) return;
-  const Entry& e = buffer_[*i];
+  const bool force = vio_rejections_in_a_row_ >= cfg_.force_after_rejections;
+  if (apply_vio(*i, o, force)) {
+    ++stats_.vio_fused;
+    vio_rejections_in_a_row_ = 0;
+    buffer_[*i].vio.push_back(o);
+    repropagate(*i + 1);
+  } else {
+    ++stats_.vio_rejected;
+    ++vio_rejections_in_a_row_;
+  }
+}
+
+bool Eskf::apply_vio(std::size_t i, const hal::VioOdometry& o, bool force) {
+  const Entry& e = buffer_[i];
   const double dt = std::clamp(to_seconds(o.stamp - e.stamp), 0.0, 0.05);
   const Eigen::Matrix3d Rz = rz(e.x.psi), Rb = e.x.q.toRotationMatrix();
   const Eigen::Vector3d ez = Eigen::Vector3d::UnitZ();
@@ -243,14 +261,7 @@ void Eskf::add_vio(const hal::VioOdometry& o) {
     R(3 + k, 3 + k) = std::max(R(3 + k, 3 + k), cfg_.vio_velocity_var_min);
     R(6 + k, 6 + k) = std::max(R(6 + k, 6 + k), cfg_.vio_rotation_var_min);
   }
-  const bool force = vio_rejections_in_a_row_ >= cfg_.force_after_rejections;
-  if (update<9>(*i, r, H, R, cfg_.gate_vio, force)) {
-    ++stats_.vio_fused;
-    vio_rejections_in_a_row_ = 0;
-  } else {
-    ++stats_.vio_rejected;
-    ++vio_rejections_in_a_row_;
-  }
+  return update<9>(i, r, H, R, cfg_.gate_vio, force);
 }
 
 void Eskf::add_rtk(Time stamp, const Eigen::Vector3d& enu, hal::FixType fix) {
@@ -274,15 +285,10 @@ void Eskf::add_rtk(Time stamp, const Eigen::Vector3d& enu, hal::FixType fix) {
   }
   const auto i = slot(stamp);
   if (!i) return;
-  const Entry& e = buffer_[*i];
-  const double dt = std::clamp(to_seconds(stamp - e.stamp), 0.0, 0.05);
-  const Eigen::Vector3d r = enu - (e.x.p + e.x.v * dt);
-  Eigen::Matrix<double, 3, kErrorDim> H = Eigen::Matrix<double, 3, kErrorDim>::Zero();
-  H.block<3, 3>(0, P_) = Eigen::Matrix3d::Identity();
-  H.block<3, 3>(0, V_) = Eigen::Matrix3d::Identity() * dt;
-  const Eigen::Matrix3d R = var.asDiagonal();
-  const bool force = rtk_rejections_in_a_row_ >= cfg_.force_after_rejections;
-  if (update<3>(*i, r, H, R, cfg_.gate_rtk, force)) {
+  const RtkMeasurement m{stamp, enu, var, rtk_rejections_in_a_row_ >= cfg_.force_after_rejections};
+  if (const auto residual = apply_rtk(*i, m)) {
+    buffer_[*i].rtk.push_back(m);
+    repropagate(*i + 1);
     if (rtk_rejections_in_a_row_ >= cfg_.force_after_rejections) ++stats_.rtk_forced;
     ++stats_.rtk_fused;
     rtk_rejections_in_a_row_ = 0;
@@ -290,7 +296,7 @@ void Eskf::add_rtk(Time stamp, const Eigen::Vector3d& enu, hal::FixType fix) {
     if (fix != hal::FixType::kFixed) last_nonfixed_fused_ = stamp;
     if (fix == hal::FixType::kFixed) {
       ++fixed_fused_in_a_row_;
-      recent_rtk_residuals_.push_back(r.norm());
+      recent_rtk_residuals_.push_back(*residual);
       while (recent_rtk_residuals_.size() > 20) recent_rtk_residuals_.pop_front();
     }
   } else {
@@ -298,6 +304,18 @@ void Eskf::add_rtk(Time stamp, const Eigen::Vector3d& enu, hal::FixType fix) {
     ++rtk_rejections_in_a_row_;
     fixed_fused_in_a_row_ = 0;
   }
+}
+
+std::optional<double> Eskf::apply_rtk(std::size_t i, const RtkMeasurement& m) {
+  const Entry& e = buffer_[i];
+  const double dt = std::clamp(to_seconds(m.stamp - e.stamp), 0.0, 0.05);
+  const Eigen::Vector3d r = m.enu - (e.x.p + e.x.v * dt);
+  Eigen::Matrix<double, 3, kErrorDim> H = Eigen::Matrix<double, 3, kErrorDim>::Zero();
+  H.block<3, 3>(0, P_) = Eigen::Matrix3d::Identity();
+  H.block<3, 3>(0, V_) = Eigen::Matrix3d::Identity() * dt;
+  const Eigen::Matrix3d R = m.var.asDiagonal();
+  if (!update<3>(i, r, H, R, cfg_.gate_rtk, m.force)) return std::nullopt;
+  return r.norm();
 }
 
 PreflightResult Eskf::preflight(Time now, const PreflightConfig& c) const {

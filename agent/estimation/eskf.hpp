@@ -22,6 +22,7 @@
 #include <deque>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "agent/hal/hal.hpp"
 #include "protocol/time.hpp"
@@ -126,22 +127,36 @@ class Eskf {
     Eigen::Vector3d t = Eigen::Vector3d::Zero();
     double psi = 0;
   };
+  struct RtkMeasurement {
+    Time stamp;
+    Eigen::Vector3d enu;
+    Eigen::Vector3d var;
+    bool force;
+  };
   struct Entry {
     Time stamp;
     Nominal x;
     ErrorCov P;
     hal::ImuSample imu;  // the sample that propagated to this entry
+    // Measurements fused at this entry, in arrival order: re-applied when a delayed measurement
+    // makes the entry's state be re-propagated.
+    std::vector<hal::VioOdometry> vio;
+    std::vector<RtkMeasurement> rtk;
   };
 
   void propagate(const Nominal& x0, const ErrorCov& P0, const hal::ImuSample& u, double dt,
                  Nominal& x, ErrorCov& P) const;
   // Finds the entry for a measurement stamp; nullopt (and counted) when too old.
   std::optional<std::size_t> slot(Time stamp);
-  // Kalman update at entry i with residual r, Jacobian H, covariance R; re-propagates after.
+  // Kalman update of entry i with residual r, Jacobian H, covariance R (entry i only).
   template <int M>
   bool update(std::size_t i, const Eigen::Matrix<double, M, 1>& r,
               const Eigen::Matrix<double, M, kErrorDim>& H, Eigen::Matrix<double, M, M> R,
               double gate, bool force);
+  bool apply_vio(std::size_t i, const hal::VioOdometry& o, bool force);
+  // Returns the residual norm when fused.
+  std::optional<double> apply_rtk(std::size_t i, const RtkMeasurement& m);
+  // Re-propagates entries from `from` on, re-applying their recorded measurements.
   void repropagate(std::size_t from);
   void initialize(const hal::VioOdometry& o);
 
