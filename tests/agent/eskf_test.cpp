@@ -47,7 +47,9 @@ class TeeHal final : public hal::Hal {
   }
   void on_gnss(Handler<hal::GnssFix> h) override {
     gnss_ = std::move(h);
-    inner_.on_gnss([this](const hal::GnssFix& g) {
+    inner_.on_gnss([this](const hal::GnssFix& g0) {
+      hal::GnssFix g = g0;
+      if (corrupt && corrupt(g.stamp)) g.latitude_deg += 3.0 / 111e3;  // ~3 m north, still FIXED
       if (gnss_delay == Duration{}) {
         if (gnss_) gnss_(g);
       } else {
@@ -65,6 +67,7 @@ class TeeHal final : public hal::Hal {
   void set_magnet(bool on) override { inner_.set_magnet(on); }
 
   Duration gnss_delay{};
+  std::function<bool(Time)> corrupt;  // fixes for which it returns true are outliers
 
  private:
   hal::Hal& inner_;
@@ -110,6 +113,8 @@ struct FlightOptions {
   std::optional<double> outage_start_s;  // after take-off
   double outage_s = 60;
   Duration gnss_delay{};
+  // Every `outlier_every`-th fix after take-off is moved ~3 m (0: none).
+  int outlier_every = 0;
 };
 
 Flight fly(const FlightOptions& opt) {
@@ -120,10 +125,13 @@ Flight fly(const FlightOptions& opt) {
   sim::LockstepRig rig(std::move(s), ex, bus);
   TeeHal tee(rig.hal(1), ex);
   tee.gnss_delay = opt.gnss_delay;
+  int gnss_count = 0;
+  bool flying = false;
+  if (opt.outlier_every > 0)
+    tee.corrupt = [&](Time) { return flying && ++gnss_count % opt.outlier_every == 0; };
   EstimatorNode node(tee, ex, LocalFrame(rig.world().scenario().origin));
   const Time t0 = ex.now();
   Flight f;
-  bool flying = false;
   Eigen::Vector3d last_truth = Eigen::Vector3d::Zero();
   node.on_estimate = [&](const Estimate& e) {
     ++f.estimates_count;
@@ -247,6 +255,22 @@ TEST(Eskf, SameSeedSameEstimate) {
   ASSERT_FALSE(a.estimates.empty());
   for (std::size_t i = 0; i < a.estimates.size(); ++i) EXPECT_EQ(a.estimates[i], b.estimates[i]);
   EXPECT_NE(a.estimates.back(), c.estimates.back());
+}
+
+TEST(Eskf, RtkOutliersAreGatedOut) {
+  FlightOptions o = options(1, 60);
+  o.outlier_every = 7;  // ~1.4 outliers/s, isolated
+  const Flight f = fly(o);
+  const Rmse r = rmse(f.samples, 20, 80);
+  double max_err = 0;
+  for (const Sample& s : f.samples)
+    if (s.flying) max_err = std::max(max_err, s.error.norm());
+  std::printf("3 m RTK outliers: %ld rejected, %ld forced; RMSE h %.4f v %.4f m, max %.3f m\n",
+              f.stats.rtk_rejected, f.stats.rtk_forced, r.horizontal, r.vertical, max_err);
+  EXPECT_GE(f.stats.rtk_rejected, 80);
+  EXPECT_EQ(f.stats.rtk_forced, 0);
+  EXPECT_LE(r.horizontal, 0.05);
+  EXPECT_LT(max_err, 0.2);
 }
 
 TEST(Eskf, DelayedRtkIsReplayedAndStillMeetsRmse) {
