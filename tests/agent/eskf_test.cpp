@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <deque>
 #include <memory>
 #include <vector>
@@ -115,6 +116,7 @@ struct FlightOptions {
   Duration gnss_delay{};
   // Every `outlier_every`-th fix after take-off is moved ~3 m (0: none).
   int outlier_every = 0;
+  EskfConfig config{};
 };
 
 Flight fly(const FlightOptions& opt) {
@@ -129,7 +131,7 @@ Flight fly(const FlightOptions& opt) {
   bool flying = false;
   if (opt.outlier_every > 0)
     tee.corrupt = [&](Time) { return flying && ++gnss_count % opt.outlier_every == 0; };
-  EstimatorNode node(tee, ex, LocalFrame(rig.world().scenario().origin));
+  EstimatorNode node(tee, ex, LocalFrame(rig.world().scenario().origin), opt.config);
   const Time t0 = ex.now();
   Flight f;
   Eigen::Vector3d last_truth = Eigen::Vector3d::Zero();
@@ -210,6 +212,7 @@ TEST(Eskf, SixtySecondRtkOutageStaysBelowOneMetreAndRecoversWithoutJump) {
   FlightOptions o;
   o.flight_s = 200;
   o.outage_start_s = 60;
+  if (std::getenv("AERIE_ESKF_NO_RAMP")) o.config.fix_return_scale = 1;  // for comparison
   const Flight f = fly(o);
   const double cut = 20 + 60, back = cut + 60;
   double max_err = 0, max_step = 0, max_1s = 0;
