@@ -2,6 +2,7 @@
 // the estimator runs on the same HAL, and only the test reads the world's ground truth.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -250,6 +251,38 @@ TEST(Eskf, PreflightRefusesWithoutRtkFix) {
   EXPECT_NE(f.preflight_before_fix.reason.find("RTK not FIXED"), std::string::npos)
       << f.preflight_before_fix.reason;
   EXPECT_TRUE(f.preflight_at_takeoff.ok) << f.preflight_at_takeoff.reason;
+}
+
+// Every second on the ground: refused with a reason until FIXED, the biases and the VIO/RTK
+// agreement are good, then accepted.
+TEST(Eskf, PreflightReasonsOnTheGround) {
+  LockstepExecutor ex;
+  InProcessBus bus(ex);
+  sim::LockstepRig rig(sim::Scenario::load(AERIE_SOURCE_DIR "/deploy/scenarios/ch3.yaml"), ex, bus);
+  EstimatorNode node(rig.hal(1), ex, LocalFrame(rig.world().scenario().origin));
+  std::vector<std::string> reasons;
+  for (int s = 0; s < 20; ++s) {
+    ex.run_for(1s);
+    const PreflightResult r = node.preflight();
+    reasons.push_back(r.ok ? "ok" : r.reason);
+    std::printf("t=%2d s fix %d: %s\n", s + 1, static_cast<int>(node.fix()),
+                reasons.back().c_str());
+  }
+  EXPECT_NE(reasons.front().find("RTK not FIXED"), std::string::npos) << reasons.front();
+  EXPECT_EQ(reasons.back(), "ok");
+  const Estimate& e = *node.latest();
+  const Eigen::Vector3d ba = e.accel_bias - rig.hal(1).accel_bias(),
+                        bg = e.gyro_bias - rig.hal(1).gyro_bias();
+  std::printf("bias error after 20 s: accel %.4f %.4f %.4f m/s^2, gyro %.5f %.5f %.5f rad/s\n",
+              ba.x(), ba.y(), ba.z(), bg.x(), bg.y(), bg.z());
+  EXPECT_LT(ba.norm(), 0.05);
+  EXPECT_LT(bg.norm(), 0.002);
+  // Once FIXED, still refused for a while (too few fixes, biases) before it is accepted.
+  const auto first_fixed = std::find_if(reasons.begin(), reasons.end(), [](const std::string& r) {
+    return r.find("RTK not FIXED") == std::string::npos;
+  });
+  ASSERT_NE(first_fixed, reasons.end());
+  EXPECT_NE(*first_fixed, "ok");
 }
 
 TEST(Eskf, SameSeedSameEstimate) {
