@@ -97,6 +97,7 @@ struct Sample {
   Eigen::Vector3d error;  // estimate - truth [m]
   hal::FixType fix;
   bool flying;
+  double horizontal_std;  // [m] the filter's own
 };
 
 struct Flight {
@@ -141,7 +142,8 @@ Flight fly(const FlightOptions& opt) {
     const sim::MavState& m = *rig.world().mav(1);
     if (!f.samples.empty()) f.path_m += (m.position - last_truth).head<2>().norm();
     last_truth = m.position;
-    f.samples.push_back({to_seconds(e.stamp - t0), e.position - m.position, node.fix(), flying});
+    f.samples.push_back({to_seconds(e.stamp - t0), e.position - m.position, node.fix(), flying,
+                         std::sqrt(e.position_cov(0, 0) + e.position_cov(1, 1))});
   };
   ex.run_for(1s);
   f.preflight_before_fix = node.preflight();
@@ -225,6 +227,16 @@ TEST(Eskf, SixtySecondRtkOutageStaysBelowOneMetreAndRecoversWithoutJump) {
       first_fixed_after = s.t;
   }
   ASSERT_GT(first_fixed_after, 0) << "the fix never returned";
+  // The covariance grows while RTK is lost and shrinks again once it is back.
+  auto std_at = [&](double t) {
+    for (const Sample& s : f.samples)
+      if (s.t >= t) return s.horizontal_std;
+    return 0.0;
+  };
+  std::printf("horizontal std: %.3f m before the cut, %.3f m at the end of it, %.3f m 20 s after\n",
+              std_at(cut - 1), std_at(first_fixed_after - 0.1), std_at(first_fixed_after + 20));
+  EXPECT_GT(std_at(first_fixed_after - 0.1), 2 * std_at(cut - 1));
+  EXPECT_LT(std_at(first_fixed_after + 20), std_at(first_fixed_after - 0.1));
   // Jump: change of the estimate's error across the return of the fix, sample to sample and
   // over any 1 s window, from 1 s before the fix returns to 20 s after.
   for (std::size_t i = 1; i < f.samples.size(); ++i) {
