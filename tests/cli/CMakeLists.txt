@@ -30,3 +30,9 @@ add_test(NAME cli.aerie-gs.semaphore_bad_db
     sh ${CMAKE_CURRENT_BINARY_DIR}/gs_keys.txt)
 set_tests_properties(cli.aerie-gs.semaphore_bad_db PROPERTIES
   PASS_REGULAR_EXPRESSION "/no/such/dir/semaphore.db")
+
+# The on-board binary stays light: none of the ground station's libraries (CGAL's GMP/MPFR,
+# SQLite, ImGui) are linked into aerie-agent.
+add_test(NAME cli.aerie-agent.links_no_ground_station_libraries
+  COMMAND sh -c "ldd \"$1\" | grep -E 'gmp|mpfr|sqlite|imgui' && exit 1; exit 0"
+          sh $<TARGET_FILE:aerie-agent>)
