@@ -33,6 +33,7 @@ bench: build
 	$(BUILD)/bin/coverage_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 	$(BUILD)/bin/fleet_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 	$(BUILD)/bin/sim_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+	$(BUILD)/bin/camera_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 	$(BUILD)/bin/recorder_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 format:

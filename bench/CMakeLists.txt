@@ -41,3 +41,7 @@ target_compile_definitions(recorder_bench PRIVATE
   AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" AERIE_BENCH_DIR="${CMAKE_BINARY_DIR}"
   LCM_LOGGER="${LCM_LOGGER}")
 add_dependencies(recorder_bench aerie-gs)
+# Nadir camera: one 2048 x 1536 (Challenge 3) and one 752 x 480 fisheye (Challenge 1) frame.
+add_executable(camera_bench camera_bench.cpp)
+target_link_libraries(camera_bench PRIVATE aerie_sim benchmark::benchmark aerie_warnings)
+target_include_directories(camera_bench PRIVATE ${PROJECT_SOURCE_DIR})

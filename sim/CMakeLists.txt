@@ -1,11 +1,14 @@
 # Software-in-the-loop world and the HAL's simulated backend.
+find_package(OpenCV REQUIRED core imgproc)
 add_library(aerie_sim
+  camera.cpp
   rtcm_base.cpp
   scenario.cpp
   sim_hal.cpp
   world.cpp)
-target_link_libraries(aerie_sim PUBLIC aerie_protocol aerie_agent
+target_link_libraries(aerie_sim PUBLIC aerie_protocol aerie_agent ${OpenCV_LIBS}
                       PRIVATE PkgConfig::GEOGRAPHICLIB aerie_warnings)
+target_include_directories(aerie_sim SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 add_executable(aerie-sim main.cpp)
 target_link_libraries(aerie-sim PRIVATE aerie_sim CLI11::CLI11 aerie_warnings)

@@ -24,8 +24,10 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <span>
+#include <vector>
 
 #include "protocol/time.hpp"
 
@@ -84,6 +86,31 @@ struct GripperState {
   bool contact = false;    // [-] the Hall sensors report a ferromagnetic object at the pad
 };
 
+// Intrinsics of a camera (OpenCV conventions: pixel centres at integer coordinates, camera frame
+// x right, y down, z along the optical axis).
+struct CameraIntrinsics {
+  enum class Model : std::int8_t {
+    kPinholeRadial = 0,  // x_d = x (1 + k1 r^2 + k2 r^4), r^2 = x^2 + y^2 (cv::projectPoints)
+    kEquidistant = 1,    // r_d = theta (fisheye, no higher terms), theta = angle to the axis
+  };
+  Model model = Model::kPinholeRadial;
+  int width = 0, height = 0;  // [px]
+  double fx = 0, fy = 0;      // [px]
+  double cx = 0, cy = 0;      // [px]
+  double k1 = 0, k2 = 0;      // [-] radial distortion (kPinholeRadial only)
+};
+
+// One colour image. `bgr` holds height rows of width * 3 bytes (B, G, R), shared and immutable so
+// a frame can be handed on without copying.
+struct CameraFrame {
+  Time stamp;  // exposure instant
+  CameraIntrinsics intrinsics;
+  std::shared_ptr<const std::vector<std::uint8_t>> bgr;
+  // Mounting: camera frame -> body frame (v_body = body_from_camera * v_camera + camera_in_body).
+  Eigen::Quaterniond body_from_camera = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d camera_in_body = Eigen::Vector3d::Zero();  // [m] [body]
+};
+
 // Attitude and thrust reference for the autopilot's attitude loop.
 struct AttitudeThrustCommand {
   double roll_rad = 0;   // [rad] reference (the autopilot clamps it to its tilt limit)
@@ -109,7 +136,9 @@ class Hal {
   virtual void on_range(Handler<RangeSample> handler) = 0;
   virtual void on_battery(Handler<BatterySample> handler) = 0;
   virtual void on_gripper(Handler<GripperState> handler) = 0;
-  // Camera frames come in a later round.
+  // Nadir camera frames. Not pure: a backend without a camera keeps this default and never
+  // delivers a frame.
+  virtual void on_camera(Handler<CameraFrame> handler) { (void)handler; }
 
   // Passes RTCM 3 correction bytes (whole frames or any chunking of the stream) to the GNSS
   // receiver; the receiver keeps an RTK fix only while corrections keep arriving.

@@ -1,10 +1,13 @@
 aerie_test(sim_test
   SOURCES
+    camera_test.cpp
     rtcm_base_test.cpp
     scenario_test.cpp
     sim_hal_test.cpp
     world_test.cpp
   LIBS aerie_sim)
+find_package(OpenCV REQUIRED calib3d)
+target_link_libraries(sim_test PRIVATE opencv_calib3d)  # camera_test: cv::projectPoints
 
 # aerie-sim in real time: 1 s of wall time at 10x on an in-process LCM URL, RTCM on a free port.
 add_test(NAME aerie_sim_realtime_smoke

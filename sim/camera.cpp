@@ -1,0 +1,362 @@
+#include "sim/camera.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <utility>
+
+#include "aerie_msgs/body_state_t.hpp"
+#include "aerie_msgs/object_color_t.hpp"
+#include "sim/world.hpp"
+
+namespace aerie::sim {
+namespace {
+
+using B = aerie_msgs::body_state_t;
+using C = aerie_msgs::object_color_t;
+using Model = hal::CameraIntrinsics::Model;
+
+constexpr double kTwoPi = 2 * std::numbers::pi;
+const cv::Vec3d kHorizon(200, 190, 180);  // BGR beyond the maximum view angle
+const cv::Vec3d kDeck(70, 70, 70), kMarking(235, 235, 235);
+const cv::Vec3d kBoxWall(60, 90, 120), kBoxInside(30, 45, 60);
+// Platform markings [m]: a ring and a cross with 15 cm bars (MBZIRC.md).
+constexpr double kRingOuter = 0.60, kRingInner = 0.50, kCrossHalfLength = 0.60,
+                 kCrossHalfWidth = 0.075;
+
+// Tileable value noise, several octaves, into a sand/grass coloured BGR tile.
+cv::Mat make_texture(int n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> u(0.F, 1.F);
+  cv::Mat lum(n, n, CV_32F, cv::Scalar(0)), tint(n, n, CV_32F, cv::Scalar(0));
+  for (cv::Mat* m : {&lum, &tint}) {
+    float amp = 1.F, total = 0.F;
+    for (int cells = 4; cells <= n / 2 && cells <= 256; cells *= 2) {
+      std::vector<float> g(static_cast<std::size_t>(cells * cells));
+      for (float& v : g) v = u(rng);
+      const float scale = static_cast<float>(cells) / static_cast<float>(n);
+      for (int y = 0; y < n; ++y) {
+        const float fy = static_cast<float>(y) * scale;
+        const int y0 = static_cast<int>(fy) % cells, y1 = (y0 + 1) % cells;
+        const float ty = fy - std::floor(fy);
+        auto* row = m->ptr<float>(y);
+        for (int x = 0; x < n; ++x) {
+          const float fx = static_cast<float>(x) * scale;
+          const int x0 = static_cast<int>(fx) % cells, x1 = (x0 + 1) % cells;
+          const float tx = fx - std::floor(fx);
+          const float a = g[static_cast<std::size_t>(y0 * cells + x0)],
+                      b = g[static_cast<std::size_t>(y0 * cells + x1)],
+                      c = g[static_cast<std::size_t>(y1 * cells + x0)],
+                      d = g[static_cast<std::size_t>(y1 * cells + x1)];
+          row[x] += amp * ((a * (1 - tx) + b * tx) * (1 - ty) + (c * (1 - tx) + d * tx) * ty);
+        }
+      }
+      total += amp;
+      amp *= 0.55F;
+    }
+    *m /= total;
+  }
+  cv::Mat out(n, n, CV_8UC3);
+  for (int y = 0; y < n; ++y) {
+    const auto* l = lum.ptr<float>(y);
+    const auto* t = tint.ptr<float>(y);
+    auto* o = out.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < n; ++x) {
+      const float v = 70.F + 90.F * l[x];  // brightness
+      const float k = t[x];                // 0: grass, 1: sand
+      o[x] = cv::Vec3b(cv::saturate_cast<std::uint8_t>(v * (0.70F + 0.05F * k)),
+                       cv::saturate_cast<std::uint8_t>(v * (1.00F - 0.05F * k)),
+                       cv::saturate_cast<std::uint8_t>(v * (0.80F + 0.25F * k)));
+    }
+  }
+  return out;
+}
+
+// Undistorted normalised coordinates of a distorted pixel (false beyond the view angle).
+bool undistort(const hal::CameraIntrinsics& k, double max_angle, double u, double v, double& x,
+               double& y) {
+  const double xd = (u - k.cx) / k.fx, yd = (v - k.cy) / k.fy;
+  if (k.model == Model::kEquidistant) {
+    const double theta = std::hypot(xd, yd);
+    if (theta >= max_angle) return false;
+    const double s = theta < 1e-12 ? 1.0 : std::tan(theta) / theta;
+    x = xd * s;
+    y = yd * s;
+    return true;
+  }
+  x = xd;
+  y = yd;
+  for (int i = 0; i < 30; ++i) {
+    const double r2 = x * x + y * y;
+    const double f = 1 + k.k1 * r2 + k.k2 * r2 * r2;
+    x = xd / f;
+    y = yd / f;
+  }
+  return std::atan(std::hypot(x, y)) < max_angle;
+}
+
+}  // namespace
+
+CameraConfig ch3_camera() {
+  CameraConfig c;
+  c.intrinsics.model = Model::kPinholeRadial;
+  c.intrinsics.width = 2048;
+  c.intrinsics.height = 1536;
+  c.intrinsics.fx = c.intrinsics.fy = 1024;  // 90 deg horizontal
+  c.intrinsics.cx = 1023.5;
+  c.intrinsics.cy = 767.5;
+  c.intrinsics.k1 = -0.08;
+  c.intrinsics.k2 = 0.01;
+  return c;
+}
+
+CameraConfig ch1_camera() {
+  CameraConfig c;
+  c.intrinsics.model = Model::kEquidistant;
+  c.intrinsics.width = 752;
+  c.intrinsics.height = 480;
+  c.intrinsics.fx = c.intrinsics.fy = 338;  // half diagonal 443 px = 1.31 rad
+  c.intrinsics.cx = 375.5;
+  c.intrinsics.cy = 239.5;
+  c.max_view_angle_rad = 1.25;
+  return c;
+}
+
+CameraScene scene_from_world(const World& world) {
+  CameraScene s;
+  const auto& o = world.scenario().objects;
+  for (const ObjectState& ob : world.objects()) {
+    if (ob.carried_by != 0) continue;
+    SceneBody b;
+    b.kind = ob.kind;
+    b.color = ob.color;
+    b.position = ob.position;
+    b.heading = ob.heading;
+    if (ob.kind == B::KIND_LARGE_OBJECT) {
+      b.size_m = 2.0;
+      b.width_m = 0.15;
+    } else if (ob.kind == B::KIND_DROPBOX) {
+      b.size_m = o.dropbox_size_m;
+    } else {
+      b.size_m = o.small_diameter_m;
+    }
+    s.bodies.push_back(b);
+  }
+  if (const auto& p = world.platform()) {
+    SceneBody b;
+    b.kind = B::KIND_PLATFORM;
+    b.position = p->position;
+    b.heading = p->heading;
+    b.size_m = world.scenario().platform.size_m;
+    s.bodies.push_back(b);
+  }
+  return s;
+}
+
+Eigen::Isometry3d nadir_camera_pose(const Eigen::Vector3d& position_enu,
+                                    const Eigen::Quaterniond& enu_from_body) {
+  Eigen::Matrix3d body_from_camera;
+  body_from_camera << 0, -1, 0, -1, 0, 0, 0, 0, -1;
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = enu_from_body.toRotationMatrix() * body_from_camera;
+  t.translation() = position_enu;
+  return t;
+}
+
+cv::Vec3b CameraRenderer::true_color(std::int8_t color) {
+  switch (color) {
+    case C::RED:
+      return {30, 30, 210};
+    case C::GREEN:
+      return {40, 170, 40};
+    case C::BLUE:
+      return {200, 70, 30};
+    case C::YELLOW:
+      return {30, 210, 230};
+    case C::ORANGE:
+      return {20, 120, 245};
+    default:
+      return {128, 128, 128};
+  }
+}
+
+CameraRenderer::CameraRenderer(CameraConfig config) : config_(std::move(config)) {
+  const auto& k = config_.intrinsics;
+  std::mt19937_64 rng(derive_seed(config_.seed, 0xCA3E7A));
+  texture_ = make_texture(config_.texture_size_px, rng());
+  std::uniform_real_distribution<double> ph(0, kTwoPi);
+  phase_l_ = ph(rng);
+  phase_b_ = ph(rng);
+  phase_r_ = ph(rng);
+
+  // Undistorted coordinates of every pixel and their bounds.
+  cv::Mat ux(k.height, k.width, CV_32F), uy(k.height, k.width, CV_32F);
+  cv::Mat valid(k.height, k.width, CV_8U);
+  double xmin = 1e9, xmax = -1e9, ymin = 1e9, ymax = -1e9;
+  for (int v = 0; v < k.height; ++v)
+    for (int u = 0; u < k.width; ++u) {
+      double x = 0, y = 0;
+      const bool ok = undistort(k, config_.max_view_angle_rad, u, v, x, y);
+      valid.at<std::uint8_t>(v, u) = ok ? 1 : 0;
+      ux.at<float>(v, u) = static_cast<float>(x);
+      uy.at<float>(v, u) = static_cast<float>(y);
+      if (!ok) continue;
+      xmin = std::min(xmin, x);
+      xmax = std::max(xmax, x);
+      ymin = std::min(ymin, y);
+      ymax = std::max(ymax, y);
+    }
+  const double ds = std::max(1, config_.ground_downsample);
+  const double fxv = k.fx / ds, fyv = k.fy / ds;
+  virtual_size_ = cv::Size(static_cast<int>(std::ceil((xmax - xmin) * fxv)) + 3,
+                           static_cast<int>(std::ceil((ymax - ymin) * fyv)) + 3);
+  const double cxv = -xmin * fxv + 1, cyv = -ymin * fyv + 1;
+  k_virtual_ = cv::Matx33d(fxv, 0, cxv, 0, fyv, cyv, 0, 0, 1);
+  cv::Mat mx(k.height, k.width, CV_32F), my(k.height, k.width, CV_32F);
+  for (int v = 0; v < k.height; ++v)
+    for (int u = 0; u < k.width; ++u) {
+      const bool ok = valid.at<std::uint8_t>(v, u) != 0;
+      mx.at<float>(v, u) = ok ? static_cast<float>(fxv * ux.at<float>(v, u) + cxv) : -10.F;
+      my.at<float>(v, u) = ok ? static_cast<float>(fyv * uy.at<float>(v, u) + cyv) : -10.F;
+    }
+  cv::convertMaps(mx, my, map1_, map2_, CV_16SC2);
+}
+
+cv::Vec3d CameraRenderer::gains(double t_s) const {
+  if (!config_.lighting_variation) return {1, 1, 1};
+  const double w = kTwoPi / config_.lighting_period_s;
+  const double l = 1 + config_.brightness_amplitude * std::sin(w * t_s + phase_l_);
+  const double b = 1 + config_.white_balance_amplitude * std::sin(0.61 * w * t_s + phase_b_);
+  const double r = 1 + config_.white_balance_amplitude * std::sin(0.43 * w * t_s + phase_r_);
+  return {l * b, l, l * r};
+}
+
+bool CameraRenderer::project(const Eigen::Vector3d& p, cv::Point2d& pixel) const {
+  const auto& k = config_.intrinsics;
+  if (p.z() <= 1e-6) return false;
+  const double x = p.x() / p.z(), y = p.y() / p.z();
+  const double r = std::hypot(x, y);
+  const double theta = std::atan(r);
+  if (theta > config_.max_view_angle_rad) return false;
+  double xd = x, yd = y;
+  if (k.model == Model::kEquidistant) {
+    const double s = r < 1e-12 ? 1.0 : theta / r;
+    xd = x * s;
+    yd = y * s;
+  } else {
+    const double r2 = r * r;
+    const double f = 1 + k.k1 * r2 + k.k2 * r2 * r2;
+    xd = x * f;
+    yd = y * f;
+  }
+  pixel = {k.fx * xd + k.cx, k.fy * yd + k.cy};
+  return true;
+}
+
+void CameraRenderer::draw_polygon(cv::Mat& out, const std::vector<Eigen::Vector3d>& world_pts,
+                                  const Eigen::Isometry3d& camera_from_world,
+                                  cv::Vec3d color) const {
+  constexpr int kShift = 4;
+  constexpr double kScale = 1 << kShift;
+  const double w = out.cols, h = out.rows;
+  std::vector<cv::Point> pts;
+  pts.reserve(world_pts.size());
+  double umin = 1e18, umax = -1e18, vmin = 1e18, vmax = -1e18;
+  for (const auto& pw : world_pts) {
+    cv::Point2d px;
+    if (!project(camera_from_world * pw, px)) return;
+    umin = std::min(umin, px.x);
+    umax = std::max(umax, px.x);
+    vmin = std::min(vmin, px.y);
+    vmax = std::max(vmax, px.y);
+    pts.emplace_back(static_cast<int>(std::lround(px.x * kScale)),
+                     static_cast<int>(std::lround(px.y * kScale)));
+  }
+  if (umax < -1 || vmax < -1 || umin > w || vmin > h) return;
+  if (umax - umin > 8 * w || vmax - vmin > 8 * h) return;
+  cv::fillConvexPoly(out, pts, cv::Scalar(color[0], color[1], color[2]), cv::LINE_8, kShift);
+}
+
+void CameraRenderer::render(const CameraScene& scene, const Eigen::Isometry3d& world_from_camera,
+                            double t_s, cv::Mat& out) const {
+  const auto& k = config_.intrinsics;
+  const cv::Vec3d g = gains(t_s);
+  const Eigen::Isometry3d cam = world_from_camera.inverse();
+
+  // Ground: texture -> virtual undistorted image (homography), then the distortion table.
+  const Eigen::Matrix3d r = cam.linear();
+  const Eigen::Vector3d t = cam.translation();
+  const double s = config_.texture_m_per_px;
+  cv::Matx33d plane(r(0, 0) * s, -r(0, 1) * s, t.x(), r(1, 0) * s, -r(1, 1) * s, t.y(), r(2, 0) * s,
+                    -r(2, 1) * s, t.z());
+  const cv::Matx33d h = k_virtual_ * plane;  // texture pixel -> virtual pixel
+  thread_local cv::Mat ground;
+  cv::warpPerspective(texture_, ground, h, virtual_size_, cv::INTER_LINEAR, cv::BORDER_WRAP);
+  if (g != cv::Vec3d(1, 1, 1)) cv::multiply(ground, cv::Scalar(g[0], g[1], g[2]), ground);
+  out.create(k.height, k.width, CV_8UC3);
+  const cv::Vec3d horizon = kHorizon.mul(g);
+  cv::remap(ground, out, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+            cv::Scalar(horizon[0], horizon[1], horizon[2]));
+
+  // Bodies, outlines sampled in 3-D so the distortion bends them.
+  std::vector<Eigen::Vector3d> poly;
+  auto disc = [&](const Eigen::Vector3d& c, double radius, int n) {
+    poly.clear();
+    for (int i = 0; i < n; ++i) {
+      const double a = kTwoPi * i / n;
+      poly.emplace_back(c.x() + radius * std::cos(a), c.y() + radius * std::sin(a), c.z());
+    }
+  };
+  // Rectangle centred at c, half sizes along (heading) and across, `n` samples per edge.
+  auto rect = [&](const Eigen::Vector3d& c, double heading, double half_along, double half_across,
+                  int n) {
+    poly.clear();
+    const Eigen::Vector3d ax(std::cos(heading), std::sin(heading), 0);
+    const Eigen::Vector3d ay(-ax.y(), ax.x(), 0);
+    const double corners[5][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}, {-1, -1}};
+    for (int e = 0; e < 4; ++e)
+      for (int i = 0; i < n; ++i) {
+        const double f = static_cast<double>(i) / n;
+        const double a = corners[e][0] + f * (corners[e + 1][0] - corners[e][0]);
+        const double b = corners[e][1] + f * (corners[e + 1][1] - corners[e][1]);
+        poly.push_back(c + a * half_along * ax + b * half_across * ay);
+      }
+  };
+  auto lit = [&](cv::Vec3d c) { return c.mul(g); };
+  for (const SceneBody& b : scene.bodies) {
+    switch (b.kind) {
+      case B::KIND_SMALL_OBJECT:
+        disc(b.position, b.size_m / 2, 32);
+        draw_polygon(out, poly, cam, lit(cv::Vec3d(true_color(b.color))));
+        break;
+      case B::KIND_LARGE_OBJECT:
+        rect(b.position, b.heading, b.size_m / 2, b.width_m / 2, 8);
+        draw_polygon(out, poly, cam, lit(cv::Vec3d(true_color(b.color))));
+        break;
+      case B::KIND_DROPBOX:
+        rect(b.position, b.heading, b.size_m / 2, b.size_m / 2, 6);
+        draw_polygon(out, poly, cam, lit(kBoxWall));
+        rect(b.position, b.heading, b.size_m / 2 - 0.05, b.size_m / 2 - 0.05, 6);
+        draw_polygon(out, poly, cam, lit(kBoxInside));
+        break;
+      case B::KIND_PLATFORM:
+        rect(b.position, b.heading, b.size_m / 2, b.size_m / 2, 8);
+        draw_polygon(out, poly, cam, lit(kDeck));
+        disc(b.position, kRingOuter, 48);
+        draw_polygon(out, poly, cam, lit(kMarking));
+        disc(b.position, kRingInner, 48);
+        draw_polygon(out, poly, cam, lit(kDeck));
+        rect(b.position, b.heading, kCrossHalfLength, kCrossHalfWidth, 8);
+        draw_polygon(out, poly, cam, lit(kMarking));
+        rect(b.position, b.heading + std::numbers::pi / 2, kCrossHalfLength, kCrossHalfWidth, 8);
+        draw_polygon(out, poly, cam, lit(kMarking));
+        break;
+      default:
+        break;
+    }
+  }
+}
+
+}  // namespace aerie::sim
