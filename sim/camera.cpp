@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -121,6 +122,7 @@ CameraConfig ch1_camera() {
   c.intrinsics.cx = 375.5;
   c.intrinsics.cy = 239.5;
   c.max_view_angle_rad = 1.25;
+  c.ground_downsample = 2;
   return c;
 }
 
@@ -186,42 +188,29 @@ CameraRenderer::CameraRenderer(CameraConfig config) : config_(std::move(config))
   const auto& k = config_.intrinsics;
   std::mt19937_64 rng(derive_seed(config_.seed, 0xCA3E7A));
   texture_ = make_texture(config_.texture_size_px, rng());
+  // Pad by half a tile on each side (still periodic): a footprint within half a tile of the
+  // camera stays inside the image and remap takes its fast path, not the border's.
+  const int half = config_.texture_size_px / 2;
+  cv::copyMakeBorder(texture_, texture_, half, half, half, half, cv::BORDER_WRAP);
   std::uniform_real_distribution<double> ph(0, kTwoPi);
   phase_l_ = ph(rng);
   phase_b_ = ph(rng);
   phase_r_ = ph(rng);
 
-  // Undistorted coordinates of every pixel and their bounds.
-  cv::Mat ux(k.height, k.width, CV_32F), uy(k.height, k.width, CV_32F);
-  cv::Mat valid(k.height, k.width, CV_8U);
-  double xmin = 1e9, xmax = -1e9, ymin = 1e9, ymax = -1e9;
-  for (int v = 0; v < k.height; ++v)
-    for (int u = 0; u < k.width; ++u) {
+  // Undistorted ray of each ground sample: the centre of a ds x ds block of output pixels.
+  const int ds = std::max(1, config_.ground_downsample);
+  ground_size_ = cv::Size((k.width + ds - 1) / ds, (k.height + ds - 1) / ds);
+  rays_.create(ground_size_, CV_32FC2);
+  beyond_view_ = cv::Mat::zeros(ground_size_, CV_8U);
+  for (int j = 0; j < ground_size_.height; ++j)
+    for (int i = 0; i < ground_size_.width; ++i) {
       double x = 0, y = 0;
-      const bool ok = undistort(k, config_.max_view_angle_rad, u, v, x, y);
-      valid.at<std::uint8_t>(v, u) = ok ? 1 : 0;
-      ux.at<float>(v, u) = static_cast<float>(x);
-      uy.at<float>(v, u) = static_cast<float>(y);
-      if (!ok) continue;
-      xmin = std::min(xmin, x);
-      xmax = std::max(xmax, x);
-      ymin = std::min(ymin, y);
-      ymax = std::max(ymax, y);
+      const bool ok = undistort(k, config_.max_view_angle_rad, ds * (i + 0.5) - 0.5,
+                                ds * (j + 0.5) - 0.5, x, y);
+      rays_.at<cv::Vec2f>(j, i) =
+          ok ? cv::Vec2f(static_cast<float>(x), static_cast<float>(y)) : cv::Vec2f(0, 0);
+      if (!ok) beyond_view_.at<std::uint8_t>(j, i) = 1;
     }
-  const double ds = std::max(1, config_.ground_downsample);
-  const double fxv = k.fx / ds, fyv = k.fy / ds;
-  virtual_size_ = cv::Size(static_cast<int>(std::ceil((xmax - xmin) * fxv)) + 3,
-                           static_cast<int>(std::ceil((ymax - ymin) * fyv)) + 3);
-  const double cxv = -xmin * fxv + 1, cyv = -ymin * fyv + 1;
-  k_virtual_ = cv::Matx33d(fxv, 0, cxv, 0, fyv, cyv, 0, 0, 1);
-  cv::Mat mx(k.height, k.width, CV_32F), my(k.height, k.width, CV_32F);
-  for (int v = 0; v < k.height; ++v)
-    for (int u = 0; u < k.width; ++u) {
-      const bool ok = valid.at<std::uint8_t>(v, u) != 0;
-      mx.at<float>(v, u) = ok ? static_cast<float>(fxv * ux.at<float>(v, u) + cxv) : -10.F;
-      my.at<float>(v, u) = ok ? static_cast<float>(fyv * uy.at<float>(v, u) + cyv) : -10.F;
-    }
-  cv::convertMaps(mx, my, map1_, map2_, CV_16SC2);
 }
 
 cv::Vec3d CameraRenderer::gains(double t_s) const {
@@ -285,20 +274,74 @@ void CameraRenderer::render(const CameraScene& scene, const Eigen::Isometry3d& w
   const cv::Vec3d g = gains(t_s);
   const Eigen::Isometry3d cam = world_from_camera.inverse();
 
-  // Ground: texture -> virtual undistorted image (homography), then the distortion table.
-  const Eigen::Matrix3d r = cam.linear();
-  const Eigen::Vector3d t = cam.translation();
-  const double s = config_.texture_m_per_px;
-  cv::Matx33d plane(r(0, 0) * s, -r(0, 1) * s, t.x(), r(1, 0) * s, -r(1, 1) * s, t.y(), r(2, 0) * s,
-                    -r(2, 1) * s, t.z());
-  const cv::Matx33d h = k_virtual_ * plane;  // texture pixel -> virtual pixel
-  thread_local cv::Mat ground;
-  cv::warpPerspective(texture_, ground, h, virtual_size_, cv::INTER_LINEAR, cv::BORDER_WRAP);
+  // Ground: each sample's ray meets the plane z = 0 at a texture coordinate (wrapped into the
+  // tile); one bilinear cv::remap of the texture, the lighting gains, then each sample fills its
+  // ds x ds block of the frame.
+  const Eigen::Matrix3f r = world_from_camera.linear().cast<float>();
+  const double tile = config_.texture_size_px * config_.texture_m_per_px;
+  const Eigen::Vector3d cd = world_from_camera.translation();
+  // The camera's position modulo the tile keeps the texture coordinates small; remap wraps.
+  const auto cx = static_cast<float>(cd.x() - tile * std::floor(cd.x() / tile));
+  const auto cy = static_cast<float>(cd.y() - tile * std::floor(cd.y() / tile));
+  const auto cz = static_cast<float>(cd.z());
+  const auto inv_s = static_cast<float>(1.0 / config_.texture_m_per_px);
+  const auto half = static_cast<float>(config_.texture_size_px / 2);
+  thread_local cv::Mat mx, my, ground;
+  mx.create(ground_size_, CV_32F);
+  my.create(ground_size_, CV_32F);
+  int above_horizon = 0;
+  for (int j = 0; j < ground_size_.height; ++j) {
+    const auto* ray = rays_.ptr<float>(j);
+    auto* px = mx.ptr<float>(j);
+    auto* py = my.ptr<float>(j);
+    for (int i = 0; i < ground_size_.width; ++i) {
+      const float x = ray[2 * i], y = ray[2 * i + 1];
+      const float dx = r(0, 0) * x + r(0, 1) * y + r(0, 2);
+      const float dy = r(1, 0) * x + r(1, 1) * y + r(1, 2);
+      float dz = r(2, 0) * x + r(2, 1) * y + r(2, 2);
+      const bool up = !(dz < -1e-3F);
+      above_horizon += up ? 1 : 0;
+      dz = up ? -1e-3F : dz;
+      const float lam = -cz / dz;
+      px[i] = (cx + lam * dx) * inv_s + half;
+      py[i] = -(cy + lam * dy) * inv_s + half + half * 2;
+    }
+  }
+  cv::remap(texture_, ground, mx, my, cv::INTER_LINEAR, cv::BORDER_WRAP);
+  const cv::Scalar horizon(kHorizon[0], kHorizon[1], kHorizon[2]);
+  if (cz <= 0) ground.setTo(horizon);
+  if (!beyond_view_.empty()) ground.setTo(horizon, beyond_view_);
+  if (above_horizon > 0) {  // rare: a wide lens tilted far enough to see above the horizon
+    for (int j = 0; j < ground_size_.height; ++j)
+      for (int i = 0; i < ground_size_.width; ++i) {
+        const auto* ray = rays_.ptr<float>(j) + 2 * i;
+        if (!(r(2, 0) * ray[0] + r(2, 1) * ray[1] + r(2, 2) < -1e-3F))
+          ground.at<cv::Vec3b>(j, i) = cv::Vec3b(200, 190, 180);
+      }
+  }
   if (g != cv::Vec3d(1, 1, 1)) cv::multiply(ground, cv::Scalar(g[0], g[1], g[2]), ground);
   out.create(k.height, k.width, CV_8UC3);
-  const cv::Vec3d horizon = kHorizon.mul(g);
-  cv::remap(ground, out, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
-            cv::Scalar(horizon[0], horizon[1], horizon[2]));
+  const int ds = std::max(1, config_.ground_downsample);
+  for (int j = 0; j < ground_size_.height; ++j) {
+    const int v0 = j * ds;
+    if (v0 >= k.height) break;
+    const auto* src = ground.ptr<std::uint8_t>(j);
+    auto* dst = out.ptr<std::uint8_t>(v0);
+    int u = 0;
+    // 4-byte stores (the 4th byte is overwritten by the next pixel) up to the last sample.
+    for (int i = 0; i < ground_size_.width - 1; ++i, src += 3) {
+      std::uint32_t px = 0;
+      std::memcpy(&px, src, 4);
+      for (int q = 0; q < ds; ++q, ++u) std::memcpy(dst + 3 * u, &px, 4);
+    }
+    for (; u < k.width; ++u) {
+      dst[3 * u] = src[0];
+      dst[3 * u + 1] = src[1];
+      dst[3 * u + 2] = src[2];
+    }
+    for (int v = v0 + 1; v < std::min(k.height, v0 + ds); ++v)
+      std::copy_n(dst, static_cast<std::size_t>(3 * k.width), out.ptr<std::uint8_t>(v));
+  }
 
   // Bodies, outlines sampled in 3-D so the distortion bends them.
   std::vector<Eigen::Vector3d> poly;

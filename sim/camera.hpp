@@ -1,9 +1,10 @@
 // Nadir camera renderer of the simulator. It renders one frame from the world state (the bodies
 // with their kinds, colours and positions, and the camera's pose) with a pinhole + radial (k1, k2)
 // or an equidistant fisheye model:
-//   * the ground: a seeded, tileable noise texture (cached at construction) warped with
-//     cv::warpPerspective through the ground-plane homography into a small undistorted virtual
-//     image, then one cv::remap through a precomputed distortion table into the full frame;
+//   * the ground: a seeded, tileable noise texture (cached at construction), sampled once per
+//     ds x ds pixel block (ground_downsample): the block centre's undistorted ray (precomputed)
+//     meets the plane z = 0 (the ground-plane homography), one bilinear cv::remap of the texture
+//     at those coordinates, and each sample fills its block (nearest upsampling);
 //   * the objects, the drop box and the Challenge 1 platform (deck, circle, cross): their outlines
 //     sampled in 3-D, projected through the exact distortion model and filled with
 //     cv::fillConvexPoly (sub-pixel vertices), in their true colours times the lighting gains;
@@ -34,7 +35,7 @@ struct CameraConfig {
   double lighting_period_s = 60;     // [s]
   double texture_m_per_px = 0.04;    // [m] ground texture resolution
   int texture_size_px = 1024;        // tile side (power of two not required)
-  int ground_downsample = 4;         // the virtual ground image is this much smaller
+  int ground_downsample = 4;         // the ground is sampled once per ds x ds pixel block
   double max_view_angle_rad = 1.30;  // rays beyond this (fisheye) show the horizon colour
 };
 
@@ -88,10 +89,10 @@ class CameraRenderer {
                     const Eigen::Isometry3d& camera_from_world, cv::Vec3d color) const;
 
   CameraConfig config_;
-  cv::Mat texture_;        // CV_8UC3 tile
-  cv::Mat map1_, map2_;    // fixed-point distortion table into the virtual image
-  cv::Matx33d k_virtual_;  // virtual (undistorted) camera of the ground image
-  cv::Size virtual_size_;
+  cv::Mat texture_;      // CV_8UC3 tile
+  cv::Mat rays_;         // CV_32FC2: undistorted (x, y) of each ground sample
+  cv::Mat beyond_view_;  // CV_8U: 1 where the sample is beyond max_view_angle_rad
+  cv::Size ground_size_;
   double phase_b_ = 0, phase_r_ = 0, phase_l_ = 0;
 };
 

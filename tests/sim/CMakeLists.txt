@@ -6,8 +6,8 @@ aerie_test(sim_test
     sim_hal_test.cpp
     world_test.cpp
   LIBS aerie_sim)
-find_package(OpenCV REQUIRED calib3d)
-target_link_libraries(sim_test PRIVATE opencv_calib3d)  # camera_test: cv::projectPoints
+find_package(OpenCV REQUIRED calib3d imgcodecs)
+target_link_libraries(sim_test PRIVATE opencv_calib3d opencv_imgcodecs)  # camera_test
 
 # aerie-sim in real time: 1 s of wall time at 10x on an in-process LCM URL, RTCM on a free port.
 add_test(NAME aerie_sim_realtime_smoke

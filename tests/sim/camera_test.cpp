@@ -6,9 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <string>
 
 #include "aerie_msgs/body_state_t.hpp"
 #include "aerie_msgs/object_color_t.hpp"
@@ -221,6 +224,37 @@ TEST(Camera, SceneFromWorldHasEveryChallenge3Object) {
   const World w(sc);
   const CameraScene s = scene_from_world(w);
   EXPECT_EQ(s.bodies.size(), w.objects().size());
+}
+
+// With AERIE_CAMERA_DUMP=<dir>: example frames (Challenge 3 over the first object of the seeded
+// world, Challenge 1 over the platform) as PNG, for looking at.
+TEST(Camera, ExampleFrames) {
+  const char* dir = std::getenv("AERIE_CAMERA_DUMP");
+  if (dir == nullptr) GTEST_SKIP() << "set AERIE_CAMERA_DUMP to write example frames";
+  Scenario sc;
+  sc.mavs = {MavStart{1, {0, 0, 0}, 0}};
+  const World w(sc);
+  const CameraScene s = scene_from_world(w);
+  cv::Mat img;
+  for (const SceneBody& b : s.bodies) {
+    if (b.kind == B::KIND_DROPBOX) continue;
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()));
+    CameraRenderer(ch3_camera())
+        .render(s, nadir_camera_pose(b.position + Eigen::Vector3d(1, 0.5, 5), q), 10, img);
+    cv::imwrite(std::string(dir) + "/ch3_" + std::to_string(int(b.kind)) + ".png", img);
+  }
+  CameraScene p;
+  p.bodies.push_back({B::KIND_PLATFORM, 0, {20, 5, 1.5}, 0.4, 1.5, 0});
+  CameraRenderer(ch1_camera())
+      .render(p, nadir_camera_pose({20.3, 5.2, 3.5}, Eigen::Quaterniond::Identity()), 0, img);
+  cv::imwrite(std::string(dir) + "/ch1_platform.png", img);
+  CameraRenderer(ch1_camera())
+      .render(p,
+              nadir_camera_pose({22, 5, 11.5}, Eigen::Quaterniond(Eigen::AngleAxisd(
+                                                   0.4, Eigen::Vector3d::UnitX()))),
+              0, img);
+  cv::imwrite(std::string(dir) + "/ch1_high_tilted.png", img);
 }
 
 }  // namespace
