@@ -1,6 +1,6 @@
-// Nadir camera rendering cost, single thread: one 2048 x 1536 pinhole frame (Challenge 3, ground,
-// lighting and the 20 objects of the seeded Challenge 3 world, camera 5 m over the drop box with
-// every object in view) and one 752 x 480 fisheye frame (Challenge 1, 2 m over the platform).
+// Nadir camera rendering cost, single thread: one 2048 x 1536 pinhole frame (Challenge 3: ground,
+// lighting, the drop box, 16 discs and 3 large objects, all in view of a camera 5 m up, tilted
+// 0.1 rad) and one 752 x 480 fisheye frame (Challenge 1: camera 2 m over the platform deck).
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
