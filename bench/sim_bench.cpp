@@ -1,7 +1,8 @@
 // Real-time factor of the lockstep simulator: a Challenge 3 world (20 objects, wind and gusts)
 // with 3 MAVs flying waypoints through their HALs, every sensor on (IMU 200 Hz, VIO 30 Hz,
 // GNSS 10 Hz with the base's RTCM, lidar, battery, gripper), ground truth and clock published
-// on an in-process bus; cameras off. `x_realtime` is simulated seconds per wall second.
+// on an in-process bus; cameras off (second argument 0) or each MAV rendering its 2048 x 1536 nadir
+// frame at 5 Hz (1). `x_realtime` is simulated seconds per wall second.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
+#include "sim/camera.hpp"
 #include "sim/rtcm_base.hpp"
 #include "sim/sim_hal.hpp"
 #include "sim/world.hpp"
@@ -23,7 +25,12 @@ using namespace aerie::sim;
 void BM_LockstepCh3ThreeMavs(benchmark::State& state) {
   const double sim_seconds = 60;
   const bool with_bus = state.range(0) != 0;
+  const bool cameras = state.range(1) != 0;  // each MAV renders a full 2048 x 1536 frame at 5 Hz
+  cv::setNumThreads(1);
   const Scenario s = Scenario::load(AERIE_SOURCE_DIR "/deploy/scenarios/ch3.yaml");
+  const CameraRenderer camera(ch3_camera());
+  cv::Mat frame;
+  std::uint64_t frames = 0;
   for (auto _ : state) {
     LockstepExecutor ex;
     InProcessBus bus(ex);
@@ -58,8 +65,19 @@ void BM_LockstepCh3ThreeMavs(benchmark::State& state) {
                                        {30, p.y() + 50, alt}},
           false, 2.0));
     }
+    TimerHandle camera_timer;
+    if (cameras)
+      camera_timer = ex.every(from_seconds(0.2), [&] {
+        const CameraScene scene = scene_from_world(world);
+        for (const MavState& m : world.mavs()) {
+          camera.render(scene, nadir_camera_pose(m.position, m.orientation()), world.time_s(),
+                        frame);
+          ++frames;
+        }
+      });
     ex.run_for(from_seconds(sim_seconds));
     benchmark::DoNotOptimize(imu);
+    benchmark::DoNotOptimize(frames);
     double lowest = 1e9, travelled = 1e9;
     for (std::size_t i = 0; i < s.mavs.size(); ++i) {
       lowest = std::min(lowest, world.mavs()[i].position.z());
@@ -73,7 +91,12 @@ void BM_LockstepCh3ThreeMavs(benchmark::State& state) {
   state.counters["x_realtime"] = benchmark::Counter(
       sim_seconds * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_LockstepCh3ThreeMavs)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LockstepCh3ThreeMavs)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 
