@@ -324,3 +324,31 @@ WorldPublisher::WorldPublisher(const World& world, Bus& bus, Executor& ex, doubl
 WorldPublisher::~WorldPublisher() = default;
 
 }  // namespace aerie::sim
+
+namespace aerie::sim {
+
+void SimHal::enable_camera(CameraConfig config, double rate_hz) {
+  if (!(rate_hz > 0)) throw std::invalid_argument("enable_camera: rate_hz must be > 0");
+  config.seed = derive_seed(world_.scenario().seed, 0xCA3E7A, static_cast<std::uint64_t>(id_));
+  camera_ = std::make_unique<CameraRenderer>(std::move(config));
+  camera_timer_ = ex_.every(from_seconds(1.0 / rate_hz), [this] {
+    if (!camera_handler_) return;
+    const MavState& m = mav();
+    const Eigen::Isometry3d pose = nadir_camera_pose(m.position, m.orientation());
+    const auto& k = camera_->config().intrinsics;
+    // A fresh buffer per frame (frames are shared and immutable); rendered in place.
+    auto bgr = std::make_shared<std::vector<std::uint8_t>>(static_cast<std::size_t>(k.width) *
+                                                           static_cast<std::size_t>(k.height) * 3);
+    cv::Mat img(k.height, k.width, CV_8UC3, bgr->data());
+    camera_->render(scene_from_world(world_), pose, world_.time_s(), img);
+    hal::CameraFrame f;
+    f.stamp = stamp();
+    f.intrinsics = k;
+    f.bgr = std::move(bgr);
+    f.body_from_camera = Eigen::Quaterniond(
+        nadir_camera_pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity()).linear());
+    camera_handler_(f);
+  });
+}
+
+}  // namespace aerie::sim

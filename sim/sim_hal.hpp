@@ -15,6 +15,7 @@
 #include "protocol/bus.hpp"
 #include "protocol/executor.hpp"
 #include "protocol/rtcm3.hpp"
+#include "sim/camera.hpp"
 #include "sim/world.hpp"
 
 namespace aerie::sim {
@@ -32,6 +33,10 @@ class SimHal final : public hal::Hal {
   void on_range(Handler<hal::RangeSample> h) override { range_handler_ = std::move(h); }
   void on_battery(Handler<hal::BatterySample> h) override { battery_handler_ = std::move(h); }
   void on_gripper(Handler<hal::GripperState> h) override { gripper_handler_ = std::move(h); }
+  void on_camera(Handler<hal::CameraFrame> h) override { camera_handler_ = std::move(h); }
+  // Starts the nadir camera (off by default): a frame rendered from the world state every
+  // 1/rate_hz while a handler is set. @pre rate_hz > 0.
+  void enable_camera(CameraConfig config, double rate_hz);
 
   void send_rtcm(std::span<const std::uint8_t> bytes) override;
   void command(const hal::AttitudeThrustCommand& cmd) override;
@@ -78,6 +83,9 @@ class SimHal final : public hal::Hal {
   Handler<hal::RangeSample> range_handler_;
   Handler<hal::BatterySample> battery_handler_;
   Handler<hal::GripperState> gripper_handler_;
+  Handler<hal::CameraFrame> camera_handler_;
+  std::unique_ptr<CameraRenderer> camera_;
+  TimerHandle camera_timer_;
   TimerHandle imu_timer_, vio_timer_, gnss_timer_, range_timer_, battery_timer_, gripper_timer_;
 };
 

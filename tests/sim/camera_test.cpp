@@ -15,6 +15,8 @@
 
 #include "aerie_msgs/body_state_t.hpp"
 #include "aerie_msgs/object_color_t.hpp"
+#include "protocol/lockstep_executor.hpp"
+#include "sim/sim_hal.hpp"
 #include "sim/world.hpp"
 
 namespace aerie::sim {
@@ -224,6 +226,43 @@ TEST(Camera, SceneFromWorldHasEveryChallenge3Object) {
   const World w(sc);
   const CameraScene s = scene_from_world(w);
   EXPECT_EQ(s.bodies.size(), w.objects().size());
+}
+
+TEST(Camera, SimHalDeliversFramesAtItsRate) {
+  Scenario sc;
+  sc.objects.enabled = false;
+  sc.mavs = {MavStart{1, {0, 0, 0}, 0}};
+  LockstepExecutor ex;
+  World world(sc);  // not stepped: the MAV stays where it is put
+  world.mavs()[0].position = {2, 1, 5};
+  world.mavs()[0].yaw = 0.5;
+  ObjectState red;
+  red.kind = B::KIND_SMALL_OBJECT;
+  red.color = C::RED;
+  red.position = {2.4, 0.8, 0.05};
+  world.objects().push_back(red);
+  SimHal hal(world, ex, 1);
+  CameraConfig cfg = neutral(ch3_camera());
+  hal.enable_camera(cfg, 5);
+  std::vector<hal::CameraFrame> frames;
+  hal.on_camera([&](const hal::CameraFrame& f) { frames.push_back(f); });
+  ex.run_for(from_seconds(1.0));
+  ASSERT_EQ(frames.size(), 5U);
+  EXPECT_EQ(frames[1].stamp - frames[0].stamp, std::chrono::milliseconds(200));
+  const hal::CameraFrame& f = frames.back();
+  ASSERT_EQ(f.bgr->size(), 2048U * 1536U * 3U);
+  // The mounting maps the optical axis to body -z; the disc is where the model puts it.
+  EXPECT_LT((f.body_from_camera * Eigen::Vector3d::UnitZ() + Eigen::Vector3d::UnitZ()).norm(),
+            1e-12);
+  const CameraRenderer cam(cfg);
+  const auto& m = world.mavs()[0];
+  cv::Point2d px;
+  ASSERT_TRUE(
+      cam.project(nadir_camera_pose(m.position, m.orientation()).inverse() * red.position, px));
+  const cv::Mat img(1536, 2048, CV_8UC3, const_cast<std::uint8_t*>(f.bgr->data()));
+  cv::Point2d got;
+  ASSERT_TRUE(centroid(img, CameraRenderer::true_color(C::RED), got));
+  EXPECT_LT(cv::norm(got - px), 1.0);
 }
 
 // With AERIE_CAMERA_DUMP=<dir>: example frames (Challenge 3 over the first object of the seeded
