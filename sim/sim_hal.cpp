@@ -24,20 +24,6 @@ bool in_outage(const std::vector<Outage>& outages, double t) {
   return false;
 }
 
-const char* fix_name(hal::FixType f) {
-  switch (f) {
-    case hal::FixType::kNone:
-      return "NONE";
-    case hal::FixType::kSingle:
-      return "SINGLE";
-    case hal::FixType::kFloat:
-      return "FLOAT";
-    case hal::FixType::kFixed:
-      return "FIXED";
-  }
-  return "?";
-}
-
 Eigen::Vector3d normal3(std::mt19937_64& rng) {
   std::normal_distribution<double> n(0, 1);
   const double x = n(rng), y = n(rng), z = n(rng);
@@ -170,7 +156,7 @@ void SimHal::sample_gnss(double dt) {
   }
   if (fix != fix_) {
     world_.log(
-        {world_.time_s(), "fix", id_, 0, 0, std::string(fix_name(fix_)) + "->" + fix_name(fix)});
+        {world_.time_s(), "fix", id_, 0, 0, hal::fix_name(fix_) + "->" + hal::fix_name(fix)});
     fix_ = fix;
   }
   // Float and single errors are a slowly varying bias (first-order Gauss-Markov, unit variance,

@@ -32,20 +32,6 @@ Eigen::Vector3d log_q(const Eigen::Quaterniond& q) {
 
 Eigen::Matrix3d rz(double psi) { return Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()).matrix(); }
 
-const char* fix_name(hal::FixType f) {
-  switch (f) {
-    case hal::FixType::kNone:
-      return "NONE";
-    case hal::FixType::kSingle:
-      return "SINGLE";
-    case hal::FixType::kFloat:
-      return "FLOAT";
-    case hal::FixType::kFixed:
-      return "FIXED";
-  }
-  return "?";
-}
-
 std::string fmt(const char* f, double a, double b = 0) {
   char buf[160];
   std::snprintf(buf, sizeof buf, f, a, b);
@@ -322,7 +308,7 @@ PreflightResult Eskf::preflight(Time now, const PreflightConfig& c) const {
   auto no = [](std::string why) { return PreflightResult{false, std::move(why)}; };
   if (buffer_.empty()) return no("estimator not initialised: no IMU and VIO data yet");
   if (last_fix_ != hal::FixType::kFixed)
-    return no(std::string("RTK not FIXED (fix ") + fix_name(last_fix_) + ")");
+    return no(std::string("RTK not FIXED (fix ") + hal::fix_name(last_fix_) + ")");
   const double age = to_seconds(now - *last_fix_stamp_);
   if (age > c.max_fix_age_s) return no(fmt("RTK fix stale: last fix %.2f s ago", age));
   if (fixed_fused_in_a_row_ < c.min_fixed_fixes)

@@ -27,8 +27,11 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
+#include "aerie_msgs/rtk_fix_t.hpp"
+#include "protocol/enum_names.hpp"
 #include "protocol/time.hpp"
 
 namespace aerie::hal {
@@ -51,8 +54,18 @@ struct VioOdometry {
   Eigen::Matrix3d velocity_covariance = Eigen::Matrix3d::Identity();  // [m^2/s^2] [odom]
 };
 
-// GNSS receiver fix type, worst to best; the same order as aerie_msgs::rtk_fix_t.
-enum class FixType : std::int8_t { kNone = 0, kSingle = 1, kFloat = 2, kFixed = 3 };
+// GNSS receiver fix type, worst to best, with the values of aerie_msgs::rtk_fix_t.
+enum class FixType : std::int8_t {
+  kNone = aerie_msgs::rtk_fix_t::NONE,
+  kSingle = aerie_msgs::rtk_fix_t::SINGLE,
+  kFloat = aerie_msgs::rtk_fix_t::FLOAT,
+  kFixed = aerie_msgs::rtk_fix_t::FIXED,
+};
+
+// The fix type's name, from the message definitions (rtk_fix_t), as the ground station shows it.
+inline std::string fix_name(FixType f) {
+  return constant_name<aerie_msgs::rtk_fix_t>(static_cast<std::int64_t>(f));
+}
 
 // One GNSS position solution. With kNone the position is meaningless (the receiver still
 // reports, so the agent sees the loss).
