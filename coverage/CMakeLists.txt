@@ -8,6 +8,7 @@ add_library(aerie_coverage
   free_space.cpp
   lawnmower.cpp
   plan_io.cpp
+  sharing.cpp
   planner.cpp
   polygon.cpp)
 target_link_libraries(aerie_coverage

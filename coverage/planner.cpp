@@ -10,6 +10,7 @@
 
 #include "coverage/decomposition.hpp"
 #include "coverage/lawnmower.hpp"
+#include "coverage/sharing.hpp"
 
 namespace aerie::coverage {
 namespace {
@@ -24,92 +25,6 @@ double spacing(double altitude, const PlanParams& p) {
   return max_sweep_spacing(altitude, p.fov_deg * kDegToRad, p.overlap);
 }
 
-// A convex piece with the sweep direction it was split along.
-struct Piece {
-  Ring ring;
-  double area;
-  Point center;
-};
-
-Piece make_piece(Ring r) {
-  Piece p;
-  p.area = std::abs(signed_area(r));
-  p.center = centroid(r);
-  p.ring = std::move(r);
-  return p;
-}
-
-// The part of convex `piece` on the low side (dot(x, axis) <= t) and the rest.
-std::pair<Ring, Ring> split_at(const Ring& piece, const Point& along, double t) {
-  const Point axis(-along.y(), along.x());
-  return {clip_left(piece, axis * t, -along), clip_left(piece, axis * t, along)};
-}
-
-// Splits `piece` across `axis` (perpendicular to `along`) so that the first part has `need` m^2,
-// taken from the side nearer `near`.
-std::pair<Ring, Ring> split_area(const Ring& piece, const Point& along, double need,
-                                 const Point& near) {
-  const Point axis(-along.y(), along.x());
-  const auto [lo, hi] = extent_along(piece, axis);
-  auto low_area = [&](double t) {
-    const Ring r = split_at(piece, along, t).first;
-    return r.empty() ? 0.0 : std::abs(signed_area(r));
-  };
-  const double total = std::abs(signed_area(piece));
-  auto solve = [&](double target) {
-    double a = lo, b = hi;
-    for (int i = 0; i < 48; ++i) {
-      const double m = (a + b) / 2;
-      (low_area(m) < target ? a : b) = m;
-    }
-    return (a + b) / 2;
-  };
-  const bool low_first = near.dot(axis) <= (lo + hi) / 2;
-  const double t = solve(low_first ? need : total - need);
-  auto [low, high] = split_at(piece, along, t);
-  return low_first ? std::make_pair(low, high) : std::make_pair(high, low);
-}
-
-// Visiting order of pieces: nearest neighbour from `start`, then 2-opt on centre distances.
-std::vector<std::size_t> tour(const std::vector<Piece>& pieces, const Point& start) {
-  const std::size_t n = pieces.size();
-  std::vector<std::size_t> order;
-  std::vector<char> used(n, 0);
-  Point at = start;
-  for (std::size_t k = 0; k < n; ++k) {
-    std::size_t best = 0;
-    double bd = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!used[i] && (pieces[i].center - at).norm() < bd) {
-        bd = (pieces[i].center - at).norm();
-        best = i;
-      }
-    }
-    used[best] = 1;
-    order.push_back(best);
-    at = pieces[best].center;
-  }
-  auto pos = [&](std::size_t k) { return k == 0 ? start : pieces[order[k - 1]].center; };
-  bool improved = true;
-  for (int round = 0; improved && round < 50; ++round) {
-    improved = false;
-    for (std::size_t i = 1; i + 1 <= n; ++i) {
-      for (std::size_t j = i + 1; j <= n; ++j) {
-        // Reverse order[i-1 .. j-1]: edges (pos(i-1), pos(i)) and (pos(j), pos(j+1)).
-        const Point a = pos(i - 1), b = pos(i), c = pos(j);
-        const double before = (b - a).norm() + (j < n ? (pieces[order[j]].center - c).norm() : 0);
-        const double after = (c - a).norm() + (j < n ? (pieces[order[j]].center - b).norm() : 0);
-        if (after < before - 1e-9) {
-          std::reverse(order.begin() + static_cast<std::ptrdiff_t>(i - 1),
-                       order.begin() + static_cast<std::ptrdiff_t>(j));
-          improved = true;
-        }
-      }
-    }
-  }
-  return order;
-}
-
 struct Context {
   const FreeSpace& space;
   const PlanParams& params;
@@ -119,95 +34,6 @@ struct Context {
 // Sweep direction of each piece at the reference spacing: pieces are split along it.
 Point sweep_direction(const Ring& ring, const Context& ctx) {
   return best_sweeps(ring, ctx.d_ref, &ctx.space, ctx.params.kinematics).along;
-}
-
-// Cuts the ordered pieces into consecutive groups holding `fractions` of the area.
-std::vector<std::vector<Ring>> share(const std::vector<Piece>& ordered,
-                                     const std::vector<double>& fractions,
-                                     const std::vector<Point>& group_starts, const Context& ctx) {
-  double total = 0;
-  for (const Piece& p : ordered) total += p.area;
-  std::vector<std::vector<Ring>> groups(fractions.size());
-  std::vector<Ring> queue;
-  for (auto it = ordered.rbegin(); it != ordered.rend(); ++it) queue.push_back(it->ring);
-  const double min_part = 1e-3 * total / static_cast<double>(fractions.size());
-  for (std::size_t g = 0; g < fractions.size(); ++g) {
-    const bool last = g + 1 == fractions.size();
-    double need = fractions[g] * total;
-    Point near = group_starts[g];
-    while (!queue.empty()) {
-      Ring r = std::move(queue.back());
-      queue.pop_back();
-      const double a = std::abs(signed_area(r));
-      if (last || a <= need + min_part) {
-        need -= a;
-        near = centroid(r);
-        groups[g].push_back(std::move(r));
-        if (!last && need <= min_part) break;
-        continue;
-      }
-      if (need <= min_part) {
-        queue.push_back(std::move(r));
-        break;
-      }
-      auto [mine, rest] = split_area(r, sweep_direction(r, ctx), need, near);
-      if (!mine.empty()) groups[g].push_back(std::move(mine));
-      if (!rest.empty()) queue.push_back(std::move(rest));
-      break;
-    }
-  }
-  return groups;
-}
-
-// Cuts every piece with lines parallel to `along` into consecutive bands holding `fractions` of
-// the area (bands ordered by their offset across `along`).
-std::vector<std::vector<Ring>> bands(const std::vector<Piece>& pieces, const Point& along,
-                                     const std::vector<double>& fractions) {
-  const Point axis(-along.y(), along.x());
-  double lo = INFINITY, hi = -INFINITY, total = 0;
-  for (const Piece& p : pieces) {
-    const auto [a, b] = extent_along(p.ring, axis);
-    lo = std::min(lo, a);
-    hi = std::max(hi, b);
-    total += p.area;
-  }
-  std::vector<std::pair<double, double>> extents;
-  for (const Piece& p : pieces) extents.push_back(extent_along(p.ring, axis));
-  auto below = [&](double t) {
-    double a = 0;
-    for (std::size_t i = 0; i < pieces.size(); ++i) {
-      if (t <= extents[i].first) continue;
-      if (t >= extents[i].second) {
-        a += pieces[i].area;
-        continue;
-      }
-      const Ring r = split_at(pieces[i].ring, along, t).first;
-      if (!r.empty()) a += std::abs(signed_area(r));
-    }
-    return a;
-  };
-  std::vector<double> cuts{lo - 1};
-  double acc = 0;
-  for (std::size_t g = 0; g + 1 < fractions.size(); ++g) {
-    acc += fractions[g] * total;
-    double a = cuts.back() < lo ? lo : cuts.back(), b = hi;
-    for (int i = 0; i < 48; ++i) {
-      const double m = (a + b) / 2;
-      (below(m) < acc ? a : b) = m;
-    }
-    cuts.push_back((a + b) / 2);
-  }
-  cuts.push_back(hi + 1);
-  std::vector<std::vector<Ring>> groups(fractions.size());
-  for (const Piece& p : pieces) {
-    Ring rest = p.ring;
-    for (std::size_t g = 0; g < fractions.size() && !rest.empty(); ++g) {
-      auto [low, high] = split_at(rest, along, cuts[g + 1]);
-      if (!low.empty() && std::abs(signed_area(low)) > 1e-9) groups[g].push_back(std::move(low));
-      rest = std::move(high);
-    }
-  }
-  return groups;
 }
 
 // Appends a free path from the path's last point to `to` (the first point included only when
@@ -466,7 +292,7 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
   for (const AgentSpec& a : agents) mean_start += a.start.value_or(a.launch);
   mean_start /= static_cast<double>(agents.size());
   std::vector<Piece> ordered;
-  for (std::size_t i : tour(pieces, mean_start)) ordered.push_back(pieces[i]);
+  for (std::size_t i : visiting_order(pieces, mean_start)) ordered.push_back(pieces[i]);
 
   // 3. Share. A strategy cuts the pieces into one group per agent holding given fractions of the
   // area: along the visiting order (cutting the piece where a share ends), or in parallel bands.
@@ -477,10 +303,11 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
   using Strategy = std::function<std::vector<std::vector<Ring>>(const std::vector<double>&,
                                                                 const std::vector<Point>&)>;
   std::vector<std::pair<std::string, Strategy>> strategies;
-  strategies.emplace_back("visiting order",
-                          [&](const std::vector<double>& f, const std::vector<Point>& starts) {
-                            return share(ordered, f, starts, ctx);
-                          });
+  strategies.emplace_back(
+      "visiting order", [&](const std::vector<double>& f, const std::vector<Point>& starts) {
+        return share_in_order(ordered, f, starts,
+                              [&](const Ring& r) { return sweep_direction(r, ctx); });
+      });
   if (n > 1) {
     // Bands along the longest edge of the largest component, and across it.
     const PolygonWithHoles* largest = &to_cover.components.front();
@@ -500,7 +327,7 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
     for (const Point& d : directions) {
       strategies.emplace_back("bands",
                               [&, d](const std::vector<double>& f, const std::vector<Point>&) {
-                                return bands(pieces, d, f);
+                                return share_in_bands(pieces, d, f);
                               });
     }
   }
