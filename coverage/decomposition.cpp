@@ -92,23 +92,6 @@ std::vector<Ring> vertical_decomposition(const PolygonWithHoles& region, double 
   return out;
 }
 
-struct Box {
-  double x0, y0, x1, y1;
-};
-Box box_of(const Ring& r) {
-  Box b{INFINITY, INFINITY, -INFINITY, -INFINITY};
-  for (const Point& p : r) {
-    b.x0 = std::min(b.x0, p.x());
-    b.y0 = std::min(b.y0, p.y());
-    b.x1 = std::max(b.x1, p.x());
-    b.y1 = std::max(b.y1, p.y());
-  }
-  return b;
-}
-bool touch(const Box& a, const Box& b, double tol) {
-  return a.x0 <= b.x1 + tol && b.x0 <= a.x1 + tol && a.y0 <= b.y1 + tol && b.y0 <= a.y1 + tol;
-}
-
 // The union of two pieces as one ring, when it is one polygon without holes (exact Boolean union,
 // so the area is kept).
 std::optional<Ring> exact_union(const Ring& a, const Ring& b) {
@@ -141,7 +124,7 @@ std::vector<Ring> merge_convex(
   using Candidate = std::tuple<double, std::size_t, std::size_t>;
   std::vector<Candidate> heap;
   auto consider = [&](std::size_t i, std::size_t j) {
-    if (!touch(boxes[i], boxes[j], 1e-6)) return;
+    if (!boxes[i].touches(boxes[j], 1e-6)) return;
     std::vector<Point> pts(pieces[i]);
     pts.insert(pts.end(), pieces[j].begin(), pieces[j].end());
     const Ring hull = convex_hull(std::move(pts));
@@ -209,7 +192,7 @@ std::string validate_decomposition(const PolygonWithHoles& region,
   for (const Ring& r : pieces) boxes.push_back(box_of(r));
   for (std::size_t i = 0; i < pieces.size(); ++i) {
     for (std::size_t j = i + 1; j < pieces.size(); ++j) {
-      if (touch(boxes[i], boxes[j], 0) &&
+      if (boxes[i].touches(boxes[j], 0) &&
           !convex_interiors_disjoint(pieces[i], pieces[j], kConvexTolerance)) {
         return "pieces " + std::to_string(i) + " and " + std::to_string(j) + " overlap";
       }

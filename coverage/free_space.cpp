@@ -47,17 +47,6 @@ bool touch_params(const Point& a, const Point& b, const Point& c, const Point& d
 
 }  // namespace
 
-FreeSpace::Box FreeSpace::box_of(const Ring& r) {
-  Box b{INFINITY, INFINITY, -INFINITY, -INFINITY};
-  for (const Point& p : r) {
-    b.x0 = std::min(b.x0, p.x());
-    b.y0 = std::min(b.y0, p.y());
-    b.x1 = std::max(b.x1, p.x());
-    b.y1 = std::max(b.y1, p.y());
-  }
-  return b;
-}
-
 FreeSpace::FreeSpace(Ring boundary, std::vector<Ring> obstacles)
     : boundary_(std::move(boundary)), obstacles_(std::move(obstacles)) {
   for (const Ring& o : obstacles_) boxes_.push_back(box_of(o));

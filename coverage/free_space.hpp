@@ -57,18 +57,6 @@ class FreeSpace {
   bool meeting_params(const Point& a, const Point& b, const Ignore& ignore, double tol,
                       std::vector<double>& ts, double* cross) const;
 
-  struct Box {
-    double x0, y0, x1, y1;
-    bool near(const Point& p, double tol) const {
-      return p.x() >= x0 - tol && p.x() <= x1 + tol && p.y() >= y0 - tol && p.y() <= y1 + tol;
-    }
-    bool meets(const Point& a, const Point& b, double tol) const {
-      return std::max(a.x(), b.x()) >= x0 - tol && std::min(a.x(), b.x()) <= x1 + tol &&
-             std::max(a.y(), b.y()) >= y0 - tol && std::min(a.y(), b.y()) <= y1 + tol;
-    }
-  };
-  static Box box_of(const Ring& r);
-
   Ring boundary_;
   std::vector<Ring> obstacles_;
   std::vector<Box> boxes_;    // of the obstacles

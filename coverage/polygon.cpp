@@ -165,6 +165,17 @@ bool in_ring(const Ring& ring, const Point& p, double tolerance) {
   return inside;
 }
 
+Box box_of(const Ring& r) {
+  Box b{INFINITY, INFINITY, -INFINITY, -INFINITY};
+  for (const Point& p : r) {
+    b.x0 = std::min(b.x0, p.x());
+    b.y0 = std::min(b.y0, p.y());
+    b.x1 = std::max(b.x1, p.x());
+    b.y1 = std::max(b.y1, p.y());
+  }
+  return b;
+}
+
 std::pair<double, double> extent_along(const Ring& ring, const Point& axis) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (const Point& p : ring) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <vector>
 
 namespace aerie::coverage {
@@ -62,6 +63,25 @@ double distance_to_segment(const Point& p, const Point& a, const Point& b);
 // True when the interiors of two convex rings are disjoint (separating axis test on the edge
 // normals, with `tolerance` [m] of allowed overlap).
 bool convex_interiors_disjoint(const Ring& a, const Ring& b, double tolerance = 1e-7);
+
+// Axis-aligned bounding box [m] [enu], for cheap rejection before exact tests.
+struct Box {
+  double x0, y0, x1, y1;
+  // p lies in the box grown by `tol`.
+  bool near(const Point& p, double tol) const {
+    return p.x() >= x0 - tol && p.x() <= x1 + tol && p.y() >= y0 - tol && p.y() <= y1 + tol;
+  }
+  // The box of segment ab meets this box grown by `tol`.
+  bool meets(const Point& a, const Point& b, double tol) const {
+    return std::max(a.x(), b.x()) >= x0 - tol && std::min(a.x(), b.x()) <= x1 + tol &&
+           std::max(a.y(), b.y()) >= y0 - tol && std::min(a.y(), b.y()) <= y1 + tol;
+  }
+  // The two boxes overlap or touch, within `tol`.
+  bool touches(const Box& o, double tol) const {
+    return x0 <= o.x1 + tol && o.x0 <= x1 + tol && y0 <= o.y1 + tol && o.y0 <= y1 + tol;
+  }
+};
+Box box_of(const Ring& ring);
 
 // Smallest and largest value of dot(point, axis) over the ring.
 std::pair<double, double> extent_along(const Ring& ring, const Point& axis);
