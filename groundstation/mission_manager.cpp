@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "aerie_msgs/command_kind_t.hpp"
+#include "aerie_msgs/estimator_health_t.hpp"
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/mission_state_t.hpp"
 #include "protocol/channels.hpp"
@@ -136,7 +137,22 @@ MissionManager::MissionManager(Bus& bus, Executor& executor, const Signer& signe
       [this](const aerie_msgs::command_t& c, std::string_view ch) { on_command_seen(c, ch); },
       &drops_);
   resend_timer_ = executor.every(options_.resend_period, [this] { resend(); });
-  check_timer_ = executor.every(options_.check_period, [this] { check_lost(); });
+  check_timer_ = executor.every(options_.check_period, [this] {
+    check_lost();
+    check_auto_start();
+  });
+}
+
+void MissionManager::check_auto_start() {
+  if (!options_.auto_start || auto_started_at_ || !plan_) return;
+  for (const auto& [id, t] : agents_) {
+    if (!t.mission_acked || !t.status ||
+        t.status->estimator_health.value != aerie_msgs::estimator_health_t::OK)
+      return;
+  }
+  auto_started_at_ = executor_.now();
+  log(EventLevel::kInfo, 0, "every agent acknowledged its mission and is healthy: START");
+  command(aerie_msgs::command_t::FLEET, aerie_msgs::command_kind_t::START);
 }
 
 void MissionManager::log(EventLevel level, int agent, std::string text) {

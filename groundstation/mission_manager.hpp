@@ -38,6 +38,10 @@ struct MissionManagerOptions {
   Duration check_period = std::chrono::milliseconds(100);  // lost-agent check
   int command_max_sends = 10;  // a command is given up (logged) after this many sends
   bool replan = true;          // re-plan a lost MAV's remainder among the others
+  // Sends START to the FLEET, once, when every agent has acknowledged its mission and reports a
+  // healthy estimator (estimator_health_t::OK: its pre-flight check can pass). Off: the operator
+  // starts the mission.
+  bool auto_start = false;
 };
 
 // The arena as sent in missions: boundary, keep-outs, drop box, and the keep-out named "DZ" as
@@ -88,6 +92,8 @@ class MissionManager {
   std::int64_t command(std::int32_t target, std::int8_t kind);
 
   void set_replan(bool enabled);
+  // When the automatic START went out (auto_start); unset before.
+  std::optional<Time> auto_started_at() const { return auto_started_at_; }
   bool replan_enabled() const { return options_.replan; }
 
   const std::map<int, AgentTrack>& agents() const { return agents_; }
@@ -106,6 +112,7 @@ class MissionManager {
   void send_mission(AgentTrack& t, const coverage::AgentPlan& plan);
   void resend();
   void check_lost();
+  void check_auto_start();
   void heard(int id, Time now);
   void replan_after_loss(int lost_id);
   void on_ack(const aerie_msgs::ack_t& ack, std::string_view channel);
@@ -131,6 +138,7 @@ class MissionManager {
   std::optional<coverage::Plan> plan_;
   std::int64_t last_id_ = 0;
   int replans_ = 0;
+  std::optional<Time> auto_started_at_;
   std::uint64_t refused_ = 0;
   DropCounter drops_;
 

@@ -149,19 +149,20 @@ struct TestAgent {
 // The ground station (mission manager and fleet view) and three test agents on one lockstep
 // executor and one InProcessBus.
 struct Rig {
-  explicit Rig(bool replan = true)
+  explicit Rig(bool replan = true, bool auto_start = false)
       : ex(from_utime(1'760'000'000'000'000)),
         bus(ex),
         gs_signer(key(kGs)),
         gs_verifier(keys()),
         manager(bus, ex, gs_signer, gs_verifier, coverage::load_arena_geojson(kArena),
-                load_fleet(kFleet), log, options(replan)),
+                load_fleet(kFleet), log, options(replan, auto_start)),
         view(bus, ex, log, &manager) {
     for (int id = 1; id <= 3; ++id) agents.emplace(id, std::make_unique<TestAgent>(bus, ex, id));
   }
-  static MissionManagerOptions options(bool replan) {
+  static MissionManagerOptions options(bool replan, bool auto_start) {
     MissionManagerOptions o;
     o.replan = replan;
+    o.auto_start = auto_start;
     return o;
   }
   TestAgent& agent(int id) { return *agents.at(id); }
@@ -179,6 +180,30 @@ struct Rig {
   FleetView view;
   std::map<int, std::unique_ptr<TestAgent>> agents;
 };
+
+TEST(MissionManager, AutoStartWaitsForEveryAckAndHealthyEstimatorThenStartsOnce) {
+  Rig rig(/*replan=*/true, /*auto_start=*/true);
+  rig.agent(3).estimator = aerie_msgs::estimator_health_t::INITIALIZING;
+  rig.manager.start();
+  rig.ex.run_for(5s);
+  EXPECT_FALSE(rig.manager.auto_started_at().has_value());
+  for (int id = 1; id <= 3; ++id) EXPECT_TRUE(rig.agent(id).kinds.empty());
+  rig.agent(3).estimator = aerie_msgs::estimator_health_t::OK;
+  rig.ex.run_for(2s);  // the next status report says OK
+  ASSERT_TRUE(rig.manager.auto_started_at().has_value());
+  rig.ex.run_for(10s);
+  for (int id = 1; id <= 3; ++id)
+    EXPECT_EQ(rig.agent(id).kinds, std::vector<std::int8_t>{command_kind_t::START}) << id;
+  EXPECT_TRUE(rig.logged("is healthy: START"));
+}
+
+TEST(MissionManager, WithoutAutoStartNothingIsStarted) {
+  Rig rig;
+  rig.manager.start();
+  rig.ex.run_for(10s);
+  EXPECT_FALSE(rig.manager.auto_started_at().has_value());
+  for (int id = 1; id <= 3; ++id) EXPECT_TRUE(rig.agent(id).kinds.empty());
+}
 
 TEST(MissionManager, MissionsAreResentUntilAckedThenStop) {
   Rig rig;
