@@ -36,13 +36,17 @@ enum class Event : std::int8_t {
   kArrivedHome,  // above the launch point (RETURN, then lands)
 };
 
-std::string event_name(Event e);
-std::string state_name(State s);  // from mission_state_t (e.g. "EXPLORE")
+std::string event_name(Event e);  // e.g. "LOW_BATTERY"
+std::string state_name(State s);  // from mission_state_t (e.g. "EXPLORE"); kHistory: "HISTORY"
+
+// Pseudo-target of a table row: "the state before the last PAUSE" (the history entry), so the
+// resume row is still a plain (from, event, to) row. Never a current state.
+inline constexpr State kHistory = -1;
 
 struct Transition {
   State from;
   Event event;
-  State to;
+  State to;  // a mission_state_t constant or kHistory
 };
 
 class MissionMachine {
@@ -51,13 +55,22 @@ class MissionMachine {
 
   State state() const;
   // Applies the event: the new state, or std::nullopt with `refusal()` saying why (state and
-  // event names). Entering a state calls on_enter(previous, next, event).
+  // event names). Entering a state calls on_enter(previous, next, event) after the state has
+  // changed (an exception from on_enter propagates; the state stays changed). Resume goes back
+  // to the state the last PAUSE was entered from.
   std::optional<State> handle(Event e);
+  // Why the last handle() was refused, e.g. "refused LOW_BATTERY in IDLE"; empty after a
+  // transition that was taken.
   const std::string& refusal() const;
   std::function<void(State from, State to, Event e)> on_enter;
 
   // The whole table, for tests and documentation.
   static std::span<const Transition> table();
+
+ private:
+  State state_;
+  State history_;  // the state PAUSE was entered from
+  std::string refusal_;
 };
 
 }  // namespace aerie::mission
