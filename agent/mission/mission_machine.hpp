@@ -4,6 +4,17 @@
 // (hold, resume to where it was), ABORT (climb to a safe altitude, hold) and RETURN (to launch,
 // land). A refused transition is returned as a reason (the agent logs and reports it), never
 // dropped silently. Pure logic: what a state does is the agent's business (on_enter).
+//
+// The table (mission_machine.cpp; airborne = TAKEOFF EXPLORE PICKUP DROPOFF LAND PAUSE ABORT
+// RETURN):
+//   IDLE/LANDED -START-> TAKEOFF -TAKEOFF_DONE-> EXPLORE -PATH_DONE-> LAND -LANDED-> LANDED
+//   EXPLORE -OBJECT_SEEN-> PICKUP -PICKED-> DROPOFF -DROPPED-> EXPLORE; PICKUP -PICK_FAILED->
+//   EXPLORE; RETURN -ARRIVED_HOME-> LAND
+//   TAKEOFF/EXPLORE/PICKUP/DROPOFF/RETURN -PAUSE-> PAUSE -RESUME-> kHistory (the state paused)
+//   airborne but ABORT -ABORT-> ABORT; airborne but LAND -LAND-> LAND; airborne but RETURN
+//   -RETURN-> RETURN; airborne but RETURN/LAND -LOW_BATTERY-> RETURN
+// So ABORT leaves only by LAND or RETURN (operator, or low battery); IDLE and LANDED only by
+// START. One row per (state, event), checked at compile time.
 #pragma once
 
 #include <cstdint>
