@@ -48,6 +48,7 @@ class Navigator {
 
   // Each command starts from `from` (the current estimate's position) at time `now` and replaces
   // whatever was being flown. @throws std::invalid_argument on non-finite input.
+
   // Vertical climb (ramp at climb_speed) from `from` to enu z = altitude_m (absolute, not above
   // `from`); done when the estimate is within arrival_radius of the top and slower than
   // arrival_speed. yaw [rad], NaN: keep.
