@@ -12,3 +12,9 @@ target_include_directories(aerie_sim SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 add_executable(aerie-sim main.cpp)
 target_link_libraries(aerie-sim PRIVATE aerie_sim CLI11::CLI11 aerie_warnings)
+
+# Scoring a mission from bus messages (ground truth, status, odometry); measures coverage with
+# coverage/ (CGAL), so only tools and tests link it, never aerie-sim or the agent.
+add_library(aerie_sim_score score/mission_score.cpp)
+target_link_libraries(aerie_sim_score PUBLIC aerie_protocol aerie_coverage Eigen3::Eigen
+                      PRIVATE aerie_warnings)

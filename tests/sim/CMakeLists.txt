@@ -15,3 +15,8 @@ add_test(NAME aerie_sim_realtime_smoke
                  --duration 1 --bus memq:// --rtcm-port 0)
 set_tests_properties(aerie_sim_realtime_smoke PROPERTIES TIMEOUT 30
                      PASS_REGULAR_EXPRESSION "simulated (9|10)\\.[0-9]+ s")
+
+# Mission scoring from synthetic bus messages with known answers.
+aerie_test(mission_score_test
+  SOURCES mission_score_test.cpp
+  LIBS aerie_sim_score)
