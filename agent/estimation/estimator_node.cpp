@@ -9,6 +9,7 @@ EstimatorNode::EstimatorNode(hal::Hal& hal, Executor& ex, LocalFrame frame, Eskf
       latest_ = *e;
       if (on_estimate) on_estimate(*e);
     }
+    if (on_imu) on_imu(s);
   });
   hal_.on_odometry([this](const hal::VioOdometry& o) {
     eskf_.add_vio(o);
@@ -20,6 +21,7 @@ EstimatorNode::EstimatorNode(hal::Hal& hal, Executor& ex, LocalFrame frame, Eskf
     if (g.fix != hal::FixType::kNone)
       enu = frame_.to_enu({g.latitude_deg, g.longitude_deg, g.height_m});
     eskf_.add_rtk(g.stamp, enu, g.fix);
+    if (on_gnss) on_gnss(g);
   });
 }
 

@@ -24,8 +24,10 @@ class EstimatorNode {
 
   // Called with every estimate (from the IMU reaction).
   std::function<void(const Estimate&)> on_estimate;
-  // Odometry after the estimator has seen it (the HAL has one handler per stream).
+  // Each sample after the estimator has seen it (the HAL has one handler per stream).
   std::function<void(const hal::VioOdometry&)> on_odometry;
+  std::function<void(const hal::ImuSample&)> on_imu;
+  std::function<void(const hal::GnssFix&)> on_gnss;
 
   // The latest estimate, once initialised.
   const std::optional<Estimate>& latest() const { return latest_; }

@@ -1,6 +1,6 @@
 # The MBZIRC 2017 Challenge 3 arena in enu metres: 90 m x 60 m, the dropping zone (DZ) around
 # the drop box in the middle, the landing zone (LZ) on the west edge with three launch points.
-origin: {latitude: 24.4672, longitude: 54.6031, height: 5}
+origin: {latitude: 24.4672, longitude: 54.6031, height: 0}
 arena:
   enu: [[-45, -30], [45, -30], [45, 30], [-45, 30]]
 keepouts:

@@ -24,10 +24,10 @@ mav_model:
 battery: {cells: 4, capacity_ah: 10, internal_resistance_ohm: 0.015, idle_current_a: 1.0,
           current_coeff: 0.15, initial_charge: 1.0, cell_full_v: 4.2, cell_empty_v: 3.3}
 wind: {mean_mps: [2.0, 1.0, 0.0], gust_std_mps: 1.0, gust_tau_s: 2.0}
-mavs:                        # launch points in the landing zone (south-west edge)
-  - {id: 1, position: [-40, -26, 0], yaw_deg: 0}
-  - {id: 2, position: [-36, -26, 0], yaw_deg: 0}
-  - {id: 3, position: [-32, -26, 0], yaw_deg: 0}
+mavs:                        # the launch points of deploy/arenas/mbzirc_ch3.* (landing zone, west edge)
+  - {id: 1, position: [-41, -3, 0], yaw_deg: 0}
+  - {id: 2, position: [-41, 0, 0], yaw_deg: 0}
+  - {id: 3, position: [-41, 3, 0], yaw_deg: 0}
 objects:
   static_count: 10           # red, green, blue in turn
   moving_count: 6            # yellow, random speed and heading, turning at the arena edges
