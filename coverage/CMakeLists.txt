@@ -6,6 +6,7 @@ add_library(aerie_coverage
   flight_time.cpp
   free_area.cpp
   free_space.cpp
+  lanes.cpp
   lawnmower.cpp
   plan_io.cpp
   sharing.cpp

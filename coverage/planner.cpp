@@ -6,9 +6,11 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <memory>
 #include <numeric>
 
 #include "coverage/decomposition.hpp"
+#include "coverage/lanes.hpp"
 #include "coverage/lawnmower.hpp"
 #include "coverage/sharing.hpp"
 
@@ -50,26 +52,53 @@ void go_to(std::vector<Point>& path, const Point& to, const FreeSpace& space,
   path.insert(path.end(), leg.begin() + 1, leg.end());
 }
 
-// Flight plan of one agent over its regions.
-AgentPlan route(const AgentSpec& agent, std::vector<Ring> regions, const Context& ctx) {
-  const PlanParams& p = ctx.params;
+// An agent's plan with its camera figures and nothing flown yet.
+AgentPlan start_plan(const AgentSpec& agent, const Context& ctx) {
   AgentPlan out;
   out.id = agent.id;
   out.altitude_m = agent.altitude_m;
-  out.swath_m = footprint(agent.altitude_m, p);
-  out.footprint_length_m = p.aspect * out.swath_m;
-  const double reach = out.footprint_length_m / 2;
-  out.spacing_m = spacing(agent.altitude_m, p);
+  out.swath_m = footprint(agent.altitude_m, ctx.params);
+  out.footprint_length_m = ctx.params.aspect * out.swath_m;
+  out.spacing_m = spacing(agent.altitude_m, ctx.params);
   out.launch = agent.launch;
-  const Kinematics& k = p.kinematics;
+  return out;
+}
+
+// Closes `path` at the agent's launch point and fills in the plan's figures; path[first_sweep ..
+// last_sweep] is the sweep part.
+void finish(AgentPlan& out, const AgentSpec& agent, std::vector<Point> path,
+            std::vector<Ring> regions, std::size_t first_sweep, std::size_t last_sweep,
+            const Context& ctx) {
+  const Kinematics& k = ctx.params.kinematics;
+  FreeSpace::Ignore launch_zone;
+  if (auto o = ctx.space.obstacle_at(agent.launch)) launch_zone.insert(*o);
+  go_to(path, agent.launch, ctx.space, launch_zone);
+  out.path = std::move(path);
+  out.area_m2 = 0;
+  for (const Ring& r : regions) out.area_m2 += std::abs(signed_area(r));
+  out.regions = std::move(regions);
+  out.length_m = path_length(out.path);
+  if (first_sweep <= last_sweep) {
+    const std::vector<Point> sweep(out.path.begin() + static_cast<std::ptrdiff_t>(first_sweep),
+                                   out.path.begin() + static_cast<std::ptrdiff_t>(last_sweep) + 1);
+    out.sweep_length_m = path_length(sweep);
+    out.sweep_time_s = path_time(sweep, k);
+  }
+  const double climb = agent.start ? 0 : segment_time(agent.altitude_m, k);
+  out.time_s = climb + path_time(out.path, k) + segment_time(agent.altitude_m, k);
+}
+
+// Flight plan of one agent over its regions.
+AgentPlan route(const AgentSpec& agent, std::vector<Ring> regions, const Context& ctx) {
+  AgentPlan out = start_plan(agent, ctx);
+  const double reach = out.footprint_length_m / 2;
+  const Kinematics& k = ctx.params.kinematics;
 
   // Merge the agent's own neighbouring pieces where their union is convex: one lawnmower over
   // the union has no more sweeps and fewer transits.
   regions =
       merge_convex(std::move(regions), [](const Ring&, const Ring&, const Ring&) { return true; });
 
-  FreeSpace::Ignore launch_zone;
-  if (auto o = ctx.space.obstacle_at(agent.launch)) launch_zone.insert(*o);
   const Point start = agent.start.value_or(agent.launch);
   FreeSpace::Ignore start_zone;
   if (auto o = ctx.space.obstacle_at(start)) start_zone.insert(*o);
@@ -113,19 +142,55 @@ AgentPlan route(const AgentSpec& agent, std::vector<Ring> regions, const Context
     last_sweep = path.size() - 1;
     out.sweeps += sweeps[bi].count;
   }
-  go_to(path, agent.launch, ctx.space, launch_zone);
-  out.path = std::move(path);
-  for (const Ring& r : regions) out.area_m2 += std::abs(signed_area(r));
-  out.regions = std::move(regions);
-  out.length_m = path_length(out.path);
-  if (first_sweep <= last_sweep) {
-    const std::vector<Point> sweep(out.path.begin() + static_cast<std::ptrdiff_t>(first_sweep),
-                                   out.path.begin() + static_cast<std::ptrdiff_t>(last_sweep) + 1);
-    out.sweep_length_m = path_length(sweep);
-    out.sweep_time_s = path_time(sweep, k);
+  finish(out, agent, std::move(path), std::move(regions), first_sweep, last_sweep, ctx);
+  return out;
+}
+
+// An agent's plan with the lanes of `share` on `grid` (see lanes.hpp), flown boustrophedon from
+// the end of the first or last lane nearest its start; the variant with the shortest legs from
+// its start and back to its launch point wins.
+// `whole` and the lane intervals are for the smallest `reach` (half footprint length) of all
+// agents.
+AgentPlan route_lanes(const AgentSpec& agent, const LaneShare& share, const LaneGrid& grid,
+                      const std::vector<Ring>& pieces,
+                      const std::vector<std::optional<std::pair<double, double>>>& whole,
+                      double reach, const Context& ctx) {
+  AgentPlan out = start_plan(agent, ctx);
+  std::vector<std::pair<Point, Point>> rows;
+  for (const LaneSection& s : share.sections) {
+    const bool all = s.lo <= -1e299 && s.hi >= 1e299;
+    if (auto iv =
+            all ? whole[static_cast<std::size_t>(s.lane)] : lane_interval(pieces, grid, s, reach)) {
+      const Point c = grid.across * grid.lane(s.lane);
+      rows.emplace_back(c + grid.along * iv->first, c + grid.along * iv->second);
+    }
   }
-  const double climb = agent.start ? 0 : segment_time(agent.altitude_m, k);
-  out.time_s = climb + path_time(out.path, k) + segment_time(agent.altitude_m, k);
+  const Point start = agent.start.value_or(agent.launch);
+  std::vector<Point> order;
+  double best = std::numeric_limits<double>::infinity();
+  for (int v = 0; v < 4 && !rows.empty(); ++v) {
+    Sweeps sw;
+    sw.lines = rows;
+    const std::vector<Point> lp = lawnmower_path(sw, v);
+    const double d = (lp.front() - start).norm() + (lp.back() - agent.launch).norm();
+    if (d < best - 1e-9) {
+      best = d;
+      order = lp;
+    }
+  }
+  FreeSpace::Ignore start_zone;
+  if (auto o = ctx.space.obstacle_at(start)) start_zone.insert(*o);
+  std::vector<Point> path{start};
+  std::size_t first_sweep = SIZE_MAX, last_sweep = 0;
+  for (std::size_t i = 0; i + 1 < order.size(); i += 2) {
+    for (const Point& w : lane_waypoints(order[i], order[i + 1], ctx.space, grid.spacing / 2)) {
+      go_to(path, w, ctx.space, path.size() == 1 ? start_zone : FreeSpace::Ignore{});
+      first_sweep = std::min(first_sweep, path.size() - 1);
+    }
+    last_sweep = path.size() - 1;
+    ++out.sweeps;
+  }
+  finish(out, agent, std::move(path), share.regions, first_sweep, last_sweep, ctx);
   return out;
 }
 
@@ -302,7 +367,13 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
   const std::size_t n = agents.size();
   using Strategy = std::function<std::vector<std::vector<Ring>>(const std::vector<double>&,
                                                                 const std::vector<Point>&)>;
+  // How group g's plan is made from its regions (by default: lawnmowers over its pieces).
+  using Router = std::function<AgentPlan(const AgentSpec&, std::size_t, std::vector<Ring>)>;
+  const Router by_pieces = [&](const AgentSpec& a, std::size_t, std::vector<Ring> regions) {
+    return route(a, std::move(regions), ctx);
+  };
   std::vector<std::pair<std::string, Strategy>> strategies;
+  std::vector<Router> routers;
   strategies.emplace_back(
       "visiting order", [&](const std::vector<double>& f, const std::vector<Point>& starts) {
         return share_in_order(ordered, f, starts,
@@ -332,9 +403,60 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
     }
   }
 
+  routers.assign(strategies.size(), by_pieces);
+  const std::size_t first_lanes = strategies.size();
+  // Lanes on one grid over all pieces, along the longest edge of the largest component and
+  // across it, shared by whole pairs of lanes (see lanes.hpp).
+  std::vector<Ring> rings;
+  for (const Piece& pc : pieces) rings.push_back(pc.ring);
+  {
+    const PolygonWithHoles* largest = &to_cover.components.front();
+    for (const PolygonWithHoles& c : to_cover.components) {
+      if (area(c) > area(*largest)) largest = &c;
+    }
+    Point longest(1, 0);
+    double longest_len = 0;
+    for (std::size_t i = 0; i < largest->outer.size(); ++i) {
+      const Point e = largest->outer[(i + 1) % largest->outer.size()] - largest->outer[i];
+      if (e.norm() > longest_len) {
+        longest_len = e.norm();
+        longest = e / e.norm();
+      }
+    }
+    double reach = std::numeric_limits<double>::infinity();
+    for (const AgentSpec& a : agents)
+      reach = std::min(reach, params.aspect * footprint(a.altitude_m, params) / 2);
+    for (const Point& d : {longest, Point(-longest.y(), longest.x())}) {
+      auto grid = std::make_shared<LaneGrid>(lane_grid(rings, d, d_ref));
+      if (grid->count == 0) continue;
+      auto shares = std::make_shared<std::vector<LaneShare>>();
+      auto whole = std::make_shared<const std::vector<std::optional<std::pair<double, double>>>>(
+          whole_lanes(rings, *grid, reach));
+      strategies.emplace_back("lanes", [&, grid, shares, whole](const std::vector<double>& f,
+                                                                const std::vector<Point>&) {
+        *shares = share_lanes(*grid, rings, f, mean_start, *whole);
+        std::vector<std::vector<Ring>> groups;
+        for (const LaneShare& sh : *shares) groups.push_back(sh.regions);
+        return groups;
+      });
+      routers.push_back(
+          [&, grid, shares, whole, reach](const AgentSpec& a, std::size_t g, std::vector<Ring>) {
+            return route_lanes(a, (*shares)[g], *grid, rings, *whole, reach, ctx);
+          });
+    }
+  }
+
+  // A lanes share can leave an agent without a lane; such a plan is not used.
   Plan best;
   best.makespan_s = std::numeric_limits<double>::infinity();
-  for (const auto& [name, split] : strategies) {
+  std::size_t best_si = SIZE_MAX;
+  for (std::size_t si = 0; si < strategies.size(); ++si) {
+    const auto& [name, split] = strategies[si];
+    const Router& router = routers[si];
+    auto usable = [&](const Plan& trial) {
+      return si < first_lanes || std::all_of(trial.agents.begin(), trial.agents.end(),
+                                             [](const AgentPlan& a) { return a.sweeps > 0; });
+    };
     std::vector<Point> starts(n, mean_start);
     const std::vector<double> equal(n, 1.0 / static_cast<double>(n));
     std::vector<Point> centers;
@@ -365,14 +487,16 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
       const auto groups = split(fractions, starts);
       Plan trial;
       for (std::size_t g = 0; g < n; ++g) {
-        trial.agents.push_back(route(agents[who[g]], groups[g], ctx));
+        trial.agents.push_back(router(agents[who[g]], g, groups[g]));
       }
       summarize(trial);
+      if (!usable(trial)) trial.makespan_s = std::numeric_limits<double>::infinity();
       stale = trial.makespan_s < strategy_best - 1e-6 ? 0 : stale + 1;
       strategy_best = std::min(strategy_best, trial.makespan_s);
       if (trial.makespan_s < best.makespan_s - 1e-9) {
         best = trial;
         best.strategy = name;
+        best_si = si;
         best_fractions = fractions;
       }
       if (trial.imbalance < 1.002) break;
@@ -390,7 +514,7 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
     }
     // Sweep counts are whole numbers, so the correction above can stall between two of them:
     // then move share from the slowest agent to the fastest in shrinking steps while it helps.
-    if (n > 1 && best.strategy == name && best.imbalance > 1.01) {
+    if (n > 1 && best_si == si && best.imbalance > 1.01) {
       std::vector<double> f = best_fractions;
       double step = 0.1;
       Plan current = best;
@@ -407,10 +531,10 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
         const auto groups = split(trial_f, starts);
         Plan trial;
         for (std::size_t g = 0; g < n; ++g) {
-          trial.agents.push_back(route(agents[who[g]], groups[g], ctx));
+          trial.agents.push_back(router(agents[who[g]], g, groups[g]));
         }
         summarize(trial);
-        if (trial.makespan_s < current.makespan_s - 1e-6) {
+        if (usable(trial) && trial.makespan_s < current.makespan_s - 1e-6) {
           f = trial_f;
           current = trial;
           if (trial.makespan_s < best.makespan_s - 1e-9) {

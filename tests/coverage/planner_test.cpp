@@ -65,6 +65,22 @@ TEST(Planner, SweepSpacingFollowsThePaper) {
   EXPECT_NEAR(plan.area.area_m2, 90 * 60 - 100 - 80, 1e-6);
 }
 
+// The MBZIRC figures (N = 3, h = 5 m for all, fov 90 deg, overlap 0.2; d_max = 8 m).
+TEST(Planner, MbzircFigures) {
+  const Arena arena = load_arena_geojson(kData + "mbzirc_ch3.geojson");
+  PlanParams params;
+  params.altitude_step_m = 0;
+  const Plan one = plan_coverage(arena, default_agents(arena, 1, params), params);
+  const Plan three = plan_coverage(arena, default_agents(arena, 3, params), params);
+  const double ideal = three.area.area_m2 / 8;  // free area / d_max = 652.5 m
+  EXPECT_LE(three.imbalance, 1.05);
+  EXPECT_LE(three.total_sweep_length_m, 1.20 * ideal);
+  EXPECT_LE(one.total_length_m, 1.20 * ideal);  // take-off and landing legs included
+  // Target 1.10 x (single-MAV time / 3) is not met (1.13 x): this guards against going back.
+  EXPECT_LE(three.makespan_s, 1.15 * one.makespan_s / 3);
+  EXPECT_EQ(three.strategy, "lanes");
+}
+
 TEST(Planner, DistinctAltitudesByDefault) {
   const Arena arena = load_arena_geojson(kData + "mbzirc_ch3.geojson");
   const auto agents = default_agents(arena, 3, PlanParams{});
