@@ -96,21 +96,20 @@ std::optional<std::pair<double, double>> lane_interval(const std::vector<Ring>& 
                                                        const LaneGrid& g, const LaneSection& s,
                                                        double reach) {
   const auto [v_lo, v_hi] = strip_edges(g, s.lane);
-  double from = kInf, to = -kInf;
+  double lo = kInf, hi = -kInf;  // along-extent of the strip's part of the pieces
   for (const Ring& piece : pieces) {
     const auto [p_lo, p_hi] = extent_along(piece, g.across);
     if (p_hi <= v_lo || p_lo >= v_hi) continue;
     const Ring strip = clip_box(piece, g, v_lo, v_hi, s.lo, s.hi);
     if (strip.size() < 3 || std::abs(signed_area(strip)) < 1e-9) continue;
     const auto [alo, ahi] = extent_along(strip, g.along);
-    double a = alo + reach, b = ahi - reach;  // the footprint sees `reach` beyond the ends
-    if (a > b) a = b = (alo + ahi) / 2;
-    from = std::min(from, a);
-    to = std::max(to, b);
+    lo = std::min(lo, alo);
+    hi = std::max(hi, ahi);
   }
-  if (from > to) return std::nullopt;
+  if (lo > hi) return std::nullopt;
+  double from = lo + reach, to = hi - reach;  // the footprint sees `reach` beyond the ends
   if (to - from < 0.1) {  // a lane too short to fly: a short hop over its middle
-    const double m = (from + to) / 2;
+    const double m = (lo + hi) / 2;
     from = m - 0.05;
     to = m + 0.05;
   }
