@@ -73,7 +73,22 @@ void finish(AgentPlan& out, const AgentSpec& agent, std::vector<Point> path,
   FreeSpace::Ignore launch_zone;
   if (auto o = ctx.space.obstacle_at(agent.launch)) launch_zone.insert(*o);
   go_to(path, agent.launch, ctx.space, launch_zone);
-  out.path = std::move(path);
+  // A waypoint in the middle of a straight stretch is dropped: the MAV need not stop there.
+  std::vector<Point> kept;
+  std::size_t first = first_sweep, last = last_sweep;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (i != first_sweep && i != last_sweep && !kept.empty() && i + 1 < path.size() &&
+        distance_to_segment(path[i], kept.back(), path[i + 1]) < 1e-6 &&
+        (path[i] - kept.back()).dot(path[i + 1] - path[i]) > 0) {
+      continue;
+    }
+    if (i == first_sweep) first = kept.size();
+    if (i == last_sweep) last = kept.size();
+    kept.push_back(path[i]);
+  }
+  first_sweep = first;
+  last_sweep = last;
+  out.path = std::move(kept);
   out.area_m2 = 0;
   for (const Ring& r : regions) out.area_m2 += std::abs(signed_area(r));
   out.regions = std::move(regions);
