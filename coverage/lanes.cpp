@@ -145,7 +145,7 @@ std::vector<LaneShare> share_lanes(
         p.work += iv->second - iv->first + 2;
       }
     }
-    if (p.last > p.first) p.work += g.spacing;
+    if (p.last > p.first && p.lo <= p.hi) p.work += g.spacing;  // the turn
     total += p.work;
     pairs.push_back(p);
   }

@@ -461,7 +461,7 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
     }
   }
 
-  // A lanes share can leave an agent without a lane; such a plan is not used.
+  // A lanes share can leave an agent without a lane, or (not seen) lose area: not used then.
   Plan best;
   best.makespan_s = std::numeric_limits<double>::infinity();
   std::size_t best_si = SIZE_MAX;
@@ -469,8 +469,12 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
     const auto& [name, split] = strategies[si];
     const Router& router = routers[si];
     auto usable = [&](const Plan& trial) {
-      return si < first_lanes || std::all_of(trial.agents.begin(), trial.agents.end(),
-                                             [](const AgentPlan& a) { return a.sweeps > 0; });
+      if (si < first_lanes) return true;
+      double sum = 0;
+      for (const AgentPlan& a : trial.agents) sum += a.area_m2;
+      return std::abs(sum - to_cover.area_m2) <= 1e-9 * to_cover.area_m2 &&
+             std::all_of(trial.agents.begin(), trial.agents.end(),
+                         [](const AgentPlan& a) { return a.sweeps > 0; });
     };
     std::vector<Point> starts(n, mean_start);
     const std::vector<double> equal(n, 1.0 / static_cast<double>(n));
