@@ -522,6 +522,9 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
       double mean = 0;
       for (const AgentPlan& ap : trial.agents) mean += ap.time_s;
       mean /= static_cast<double>(n);
+      // Balancing rarely brings the makespan far below the mean time: lanes (tried after the
+      // others) give up when their mean is well above the best makespan so far.
+      if (si >= first_lanes && mean > 1.1 * best.makespan_s) break;
       // Move share from slow agents to fast ones, damped.
       std::vector<double> next(n);
       double sum = 0;
