@@ -29,6 +29,31 @@ inline std::string mission(std::int32_t agent_id) {
   return std::string(kMissionPrefix) + std::to_string(agent_id);
 }
 
+// Per MAV, multi-process simulation only (sim/README.md, "Real-time multi-process mode"): the
+// simulated HAL's sensor samples from aerie-sim to the agent of MAV `mav_id`, and the agent's HAL
+// calls back. Each name is its prefix followed by the MAV id, e.g. AERIE_SIM_IMU_1.
+inline constexpr std::string_view kSimImuPrefix = "AERIE_SIM_IMU_";              // sim_imu_t
+inline constexpr std::string_view kSimVioPrefix = "AERIE_SIM_VIO_";              // sim_vio_t
+inline constexpr std::string_view kSimGnssPrefix = "AERIE_SIM_GNSS_";            // sim_gnss_t
+inline constexpr std::string_view kSimRangePrefix = "AERIE_SIM_RANGE_";          // sim_range_t
+inline constexpr std::string_view kSimBatteryPrefix = "AERIE_SIM_BATTERY_";      // sim_battery_t
+inline constexpr std::string_view kSimGripperPrefix = "AERIE_SIM_GRIPPER_";      // sim_gripper_t
+inline constexpr std::string_view kSimAutopilotPrefix = "AERIE_SIM_AUTOPILOT_";  // sim_autopilot_t
+inline constexpr std::string_view kSimActuatorPrefix = "AERIE_SIM_ACTUATOR_";    // agent -> sim
+inline std::string with_id(std::string_view prefix, std::int32_t id) {
+  return std::string(prefix) + std::to_string(id);
+}
+inline std::string sim_imu(std::int32_t mav_id) { return with_id(kSimImuPrefix, mav_id); }
+inline std::string sim_vio(std::int32_t mav_id) { return with_id(kSimVioPrefix, mav_id); }
+inline std::string sim_gnss(std::int32_t mav_id) { return with_id(kSimGnssPrefix, mav_id); }
+inline std::string sim_range(std::int32_t mav_id) { return with_id(kSimRangePrefix, mav_id); }
+inline std::string sim_battery(std::int32_t mav_id) { return with_id(kSimBatteryPrefix, mav_id); }
+inline std::string sim_gripper(std::int32_t mav_id) { return with_id(kSimGripperPrefix, mav_id); }
+inline std::string sim_autopilot(std::int32_t mav_id) {
+  return with_id(kSimAutopilotPrefix, mav_id);
+}
+inline std::string sim_actuator(std::int32_t mav_id) { return with_id(kSimActuatorPrefix, mav_id); }
+
 // Pattern (LCM regular expression) matching every Aerie channel.
 inline constexpr std::string_view kAll = "AERIE_.*";
 

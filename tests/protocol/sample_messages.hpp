@@ -276,4 +276,103 @@ inline aerie_msgs::sim_ground_truth_t sample(Rng& rng) {
   return m;
 }
 
+template <>
+inline aerie_msgs::sim_imu_sample_t sample(Rng& rng) {
+  aerie_msgs::sim_imu_sample_t m;
+  m.utime = integer(rng, 0, INT64_MAX / 2);
+  m.accel = sample<aerie_msgs::vec3_t>(rng);
+  m.gyro = sample<aerie_msgs::vec3_t>(rng);
+  return m;
+}
+template <>
+inline aerie_msgs::sim_imu_t sample(Rng& rng) {
+  aerie_msgs::sim_imu_t m;
+  m.header = sample<aerie_msgs::header_t>(rng);
+  m.mav_id = static_cast<std::int32_t>(integer(rng, 1, 16));
+  m.num_samples = static_cast<std::int32_t>(integer(rng, 0, 10));
+  for (int i = 0; i < m.num_samples; ++i)
+    m.samples.push_back(sample<aerie_msgs::sim_imu_sample_t>(rng));
+  return m;
+}
+template <>
+inline aerie_msgs::sim_vio_t sample(Rng& rng) {
+  aerie_msgs::sim_vio_t m;
+  m.header = sample<aerie_msgs::header_t>(rng);
+  m.mav_id = static_cast<std::int32_t>(integer(rng, 1, 16));
+  m.position = sample<aerie_msgs::vec3_t>(rng);
+  fill(m.orientation, rng);
+  m.velocity = sample<aerie_msgs::vec3_t>(rng);
+  fill(m.pose_covariance, rng);
+  fill(m.velocity_covariance, rng);
+  return m;
+}
+template <>
+inline aerie_msgs::sim_gnss_t sample(Rng& rng) {
+  aerie_msgs::sim_gnss_t m;
+  m.header = sample<aerie_msgs::header_t>(rng);
+  m.mav_id = static_cast<std::int32_t>(integer(rng, 1, 16));
+  m.latitude = real(rng) / 20;
+  m.longitude = real(rng) / 10;
+  m.height = real(rng);
+  m.fix = sample<aerie_msgs::rtk_fix_t>(rng);
+  m.satellites = static_cast<std::int16_t>(integer(rng, 0, 40));
+  fill(m.covariance, rng);
+  return m;
+}
+template <>
+inline aerie_msgs::sim_range_t sample(Rng& rng) {
+  aerie_msgs::sim_range_t m;
+  m.header = sample<aerie_msgs::header_t>(rng);
+  m.mav_id = static_cast<std::int32_t>(integer(rng, 1, 16));
+  m.range = real(rng);
+  m.valid = integer(rng, 0, 1) == 1;
+  return m;
+}
+template <>
+inline aerie_msgs::sim_battery_t sample(Rng& rng) {
+  aerie_msgs::sim_battery_t m;
+  m.header = sample<aerie_msgs::header_t>(rng);
+  m.mav_id = static_cast<std::int32_t>(integer(rng, 1, 16));
+  m.voltage = real(rng);
+  m.current = real(rng);
+  return m;
+}
+template <>
+inline aerie_msgs::sim_gripper_t sample(Rng& rng) {
+  aerie_msgs::sim_gripper_t m;
+  m.header = sample<aerie_msgs::header_t>(rng);
+  m.mav_id = static_cast<std::int32_t>(integer(rng, 1, 16));
+  m.magnet_on = integer(rng, 0, 1) == 1;
+  m.contact = integer(rng, 0, 1) == 1;
+  return m;
+}
+template <>
+inline aerie_msgs::sim_autopilot_t sample(Rng& rng) {
+  aerie_msgs::sim_autopilot_t m;
+  m.header = sample<aerie_msgs::header_t>(rng);
+  m.mav_id = static_cast<std::int32_t>(integer(rng, 1, 16));
+  m.armed = integer(rng, 0, 1) == 1;
+  m.can_arm = integer(rng, 0, 1) == 1;
+  m.applied_seq = integer(rng, 0, 1000000);
+  return m;
+}
+template <>
+inline aerie_msgs::sim_actuator_t sample(Rng& rng) {
+  aerie_msgs::sim_actuator_t m;
+  m.header = sample<aerie_msgs::header_t>(rng);
+  m.mav_id = static_cast<std::int32_t>(integer(rng, 1, 16));
+  m.kind = static_cast<std::int8_t>(integer(rng, 0, 3));
+  m.roll = real(rng);
+  m.pitch = real(rng);
+  m.yaw_absolute = integer(rng, 0, 1) == 1;
+  m.yaw = real(rng);
+  m.yaw_rate = real(rng);
+  m.thrust = real(rng);
+  m.on = integer(rng, 0, 1) == 1;
+  m.rtcm_length = static_cast<std::int32_t>(integer(rng, 0, 1029));
+  for (int i = 0; i < m.rtcm_length; ++i)
+    m.rtcm.push_back(static_cast<std::uint8_t>(integer(rng, 0, 255)));
+  return m;
+}
+
 }  // namespace aerie::test
