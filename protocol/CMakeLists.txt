@@ -32,10 +32,12 @@ add_library(aerie_protocol
   lcm_bus.cpp
   node_process.cpp
   lockstep_executor.cpp
+  paced_lockstep.cpp
   realtime_executor.cpp
   rtcm3.cpp
   rtcm_dedup.cpp
-  signing.cpp)
+  signing.cpp
+  sim_clock_executor.cpp)
 target_include_directories(aerie_protocol PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerie_protocol
   PUBLIC aerie_msgs Eigen3::Eigen Boost::headers OpenSSL::Crypto yaml-cpp spdlog::spdlog

@@ -11,6 +11,7 @@ aerie_test(protocol_test
     rtcm3_test.cpp
     rtcm_dedup_test.cpp
     signing_test.cpp
+    sim_clock_executor_test.cpp
   LIBS aerie_protocol)
 
 # Tests on real LCM over UDP multicast, across real processes. Each test process moves itself
