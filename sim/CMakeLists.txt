@@ -1,12 +1,22 @@
 # Software-in-the-loop world and the HAL's simulated backend.
+
+# The agent's link to a simulator in another process (RemoteHal and the wire form of the HAL):
+# small, no OpenCV, no world; what an agent process links to fly in a multi-process SIL run.
+add_library(aerie_sim_link
+  remote_hal.cpp
+  sim_link.cpp)
+target_include_directories(aerie_sim_link PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(aerie_sim_link PUBLIC aerie_protocol Eigen3::Eigen PRIVATE aerie_warnings)
+
 find_package(OpenCV REQUIRED core imgproc)
 add_library(aerie_sim
   camera.cpp
+  hal_server.cpp
   rtcm_base.cpp
   scenario.cpp
   sim_hal.cpp
   world.cpp)
-target_link_libraries(aerie_sim PUBLIC aerie_protocol aerie_agent ${OpenCV_LIBS}
+target_link_libraries(aerie_sim PUBLIC aerie_protocol aerie_agent aerie_sim_link ${OpenCV_LIBS}
                       PRIVATE PkgConfig::GEOGRAPHICLIB aerie_warnings)
 target_include_directories(aerie_sim SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 

@@ -1,63 +1,128 @@
-// aerie-sim: the software-in-the-loop world in real time. Runs the world of a scenario on the
-// real-time executor at a speed factor, publishes sim_clock_t and sim_ground_truth_t over LCM,
-// serves the simulated base receiver's RTCM 3 stream on a TCP port of 127.0.0.1, and announces
-// itself with heartbeats. (Lockstep runs put World, SimHal and the agents in one process.)
+// aerie-sim: the software-in-the-loop world as its own process (the real-time multi-process mode,
+// sim/README.md). The world, every MAV's simulated HAL (served over LCM by a HalServer), the
+// clock and ground-truth publisher, the base receiver and the heartbeat all run on a simulated
+// clock (a LockstepExecutor) that a PacedLockstep advances at `--rate` times the wall clock; the
+// real-time executor underneath runs the LCM bus and the base's RTCM 3 TCP server on 127.0.0.1.
+// Agents follow the simulated clock with a SimClockExecutor and fly through a RemoteHal.
+// (Lockstep runs put World, SimHal and the agents in one process instead: sim/lockstep_rig.hpp.)
 #include <spdlog/spdlog.h>
+
 #include <CLI/CLI.hpp>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <optional>
 
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/heartbeat_t.hpp"
 #include "protocol/heartbeat.hpp"
+#include "protocol/lockstep_executor.hpp"
 #include "protocol/node_process.hpp"
+#include "protocol/paced_lockstep.hpp"
+#include "sim/hal_server.hpp"
 #include "sim/rtcm_base.hpp"
 #include "sim/sim_hal.hpp"
 #include "sim/world.hpp"
 
 namespace {
 
+struct Options {
+  double rate = 1.0;
+  double clock_rate_hz = 100;  // followers need a fine clock; the scenarios' 10 Hz is coarse
+  std::optional<double> sim_duration_s;
+  int rtcm_port = 7701;
+  bool direct_rtcm = false;
+  aerie::sim::HalServerOptions hal;
+  std::string event_log;
+};
+
+// The simulated clock starts at the wall clock's time of the start, in whole milliseconds (so
+// every sensor stamp is a whole number of microseconds).
+aerie::Time start_time() {
+  return std::chrono::floor<std::chrono::milliseconds>(aerie::RealtimeExecutor().now());
+}
+
+aerie::sim::Scenario with_clock_rate(aerie::sim::Scenario s, double rate_hz) {
+  s.clock_rate_hz = rate_hz;
+  return s;
+}
+
 struct SimProcess {
-  SimProcess(aerie::sim::Scenario scenario, aerie::Bus& bus, aerie::RealtimeExecutor& ex,
-             double rate, int rtcm_port, std::string event_log)
-      : world(std::move(scenario)),
-        heartbeat(bus, ex, aerie_msgs::header_t::SIMULATOR,
-                  aerie_msgs::heartbeat_t::ROLE_SIMULATOR),
-        publisher(world, bus, ex, rate),
-        base(world.scenario().base.position, world.scenario().base.station_id,
-             world.scenario().base.arp_period_s / rate,
-             world.scenario().base.observation_period_s / rate,
-             aerie::sim::derive_seed(world.scenario().seed, 50)),
-        log_path(std::move(event_log)) {
+  SimProcess(aerie::sim::Scenario scenario, aerie::Bus& bus, aerie::RealtimeExecutor& wall,
+             const Options& o)
+      : sim(start_time()),
+        world(with_clock_rate(std::move(scenario), o.clock_rate_hz)),
+        log_path(o.event_log) {
     world.on_event = [](const aerie::sim::Event& e) {
       spdlog::info("sim t={:.3f} {} body {} other {} value {:.3f} {}", e.t_s, e.kind, e.body,
                    e.other, e.value, e.detail);
     };
-    world.start(ex, rate);
-    if (rtcm_port >= 0) {
-      server.emplace(ex.io_context(), static_cast<std::uint16_t>(rtcm_port));
+    // Construction order is the order of simultaneous events: physics step, clock and truth,
+    // then the sensors (so a sample at t is taken after the step to t, and the clock message
+    // for t goes out before the samples stamped t).
+    world.start(sim);
+    publisher.emplace(world, bus, sim, o.rate);
+    heartbeat.emplace(bus, sim, aerie_msgs::header_t::SIMULATOR,
+                      aerie_msgs::heartbeat_t::ROLE_SIMULATOR);
+    for (const aerie::sim::MavStart& m : world.scenario().mavs)
+      servers.emplace(m.id, std::make_unique<aerie::sim::HalServer>(world, sim, bus, m.id, o.hal));
+    const auto& b = world.scenario().base;
+    base.emplace(b.position, b.station_id, b.arp_period_s, b.observation_period_s,
+                 aerie::sim::derive_seed(world.scenario().seed, 50));
+    if (o.rtcm_port >= 0) {
+      server.emplace(wall.io_context(), static_cast<std::uint16_t>(o.rtcm_port));
       spdlog::info("aerie-sim: RTCM 3 base stream on tcp://127.0.0.1:{}", server->port());
-      base.on_frame([this](std::span<const std::uint8_t> f) { server->send(f); });
     }
-    base.start(ex);
-    spdlog::info("aerie-sim: scenario '{}', seed {}, {} MAVs, {} objects, rate {}x",
-                 world.scenario().name, world.scenario().seed, world.mavs().size(),
-                 world.objects().size(), rate);
+    base->on_frame([this, direct = o.direct_rtcm](std::span<const std::uint8_t> f) {
+      if (server) server->send(f);
+      if (direct)
+        for (auto& [id, s] : servers) s->hal().send_rtcm(f);
+    });
+    base->start(sim);
+    pacer.emplace(sim, wall, o.rate);
+    if (o.sim_duration_s) {
+      pacer->stop_at(sim.now() + aerie::from_seconds(*o.sim_duration_s));
+      pacer->on_stop = [&wall] { wall.stop(); };
+    }
+    spdlog::info(
+        "aerie-sim: scenario '{}', seed {}, {} MAVs, {} objects, rate {}x{}, clock {} Hz, "
+        "IMU {} per message{}",
+        world.scenario().name, world.scenario().seed, world.mavs().size(), world.objects().size(),
+        o.rate, o.rate == 0 ? " (as fast as possible)" : "", world.scenario().clock_rate_hz,
+        o.hal.imu_batch, o.direct_rtcm ? ", RTCM fed to every receiver directly" : "");
   }
+
   ~SimProcess() {
-    spdlog::info("aerie-sim: simulated {:.2f} s, {} events, {} RTCM frames ({} bytes)",
-                 world.time_s(), world.events().size(), base.frames_sent(), base.bytes_sent());
+    spdlog::info(
+        "aerie-sim: simulated {:.2f} s in {:.2f} s of wall time: real-time factor {:.3f} "
+        "(asked {}), max lag {:.3f} s, {} resets dropping {:.3f} s, {} events",
+        world.time_s(), aerie::to_seconds(pacer->wall_elapsed()), pacer->achieved_rate(),
+        pacer->rate(), aerie::to_seconds(pacer->max_lag()), pacer->resets(),
+        aerie::to_seconds(pacer->dropped_time()), world.events().size());
+    spdlog::info("aerie-sim: {} RTCM frames ({} bytes)", base->frames_sent(), base->bytes_sent());
+    for (const auto& [id, s] : servers) {
+      const auto& st = s->stats();
+      spdlog::info(
+          "aerie-sim: MAV {} published imu {} msgs ({} samples), vio {}, gnss {}, range {}, "
+          "battery {}, gripper {}, autopilot {}; actuator applied {}, lost {}, stale {}, "
+          "undecodable {}, rtcm {} bytes",
+          id, st.imu_messages, st.imu_samples, st.vio, st.gnss, st.range, st.battery, st.gripper,
+          st.autopilot, st.actuator_received, st.actuator_lost, st.actuator_stale,
+          st.actuator_undecodable, st.rtcm_bytes);
+    }
     if (log_path.empty()) return;
     std::ofstream out(log_path);
     world.write_log(out);
   }
 
+  aerie::LockstepExecutor sim;
   aerie::sim::World world;
-  aerie::HeartbeatNode heartbeat;
-  aerie::sim::WorldPublisher publisher;
-  aerie::sim::RtcmBase base;
+  std::optional<aerie::sim::WorldPublisher> publisher;
+  std::optional<aerie::HeartbeatNode> heartbeat;
+  std::map<int, std::unique_ptr<aerie::sim::HalServer>> servers;
+  std::optional<aerie::sim::RtcmBase> base;
   std::optional<aerie::sim::RtcmTcpServer> server;
+  std::optional<aerie::PacedLockstep> pacer;
   std::string log_path;
 };
 
@@ -66,29 +131,39 @@ struct SimProcess {
 int main(int argc, char** argv) {
   CLI::App app{"aerie-sim: the software-in-the-loop world of MAVs, objects and platform"};
   aerie::NodeProcessOptions options;
+  Options o;
   std::string scenario_file;
   std::optional<std::int64_t> seed;
-  double rate = 1.0;
-  int rtcm_port = 7701;
-  std::string event_log;
   app.add_option("--bus", options.bus_url, "LCM URL of the fleet bus")->capture_default_str();
-  app.add_option("--duration", options.duration_s, "stop after this many seconds [s]");
+  app.add_option("--duration", options.duration_s, "stop after this much wall time [s]");
+  app.add_option("--sim-duration", o.sim_duration_s, "stop after this much simulated time [s]")
+      ->check(CLI::PositiveNumber);
   app.add_option("--scenario", scenario_file, "scenario YAML (deploy/scenarios/ch3.yaml)")
       ->check(CLI::ExistingFile);
   app.add_option("--seed", seed, "override the scenario's seed");
-  app.add_option("--rate", rate, "speed factor: simulated seconds per wall second")
+  app.add_option("--rate", o.rate,
+                 "speed factor: simulated seconds per wall second (0: as fast as possible)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--clock-rate", o.clock_rate_hz,
+                 "sim_clock_t per simulated second [Hz], overriding the scenario's")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--rtcm-port", rtcm_port,
+  app.add_option("--imu-batch", o.hal.imu_batch, "IMU samples per sim_imu_t message")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app.add_flag("--direct-rtcm", o.direct_rtcm,
+               "feed the base's RTCM to every simulated receiver directly (no relay needed)");
+  app.add_option("--rtcm-port", o.rtcm_port,
                  "TCP port on 127.0.0.1 for the base's RTCM 3 stream (0: any free, -1: off)")
       ->capture_default_str()
       ->check(CLI::Range(-1, 65535));
-  app.add_option("--event-log", event_log, "write the event log (crashes, pickups, ...) here");
+  app.add_option("--event-log", o.event_log, "write the event log (crashes, pickups, ...) here");
   CLI11_PARSE(app, argc, argv);
   return aerie::run_node_process(options, [&](aerie::Bus& bus, aerie::RealtimeExecutor& ex) {
     aerie::sim::Scenario s =
         scenario_file.empty() ? aerie::sim::Scenario{} : aerie::sim::Scenario::load(scenario_file);
     if (seed) s.seed = static_cast<std::uint64_t>(*seed);
-    return std::make_shared<SimProcess>(std::move(s), bus, ex, rate, rtcm_port, event_log);
+    return std::make_shared<SimProcess>(std::move(s), bus, ex, o);
   });
 }

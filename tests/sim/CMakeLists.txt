@@ -1,6 +1,7 @@
 aerie_test(sim_test
   SOURCES
     camera_test.cpp
+    remote_hal_test.cpp
     rtcm_base_test.cpp
     scenario_test.cpp
     sim_hal_test.cpp
@@ -15,3 +16,15 @@ add_test(NAME aerie_sim_realtime_smoke
                  --duration 1 --bus memq:// --rtcm-port 0)
 set_tests_properties(aerie_sim_realtime_smoke PROPERTIES TIMEOUT 30
                      PASS_REGULAR_EXPRESSION "simulated (9|10)\\.[0-9]+ s")
+
+# The real-time multi-process mode: the aerie-sim binary on LCM over UDP multicast in the test's
+# private network namespace (see tests/protocol/udpm_main.cpp), this process as the agent. Links
+# only aerie_sim_link, as an agent process does.
+add_executable(sim_udpm_test multiprocess_test.cpp ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_main.cpp
+                             ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp)
+target_link_libraries(sim_udpm_test PRIVATE aerie_sim_link GTest::gtest aerie_warnings)
+target_include_directories(sim_udpm_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(sim_udpm_test PRIVATE
+  AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(sim_udpm_test aerie-sim)
+gtest_discover_tests(sim_udpm_test DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)

@@ -1,0 +1,218 @@
+// The real-time multi-process mode, for real: the aerie-sim binary as its own process on LCM
+// over UDP multicast (inside this test's private network namespace, see udpm_main.cpp), and this
+// process as the agent: a SimClockExecutor following the simulated clock, a RemoteHal, the test
+// Pilot, and an RTCM relay from the simulator's TCP base stream to the HAL. Links only
+// aerie_sim_link (no world, no OpenCV), as an agent process would.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <boost/asio/connect.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "aerie_msgs/sim_ground_truth_t.hpp"
+#include "protocol/channels.hpp"
+#include "protocol/lcm_bus.hpp"
+#include "protocol/message_io.hpp"
+#include "protocol/realtime_executor.hpp"
+#include "protocol/sim_clock_executor.hpp"
+#include "sim/remote_hal.hpp"
+#include "tests/protocol/udpm_env.hpp"
+#include "tests/sim/pilot.hpp"
+
+namespace aerie::sim {
+namespace {
+
+using namespace std::chrono_literals;
+using Stream = RemoteHal::Stream;
+using Steady = std::chrono::steady_clock;
+
+// The simulator's RTCM 3 base stream (TCP on 127.0.0.1) relayed to the HAL, as the ground
+// station's relay would; connects when the simulator is up (retrying every 100 ms of wall time).
+class TcpRtcmRelay {
+ public:
+  TcpRtcmRelay(RealtimeExecutor& ex, hal::Hal& hal, std::uint16_t port)
+      : ex_(ex), hal_(hal), socket_(ex.io_context()), port_(port) {
+    connect();
+  }
+  std::uint64_t bytes() const { return bytes_; }
+
+ private:
+  void connect() {
+    socket_ = boost::asio::ip::tcp::socket(ex_.io_context());
+    socket_.async_connect({boost::asio::ip::make_address("127.0.0.1"), port_},
+                          [this](const boost::system::error_code& ec) {
+                            if (ec) {
+                              retry_ = ex_.after(100ms, [this] { connect(); });
+                              return;
+                            }
+                            read();
+                          });
+  }
+  void read() {
+    socket_.async_read_some(boost::asio::buffer(buf_),
+                            [this](const boost::system::error_code& ec, std::size_t n) {
+                              if (ec) return;
+                              bytes_ += n;
+                              hal_.send_rtcm(std::span(buf_.data(), n));
+                              read();
+                            });
+  }
+  RealtimeExecutor& ex_;
+  hal::Hal& hal_;
+  boost::asio::ip::tcp::socket socket_;
+  std::uint16_t port_;
+  std::array<std::uint8_t, 4096> buf_{};
+  std::uint64_t bytes_ = 0;
+  TimerHandle retry_;
+};
+
+struct Snapshot {
+  Time sim;
+  Steady::time_point wall;
+  std::array<std::uint64_t, RemoteHal::kStreams> samples{};
+};
+
+Snapshot snap(const SimClockExecutor& ex, const RemoteHal& hal) {
+  Snapshot s{ex.now(), Steady::now(), {}};
+  for (std::size_t i = 0; i < RemoteHal::kStreams; ++i)
+    s.samples[i] = hal.stats(static_cast<Stream>(i)).samples;
+  return s;
+}
+
+TEST(MultiProcessSim, FliesAMavToAWaypointAndBackOverLcmAtRate5) {
+  if (!test::udpm_skip_reason().empty()) GTEST_SKIP() << test::udpm_skip_reason();
+  const double rate = 5;
+  const std::string url = test::udpm_url(7671);
+  const std::uint16_t rtcm_port = 7702;
+  test::Child sim({std::string(AERIE_BIN_DIR) + "/aerie-sim", "--bus", url, "--rate", "5",
+                   "--scenario", std::string(AERIE_SOURCE_DIR) + "/deploy/scenarios/ch3.yaml",
+                   "--rtcm-port", std::to_string(rtcm_port), "--duration", "60"});
+
+  RealtimeExecutor driver;
+  LcmBus bus(url);
+  bus.attach(driver);
+  SimClockExecutor ex(driver, bus);
+  RemoteHal hal(bus, ex, 1);
+  TcpRtcmRelay relay(driver, hal, rtcm_port);
+
+  // Ground truth of MAV 1, from the bus (the agent never reads it; the test does).
+  std::vector<std::pair<Time, Eigen::Vector3d>> truth;
+  auto truth_sub = subscribe<aerie_msgs::sim_ground_truth_t>(
+      bus, std::string(channels::kSimGroundTruth),
+      [&](const aerie_msgs::sim_ground_truth_t& m, std::string_view) {
+        for (const auto& b : m.bodies)
+          if (b.kind == aerie_msgs::body_state_t::KIND_MAV && b.id == 1)
+            truth.emplace_back(from_utime(m.header.utime),
+                               Eigen::Vector3d(b.position.x, b.position.y, b.position.z));
+      });
+
+  // Timers of the agent's kind: a 100 Hz control loop and a 1 Hz status, in simulated time.
+  std::vector<Time> control, status;
+  auto control_timer = ex.every(10ms, [&] { control.push_back(ex.now()); });
+  auto status_timer = ex.every(1s, [&] { status.push_back(ex.now()); });
+
+  std::optional<Eigen::Vector3d> vio;
+  hal.on_odometry([&](const hal::VioOdometry& o) { vio = o.position; });
+  std::map<hal::FixType, int> fixes;
+  hal.on_gnss([&](const hal::GnssFix& g) { ++fixes[g.fix]; });
+
+  // Once the simulated clock runs: the pilot (waypoints in the odom frame, which starts at the
+  // true position), then measurement from 1 s of simulated time on.
+  std::unique_ptr<testing::Pilot> pilot;
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d offset(10, 0, 4);
+  std::optional<Snapshot> first, last;
+  auto begin = ex.after(1s, [&] {
+    ASSERT_TRUE(vio.has_value());
+    start = *vio;
+    first = snap(ex, hal);
+    pilot = std::make_unique<testing::Pilot>(
+        hal,
+        std::vector<Eigen::Vector3d>{start + Eigen::Vector3d(0, 0, 4), start + offset,
+                                     start + Eigen::Vector3d(0, 0, 4)},
+        true, 3.0);
+  });
+  auto watch = ex.every(100ms, [&] {
+    const bool landed = pilot && pilot->done() && !hal.armed();
+    if (landed || (first && ex.now() - first->sim > 90s)) {
+      last = snap(ex, hal);
+      ex.stop();
+    }
+  });
+  driver.run_for(40s);  // wall time: the flight needs about 30 s simulated, 6 s at rate 5
+  sim.signal(SIGINT);
+  const std::optional<int> rc = sim.wait(10s);
+  EXPECT_TRUE(rc && *rc == 0) << "aerie-sim did not exit cleanly on SIGINT";
+
+  ASSERT_TRUE(pilot) << "no simulated clock or odometry arrived";
+  ASSERT_TRUE(last) << "the flight did not end within the wall-time limit";
+  EXPECT_TRUE(pilot->done());
+  EXPECT_FALSE(hal.armed());
+  EXPECT_DOUBLE_EQ(ex.rate(), rate);
+
+  // The MAV reached the waypoint and came back (truth, enu).
+  ASSERT_GT(truth.size(), 100u);
+  const Eigen::Vector3d true_start = truth.front().second;
+  double closest = 1e9;
+  for (const auto& [t, p] : truth) closest = std::min(closest, (p - (true_start + offset)).norm());
+  EXPECT_LT(closest, 1.0);
+  const Eigen::Vector3d end = truth.back().second;
+  EXPECT_LT((end - true_start).head<2>().norm(), 1.0);
+  EXPECT_LT(end.z(), 0.5);
+
+  // Sensors arrive at their rates in simulated time.
+  const double sim_s = to_seconds(last->sim - first->sim);
+  const double wall_s = to_seconds(last->wall - first->wall);
+  const std::map<Stream, double> rates{{Stream::kImu, 200},     {Stream::kVio, 30},
+                                       {Stream::kGnss, 10},     {Stream::kRange, 100},
+                                       {Stream::kBattery, 10},  {Stream::kGripper, 50},
+                                       {Stream::kAutopilot, 50}};
+  std::uint64_t delivered = 0, lost = 0, dropped = 0;
+  for (const auto& [s, hz] : rates) {
+    const auto i = static_cast<std::size_t>(s);
+    const double got = static_cast<double>(last->samples[i] - first->samples[i]) / sim_s;
+    const auto& st = hal.stats(s);
+    delivered += st.samples;
+    lost += st.lost;
+    dropped += st.dropped;
+    if (s != Stream::kAutopilot) {  // the autopilot also reports after every arm request
+      EXPECT_NEAR(got, hz, hz * 0.02 + 1.0 / sim_s) << RemoteHal::stream_name(s);
+    }
+    std::printf(
+        "  %-9s %7.2f Hz in simulated time (%.0f Hz of wall time), %llu lost, %llu "
+        "dropped\n",
+        RemoteHal::stream_name(s), got, got * sim_s / wall_s,
+        static_cast<unsigned long long>(st.lost), static_cast<unsigned long long>(st.dropped));
+  }
+  std::printf(
+      "  real-time factor %.3f (asked %.0f) over %.2f s simulated / %.2f s wall; "
+      "%llu samples, %llu lost, %llu dropped; %llu actuator messages sent, %llu arm "
+      "retries; %llu RTCM bytes relayed; clock messages %llu, stale %llu\n",
+      sim_s / wall_s, rate, sim_s, wall_s, static_cast<unsigned long long>(delivered),
+      static_cast<unsigned long long>(lost), static_cast<unsigned long long>(dropped),
+      static_cast<unsigned long long>(hal.sent()),
+      static_cast<unsigned long long>(hal.arm_retries()),
+      static_cast<unsigned long long>(relay.bytes()),
+      static_cast<unsigned long long>(ex.clock_messages()),
+      static_cast<unsigned long long>(ex.stale()));
+  EXPECT_NEAR(sim_s / wall_s, rate, rate * 0.15);
+  EXPECT_LE(static_cast<double>(lost), 0.001 * static_cast<double>(delivered));
+  EXPECT_GT(fixes[hal::FixType::kFixed], 0) << "corrections relayed over TCP and LCM";
+  EXPECT_GT(relay.bytes(), 1000u);
+
+  // Timers fired at exact multiples of their periods in simulated time, none skipped.
+  ASSERT_GT(control.size(), 100u);
+  for (std::size_t i = 0; i < control.size(); ++i)
+    ASSERT_EQ(control[i] - ex.first_time(), 10ms * static_cast<std::int64_t>(i + 1)) << i;
+  ASSERT_GT(status.size(), 5u);
+  for (std::size_t i = 0; i < status.size(); ++i)
+    ASSERT_EQ(status[i] - ex.first_time(), 1s * static_cast<std::int64_t>(i + 1)) << i;
+}
+
+}  // namespace
+}  // namespace aerie::sim
