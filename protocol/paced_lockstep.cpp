@@ -49,7 +49,7 @@ void PacedLockstep::react() {
     target = std::min(target, scheduled);
     const Duration lag = scheduled - target;
     max_lag_seen_ = std::max(max_lag_seen_, lag);
-    if (lag > options_.max_lag) {
+    if (lag > std::chrono::duration_cast<Duration>(options_.max_lag * rate_)) {
       // Give up the time the simulation cannot catch up on: the schedule restarts at `target`.
       dropped_ += lag;
       ++resets_;

@@ -11,7 +11,8 @@
 //
 // When the CPU cannot keep up, the simulation runs behind its schedule: each reaction runs at
 // most `max_chunk` of simulated time so I/O is still served, and once the simulation is more
-// than `max_lag` behind, the schedule is reset to now (the lost time is counted in
+// than `max_lag` of wall time behind (rate x max_lag of simulated time), the schedule is reset to
+// now (the lost time is counted in
 // dropped_time(); the achieved rate is then below the requested one).
 #pragma once
 
@@ -31,7 +32,7 @@ class PacedLockstep {
   struct Options {
     Duration tick = std::chrono::milliseconds(1);        // [wall] between reactions
     Duration max_chunk = std::chrono::milliseconds(50);  // [sim] per reaction, at most
-    Duration max_lag = std::chrono::seconds(1);          // [sim] behind schedule before a reset
+    Duration max_lag = std::chrono::milliseconds(500);   // [wall] behind schedule before a reset
   };
 
   // Starts pacing at once: simulated time sim.now() corresponds to the wall time of the call.

@@ -167,8 +167,10 @@ TEST(PacedLockstep, RunsSimulatedTimeAtTheRequestedRate) {
     wall.run_for(from_seconds(0.4));
     const double wall_s = to_seconds(std::chrono::steady_clock::now() - wall_start);
     const double sim_s = to_seconds(sim.now() - kT0);
-    // Tolerance for a shared machine: a process descheduled for a while misses wall time.
-    EXPECT_NEAR(sim_s / wall_s, rate, rate * 0.2) << rate;
+    // Never ahead of the schedule; behind it by at most what a process descheduled for 200 ms
+    // of wall time on this shared machine misses (it catches up after that).
+    EXPECT_LE(sim_s, rate * wall_s + 0.005 * rate) << rate;
+    EXPECT_GE(sim_s, rate * (wall_s - 0.2)) << rate;
     EXPECT_NEAR(pacer.achieved_rate(), sim_s / wall_s, rate * 0.2) << rate;
     EXPECT_EQ(ticks, static_cast<int>((sim.now() - kT0) / 5ms)) << rate;
     EXPECT_EQ(pacer.resets(), 0u);
@@ -214,11 +216,11 @@ TEST(PacedLockstep, FallsBehindAndResetsWhenTheSimulationIsTooSlow) {
     while (std::chrono::steady_clock::now() < until) {
     }
   });
-  PacedLockstep pacer(sim, wall, 5, {.max_lag = 200ms});
+  PacedLockstep pacer(sim, wall, 5, {.max_lag = 50ms});
   wall.run_for(from_seconds(0.5));
   EXPECT_LT(pacer.achieved_rate(), 2.0);
   EXPECT_GT(pacer.resets(), 0u);
-  EXPECT_GT(pacer.dropped_time(), 200ms);
+  EXPECT_GT(pacer.dropped_time(), 250ms);  // more than rate x max_lag
 }
 
 TEST(PacedLockstep, RefusesBadArguments) {
