@@ -55,11 +55,12 @@ RemoteHal::RemoteHal(Bus& bus, SimClockExecutor& ex, int mav_id)
   auto& last = impl_->last_seq;
   auto at = [this](Stream s) -> StreamStats& { return stats_[static_cast<std::size_t>(s)]; };
   auto idx = [](Stream s) { return static_cast<std::size_t>(s); };
-  // Advances the clock to `t` and says whether a sample stamped t is still current.
+  // Advances the clock to `t`; a sample older than the clock (the earlier samples of an IMU
+  // batch, or one overtaken by another stream) is delivered late, at the current time.
   auto advance = [this](StreamStats& st, Time t) {
     if (ex_.synced() && t < ex_.now()) {
-      ++st.dropped;
-      return false;
+      ++st.late;
+      return true;
     }
     ex_.advance_to(t);
     return true;
@@ -191,9 +192,9 @@ std::string RemoteHal::stats_line() const {
   std::string out;
   for (std::size_t i = 0; i < kStreams; ++i) {
     const StreamStats& s = stats_[i];
-    out +=
-        fmt::format("{}{} {} msgs {} samples {} lost {} dropped", i ? "; " : "",
-                    stream_name(static_cast<Stream>(i)), s.messages, s.samples, s.lost, s.dropped);
+    out += fmt::format("{}{} {} msgs {} samples {} lost {} dropped {} late", i ? "; " : "",
+                       stream_name(static_cast<Stream>(i)), s.messages, s.samples, s.lost,
+                       s.dropped, s.late);
   }
   return out;
 }

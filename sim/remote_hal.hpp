@@ -7,8 +7,10 @@
 // Time: the HAL runs on a SimClockExecutor. Before a sample reaches its handler the executor is
 // advanced to the sample's stamp (so timers due by then have fired, and the handler sees
 // now() == stamp), which makes the sensor stream itself the agent's clock between sim_clock_t
-// messages. Samples older than the executor's clock, or not newer (header.seq) than the last one
-// on their channel, are dropped and counted; seq gaps are counted as lost.
+// messages. A sample older than the executor's clock (the earlier samples of a batched IMU
+// message, or one overtaken by another stream) is delivered at once, late (now() > stamp), and
+// counted as late. Messages not newer (header.seq) than the last one on their channel are
+// dropped and counted; seq gaps are counted as lost.
 //
 // Arming: arm() returns at once what the simulated autopilot will answer, from its last reported
 // state (false after a crash or with an empty battery), and armed() reports the requested state
@@ -42,7 +44,8 @@ class RemoteHal final : public hal::Hal {
     std::uint64_t messages = 0;  // received and decoded
     std::uint64_t samples = 0;   // delivered (IMU: samples, others: messages)
     std::uint64_t lost = 0;      // header.seq gaps
-    std::uint64_t dropped = 0;   // stale: older than the clock, or seq not newer
+    std::uint64_t dropped = 0;   // duplicate or out of order: seq not newer than the last
+    std::uint64_t late = 0;      // delivered with a stamp older than the executor's clock
     Time last_stamp{};           // newest delivered sample
   };
 

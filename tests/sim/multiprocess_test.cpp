@@ -214,5 +214,87 @@ TEST(MultiProcessSim, FliesAMavToAWaypointAndBackOverLcmAtRate5) {
     ASSERT_EQ(status[i] - ex.first_time(), 1s * static_cast<std::int64_t>(i + 1)) << i;
 }
 
+// Figures for the issue: the real-time factor reached and what the agent side loses at several
+// speed factors (Challenge 3, 3 MAVs on the ground, all sensors of all MAVs on the bus; this
+// process follows MAV 1 and counts every MAV's IMU). 3 s of wall time each.
+struct RateCase {
+  double rate;
+  int imu_batch;
+};
+class MultiProcessRate : public ::testing::TestWithParam<RateCase> {};
+
+TEST_P(MultiProcessRate, FollowsTheSimulatedClock) {
+  if (!test::udpm_skip_reason().empty()) GTEST_SKIP() << test::udpm_skip_reason();
+  const double rate = GetParam().rate;
+  const int batch = GetParam().imu_batch;
+  const std::string url = test::udpm_url(7672 + static_cast<int>(rate));
+  char rate_arg[32];
+  std::snprintf(rate_arg, sizeof rate_arg, "%g", rate);
+  test::Child sim({std::string(AERIE_BIN_DIR) + "/aerie-sim", "--bus", url, "--rate", rate_arg,
+                   "--scenario", std::string(AERIE_SOURCE_DIR) + "/deploy/scenarios/ch3.yaml",
+                   "--rtcm-port", "-1", "--duration", "30", "--imu-batch", std::to_string(batch)});
+  RealtimeExecutor driver;
+  LcmBus bus(url);
+  bus.attach(driver);
+  SimClockExecutor ex(driver, bus);
+  std::vector<std::unique_ptr<RemoteHal>> hals;
+  for (int id = 1; id <= 3; ++id) hals.push_back(std::make_unique<RemoteHal>(bus, ex, id));
+  std::uint64_t ticks = 0;
+  auto control = ex.every(10ms, [&] { ++ticks; });
+  std::optional<Snapshot> first, last;
+  std::uint64_t first_ticks = 0;
+  auto begin = ex.after(1s, [&] {
+    first = snap(ex, *hals[0]);
+    first_ticks = ticks;
+  });
+  // Measured over 3 s of wall time after the first simulated second.
+  std::optional<Steady::time_point> until;
+  auto watch = driver.every(20ms, [&] {
+    if (first && !until) until = Steady::now() + 3s;
+    if (until && Steady::now() >= *until) {
+      last = snap(ex, *hals[0]);
+      driver.stop();
+    }
+  });
+  driver.run_for(20s);
+  sim.signal(SIGINT);
+  EXPECT_TRUE(sim.wait(10s).has_value());
+  ASSERT_TRUE(first && last) << "no simulated clock arrived";
+  const double sim_s = to_seconds(last->sim - first->sim);
+  const double wall_s = to_seconds(last->wall - first->wall);
+  std::uint64_t samples = 0, lost = 0, dropped = 0, late = 0;
+  for (const auto& h : hals)
+    for (std::size_t i = 0; i < RemoteHal::kStreams; ++i) {
+      const auto& st = h->stats(static_cast<Stream>(i));
+      samples += st.samples;
+      lost += st.lost;
+      dropped += st.dropped;
+      late += st.late;
+    }
+  const auto imu = static_cast<std::size_t>(Stream::kImu);
+  const double imu_hz = static_cast<double>(last->samples[imu] - first->samples[imu]) / sim_s;
+  const double ctrl_hz = static_cast<double>(ticks - first_ticks) / sim_s;
+  std::printf(
+      "  --rate %g --imu-batch %d: real-time factor %.3f; MAV 1 IMU %.2f Hz simulated (%.0f Hz "
+      "wall); 100 Hz timer %.2f Hz simulated; 3 MAVs: %llu samples, %llu lost (%.3f %%), %llu "
+      "dropped, %llu late; about %.0f sensor messages per wall second on the bus\n",
+      rate, batch, sim_s / wall_s, imu_hz, imu_hz * sim_s / wall_s, ctrl_hz,
+      static_cast<unsigned long long>(samples), static_cast<unsigned long long>(lost),
+      100.0 * static_cast<double>(lost) / static_cast<double>(samples + lost),
+      static_cast<unsigned long long>(dropped), static_cast<unsigned long long>(late),
+      3 * (250 + 200.0 / batch) * sim_s / wall_s);
+  EXPECT_NEAR(sim_s / wall_s, rate, rate * 0.15);
+  EXPECT_NEAR(imu_hz, 200, 200 * 0.02);
+  EXPECT_NEAR(ctrl_hz, 100, 100 * 0.02);
+  EXPECT_LE(static_cast<double>(lost), 0.001 * static_cast<double>(samples));
+}
+
+INSTANTIATE_TEST_SUITE_P(Rates, MultiProcessRate,
+                         ::testing::Values(RateCase{1, 1}, RateCase{10, 1}, RateCase{20, 10}),
+                         [](const auto& info) {
+                           return "x" + std::to_string(static_cast<int>(info.param.rate)) +
+                                  "_batch" + std::to_string(info.param.imu_batch);
+                         });
+
 }  // namespace
 }  // namespace aerie::sim
