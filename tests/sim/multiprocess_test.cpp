@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <map>
 #include <optional>
+#include <ostream>
 #include <vector>
 
 #include "aerie_msgs/sim_ground_truth_t.hpp"
@@ -221,6 +222,9 @@ struct RateCase {
   double rate;
   int imu_batch;
 };
+void PrintTo(const RateCase& c, std::ostream* os) {
+  *os << "--rate " << c.rate << " --imu-batch " << c.imu_batch;
+}
 class MultiProcessRate : public ::testing::TestWithParam<RateCase> {};
 
 TEST_P(MultiProcessRate, FollowsTheSimulatedClock) {
