@@ -9,6 +9,7 @@
 
 #include "protocol/lcm_bus.hpp"
 #include "protocol/realtime_executor.hpp"
+#include "protocol/sim_clock_executor.hpp"
 
 namespace aerie {
 
@@ -24,5 +25,14 @@ using NodeSetup = std::function<std::shared_ptr<void>(Bus&, RealtimeExecutor&)>;
 // runs the executor, and returns the exit code: 0 after a signal or the duration, 1 when the bus
 // cannot be opened or setup throws (the reason is logged).
 int run_node_process(const NodeProcessOptions& options, const NodeSetup& setup);
+
+// Creates the nodes of a process that follows a simulator's clock; what it returns owns them.
+using SimNodeSetup = std::function<std::shared_ptr<void>(Bus&, SimClockExecutor&)>;
+
+// As run_node_process, for an agent or ground station in a multi-process simulation: the nodes
+// run on a SimClockExecutor that follows sim_clock_t on the bus (sim/README.md), driven by the
+// real-time executor that runs the bus. options.duration_s is still wall time; SIGINT/SIGTERM
+// and SimClockExecutor::stop() end the run.
+int run_sim_node_process(const NodeProcessOptions& options, const SimNodeSetup& setup);
 
 }  // namespace aerie

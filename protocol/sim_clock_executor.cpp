@@ -51,7 +51,15 @@ void SimClockExecutor::post(Task task) {
   }
 }
 
-void SimClockExecutor::stop() { driver_.stop(); }
+void SimClockExecutor::stop() {
+  // Nothing more runs: not the timers still due in this advance, nor the advances the driver's
+  // reaction in progress would still make (LcmBus handles every waiting message in one reaction).
+  // The next run of the driver resumes.
+  stopping_ = true;
+  inner_.stop();
+  driver_.stop();
+  driver_.post([this] { stopping_ = false; });
+}
 
 // Timers hold handles on inner_, which cancels them itself; nothing is ever scheduled under an
 // id of this executor.
@@ -59,6 +67,7 @@ void SimClockExecutor::cancel(std::uint64_t) {}
 
 void SimClockExecutor::advance_to(Time t) {
   if (advancing_.load() != std::thread::id{}) return;  // re-entered from one of our reactions
+  if (stopping_) return;
   if (!synced_) {
     synced_ = true;
     offset_ = t;

@@ -49,7 +49,8 @@ class SimClockExecutor final : public Executor {
   // From a reaction of this executor: runs after that reaction, before simulated time moves on.
   // From anywhere else (another thread too): posted to the driver, runs at the then current time.
   void post(Task task) override;
-  // Stops the driver (its run() returns after the reaction in progress).
+  // Stops the driver (its run() returns after the reaction in progress) and this executor at
+  // once: no further timer runs and time does not advance until the driver runs again.
   void stop() override;
 
   // Moves simulated time forward to `t`: runs every timer due at or before t (and what they post),
@@ -82,6 +83,7 @@ class SimClockExecutor final : public Executor {
   bool synced_ = false;
   double rate_ = 0;
   bool paused_ = false;
+  bool stopping_ = false;
   std::uint64_t clock_messages_ = 0, stale_ = 0, reactions_ = 0;
   // The thread running an advance_to() right now (default id: none).
   std::atomic<std::thread::id> advancing_{};

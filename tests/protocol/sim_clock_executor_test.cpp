@@ -13,6 +13,7 @@
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/message_io.hpp"
+#include "protocol/node_process.hpp"
 #include "protocol/paced_lockstep.hpp"
 #include "protocol/realtime_executor.hpp"
 
@@ -154,6 +155,30 @@ TEST(SimClockExecutor, ATimerMayCancelItselfAndStopStopsTheDriver) {
   auto t = wall.after(1ms, [&] { ex.stop(); });
   wall.run_for(5s);  // returns at once through ex.stop()
   SUCCEED();
+}
+
+TEST(SimClockExecutor, RunsTheNodesOfADaemonInSimulatedTime) {
+  // The clock messages come from the process itself here (memq:// is in-process LCM).
+  int ticks = 0;
+  std::vector<Time> at;
+  const auto wall_start = std::chrono::steady_clock::now();
+  const int rc = run_sim_node_process({"memq://", 10.0},
+                                      [&](Bus& bus, SimClockExecutor& ex) -> std::shared_ptr<void> {
+                                        for (int i = 0; i <= 100; ++i) {
+                                          aerie_msgs::sim_clock_t m{};
+                                          m.sim_utime = to_utime(kT0 + 10ms * i);
+                                          bus.publish("AERIE_SIM_CLOCK", encode(m));
+                                        }
+                                        return std::make_shared<TimerHandle>(ex.every(10ms, [&] {
+                                          at.push_back(ex.now());
+                                          if (++ticks == 50) ex.stop();
+                                        }));
+                                      });
+  EXPECT_EQ(rc, 0);
+  EXPECT_EQ(ticks, 50);
+  ASSERT_EQ(at.size(), 50u);
+  EXPECT_EQ(at.back(), kT0 + 500ms);
+  EXPECT_LT(std::chrono::steady_clock::now() - wall_start, 5s);  // stopped by ex.stop()
 }
 
 TEST(PacedLockstep, RunsSimulatedTimeAtTheRequestedRate) {
