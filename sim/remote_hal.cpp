@@ -58,12 +58,10 @@ RemoteHal::RemoteHal(Bus& bus, SimClockExecutor& ex, int mav_id)
   // Advances the clock to `t`; a sample older than the clock (the earlier samples of an IMU
   // batch, or one overtaken by another stream) is delivered late, at the current time.
   auto advance = [this](StreamStats& st, Time t) {
-    if (ex_.synced() && t < ex_.now()) {
+    if (ex_.synced() && t < ex_.now())
       ++st.late;
-      return true;
-    }
-    ex_.advance_to(t);
-    return true;
+    else
+      ex_.advance_to(t);
   };
   struct Vio {
     using type = aerie_msgs::sim_vio_t;
@@ -89,7 +87,7 @@ RemoteHal::RemoteHal(Bus& bus, SimClockExecutor& ex, int mav_id)
                        stream<Msg>(st, last[idx(s)], ex_,
                                    [this, &st, advance, handler_member](const Msg& m) {
                                      const auto sample = link::from_msg(m);
-                                     if (!advance(st, sample.stamp)) return;
+                                     advance(st, sample.stamp);
                                      ++st.samples;
                                      st.last_stamp = sample.stamp;
                                      if (const auto& h = this->*handler_member) h(sample);
@@ -109,7 +107,7 @@ RemoteHal::RemoteHal(Bus& bus, SimClockExecutor& ex, int mav_id)
                                     [this, &imu, advance](const aerie_msgs::sim_imu_t& m) {
                                       for (const auto& s : m.samples) {
                                         const hal::ImuSample sample = link::from_msg(s);
-                                        if (!advance(imu, sample.stamp)) continue;
+                                        advance(imu, sample.stamp);
                                         ++imu.samples;
                                         imu.last_stamp = sample.stamp;
                                         if (imu_handler_) imu_handler_(sample);
