@@ -215,6 +215,47 @@ TEST(MultiProcessSim, FliesAMavToAWaypointAndBackOverLcmAtRate5) {
     ASSERT_EQ(status[i] - ex.first_time(), 1s * static_cast<std::int64_t>(i + 1)) << i;
 }
 
+// A process without a HAL (a ground station) follows the clock messages alone.
+TEST(MultiProcessSim, AProcessWithoutAHalFollowsTheClockMessages) {
+  if (!test::udpm_skip_reason().empty()) GTEST_SKIP() << test::udpm_skip_reason();
+  const std::string url = test::udpm_url(7699);
+  test::Child sim({std::string(AERIE_BIN_DIR) + "/aerie-sim", "--bus", url, "--rate", "5",
+                   "--rtcm-port", "-1", "--duration", "30"});
+  RealtimeExecutor driver;
+  LcmBus bus(url);
+  bus.attach(driver);
+  SimClockExecutor ex(driver, bus);
+  std::vector<Time> control;
+  auto c = ex.every(10ms, [&] { control.push_back(ex.now()); });
+  std::optional<std::pair<Time, Steady::time_point>> first;
+  std::uint64_t first_clocks = 0;
+  auto stop = ex.every(1s, [&] {
+    if (!first) {
+      first = {ex.now(), Steady::now()};
+      first_clocks = ex.clock_messages();
+    } else if (ex.now() - first->first >= 10s) {
+      ex.stop();
+    }
+  });
+  driver.run_for(20s);
+  sim.signal(SIGINT);
+  EXPECT_TRUE(sim.wait(10s).has_value());
+  ASSERT_TRUE(first);
+  const double sim_s = to_seconds(ex.now() - first->first);
+  const double wall_s = to_seconds(Steady::now() - first->second);
+  ASSERT_NEAR(sim_s, 10, 1e-9);
+  const double clock_hz = static_cast<double>(ex.clock_messages() - first_clocks) / sim_s;
+  std::printf(
+      "  clock only: %.2f clock messages per simulated second, real-time factor %.3f, "
+      "%zu control ticks, %llu stale\n",
+      clock_hz, sim_s / wall_s, control.size(), static_cast<unsigned long long>(ex.stale()));
+  EXPECT_NEAR(clock_hz, 100, 1);
+  EXPECT_NEAR(sim_s / wall_s, 5, 5 * 0.15);
+  EXPECT_EQ(ex.stale(), 0u);  // nothing else moves the clock here
+  for (std::size_t i = 0; i < control.size(); ++i)
+    ASSERT_EQ(control[i] - ex.first_time(), 10ms * static_cast<std::int64_t>(i + 1)) << i;
+}
+
 // Figures for the issue: the real-time factor reached and what the agent side loses at several
 // speed factors (Challenge 3, 3 MAVs on the ground, all sensors of all MAVs on the bus; this
 // process follows MAV 1 and counts every MAV's IMU). 3 s of wall time each.
