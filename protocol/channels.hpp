@@ -16,6 +16,12 @@ inline constexpr std::string_view kAck = "AERIE_ACK";              // ack_t, age
 inline constexpr std::string_view kCommand = "AERIE_COMMAND";      // command_t, gs -> agents
 inline constexpr std::string_view kObjectReport = "AERIE_OBJECT";  // object_report_t
 inline constexpr std::string_view kRtcm = "AERIE_RTCM";            // rtcm_t, gs -> agents
+// rtcm_relay_health_t, gs -> dashboards and recorder, 1 Hz
+inline constexpr std::string_view kRtcmHealth = "AERIE_RTCM_HEALTH";
+// command_t from the operator (sender header_t::OPERATOR) -> gs; never read by agents
+inline constexpr std::string_view kOperatorCommand = "AERIE_OPERATOR_COMMAND";
+// operator_reply_t, gs -> operator: the answer to each operator command
+inline constexpr std::string_view kOperatorReply = "AERIE_OPERATOR_REPLY";
 inline constexpr std::string_view kDropboxRequest = "AERIE_DROPBOX_REQUEST";  // agents -> gs
 inline constexpr std::string_view kDropboxRelease = "AERIE_DROPBOX_RELEASE";  // agents -> gs
 inline constexpr std::string_view kDropboxGrant = "AERIE_DROPBOX_GRANT";      // gs -> agents

@@ -110,6 +110,9 @@ class Verifier {
                        now, T::getTypeName());
   }
 
+  // Whether a key with this id is known.
+  bool has_key(std::int32_t key_id) const { return keys_.count(key_id) > 0; }
+
  private:
   template <class T>
   Verification reject(Verdict v, std::string why, const T& msg, std::string_view channel) {

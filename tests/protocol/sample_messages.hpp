@@ -276,4 +276,49 @@ inline aerie_msgs::sim_ground_truth_t sample(Rng& rng) {
   return m;
 }
 
+template <>
+inline aerie_msgs::rtcm_link_health_t sample(Rng& rng) {
+  aerie_msgs::rtcm_link_health_t m;
+  m.enabled = integer(rng, 0, 1) == 1;
+  m.bytes_per_s = real(rng);
+  m.frames_per_s = real(rng);
+  m.last_frame_age = real(rng);
+  m.bytes = integer(rng, 0, 1'000'000'000);
+  m.frames = integer(rng, 0, 1'000'000);
+  m.send_failures = integer(rng, 0, 1000);
+  return m;
+}
+template <>
+inline aerie_msgs::rtcm_relay_health_t sample(Rng& rng) {
+  aerie_msgs::rtcm_relay_health_t m;
+  m.header = sample<aerie_msgs::header_t>(rng);
+  m.source_url = text(rng);
+  m.source_state = static_cast<std::int8_t>(integer(rng, 0, 3));
+  m.last_error = text(rng);
+  m.bytes_per_s = real(rng);
+  m.frames_per_s = real(rng);
+  m.last_frame_age = real(rng);
+  m.bytes = integer(rng, 0, 1'000'000'000);
+  m.frames = integer(rng, 0, 1'000'000);
+  m.crc_errors = integer(rng, 0, 1000);
+  m.skipped_bytes = integer(rng, 0, 100000);
+  m.reconnects = integer(rng, 0, 100);
+  m.lcm = sample<aerie_msgs::rtcm_link_health_t>(rng);
+  m.udp = sample<aerie_msgs::rtcm_link_health_t>(rng);
+  m.last_relay_seq = integer(rng, 0, 1'000'000);
+  return m;
+}
+template <>
+inline aerie_msgs::operator_reply_t sample(Rng& rng) {
+  aerie_msgs::operator_reply_t m;
+  m.header = sample<aerie_msgs::header_t>(rng);
+  m.operator_id = static_cast<std::int32_t>(integer(rng, 1000, 1002));
+  m.request_id = integer(rng, 1, 1'000'000);
+  m.accepted = integer(rng, 0, 1) == 1;
+  m.command_id = integer(rng, 0, 1'000'000);
+  m.reason = text(rng);
+  m.signature = sample<aerie_msgs::signature_t>(rng);
+  return m;
+}
+
 }  // namespace aerie::test
