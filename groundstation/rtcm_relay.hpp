@@ -1,14 +1,28 @@
 // RTK correction relay: reads the RTCM 3 byte stream of the base receiver, frames it, and sends
 // every valid frame to the agents on two independent links at once:
 //   - LCM: rtcm_t on channels::kRtcm with link = LINK_LCM, through the fleet Bus;
-//   - UDP broadcast: one datagram per frame whose payload is the LCM encoding of the same
-//     rtcm_t (same header, same relay_seq) with link = LINK_UDP_BROADCAST.
+//   - the second link (UDP broadcast in real time): one datagram per frame whose payload is the
+//     LCM encoding of the same rtcm_t (same header, same relay_seq) with link =
+//     LINK_UDP_BROADCAST.
 // Agents pass each relay_seq once (protocol/rtcm_dedup.hpp), so either link alone suffices.
+//
+// Two layers, one design:
+//   - RtcmRelayCore: framing, sequencing, the two-link fan-out and the health counters. It runs
+//     on any Executor (lockstep or real time), takes the source's bytes through feed(), and
+//     hands the second link's datagrams to a pluggable sink (RtcmDatagramSink). No I/O of its
+//     own: in a lockstep run the sink is a function that gives the datagram bytes to the
+//     agents' second-link input, and the simulated base's bytes are fed in directly.
+//   - RtcmRelay: the real-time relay built on the core: sources tcp/udp/serial/file on the
+//     RealtimeExecutor's io_context, the UDP broadcast socket as the core's sink, reconnection
+//     and the stall watchdog.
 //
 // A source that errs, closes or stays silent for `stall_timeout` is closed and opened again
 // after a backoff (doubling from `backoff_initial` up to `backoff_max`, back to the initial
 // value once a valid frame arrives). Everything runs on the executor's io_context: no threads,
 // no blocking calls (a regular file is read in small pieces from timers).
+//
+// RtcmHealthPublisher puts the relay's health on the bus (rtcm_relay_health_t on
+// channels::kRtcmHealth), so dashboards and the recorder see it.
 #pragma once
 
 #include <array>
@@ -19,14 +33,19 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "aerie_msgs/header_t.hpp"
+#include "aerie_msgs/rtcm_relay_health_t.hpp"
 #include "aerie_msgs/rtcm_t.hpp"
 #include "protocol/bus.hpp"
+#include "protocol/executor.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/realtime_executor.hpp"
 #include "protocol/rtcm3.hpp"
@@ -107,6 +126,87 @@ struct RtcmRelayHealth {
   std::int64_t last_relay_seq = 0;
 };
 
+// The second link's transport: sends one datagram (the LCM encoding of an rtcm_t with link =
+// LINK_UDP_BROADCAST) and returns false when the transport refused it (counted as a send
+// failure). Called from within RtcmRelayCore::feed()/finish(); the view is valid during the call
+// only; it must not call back into the core.
+using RtcmDatagramSink = std::function<bool(std::span<const std::uint8_t> datagram)>;
+
+struct RtcmRelayCoreOptions {
+  std::string source_name = "feed";                // the source as shown in health().source.url
+  Duration rate_window = std::chrono::seconds(5);  // rates are averaged over this long
+  std::int32_t sender = aerie_msgs::header_t::GROUND_STATION;
+};
+
+// Framing, sequencing, two-link fan-out and health counters of the relay, on any Executor.
+//
+// Contract:
+//   - feed(bytes) takes the next bytes of the source's stream, in order, in chunks of any size;
+//     every valid frame (rtcm3::Framer: preamble, 10-bit length, CRC-24Q) is sent at once, before
+//     feed() returns: first on the bus (rtcm_t, channels::kRtcm, link LINK_LCM), then to the sink
+//     (same header, same relay_seq, link LINK_UDP_BROADCAST). relay_seq is 1, 2, 3... per core.
+//     header.utime is the executor's now() at the frame: in lockstep the simulated time.
+//   - Bad candidates (CRC) and bytes outside frames are counted and dropped; the framer
+//     resynchronises byte by byte.
+//   - Rates [bytes/s, 1/s] are differences of counters sampled every rate_window / 5 on the
+//     executor (first sample at construction), so in lockstep they are in simulated time and
+//     deterministic. Ages are measured on the executor's clock.
+//   - No sink (an empty function): the second link is disabled (health().udp.enabled false).
+//   - Nothing here blocks, sleeps or starts threads; not thread-safe (one executor thread).
+class RtcmRelayCore {
+ public:
+  // @throws std::invalid_argument when options.rate_window is not positive.
+  // @pre bus and executor outlive the core.
+  RtcmRelayCore(Bus& bus, Executor& executor, RtcmRelayCoreOptions options,
+                RtcmDatagramSink second_link = {});
+  RtcmRelayCore(const RtcmRelayCore&) = delete;
+  RtcmRelayCore& operator=(const RtcmRelayCore&) = delete;
+
+  // The next bytes of the source's stream. Returns the number of valid frames sent.
+  std::size_t feed(std::span<const std::uint8_t> bytes);
+  // End of the stream: frames what is pending without waiting for more (the rest counts as
+  // skipped); the source state becomes kFinished. Returns the number of frames sent.
+  std::size_t finish();
+  // The source was cut (reconnect): what is pending of a cut frame is dropped (skipped).
+  void discard_pending();
+
+  // Counters of the input and both links. source.url is options.source_name, source.state
+  // kConnected (kFinished after finish()); RtcmRelay fills in its source's own url, state,
+  // last error and reconnects.
+  RtcmRelayHealth health() const;
+
+  std::uint64_t frames() const { return source_.frames; }
+  std::int64_t last_relay_seq() const { return relay_seq_; }
+
+ private:
+  struct Counters {
+    std::uint64_t bytes = 0;
+    std::uint64_t frames = 0;
+  };
+  struct Sample {
+    Time t;
+    Counters source, lcm, udp;
+  };
+  void on_frame(std::span<const std::uint8_t> frame);
+  void sample();
+
+  Executor& executor_;
+  RtcmRelayCoreOptions options_;
+  RtcmDatagramSink sink_;
+  Publisher<aerie_msgs::rtcm_t> publisher_;
+  rtcm3::Framer framer_;
+  rtcm3::Framer::FrameHandler frame_handler_;
+  aerie_msgs::rtcm_t msg_{};
+  std::vector<std::uint8_t> datagram_;
+  bool finished_ = false;
+  std::optional<Time> last_frame_, last_lcm_, last_udp_;
+  Counters source_, lcm_, udp_;
+  std::uint64_t lcm_failures_ = 0, udp_failures_ = 0;
+  std::int64_t relay_seq_ = 0;
+  std::deque<Sample> samples_;
+  TimerHandle sample_timer_;
+};
+
 class RtcmRelay {
  public:
   // Opens the UDP link and starts reading the source.
@@ -129,15 +229,6 @@ class RtcmRelay {
   std::uint16_t udp_port() const { return udp_in_port_; }
 
  private:
-  struct Counters {
-    std::uint64_t bytes = 0;
-    std::uint64_t frames = 0;
-  };
-  struct Sample {
-    Time t;
-    Counters source, lcm, udp;
-  };
-
   void open();
   void open_tcp();
   void open_udp();
@@ -147,18 +238,15 @@ class RtcmRelay {
   void read_datagram();
   void file_tick();
   void on_bytes(std::span<const std::uint8_t> bytes);
-  void on_frame(std::span<const std::uint8_t> frame);
+  bool send_udp(std::span<const std::uint8_t> datagram);
   void fail(const std::string& reason);
   void close();
   void watchdog();
-  void sample();
   template <class Handler>
   auto guard(Handler h);
 
-  Bus& bus_;
   RealtimeExecutor& executor_;
   RtcmRelayOptions options_;
-  Publisher<aerie_msgs::rtcm_t> publisher_;
 
   boost::asio::ip::tcp::endpoint tcp_endpoint_;
   boost::asio::ip::udp::endpoint udp_in_endpoint_;
@@ -171,11 +259,8 @@ class RtcmRelay {
   double file_carry_ = 0;  // [bytes] of the file rate not read yet (fraction of a byte)
   std::uint16_t udp_in_port_ = 0;
 
-  rtcm3::Framer framer_;
-  rtcm3::Framer::FrameHandler frame_handler_;
+  RtcmRelayCore core_;
   std::array<std::uint8_t, 65536> buffer_{};
-  aerie_msgs::rtcm_t msg_{};
-  std::vector<std::uint8_t> datagram_;
 
   RtcmSourceState state_ = RtcmSourceState::kConnecting;
   std::string last_error_;
@@ -183,14 +268,33 @@ class RtcmRelay {
   std::uint64_t opens_ = 0;
   Duration backoff_;
   Time last_rx_{};
-  std::optional<Time> last_frame_, last_lcm_, last_udp_;
-  Counters source_, lcm_, udp_;
-  std::uint64_t lcm_failures_ = 0, udp_failures_ = 0;
-  std::int64_t relay_seq_ = 0;
-  std::deque<Sample> samples_;
+  std::uint64_t udp_failures_ = 0;
 
-  TimerHandle watchdog_timer_, sample_timer_, reopen_timer_, file_timer_;
+  TimerHandle watchdog_timer_, reopen_timer_, file_timer_;
   std::shared_ptr<bool> alive_ = std::make_shared<bool>(true);
+};
+
+// The relay's health as a bus message (ages and rates in seconds; unset ages as -1).
+aerie_msgs::rtcm_relay_health_t to_message(const RtcmRelayHealth& health);
+
+// Publishes the health that `health` returns as rtcm_relay_health_t on channels::kRtcmHealth
+// every `period` (first at one period after construction), on the executor.
+class RtcmHealthPublisher {
+ public:
+  using HealthFn = std::function<RtcmRelayHealth()>;
+  // @throws std::invalid_argument when period is not positive or health is empty.
+  // @pre bus and executor outlive the publisher; health stays callable as long.
+  RtcmHealthPublisher(Bus& bus, Executor& executor, HealthFn health,
+                      Duration period = std::chrono::seconds(1),
+                      std::int32_t sender = aerie_msgs::header_t::GROUND_STATION);
+
+  std::uint64_t published() const { return published_; }
+
+ private:
+  HealthFn health_;
+  Publisher<aerie_msgs::rtcm_relay_health_t> publisher_;
+  std::uint64_t published_ = 0;
+  TimerHandle timer_;
 };
 
 }  // namespace aerie

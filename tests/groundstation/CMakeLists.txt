@@ -5,6 +5,7 @@ find_program(STR2STR str2str)
 aerie_test(groundstation_test
   SOURCES
     rtcm_relay_test.cpp
+    rtcm_relay_core_test.cpp
     netns.cpp
     ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp
   LIBS aerie_groundstation)
@@ -43,3 +44,4 @@ add_test(NAME recorder.log_cli
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/log_cli.sh $<TARGET_FILE:aerie> $<TARGET_FILE:aerie-gs>
           ${CMAKE_CURRENT_BINARY_DIR}/log_cli_scratch)
 set_tests_properties(recorder.log_cli PROPERTIES PASS_REGULAR_EXPRESSION "PASS" TIMEOUT 60)
+
