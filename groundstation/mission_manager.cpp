@@ -96,7 +96,9 @@ MissionManager::MissionManager(Bus& bus, Executor& executor, const Signer& signe
       options_(options),
       arena_msg_(to_message(arena_)),
       command_pub_(bus, executor, std::string(channels::kCommand),
-                   aerie_msgs::header_t::GROUND_STATION, &signer) {
+                   aerie_msgs::header_t::GROUND_STATION, &signer),
+      reply_pub_(bus, executor, std::string(channels::kOperatorReply),
+                 aerie_msgs::header_t::GROUND_STATION, &signer) {
   for (const coverage::AgentSpec& s : agent_specs(fleet_, arena_)) {
     AgentTrack t;
     t.spec = s;
@@ -135,6 +137,10 @@ MissionManager::MissionManager(Bus& bus, Executor& executor, const Signer& signe
   command_sub_ = subscribe<aerie_msgs::command_t>(
       bus, std::string(channels::kCommand),
       [this](const aerie_msgs::command_t& c, std::string_view ch) { on_command_seen(c, ch); },
+      &drops_);
+  operator_sub_ = subscribe<aerie_msgs::command_t>(
+      bus, std::string(channels::kOperatorCommand),
+      [this](const aerie_msgs::command_t& c, std::string_view ch) { on_operator_request(c, ch); },
       &drops_);
   resend_timer_ = executor.every(options_.resend_period, [this] { resend(); });
   check_timer_ = executor.every(options_.check_period, [this] {
@@ -450,6 +456,78 @@ void MissionManager::on_command_seen(const aerie_msgs::command_t& cmd, std::stri
     log(EventLevel::kInfo, 0,
         fmt::format("command {} ({} to {}) from sender {} seen on the bus", cmd.command_id,
                     command_name(cmd.kind.value), target_name(cmd.target), cmd.header.sender));
+  }
+}
+
+aerie_msgs::operator_reply_t MissionManager::reply(const aerie_msgs::command_t& req, bool accepted,
+                                                   std::int64_t command_id, std::string reason) {
+  aerie_msgs::operator_reply_t r{};
+  r.operator_id = req.header.sender;
+  r.request_id = req.command_id;
+  r.accepted = accepted;
+  r.command_id = command_id;
+  r.reason = std::move(reason);
+  reply_pub_.publish(r);
+  return r;
+}
+
+void MissionManager::on_operator_request(const aerie_msgs::command_t& req,
+                                         std::string_view channel) {
+  const auto refuse = [&](const std::string& why) {
+    ++refused_;
+    log(EventLevel::kWarning, 0, "refused operator command: " + why);
+    reply(req, false, 0, why);
+  };
+  const Verification v = verifier_.verify(req, channel, executor_.now());
+  if (!v.ok()) {
+    refuse(v.reason);
+    return;
+  }
+  constexpr std::int32_t kOperator = aerie_msgs::header_t::OPERATOR;
+  if (req.header.sender != kOperator) {
+    refuse(fmt::format("request {} from sender {}: only the operator ({}) sends these",
+                       req.command_id, req.header.sender, kOperator));
+    return;
+  }
+  if (verifier_.has_key(kOperator) && req.signature.key_id != kOperator) {
+    refuse(fmt::format("request {} signed with key {}, not the operator's key {}", req.command_id,
+                       req.signature.key_id, kOperator));
+    return;
+  }
+  const auto key = std::make_pair(req.header.sender, req.command_id);
+  if (auto it = answered_.find(key); it != answered_.end()) {
+    aerie_msgs::operator_reply_t again = it->second;
+    reply_pub_.publish(again);  // the operator did not hear the first answer
+    return;
+  }
+  ++operator_requests_;
+  std::int64_t id = 0;
+  std::string reason;
+  const std::string kind = command_name(req.kind.value);
+  if (req.kind.value < aerie_msgs::command_kind_t::START ||
+      req.kind.value > aerie_msgs::command_kind_t::RETURN_TO_LAUNCH) {
+    reason = fmt::format("request {}: {} is not a command", req.command_id, kind);
+  } else if (req.target != aerie_msgs::command_t::FLEET && agents_.count(req.target) == 0) {
+    reason = fmt::format("request {}: {} to {}: no such agent in the fleet", req.command_id, kind,
+                         target_name(req.target));
+  } else {
+    id = command(req.target, req.kind.value);
+    reason = id != 0 ? fmt::format("command {}: {} to {}", id, kind, target_name(req.target))
+                     : fmt::format("request {}: {} to {}: no live agent", req.command_id, kind,
+                                   target_name(req.target));
+  }
+  if (id != 0) {
+    log(EventLevel::kInfo, 0,
+        fmt::format("operator request {} accepted: {}", req.command_id, reason));
+  } else {
+    ++refused_;
+    log(EventLevel::kWarning, 0, "refused operator command: " + reason);
+  }
+  answered_.emplace(key, reply(req, id != 0, id, reason));
+  answered_order_.push_back(key);
+  if (answered_order_.size() > kOperatorMemory) {
+    answered_.erase(answered_order_.front());
+    answered_order_.pop_front();
   }
 }
 

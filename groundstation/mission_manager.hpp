@@ -5,11 +5,23 @@
 // `lost_after`) and, when enabled and the MAV was exploring, re-plans its unexplored remainder
 // among the live MAVs and sends them updated missions. Every decision goes to the EventLog.
 //
+// Operator command entry point: a command_t from the operator (header.sender header_t::OPERATOR)
+// on channels::kOperatorCommand asks for command(target, kind). The request must be signed (with
+// key header_t::OPERATOR when the verifier knows that key, else with any known key), fresh and
+// not replayed; its target FLEET or a fleet agent; its kind a command_kind_t constant. Each
+// request is answered with a signed operator_reply_t on channels::kOperatorReply carrying the
+// request's command_id as request_id and, when accepted, the id of the command sent to the agents
+// (which is then re-sent until acked, as command() does). A request refused by verification is
+// logged as an event and answered too (refused, with the reason). The same request (sender,
+// command_id) sent again, freshly signed, is answered again with the first answer and not
+// executed twice, so the operator may re-send until answered.
+//
 // A node: it reacts to messages and timers on the Executor only. Acks must be signed (ack_t
 // carries a signature_t) and come from the agent they name; anything else is refused and logged.
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <optional>
 #include <set>
@@ -21,6 +33,7 @@
 #include "aerie_msgs/heartbeat_t.hpp"
 #include "aerie_msgs/mission_t.hpp"
 #include "aerie_msgs/odometry_t.hpp"
+#include "aerie_msgs/operator_reply_t.hpp"
 #include "coverage/arena.hpp"
 #include "coverage/planner.hpp"
 #include "groundstation/event_log.hpp"
@@ -102,7 +115,10 @@ class MissionManager {
   const coverage::Arena& arena() const { return arena_; }
   const FleetConfig& fleet() const { return fleet_; }
   int replans() const { return replans_; }
+  // Refused acks, commands seen on the bus and operator requests.
   std::uint64_t refused_messages() const { return refused_; }
+  // Operator requests answered (accepted or refused; repeats of one request count once).
+  std::uint64_t operator_requests() const { return operator_requests_; }
 
   // Estimated swaths flown so far: missions replaced, plus the current missions up to each
   // agent's reported waypoint_index.
@@ -117,6 +133,10 @@ class MissionManager {
   void replan_after_loss(int lost_id);
   void on_ack(const aerie_msgs::ack_t& ack, std::string_view channel);
   void on_command_seen(const aerie_msgs::command_t& cmd, std::string_view channel);
+  void on_operator_request(const aerie_msgs::command_t& req, std::string_view channel);
+  // Publishes the answer to `req` and returns it.
+  aerie_msgs::operator_reply_t reply(const aerie_msgs::command_t& req, bool accepted,
+                                     std::int64_t command_id, std::string reason);
   std::vector<coverage::Swath> flown_of(const AgentTrack& t) const;  // current mission only
   std::int64_t next_id();
   void log(EventLevel level, int agent, std::string text);
@@ -134,6 +154,12 @@ class MissionManager {
   std::map<int, AgentTrack> agents_;
   std::map<int, Publisher<aerie_msgs::mission_t>> mission_pubs_;
   Publisher<aerie_msgs::command_t> command_pub_;
+  Publisher<aerie_msgs::operator_reply_t> reply_pub_;
+  // Answers to verified operator requests by (sender, request id), newest kOperatorMemory kept.
+  static constexpr std::size_t kOperatorMemory = 1024;
+  std::map<std::pair<std::int32_t, std::int64_t>, aerie_msgs::operator_reply_t> answered_;
+  std::deque<std::pair<std::int32_t, std::int64_t>> answered_order_;
+  std::uint64_t operator_requests_ = 0;
   std::map<std::int64_t, PendingCommand> commands_;
   std::optional<coverage::Plan> plan_;
   std::int64_t last_id_ = 0;
@@ -142,7 +168,7 @@ class MissionManager {
   std::uint64_t refused_ = 0;
   DropCounter drops_;
 
-  Subscription heartbeat_sub_, status_sub_, odometry_sub_, ack_sub_, command_sub_;
+  Subscription heartbeat_sub_, status_sub_, odometry_sub_, ack_sub_, command_sub_, operator_sub_;
   TimerHandle resend_timer_, check_timer_;
 };
 
