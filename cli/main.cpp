@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <boost/asio/signal_set.hpp>
 #include <chrono>
 #include <cmath>
@@ -11,15 +12,24 @@
 #include <exception>
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
+#include "aerie_msgs/command_kind_t.hpp"
+#include "aerie_msgs/command_t.hpp"
+#include "aerie_msgs/header_t.hpp"
+#include "aerie_msgs/operator_reply_t.hpp"
 #include "coverage/arena.hpp"
 #include "coverage/coverage_check.hpp"
 #include "coverage/plan_io.hpp"
 #include "coverage/planner.hpp"
 #include "coverage/polygon.hpp"
-#include "protocol/config.hpp"
 #include "groundstation/flight_log.hpp"
+#include "protocol/channels.hpp"
+#include "protocol/config.hpp"
 #include "protocol/lcm_bus.hpp"
+#include "protocol/message_io.hpp"
 #include "protocol/realtime_executor.hpp"
 #include "protocol/signing.hpp"
 
@@ -195,6 +205,86 @@ int log_replay(const LogOptions& o) {
   return replay.refused() == 0 ? 0 : 1;
 }
 
+// --- aerie command: operator commands through the ground station -------------------------------
+
+struct CommandOptions {
+  std::filesystem::path keys;
+  std::string bus = aerie::LcmBus::kDefaultUrl;
+  std::optional<int> agent;
+  bool fleet = false;
+  std::string kind;
+  double timeout_s = 5;
+  double resend_s = 0.5;
+};
+
+std::int8_t command_kind(const std::string& name) {
+  using K = aerie_msgs::command_kind_t;
+  if (name == "start") return K::START;
+  if (name == "pause") return K::PAUSE;
+  if (name == "resume") return K::RESUME;
+  if (name == "abort") return K::ABORT;
+  if (name == "land") return K::LAND;
+  if (name == "return") return K::RETURN_TO_LAUNCH;
+  throw std::invalid_argument("unknown command '" + name + "'");
+}
+
+// Exit codes: 0 accepted, 1 refused by the ground station, 2 bad input, 3 no answer in time.
+int operator_command(const CommandOptions& o) {
+  constexpr std::int32_t kOperator = aerie_msgs::header_t::OPERATOR;
+  const std::vector<aerie::SigningKey> keys = aerie::load_keys(o.keys);
+  auto own = std::find_if(keys.begin(), keys.end(),
+                          [](const aerie::SigningKey& k) { return k.id == kOperator; });
+  const aerie::Signer signer(own != keys.end() ? *own : keys.front());
+  aerie::Verifier verifier(keys);
+
+  aerie::RealtimeExecutor ex;
+  aerie::LcmBus bus(o.bus);
+  bus.attach(ex);
+  aerie::Publisher<aerie_msgs::command_t> pub(
+      bus, ex, std::string(aerie::channels::kOperatorCommand), kOperator, &signer);
+  aerie_msgs::command_t request{};
+  request.command_id = aerie::to_utime(ex.now());  // unique per operator (one request per us)
+  request.target = o.fleet ? aerie_msgs::command_t::FLEET : *o.agent;
+  request.kind.value = command_kind(o.kind);
+
+  std::optional<aerie_msgs::operator_reply_t> answer;
+  auto sub = aerie::subscribe_signed<aerie_msgs::operator_reply_t>(
+      bus, std::string(aerie::channels::kOperatorReply), verifier, ex,
+      [&](const aerie_msgs::operator_reply_t& r, std::string_view) {
+        if (r.header.sender != aerie_msgs::header_t::GROUND_STATION || r.operator_id != kOperator ||
+            r.request_id != request.command_id)
+          return;
+        answer = r;
+        ex.stop();
+      });
+  int sends = 0;
+  // Re-sent (freshly signed) until answered: the ground station executes a request once.
+  aerie::TimerHandle resend = ex.every(
+      aerie::from_seconds(o.resend_s),
+      [&] {
+        ++sends;
+        pub.publish(request);
+      },
+      aerie::Duration::zero());
+  aerie::TimerHandle deadline = ex.after(aerie::from_seconds(o.timeout_s), [&] { ex.stop(); });
+  boost::asio::signal_set signals(ex.io_context(), SIGINT, SIGTERM);
+  signals.async_wait([&](const boost::system::error_code&, int) { ex.stop(); });
+  ex.run();
+  if (!answer) {
+    fmt::print(stderr,
+               "aerie command: no answer from the ground station on {} within {:.1f} s ({} "
+               "sends); is aerie-gs running with --arena, --fleet and keys that know key {}?\n",
+               o.bus, o.timeout_s, sends, signer.key_id());
+    return 3;
+  }
+  if (answer->accepted) {
+    fmt::print("accepted: {} (request {})\n", answer->reason, request.command_id);
+    return 0;
+  }
+  fmt::print(stderr, "refused: {} (request {})\n", answer->reason, request.command_id);
+  return 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -261,8 +351,37 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
 
+  CommandOptions co;
+  auto* command_cmd = app.add_subcommand(
+      "command",
+      "send a signed operator command to one MAV or the fleet through the ground station; exit 0 "
+      "accepted, 1 refused, 2 bad input, 3 no answer in time");
+  command_cmd
+      ->add_option("--keys", co.keys,
+                   "key file (aerie keygen); signs with key 1002 (the operator) if the file has "
+                   "it, else with its first key; must also hold the key the ground station signs "
+                   "its replies with")
+      ->required();
+  command_cmd->add_option("--bus", co.bus, "LCM URL of the fleet bus")->capture_default_str();
+  auto* agent_opt = command_cmd->add_option("--agent", co.agent, "target MAV id")
+                        ->check(CLI::Range(1, static_cast<int>(aerie_msgs::header_t::MAX_AGENT)));
+  auto* fleet_opt = command_cmd->add_flag("--fleet", co.fleet, "target every MAV");
+  agent_opt->excludes(fleet_opt);
+  command_cmd->add_option("COMMAND", co.kind, "start, pause, resume, abort, land or return")
+      ->required()
+      ->check(CLI::IsMember({"start", "pause", "resume", "abort", "land", "return"}));
+  command_cmd->add_option("--timeout", co.timeout_s, "give up without an answer after [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command_cmd->add_option("--resend", co.resend_s, "re-send period until answered [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+
   try {
     app.parse(argc, argv);
+    if (command_cmd->parsed() && !co.agent && !co.fleet) {
+      throw CLI::RequiredError("aerie command needs --agent N or --fleet");
+    }
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
@@ -294,6 +413,14 @@ int main(int argc, char** argv) {
         if (log_replay_cmd->parsed()) return log_replay(lo);
       } catch (const std::exception& e) {
         fmt::print(stderr, "aerie log: {}\n", e.what());
+        return 2;
+      }
+    }
+    if (command_cmd->parsed()) {
+      try {
+        return operator_command(co);
+      } catch (const std::exception& e) {
+        fmt::print(stderr, "aerie command: {}\n", e.what());
         return 2;
       }
     }

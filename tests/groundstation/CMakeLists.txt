@@ -45,3 +45,14 @@ add_test(NAME recorder.log_cli
           ${CMAKE_CURRENT_BINARY_DIR}/log_cli_scratch)
 set_tests_properties(recorder.log_cli PROPERTIES PASS_REGULAR_EXPRESSION "PASS" TIMEOUT 60)
 
+# `aerie command` against a real aerie-gs process over real LCM udpm (private network namespace,
+# as the recorder's udpm test); the same aerie-gs publishes the RTK relay's health on the bus.
+add_executable(command_udpm_test command_udpm_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_main.cpp
+  ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp)
+target_link_libraries(command_udpm_test PRIVATE aerie_groundstation GTest::gtest aerie_warnings)
+target_include_directories(command_udpm_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(command_udpm_test PRIVATE
+  AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(command_udpm_test aerie aerie-gs)
+gtest_discover_tests(command_udpm_test DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)

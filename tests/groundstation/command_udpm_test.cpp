@@ -1,0 +1,158 @@
+// `aerie command` against a real aerie-gs process over real LCM udpm (a private network
+// namespace, see udpm_main.cpp): accepted to the fleet and to one MAV, refused for an unknown
+// MAV, no answer (exit 3) with keys the ground station does not know, bad input exit 2. The same
+// aerie-gs relays a capture file and publishes rtcm_relay_health_t at 1 Hz on the bus.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "aerie_msgs/header_t.hpp"
+#include "aerie_msgs/rtcm_relay_health_t.hpp"
+#include "protocol/channels.hpp"
+#include "protocol/lcm_bus.hpp"
+#include "protocol/message_io.hpp"
+#include "protocol/realtime_executor.hpp"
+#include "protocol/signing.hpp"
+#include "tests/protocol/udpm_env.hpp"
+
+namespace aerie {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct CliRun {
+  int rc = -1;
+  std::string out, err;
+};
+
+class CommandUdpmTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!test::udpm_skip_reason().empty()) GTEST_SKIP() << test::udpm_skip_reason();
+    dir = fs::temp_directory_path() / ("aerie_command_udpm_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    keys = dir / "fleet.keys";
+    write_keys(
+        keys, {generate_key(aerie_msgs::header_t::GROUND_STATION), generate_key(1), generate_key(2),
+               generate_key(3), generate_key(aerie_msgs::header_t::OPERATOR)});
+    stranger = dir / "stranger.keys";
+    write_keys(stranger, {generate_key(aerie_msgs::header_t::OPERATOR)});
+  }
+  void TearDown() override {
+    if (!dir.empty()) fs::remove_all(dir);
+  }
+  // Runs `aerie ARGS...` to the end; stdout and stderr kept.
+  CliRun aerie(const std::vector<std::string>& args) {
+    std::string cmd = "exec " + std::string(AERIE_BIN_DIR) + "/aerie";
+    for (const auto& a : args) cmd += " '" + a + "'";
+    const fs::path out = dir / "out.txt", err = dir / "err.txt";
+    cmd += " >" + out.string() + " 2>" + err.string();
+    test::Child c({"/bin/sh", "-c", cmd});
+    CliRun r;
+    const auto rc = c.wait(60000ms);
+    r.rc = rc.value_or(-1);
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+  fs::path dir, keys, stranger;
+  const std::string url = test::udpm_url(7660);
+};
+
+TEST_F(CommandUdpmTest, OperatorCommandsThroughARealGroundStation) {
+  const fs::path gs_log = dir / "gs.log";
+  const std::string capture = std::string(AERIE_SOURCE_DIR) + "/tests/data/rtcm/bend_orgn.rtcm3";
+  test::Child gs({"/bin/sh", "-c",
+                  "exec " + std::string(AERIE_BIN_DIR) + "/aerie-gs --bus '" + url + "' --keys " +
+                      keys.string() + " --arena " + AERIE_SOURCE_DIR +
+                      "/deploy/arenas/mbzirc_ch3.geojson --fleet " + AERIE_SOURCE_DIR +
+                      "/deploy/fleets/mbzirc3.yaml --rtcm-source 'file://" + capture +
+                      "?rate=1000&loop=1' --rtcm-udp-address 127.0.0.1 --duration 60 >" +
+                      gs_log.string() + " 2>&1"});
+
+  // The relay's health on the bus, 1 Hz, from the ground station.
+  {
+    RealtimeExecutor ex;
+    LcmBus bus(url);
+    bus.attach(ex);
+    std::vector<aerie_msgs::rtcm_relay_health_t> got;
+    auto sub = subscribe<aerie_msgs::rtcm_relay_health_t>(
+        bus, std::string(channels::kRtcmHealth),
+        [&](const aerie_msgs::rtcm_relay_health_t& m, std::string_view) { got.push_back(m); });
+    const auto deadline = std::chrono::steady_clock::now() + 20s;
+    while (got.size() < 3 && std::chrono::steady_clock::now() < deadline) ex.run_for(50ms);
+    ASSERT_GE(got.size(), 3u) << slurp(gs_log);
+    const auto& m = got.back();
+    EXPECT_EQ(m.header.sender, aerie_msgs::header_t::GROUND_STATION);
+    EXPECT_EQ(m.source_state, aerie_msgs::rtcm_relay_health_t::CONNECTED);
+    EXPECT_NE(m.source_url.find("bend_orgn.rtcm3"), std::string::npos) << m.source_url;
+    EXPECT_GT(m.frames, 0);
+    EXPECT_EQ(m.lcm.frames, m.frames);
+    EXPECT_TRUE(m.udp.enabled);
+    const double dt = static_cast<double>(got[2].header.utime - got[1].header.utime) * 1e-6;
+    EXPECT_NEAR(dt, 1.0, 0.2);
+  }
+
+  // Accepted: the fleet, then one MAV. The CLI re-sends until aerie-gs answers.
+  CliRun r = aerie(
+      {"command", "--keys", keys.string(), "--bus", url, "--fleet", "pause", "--timeout", "20"});
+  EXPECT_EQ(r.rc, 0) << r.out << r.err << slurp(gs_log);
+  EXPECT_NE(r.out.find("accepted: command "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("PAUSE to FLEET"), std::string::npos) << r.out;
+  r = aerie({"command", "--keys", keys.string(), "--bus", url, "--agent", "2", "return"});
+  EXPECT_EQ(r.rc, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("RETURN_TO_LAUNCH to agent 2"), std::string::npos) << r.out;
+
+  // Refused: no MAV 9 in the fleet.
+  r = aerie({"command", "--keys", keys.string(), "--bus", url, "--agent", "9", "land"});
+  EXPECT_EQ(r.rc, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("refused: request "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no such agent"), std::string::npos) << r.err;
+
+  // A key the ground station does not know: refused there (logged), and the CLI cannot trust
+  // any answer: no answer, exit 3.
+  r = aerie({"command", "--keys", stranger.string(), "--bus", url, "--fleet", "abort", "--timeout",
+             "1.5"});
+  EXPECT_EQ(r.rc, 3) << r.out << r.err;
+  EXPECT_NE(r.err.find("no answer from the ground station"), std::string::npos) << r.err;
+
+  // Bad input: exit 2 with one clear line, nothing sent.
+  r = aerie({"command", "--keys", keys.string(), "--bus", url, "pause"});
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("--agent N or --fleet"), std::string::npos) << r.err;
+  r = aerie({"command", "--keys", keys.string(), "--fleet", "fly"});
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("fly"), std::string::npos) << r.err;
+  r = aerie({"command", "--keys", keys.string(), "--agent", "2", "--fleet", "land"});
+  EXPECT_EQ(r.rc, 2) << r.err;
+  r = aerie({"command", "--keys", (dir / "missing.keys").string(), "--fleet", "land"});
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("missing.keys"), std::string::npos) << r.err;
+
+  gs.signal(SIGINT);
+  EXPECT_TRUE(gs.wait(10000ms).has_value());
+  const std::string log = slurp(gs_log);
+  EXPECT_NE(log.find("operator request"), std::string::npos) << log;
+  EXPECT_NE(log.find("PAUSE to FLEET"), std::string::npos);
+  EXPECT_NE(log.find("refused operator command"), std::string::npos);
+  EXPECT_NE(log.find("signature does not match"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace aerie
