@@ -34,6 +34,7 @@ struct GroundStation {
   std::optional<aerie::Verifier> verifier;
   std::optional<aerie::LeaseServer> semaphore;
   std::unique_ptr<aerie::RtcmRelay> rtcm;
+  std::unique_ptr<aerie::RtcmHealthPublisher> rtcm_health;
   aerie::EventLog events;
   std::unique_ptr<aerie::MissionManager> missions;
   std::unique_ptr<aerie::FleetView> view;
@@ -79,10 +80,16 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   std::filesystem::path arena_file, fleet_file;
   bool no_replan = false;
+  bool auto_start = false;
   double status_period_s = 5;
-  app.add_option("--arena", arena_file, "arena (GeoJSON or YAML) to plan and distribute (needs --fleet)");
+  app.add_option("--arena", arena_file,
+                 "arena (GeoJSON or YAML) to plan and distribute (needs --fleet)");
   app.add_option("--fleet", fleet_file, "fleet YAML: MAV ids, launch points, altitudes, camera");
   app.add_flag("--no-replan", no_replan, "do not re-plan the remainder of a lost MAV");
+  app.add_flag("--auto-start", auto_start,
+               "send START to the fleet once every agent acknowledged its mission and reports a "
+               "healthy estimator (needs --arena); without it the operator starts the mission "
+               "(aerie command --fleet start)");
   app.add_option("--status-period", status_period_s, "period of the one-line fleet status log [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -103,6 +110,7 @@ int main(int argc, char** argv) {
     }
     if (arena_file.empty() != fleet_file.empty())
       throw std::runtime_error("--arena and --fleet go together");
+    if (auto_start && arena_file.empty()) throw std::runtime_error("--auto-start needs --arena");
     if (!key_file.empty()) {
       std::vector<aerie::SigningKey> keys = aerie::load_keys(key_file);
       auto own = std::find_if(keys.begin(), keys.end(), [](const aerie::SigningKey& k) {
@@ -120,11 +128,14 @@ int main(int argc, char** argv) {
       rtcm.stall_timeout = aerie::from_seconds(stall_s);
       rtcm.udp_enabled = !no_udp;
       gs->rtcm = std::make_unique<aerie::RtcmRelay>(bus, ex, rtcm);
+      gs->rtcm_health = std::make_unique<aerie::RtcmHealthPublisher>(
+          bus, ex, [relay = gs->rtcm.get()] { return relay->health(); });
     }
     if (!arena_file.empty()) {
       if (!gs->signer) throw std::runtime_error("--arena needs --keys");
       aerie::MissionManagerOptions mo;
       mo.replan = !no_replan;
+      mo.auto_start = auto_start;
       gs->missions = std::make_unique<aerie::MissionManager>(
           bus, ex, *gs->signer, *gs->verifier, aerie::coverage::load_arena(arena_file),
           aerie::load_fleet(fleet_file), gs->events, mo);
