@@ -207,6 +207,8 @@ class RtcmRelayCore {
   TimerHandle sample_timer_;
 };
 
+// The real-time relay: an RtcmRelayCore fed from the source of options.source, with a UDP socket
+// sending to udp_address:udp_port as its second link (none when !udp_enabled).
 class RtcmRelay {
  public:
   // Opens the UDP link and starts reading the source.
@@ -223,6 +225,7 @@ class RtcmRelay {
   RtcmRelay(const RtcmRelay&) = delete;
   RtcmRelay& operator=(const RtcmRelay&) = delete;
 
+  // The core's counters, with this source's url, state, last error and reconnects.
   RtcmRelayHealth health() const;
 
   // The local port of a udp:// source (useful when it was given as 0); 0 otherwise.
