@@ -56,3 +56,9 @@ target_compile_definitions(command_udpm_test PRIVATE
   AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(command_udpm_test aerie aerie-gs)
 gtest_discover_tests(command_udpm_test DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)
+
+# The relay core in the loop of a lockstep SIL run: the simulator's base receiver -> relay ->
+# both links -> agents' dedup -> simulated GNSS receivers.
+aerie_test(relay_sim_test
+  SOURCES relay_sim_test.cpp
+  LIBS aerie_groundstation aerie_sim)
