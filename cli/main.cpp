@@ -236,6 +236,14 @@ int operator_command(const CommandOptions& o) {
                           [](const aerie::SigningKey& k) { return k.id == kOperator; });
   const aerie::Signer signer(own != keys.end() ? *own : keys.front());
   aerie::Verifier verifier(keys);
+  constexpr std::int32_t kGs = aerie_msgs::header_t::GROUND_STATION;
+  if (keys.size() > 1 && std::none_of(keys.begin(), keys.end(),
+                                      [](const aerie::SigningKey& k) { return k.id == kGs; })) {
+    fmt::print(stderr,
+               "aerie command: warning: {} has no key {}; an answer signed with it cannot be "
+               "verified\n",
+               o.keys.string(), kGs);
+  }
 
   aerie::RealtimeExecutor ex;
   aerie::LcmBus bus(o.bus);
@@ -248,6 +256,7 @@ int operator_command(const CommandOptions& o) {
   request.kind.value = command_kind(o.kind);
 
   std::optional<aerie_msgs::operator_reply_t> answer;
+  aerie::DropCounter unverified;
   auto sub = aerie::subscribe_signed<aerie_msgs::operator_reply_t>(
       bus, std::string(aerie::channels::kOperatorReply), verifier, ex,
       [&](const aerie_msgs::operator_reply_t& r, std::string_view) {
@@ -256,7 +265,8 @@ int operator_command(const CommandOptions& o) {
           return;
         answer = r;
         ex.stop();
-      });
+      },
+      &unverified);
   int sends = 0;
   // Re-sent (freshly signed) until answered: the ground station executes a request once.
   aerie::TimerHandle resend = ex.every(
@@ -271,6 +281,13 @@ int operator_command(const CommandOptions& o) {
   signals.async_wait([&](const boost::system::error_code&, int) { ex.stop(); });
   ex.run();
   if (!answer) {
+    if (unverified.unauthenticated + unverified.undecodable > 0) {
+      fmt::print(stderr,
+                 "aerie command: {} answer(s) on {} could not be verified with the keys of {}; "
+                 "the request may have been executed\n",
+                 unverified.unauthenticated + unverified.undecodable,
+                 aerie::channels::kOperatorReply, o.keys.string());
+    }
     fmt::print(stderr,
                "aerie command: no answer from the ground station on {} within {:.1f} s ({} "
                "sends); is aerie-gs running with --arena, --fleet and keys that know key {}?\n",
@@ -379,15 +396,17 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
-    if (command_cmd->parsed() && !co.agent && !co.fleet) {
-      throw CLI::RequiredError("aerie command needs --agent N or --fleet");
-    }
+
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     fmt::print(stderr, "aerie: {} (see --help)\n", e.what());
+    return 2;
+  }
+  if (command_cmd->parsed() && !co.agent && !co.fleet) {
+    fmt::print(stderr, "aerie command: give the target: --agent N or --fleet (see --help)\n");
     return 2;
   }
   try {
