@@ -5,6 +5,7 @@ find_program(STR2STR str2str)
 aerie_test(groundstation_test
   SOURCES
     rtcm_relay_test.cpp
+    rtcm_relay_core_test.cpp
     netns.cpp
     ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp
   LIBS aerie_groundstation)
@@ -43,3 +44,21 @@ add_test(NAME recorder.log_cli
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/log_cli.sh $<TARGET_FILE:aerie> $<TARGET_FILE:aerie-gs>
           ${CMAKE_CURRENT_BINARY_DIR}/log_cli_scratch)
 set_tests_properties(recorder.log_cli PROPERTIES PASS_REGULAR_EXPRESSION "PASS" TIMEOUT 60)
+
+# `aerie command` against a real aerie-gs process over real LCM udpm (private network namespace,
+# as the recorder's udpm test); the same aerie-gs publishes the RTK relay's health on the bus.
+add_executable(command_udpm_test command_udpm_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_main.cpp
+  ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp)
+target_link_libraries(command_udpm_test PRIVATE aerie_groundstation GTest::gtest aerie_warnings)
+target_include_directories(command_udpm_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(command_udpm_test PRIVATE
+  AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(command_udpm_test aerie aerie-gs)
+gtest_discover_tests(command_udpm_test DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)
+
+# The relay core in the loop of a lockstep SIL run: the simulator's base receiver -> relay ->
+# both links -> agents' dedup -> simulated GNSS receivers.
+aerie_test(relay_sim_test
+  SOURCES relay_sim_test.cpp
+  LIBS aerie_groundstation aerie_sim)
