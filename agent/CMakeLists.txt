@@ -1,7 +1,9 @@
 # On-board autonomy stack. The agent never links ground-station libraries.
 add_library(aerie_agent
   estimation/eskf.cpp
-  estimation/estimator_node.cpp)
+  estimation/estimator_node.cpp
+  control/tracking_controller.cpp
+  control/collision_avoidance.cpp)
 target_include_directories(aerie_agent PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerie_agent PUBLIC aerie_protocol aerie_semaphore Eigen3::Eigen
                       PRIVATE aerie_warnings)
