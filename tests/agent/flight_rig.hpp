@@ -26,20 +26,26 @@ class RampTrajectory {
  public:
   RampTrajectory(std::vector<Eigen::Vector3d> waypoints, double v, double a, double t0 = 0,
                  double yaw = 0)
-      : w_(std::move(waypoints)), v_(v), a_(a), t0_(t0), yaw_(yaw) {
+      : RampTrajectory(waypoints, std::vector<double>(waypoints.size(), v), a, t0, yaw) {}
+  // With a speed limit per segment (speeds[i] from waypoint i to i + 1).
+  RampTrajectory(std::vector<Eigen::Vector3d> waypoints, std::vector<double> speeds, double a,
+                 double t0 = 0, double yaw = 0)
+      : w_(std::move(waypoints)), speeds_(std::move(speeds)), a_(a), t0_(t0), yaw_(yaw) {
     double t = t0;
     for (std::size_t i = 0; i + 1 < w_.size(); ++i) {
       start_.push_back(t);
-      t += duration((w_[i + 1] - w_[i]).norm());
+      t += duration((w_[i + 1] - w_[i]).norm(), speeds_[i]);
     }
     end_ = t;
   }
   double end() const { return end_; }
   const Eigen::Vector3d& last() const { return w_.back(); }
 
-  double duration(double d) const {
-    const double t_acc = v_ / a_, d_acc = v_ * t_acc / 2;
-    return d < 2 * d_acc ? 2 * std::sqrt(d / a_) : 2 * t_acc + (d - 2 * d_acc) / v_;
+  // [s] to fly d metres from rest to rest at speed limit v (default: the first segment's).
+  double duration(double d, double v = -1) const {
+    if (v <= 0) v = speeds_.front();
+    const double t_acc = v / a_, d_acc = v * t_acc / 2;
+    return d < 2 * d_acc ? 2 * std::sqrt(d / a_) : 2 * t_acc + (d - 2 * d_acc) / v;
   }
 
   // The setpoint at t [s] (same clock as t0).
@@ -59,9 +65,9 @@ class RampTrajectory {
     const Eigen::Vector3d d = w_[i + 1] - w_[i];
     const double len = d.norm();
     const Eigen::Vector3d u = len > 0 ? Eigen::Vector3d(d / len) : Eigen::Vector3d::Zero();
-    const double T = duration(len), tau = t - start_[i];
+    const double T = duration(len, speeds_[i]), tau = t - start_[i];
     // Peak speed (triangular profile when the segment is short).
-    const double vp = std::min(v_, std::sqrt(len * a_));
+    const double vp = std::min(speeds_[i], std::sqrt(len * a_));
     const double ta = vp / a_;
     double s, sd, sdd;
     if (tau < ta) {
@@ -80,7 +86,8 @@ class RampTrajectory {
 
  private:
   std::vector<Eigen::Vector3d> w_;
-  double v_, a_, t0_, yaw_;
+  std::vector<double> speeds_;
+  double a_, t0_, yaw_;
   std::vector<double> start_;
   double end_ = 0;
 };
