@@ -1,5 +1,7 @@
 # On-board autonomy stack. The agent never links ground-station libraries.
 add_library(aerie_agent
+  control/collision_avoidance.cpp
+  control/tracking_controller.cpp
   estimation/eskf.cpp
   estimation/estimator_node.cpp
   mission/mission_machine.cpp
