@@ -1,9 +1,12 @@
 # On-board autonomy stack. The agent never links ground-station libraries.
 add_library(aerie_agent
+  agent_node.cpp
   control/collision_avoidance.cpp
   control/tracking_controller.cpp
   estimation/eskf.cpp
   estimation/estimator_node.cpp
+  fleet/ground_link.cpp
+  fleet/rtcm_udp_link.cpp
   mission/mission_machine.cpp
   navigation/navigator.cpp)
 target_include_directories(aerie_agent PUBLIC ${PROJECT_SOURCE_DIR})

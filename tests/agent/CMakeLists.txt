@@ -10,3 +10,13 @@ aerie_test(agent_test
     collision_avoidance_test.cpp
   LIBS aerie_agent aerie_sim
   PROPERTIES TIMEOUT 300)
+# The agent node and whole missions in lockstep: real agents on the simulator rig, the real
+# ground-station mission manager (this test binary links ground-station libraries; the agent
+# library and binary never do).
+aerie_test(agent_sil_test
+  SOURCES
+    agent_node_test.cpp
+    fleet_flight_test.cpp
+    rtcm_udp_link_test.cpp
+  LIBS aerie_agent aerie_sim aerie_groundstation
+  PROPERTIES TIMEOUT 600)

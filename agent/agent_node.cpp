@@ -1,0 +1,383 @@
+#include "agent/agent_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "aerie_msgs/agent_status_t.hpp"
+#include "aerie_msgs/command_kind_t.hpp"
+#include "aerie_msgs/estimator_health_t.hpp"
+#include "aerie_msgs/heartbeat_t.hpp"
+#include "aerie_msgs/mission_state_t.hpp"
+#include "protocol/channels.hpp"
+#include "protocol/enum_names.hpp"
+
+namespace aerie {
+
+namespace {
+
+using S = aerie_msgs::mission_state_t;
+using mission::Event;
+
+// Reference samples handed to the predictive controller: now and every 0.1 s over 2 s.
+constexpr int kHorizonSamples = 21;
+constexpr Duration kHorizonStep = std::chrono::milliseconds(100);
+// Touchdown: slower than this for kTouchdownFor, within kTouchdownHeight of the standing height.
+constexpr double kTouchdownSpeed = 0.1;   // [m/s]
+constexpr double kTouchdownHeight = 0.3;  // [m]
+constexpr Duration kTouchdownFor = std::chrono::seconds(1);
+// Mission arena origin agreement with the agent's frame.
+constexpr double kOriginDegTolerance = 1e-7;     // [deg] ~1 cm
+constexpr double kOriginHeightTolerance = 0.01;  // [m]
+
+bool airborne(mission::State s) { return s != S::IDLE && s != S::LANDED; }
+
+bool finite(const aerie_msgs::vec3_t& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+Eigen::Vector3d vec(const aerie_msgs::vec3_t& v) { return {v.x, v.y, v.z}; }
+
+aerie_msgs::vec3_t msg_vec(const Eigen::Vector3d& v) {
+  aerie_msgs::vec3_t m{};
+  m.x = v.x();
+  m.y = v.y();
+  m.z = v.z();
+  return m;
+}
+
+double yaw_of(const Eigen::Quaterniond& q) {
+  const Eigen::Matrix3d r = q.toRotationMatrix();
+  return std::atan2(r(1, 0), r(0, 0));
+}
+
+}  // namespace
+
+AgentNode::AgentNode(hal::Hal& hal, Bus& bus, Executor& executor, LocalFrame frame,
+                     const Signer& signer, Verifier& verifier, AgentConfig config)
+    : hal_(hal),
+      executor_(executor),
+      frame_(std::move(frame)),
+      config_(std::move(config)),
+      estimator_(hal, executor, frame_, config_.estimator),
+      navigator_(config_.navigation),
+      controller_(config_.control),
+      avoidance_(config_.avoidance),
+      link_(bus, executor, hal, config_.id, signer, verifier, config_.link),
+      heartbeat_(bus, executor, config_.id, aerie_msgs::heartbeat_t::ROLE_AGENT),
+      odometry_pub_(bus, executor, std::string(channels::kOdometry), config_.id),
+      status_pub_(bus, executor, std::string(channels::kAgentStatus), config_.id) {
+  estimator_.on_gnss = [this](const hal::GnssFix& g) { last_fix_ = g; };
+  estimator_.on_imu = [this](const hal::ImuSample& s) { last_imu_ = s; };
+  hal_.on_battery([this](const hal::BatterySample& b) { battery(b); });
+  hal_.on_gripper([this](const hal::GripperState& g) {
+    gripper_contact_ = g.contact;
+    magnet_on_ = g.magnet_on;
+  });
+  machine_.on_enter = [this](mission::State from, mission::State to, Event e) {
+    enter(from, to, e);
+  };
+  link_.on_mission = [this](const aerie_msgs::mission_t& m) { return accept_mission(m); };
+  link_.on_command = [this](std::int8_t kind) { return accept_command(kind); };
+  link_.on_fallback = [this](bool on) {
+    if (on && state() == S::PAUSE) {
+      spdlog::warn("agent {}: paused without a ground station; resuming the mission", config_.id);
+      fire(Event::kResume);
+    }
+    if (!on) publish_status();
+  };
+  odometry_sub_ = subscribe<aerie_msgs::odometry_t>(
+      bus, std::string(channels::kOdometry),
+      [this](const aerie_msgs::odometry_t& o, std::string_view) {
+        if (o.agent_id == config_.id || !finite(o.position) || !finite(o.velocity)) return;
+        avoidance_.observe(o.agent_id, from_utime(o.header.utime), vec(o.position),
+                           vec(o.velocity));
+      });
+  control_timer_ = executor_.every(config_.control_period, [this] { control_step(); });
+  odometry_timer_ = executor_.every(config_.odometry_period, [this] { publish_odometry(); });
+  status_timer_ = executor_.every(config_.status_period, [this] { publish_status(); });
+}
+
+AgentNode::~AgentNode() {
+  hal_.on_battery({});
+  hal_.on_gripper({});
+}
+
+std::string AgentNode::accept_mission(const aerie_msgs::mission_t& m) {
+  const Geodetic& o = frame_.origin();
+  if (std::abs(m.arena.origin_latitude - o.latitude_deg) > kOriginDegTolerance ||
+      std::abs(m.arena.origin_longitude - o.longitude_deg) > kOriginDegTolerance ||
+      std::abs(m.arena.origin_height - o.height_m) > kOriginHeightTolerance)
+    return fmt::format(
+        "arena origin ({:.7f}, {:.7f}, {:.2f}) is not the agent's frame origin ({:.7f}, {:.7f}, "
+        "{:.2f})",
+        m.arena.origin_latitude, m.arena.origin_longitude, m.arena.origin_height, o.latitude_deg,
+        o.longitude_deg, o.height_m);
+  if (m.num_waypoints < 1) return "mission has no waypoints";
+  if (m.start_index < 0 || m.start_index > m.num_waypoints)
+    return fmt::format("start_index {} outside 0..{}", m.start_index, m.num_waypoints);
+  if (!std::isfinite(m.altitude) || m.altitude <= 0)
+    return fmt::format("altitude {} m is not a positive height", m.altitude);
+  if (!finite(m.launch)) return "launch point is not finite";
+  for (int i = 0; i < m.num_waypoints; ++i) {
+    const aerie_msgs::waypoint_t& w = m.waypoints[static_cast<std::size_t>(i)];
+    if (!finite(w.position) || !(w.speed >= 0) || std::isinf(w.yaw))
+      return fmt::format("waypoint {} is not finite (or has a negative speed)", i);
+  }
+  if (mission_ && m.mission_id < mission_->mission_id)
+    return fmt::format("mission {} is older than mission {} on board", m.mission_id,
+                       mission_->mission_id);
+  if (state() == S::RETURN || state() == S::LAND || state() == S::ABORT)
+    return "not exploring any more (" + mission::state_name(state()) + ")";
+  mission_ = m;
+  path_stale_ = true;
+  if (state() == S::EXPLORE && estimator_.latest()) fly_mission_path(*estimator_.latest(), false);
+  return {};
+}
+
+std::string AgentNode::accept_command(std::int8_t kind) {
+  using K = aerie_msgs::command_kind_t;
+  Event e{};
+  switch (kind) {
+    case K::START:
+      if (!mission_) return "no mission on board";
+      if (state() == S::IDLE || state() == S::LANDED) {
+        if (config_.require_preflight) {
+          const estimation::PreflightResult r = estimator_.preflight(config_.preflight);
+          if (!r.ok) return "pre-flight check: " + r.reason;
+        }
+        preflight_passed_ = true;
+      }
+      e = Event::kStart;
+      break;
+    case K::PAUSE:
+      e = Event::kPause;
+      break;
+    case K::RESUME:
+      e = Event::kResume;
+      break;
+    case K::ABORT:
+      e = Event::kAbort;
+      break;
+    case K::LAND:
+      e = Event::kLand;
+      break;
+    case K::RETURN_TO_LAUNCH:
+      e = Event::kReturn;
+      break;
+    default:
+      return fmt::format("unknown command kind {}", kind);
+  }
+  if (!estimator_.latest()) return "no state estimate yet";
+  return fire(e) ? std::string() : machine_.refusal();
+}
+
+bool AgentNode::fire(Event e) {
+  if (machine_.handle(e)) return true;
+  detail_ = machine_.refusal();
+  spdlog::warn("agent {}: {}", config_.id, detail_);
+  return false;
+}
+
+void AgentNode::enter(mission::State from, mission::State to, Event e) {
+  spdlog::info("agent {}: {} -> {} on {}", config_.id, mission::state_name(from),
+               mission::state_name(to), mission::event_name(e));
+  const Time now = executor_.now();
+  // Transitions are only fired with an estimate (commands check it, the rest come from the
+  // control step).
+  const estimation::Estimate& est = *estimator_.latest();
+  const Eigen::Vector3d p = est.position;
+  const double yaw = yaw_of(est.orientation);
+  switch (to) {
+    case S::TAKEOFF:
+      if (from == S::IDLE || from == S::LANDED) {
+        takeoff_z_ = p.z();
+        controller_.reset();
+        if (!hal_.arm(true)) {
+          detail_ = "the autopilot refused to arm";
+          spdlog::error("agent {}: {}", config_.id, detail_);
+        }
+      }
+      navigator_.takeoff(now, p, mission_->altitude, yaw);
+      break;
+    case S::EXPLORE:
+      if (!explore_started_) explore_started_ = now;
+      fly_mission_path(est, from != S::TAKEOFF);
+      break;
+    case S::PAUSE:
+    case S::PICKUP:
+    case S::DROPOFF:
+      navigator_.hold(now, p);
+      break;
+    case S::ABORT:
+      navigator_.go_to(now, p, {p.x(), p.y(), std::max(p.z(), config_.safe_altitude_m)});
+      break;
+    case S::RETURN: {
+      const Eigen::Vector3d home = vec(mission_->launch);
+      navigator_.go_to(now, p, {home.x(), home.y(), p.z()});
+      break;
+    }
+    case S::LAND: {
+      land_here_ = e == Event::kLand;
+      const Eigen::Vector3d home = vec(mission_->launch);
+      const Eigen::Vector3d at = land_here_ ? Eigen::Vector3d(p.x(), p.y(), takeoff_z_)
+                                            : Eigen::Vector3d(home.x(), home.y(), takeoff_z_);
+      navigator_.land(now, p, at);
+      slow_since_.reset();
+      break;
+    }
+    case S::LANDED:
+      hal_.arm(false);
+      break;
+    default:
+      break;
+  }
+  publish_status();
+}
+
+void AgentNode::fly_mission_path(const estimation::Estimate& e, bool resume) {
+  const Time now = executor_.now();
+  if (resume && !path_stale_) {
+    navigator_.resume(now, e.position);
+    return;
+  }
+  std::vector<navigation::PathWaypoint> path;
+  path.reserve(mission_->waypoints.size());
+  for (const aerie_msgs::waypoint_t& w : mission_->waypoints)
+    path.push_back({vec(w.position), w.yaw, w.speed});
+  navigator_.fly_path(now, e.position, std::move(path),
+                      static_cast<std::size_t>(mission_->start_index));
+  path_stale_ = false;
+}
+
+void AgentNode::control_step() {
+  const auto& est = estimator_.latest();
+  if (!est) return;
+  const Time now = executor_.now();
+  const double dt =
+      last_control_ ? to_seconds(now - *last_control_) : to_seconds(config_.control_period);
+  last_control_ = now;
+  if (!airborne(state())) {
+    last_setpoint_.reset();
+    return;
+  }
+  navigator_.update(now, est->position, est->velocity);
+  check_progress(*est);
+  if (!airborne(state()) || !hal_.armed()) return;
+  std::vector<navigation::Setpoint> reference =
+      navigator_.horizon(now, kHorizonStep, kHorizonSamples);
+  const navigation::Setpoint adjusted =
+      avoidance_.adjust(now, est->position, est->velocity, reference.front());
+  if (avoidance_.active()) {
+    // The predicted reference no longer holds while avoiding: track the adjusted point only.
+    reference.assign(1, adjusted);
+  }
+  last_setpoint_ = reference.front();
+  hal_.command(controller_.update(*est, reference, std::max(dt, 1e-3)));
+}
+
+void AgentNode::check_progress(const estimation::Estimate& e) {
+  const Time now = executor_.now();
+  switch (state()) {
+    case S::TAKEOFF:
+      if (navigator_.done()) fire(Event::kTakeoffDone);
+      break;
+    case S::EXPLORE:
+      if (navigator_.done()) {
+        explore_finished_ = now;
+        fire(Event::kPathDone);
+      }
+      break;
+    case S::RETURN:
+      if (navigator_.done()) fire(Event::kArrivedHome);
+      break;
+    case S::ABORT:
+      if (navigator_.done() && navigator_.phase() != navigation::Phase::kHold)
+        navigator_.hold(now, e.position);
+      break;
+    case S::LAND: {
+      const bool slow = e.velocity.norm() < kTouchdownSpeed &&
+                        e.position.z() - takeoff_z_ < kTouchdownHeight &&
+                        navigator_.setpoint(now).position.z() <= takeoff_z_ + 1e-6;
+      if (!slow)
+        slow_since_.reset();
+      else if (!slow_since_)
+        slow_since_ = now;
+      if (navigator_.done() || (slow_since_ && now - *slow_since_ >= kTouchdownFor))
+        fire(Event::kLanded);
+      break;
+    }
+    default:
+      break;
+  }
+  if (low_battery_since_ && now - *low_battery_since_ >= config_.low_battery_for &&
+      (state() == S::TAKEOFF || state() == S::EXPLORE || state() == S::PAUSE ||
+       state() == S::PICKUP || state() == S::DROPOFF || state() == S::ABORT)) {
+    spdlog::warn("agent {}: battery low ({:.2f} V), returning", config_.id, battery_voltage_);
+    fire(Event::kLowBattery);
+  }
+}
+
+void AgentNode::battery(const hal::BatterySample& b) {
+  battery_voltage_ = b.voltage_v;
+  const double per_cell = b.voltage_v / std::max(config_.battery_cells, 1);
+  const double remaining = std::clamp(
+      (per_cell - config_.cell_empty_v) / (config_.cell_full_v - config_.cell_empty_v), 0.0, 1.0);
+  if (remaining >= config_.low_battery_remaining)
+    low_battery_since_.reset();
+  else if (!low_battery_since_)
+    low_battery_since_ = executor_.now();
+}
+
+void AgentNode::publish_odometry() {
+  const auto& est = estimator_.latest();
+  if (!est) return;
+  aerie_msgs::odometry_t o{};
+  o.agent_id = config_.id;
+  o.position = msg_vec(est->position);
+  o.velocity = msg_vec(est->velocity);
+  o.orientation[0] = est->orientation.w();
+  o.orientation[1] = est->orientation.x();
+  o.orientation[2] = est->orientation.y();
+  o.orientation[3] = est->orientation.z();
+  if (last_imu_) o.angular_velocity = msg_vec(last_imu_->gyro - est->gyro_bias);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) o.pose_covariance[r * 6 + c] = est->position_cov(r, c);
+  odometry_pub_.publish(o);
+}
+
+void AgentNode::publish_status() {
+  using H = aerie_msgs::estimator_health_t;
+  aerie_msgs::agent_status_t s{};
+  s.agent_id = config_.id;
+  s.mission_state.value = state();
+  s.mission_id = mission_ ? mission_->mission_id : 0;
+  s.battery_voltage = battery_voltage_;
+  const double per_cell = battery_voltage_ / std::max(config_.battery_cells, 1);
+  s.battery_remaining = std::clamp(
+      (per_cell - config_.cell_empty_v) / (config_.cell_full_v - config_.cell_empty_v), 0.0, 1.0);
+  s.rtk_fix.value = static_cast<std::int8_t>(last_fix_ ? last_fix_->fix : hal::FixType::kNone);
+  s.rtk_satellites = static_cast<std::int16_t>(last_fix_ ? last_fix_->satellites : 0);
+  s.rtk_correction_age = link_.correction_age_s();
+  if (!estimator_.latest())
+    s.estimator_health.value = H::INITIALIZING;
+  else if (!preflight_passed_ && !airborne(state()) && !estimator_.preflight(config_.preflight).ok)
+    s.estimator_health.value = H::INITIALIZING;
+  else if (last_fix_ && last_fix_->fix == hal::FixType::kFixed)
+    s.estimator_health.value = H::OK;
+  else
+    s.estimator_health.value = H::DEGRADED;
+  if (mission_)
+    s.waypoint_index = static_cast<std::int32_t>(
+        explore_started_ ? navigator_.waypoint_index()
+                         : static_cast<std::size_t>(mission_->start_index));
+  s.waypoint_count = mission_ ? mission_->num_waypoints : 0;
+  s.objects_carried = static_cast<std::int16_t>(magnet_on_ && gripper_contact_ ? 1 : 0);
+  s.objects_delivered = 0;
+  s.autonomous_fallback = link_.fallback() && link_.ever_heard();
+  s.detail = detail_;
+  status_pub_.publish(s);
+}
+
+}  // namespace aerie

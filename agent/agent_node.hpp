@@ -1,0 +1,144 @@
+// The autonomy stack of one MAV as a node: estimator -> navigator -> collision avoidance ->
+// tracking controller -> HAL, driven by the mission state machine, talking to the fleet through
+// GroundLink (missions, commands, acks, ground-station heartbeat, RTK corrections), and
+// reporting odometry at 5 Hz and agent_status_t at 1 Hz.
+//
+// What each mission state does (entered through MissionMachine's table):
+//   IDLE      on the ground, disarmed; a mission may arrive; START takes off (after the
+//             estimator's pre-flight check passes, else START is refused with its reason).
+//   TAKEOFF   arm, climb at the launch point to the mission altitude.
+//   EXPLORE   fly the mission's waypoints from its start_index (or, after an interruption, from
+//             the waypoint it was flying to); a newer mission replaces the path in flight.
+//   PAUSE     hold where it is; RESUME returns to the state before the pause.
+//   ABORT     climb to `safe_altitude_m` (or stay higher), hold; leaves by LAND or RETURN.
+//   RETURN    fly at the current altitude to above the launch point, then LAND.
+//   LAND      after the path ended (or RETURN): descend onto the launch point; after an
+//             operator LAND: descend where it is. Touchdown -> LANDED, disarmed.
+// Low battery -> RETURN. Every refused transition is logged and shown in the status' detail.
+//
+// Autonomous fallback: without the ground station's heartbeat for GroundLinkOptions::
+// fallback_after the agent carries on with the mission it has (and a paused agent resumes,
+// since nobody is left to resume it); when it ends it lands at the launch point. It never takes
+// off without a mission and a START. When the link returns it reports its state at once and
+// accepts commands again.
+//
+// The node never reads ground truth: it knows its MAV only through the HAL. It owns no thread
+// and never sleeps: a control timer (100 Hz), telemetry timers and message reactions.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "aerie_msgs/mission_t.hpp"
+#include "aerie_msgs/odometry_t.hpp"
+#include "agent/control/collision_avoidance.hpp"
+#include "agent/control/tracking_controller.hpp"
+#include "agent/estimation/estimator_node.hpp"
+#include "agent/fleet/ground_link.hpp"
+#include "agent/hal/hal.hpp"
+#include "agent/mission/mission_machine.hpp"
+#include "agent/navigation/navigator.hpp"
+#include "protocol/bus.hpp"
+#include "protocol/executor.hpp"
+#include "protocol/geodesy.hpp"
+#include "protocol/heartbeat.hpp"
+#include "protocol/message_io.hpp"
+#include "protocol/signing.hpp"
+
+namespace aerie {
+
+struct AgentConfig {
+  std::int32_t id = 1;  // 1..header_t::MAX_AGENT
+  Duration control_period = std::chrono::milliseconds(10);
+  Duration odometry_period = std::chrono::milliseconds(200);
+  Duration status_period = std::chrono::seconds(1);
+  double safe_altitude_m = 10.0;  // [m] [enu z] ABORT climbs at least this high
+  // Battery: state of charge from the loaded pack voltage, linear between empty and full.
+  int battery_cells = 4;
+  double cell_full_v = 4.2, cell_empty_v = 3.3;        // [V]
+  double low_battery_remaining = 0.15;                 // [-] RETURN below this ...
+  Duration low_battery_for = std::chrono::seconds(5);  // ... for this long
+  bool require_preflight = true;  // START refused until the estimator's check passes
+  estimation::PreflightConfig preflight;
+  estimation::EskfConfig estimator;
+  navigation::NavigatorConfig navigation;
+  control::ControllerConfig control;
+  control::AvoidanceConfig avoidance;
+  fleet::GroundLinkOptions link;
+};
+
+class AgentNode {
+ public:
+  // `frame` is the site's shared enu frame; a mission whose arena origin differs is refused.
+  // @pre hal, bus, executor, signer and verifier outlive the node.
+  // @throws std::invalid_argument for an agent id out of range.
+  AgentNode(hal::Hal& hal, Bus& bus, Executor& executor, LocalFrame frame, const Signer& signer,
+            Verifier& verifier, AgentConfig config = {});
+  ~AgentNode();
+  AgentNode(const AgentNode&) = delete;
+  AgentNode& operator=(const AgentNode&) = delete;
+
+  mission::State state() const { return machine_.state(); }
+  const std::optional<aerie_msgs::mission_t>& mission() const { return mission_; }
+  // The latest refused transition or fault, as the status' detail shows it.
+  const std::string& detail() const { return detail_; }
+  bool fallback() const { return link_.fallback(); }
+  // Exploration: from entering EXPLORE the first time to the end of the path [executor time].
+  std::optional<Time> explore_started() const { return explore_started_; }
+  std::optional<Time> explore_finished() const { return explore_finished_; }
+
+  fleet::GroundLink& link() { return link_; }
+  const estimation::EstimatorNode& estimator() const { return estimator_; }
+  const navigation::Navigator& navigator() const { return navigator_; }
+  const control::CollisionAvoidance& avoidance() const { return avoidance_; }
+  // The setpoint handed to the controller at the last control step.
+  const std::optional<navigation::Setpoint>& last_setpoint() const { return last_setpoint_; }
+
+ private:
+  std::string accept_mission(const aerie_msgs::mission_t& m);
+  std::string accept_command(std::int8_t kind);
+  // Feeds an event to the state machine; a refusal is logged and kept as the detail.
+  bool fire(mission::Event e);
+  void enter(mission::State from, mission::State to, mission::Event e);
+  void control_step();
+  void check_progress(const estimation::Estimate& e);
+  void fly_mission_path(const estimation::Estimate& e, bool resume);
+  void publish_odometry();
+  void publish_status();
+  void battery(const hal::BatterySample& b);
+
+  hal::Hal& hal_;
+  Executor& executor_;
+  LocalFrame frame_;
+  AgentConfig config_;
+  estimation::EstimatorNode estimator_;
+  navigation::Navigator navigator_;
+  control::TrackingController controller_;
+  control::CollisionAvoidance avoidance_;
+  mission::MissionMachine machine_;
+  fleet::GroundLink link_;
+  HeartbeatNode heartbeat_;
+  Publisher<aerie_msgs::odometry_t> odometry_pub_;
+  Publisher<aerie_msgs::agent_status_t> status_pub_;
+
+  std::optional<aerie_msgs::mission_t> mission_;
+  bool path_stale_ = false;  // a new mission arrived since the path was last given
+  std::string detail_;
+  std::optional<Time> explore_started_, explore_finished_, last_control_;
+  std::optional<Time> low_battery_since_, slow_since_;
+  std::optional<navigation::Setpoint> last_setpoint_;
+  std::optional<hal::GnssFix> last_fix_;
+  std::optional<hal::ImuSample> last_imu_;
+  double battery_voltage_ = 0;
+  double takeoff_z_ = 0;    // [m] [enu] standing height at the launch point
+  bool land_here_ = false;  // operator LAND: descend where it is
+  bool preflight_passed_ = false;
+  bool gripper_contact_ = false, magnet_on_ = false;
+  Subscription odometry_sub_;
+  TimerHandle control_timer_, odometry_timer_, status_timer_;
+};
+
+}  // namespace aerie

@@ -1,0 +1,101 @@
+// Whole missions in lockstep: the real ground station's mission manager plans the MBZIRC arena
+// with coverage/ and sends the missions; real agents on simulated MAVs take off, explore their
+// regions and land. Only the test reads ground truth.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "aerie_msgs/mission_state_t.hpp"
+#include "coverage/flight_time.hpp"
+#include "tests/agent/sil_fleet.hpp"
+
+namespace aerie {
+namespace {
+
+using namespace std::chrono_literals;
+using aerie_msgs::mission_state_t;
+
+const char* const kArena = AERIE_SOURCE_DIR "/deploy/arenas/mbzirc_ch3.yaml";
+const char* const kFleet = AERIE_SOURCE_DIR "/deploy/fleets/mbzirc3.yaml";
+
+sim::Scenario scenario(int mavs) {
+  sim::Scenario s = sim::Scenario::load(AERIE_SOURCE_DIR "/deploy/scenarios/ch3.yaml");
+  s.mavs.resize(static_cast<std::size_t>(mavs));
+  return s;
+}
+
+// Lands within `tolerance` [m] (horizontal, true position) of its launch point; returns the miss.
+double expect_landed_at_launch(testing::SilFleet& fleet, int id, double tolerance) {
+  const sim::MavState* m = fleet.world().mav(id);
+  const auto& mission = fleet.agent(id).mission();
+  if (m == nullptr || !mission) {
+    ADD_FAILURE() << "agent " << id << " has no MAV or no mission";
+    return 0;
+  }
+  EXPECT_EQ(fleet.agent(id).state(), mission_state_t::LANDED) << "agent " << id;
+  EXPECT_TRUE(m->on_ground) << "agent " << id;
+  EXPECT_FALSE(m->armed) << "agent " << id;
+  const double miss =
+      std::hypot(m->position.x() - mission->launch.x, m->position.y() - mission->launch.y);
+  EXPECT_LT(miss, tolerance) << "agent " << id;
+  return miss;
+}
+
+TEST(FleetFlight, OneMavFliesTheWholeMbzircArena) {
+  testing::SilFleet fleet(scenario(1));
+  FleetConfig cfg = load_fleet(kFleet);
+  cfg.agents.resize(1);
+  cfg.agents[0].altitude_m = 5;
+  fleet.start_ground_station(coverage::load_arena(kArena), cfg);
+  ASSERT_TRUE(fleet.run_until_landed(20min));
+  const double miss = expect_landed_at_launch(fleet, 1, 0.3);
+  AgentNode& a = fleet.agent(1);
+  ASSERT_TRUE(a.explore_started() && a.explore_finished());
+  const double flown = to_seconds(*a.explore_finished() - *a.explore_started());
+  const coverage::AgentPlan& plan = fleet.gs()->manager.initial_plan()->agents.at(0);
+  std::printf(
+      "one MAV, MBZIRC arena at 5 m, 2 m/s, 4 m/s^2: exploration %.1f s (paper: under 300 s); "
+      "planner: path %.1f s (sweeps %.1f s); position RMSE %.3f m; distance %.1f m; landed %.2f m "
+      "from launch\n",
+      flown, plan.time_s, plan.sweep_time_s, fleet.tracks().at(1).rmse(),
+      fleet.tracks().at(1).distance_m, miss);
+  ::testing::Test::RecordProperty("exploration_s", std::to_string(flown));
+  EXPECT_LT(flown, 1.25 * plan.time_s);
+  EXPECT_EQ(fleet.crashes(), 0);
+  EXPECT_EQ(a.navigator().waypoint_index(), a.navigator().waypoint_count());
+}
+
+TEST(FleetFlight, ThreeMavsFinishTheirRegionsWhenTheGroundStationDies) {
+  testing::SilFleet fleet(scenario(3));
+  fleet.start_ground_station(coverage::load_arena(kArena), load_fleet(kFleet));
+  while (!fleet.started_at() && fleet.ex().now() < Time{} + 5min) fleet.ex().run_for(1s);
+  ASSERT_TRUE(fleet.started_at());
+  fleet.ex().run_until(*fleet.started_at() + 60s);
+  for (int id = 1; id <= 3; ++id)
+    EXPECT_EQ(fleet.agent(id).state(), mission_state_t::EXPLORE) << "agent " << id;
+  fleet.kill_ground_station();
+  ASSERT_TRUE(fleet.run_until_landed(15min));
+  // Corrections die with the ground station (it relays them): the fix falls to float, then
+  // single, and the agents fly on visual-inertial odometry with degraded GNSS; they still land
+  // within a metre of their launch points (RTK keeps the one-MAV case above within 0.3 m).
+  for (int id = 1; id <= 3; ++id) {
+    const double miss = expect_landed_at_launch(fleet, id, 1.0);
+    EXPECT_TRUE(fleet.agent(id).fallback()) << "agent " << id;
+    EXPECT_EQ(fleet.agent(id).navigator().waypoint_index(),
+              fleet.agent(id).navigator().waypoint_count())
+        << "agent " << id;
+    std::printf(
+        "agent %d: position RMSE %.3f m, distance %.1f m, explored %.1f s, landed %.2f m from "
+        "launch\n",
+        id, fleet.tracks().at(id).rmse(), fleet.tracks().at(id).distance_m,
+        to_seconds(*fleet.agent(id).explore_finished() - *fleet.agent(id).explore_started()), miss);
+  }
+  std::printf("three MAVs, ground station killed 60 s after START: min separation %.2f m\n",
+              fleet.min_separation());
+  EXPECT_GE(fleet.min_separation(), 2.0);
+  EXPECT_EQ(fleet.collisions(), 0);
+  EXPECT_EQ(fleet.crashes(), 0);
+}
+
+}  // namespace
+}  // namespace aerie
