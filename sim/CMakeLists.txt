@@ -18,3 +18,10 @@ target_link_libraries(aerie-sim PRIVATE aerie_sim CLI11::CLI11 aerie_warnings)
 add_library(aerie_sim_score score/mission_score.cpp)
 target_link_libraries(aerie_sim_score PUBLIC aerie_protocol aerie_coverage Eigen3::Eigen
                       PRIVATE aerie_warnings)
+
+# A whole mission in one lockstep process: world, agents and ground-station services (the
+# agents are the real aerie_agent; the ground station's libraries are linked here, never into
+# the agent).
+add_library(aerie_sim_mission mission/lockstep_mission.cpp)
+target_link_libraries(aerie_sim_mission PUBLIC aerie_sim aerie_sim_score aerie_agent
+                      aerie_groundstation aerie_semaphore_server PRIVATE aerie_warnings)

@@ -12,7 +12,10 @@
 #include "aerie_msgs/command_kind_t.hpp"
 #include "aerie_msgs/mission_state_t.hpp"
 #include "aerie_msgs/odometry_t.hpp"
-#include "tests/agent/sil_fleet.hpp"
+#include "coverage/arena.hpp"
+#include "groundstation/fleet_config.hpp"
+#include "protocol/channels.hpp"
+#include "sim/mission/lockstep_mission.hpp"
 
 namespace aerie {
 namespace {
@@ -20,8 +23,8 @@ namespace {
 using namespace std::chrono_literals;
 using aerie_msgs::command_kind_t;
 using aerie_msgs::mission_state_t;
-using testing::kGroundStation;
-using testing::test_key;
+constexpr std::int32_t kGroundStation = aerie_msgs::header_t::GROUND_STATION;
+using sim::simulation_key;
 
 sim::Scenario one_mav() {
   sim::Scenario s = sim::Scenario::load(AERIE_SOURCE_DIR "/deploy/scenarios/ch3.yaml");
@@ -32,7 +35,7 @@ sim::Scenario one_mav() {
 // A hand-driven ground station: signs what it sends, collects the acks.
 struct Operator {
   Operator(Bus& bus, LockstepExecutor& ex, int agent)
-      : signer(test_key(kGroundStation)),
+      : signer(simulation_key(kGroundStation)),
         mission_pub(bus, ex, channels::mission(agent), kGroundStation, &signer),
         command_pub(bus, ex, std::string(channels::kCommand), kGroundStation, &signer),
         unsigned_pub(bus, ex, std::string(channels::kCommand), kGroundStation) {
@@ -85,14 +88,14 @@ struct Operator {
 };
 
 TEST(AgentNode, AcceptsRefusesAndAcknowledgesWithReasons) {
-  testing::SilFleet fleet(one_mav());
-  Operator op(fleet.bus(), fleet.ex(), 1);
-  fleet.ex().run_for(1s);
+  sim::LockstepMission fleet(one_mav());
+  Operator op(fleet.bus(), fleet.executor(), 1);
+  fleet.executor().run_for(1s);
   constexpr auto kMission = aerie_msgs::ack_t::SUBJECT_MISSION;
   constexpr auto kCommand = aerie_msgs::ack_t::SUBJECT_COMMAND;
 
   op.command(1, command_kind_t::START);
-  fleet.ex().run_for(100ms);
+  fleet.executor().run_for(100ms);
   ASSERT_NE(op.ack_for(kCommand, 1), nullptr);
   EXPECT_FALSE(op.ack_for(kCommand, 1)->accepted);
   EXPECT_EQ(op.ack_for(kCommand, 1)->reason, "no mission on board");
@@ -106,7 +109,7 @@ TEST(AgentNode, AcceptsRefusesAndAcknowledgesWithReasons) {
   m = op.mission(fleet.world().frame(), 12);
   m.start_index = 5;
   op.mission_pub.publish(m);
-  fleet.ex().run_for(100ms);
+  fleet.executor().run_for(100ms);
   ASSERT_NE(op.ack_for(kMission, 10), nullptr);
   EXPECT_NE(op.ack_for(kMission, 10)->reason.find("arena origin"), std::string::npos);
   ASSERT_NE(op.ack_for(kMission, 11), nullptr);
@@ -118,7 +121,7 @@ TEST(AgentNode, AcceptsRefusesAndAcknowledgesWithReasons) {
   m = op.mission(fleet.world().frame(), 20);
   op.mission_pub.publish(m);
   op.mission_pub.publish(m);  // a re-send: acknowledged again, applied once
-  fleet.ex().run_for(100ms);
+  fleet.executor().run_for(100ms);
   ASSERT_TRUE(fleet.agent(1).mission().has_value());
   EXPECT_EQ(fleet.agent(1).mission()->mission_id, 20);
   int acks20 = 0;
@@ -134,7 +137,7 @@ TEST(AgentNode, AcceptsRefusesAndAcknowledgesWithReasons) {
   op.command(3, command_kind_t::START, /*sign=*/false);
   // A transition the table refuses.
   op.command(4, command_kind_t::RESUME);
-  fleet.ex().run_for(100ms);
+  fleet.executor().run_for(100ms);
   ASSERT_NE(op.ack_for(kCommand, 2), nullptr);
   EXPECT_FALSE(op.ack_for(kCommand, 2)->accepted);
   EXPECT_EQ(op.ack_for(kCommand, 2)->reason.rfind("pre-flight check: ", 0), 0u)
@@ -149,7 +152,7 @@ TEST(AgentNode, AcceptsRefusesAndAcknowledgesWithReasons) {
 }
 
 TEST(AgentNode, ReportsOdometryAt5HzAndStatusAt1Hz) {
-  testing::SilFleet fleet(one_mav());
+  sim::LockstepMission fleet(one_mav());
   std::map<std::string, int> count;
   std::vector<aerie_msgs::agent_status_t> statuses;
   Subscription odo =
@@ -160,10 +163,10 @@ TEST(AgentNode, ReportsOdometryAt5HzAndStatusAt1Hz) {
   Subscription st = subscribe<aerie_msgs::agent_status_t>(
       fleet.bus(), std::string(channels::kAgentStatus),
       [&](const aerie_msgs::agent_status_t& s, std::string_view) { statuses.push_back(s); });
-  fleet.ex().run_for(1s);  // the estimator initialises on the first samples
+  fleet.executor().run_for(1s);  // the estimator initialises on the first samples
   count.clear();
   statuses.clear();
-  fleet.ex().run_for(20s);
+  fleet.executor().run_for(20s);
   EXPECT_NEAR(count["odometry"], 100, 1);
   EXPECT_NEAR(static_cast<double>(statuses.size()), 20, 1);
   ASSERT_FALSE(statuses.empty());
@@ -178,12 +181,12 @@ TEST(AgentNode, ReportsOdometryAt5HzAndStatusAt1Hz) {
 }
 
 TEST(AgentNode, PassesEachCorrectionOnceFromTwoLinksAndGetsAFix) {
-  testing::SilFleet fleet(one_mav());
+  sim::LockstepMission fleet(one_mav());
   coverage::Arena arena = coverage::load_arena(AERIE_SOURCE_DIR "/deploy/arenas/mbzirc_ch3.yaml");
   FleetConfig cfg = load_fleet(AERIE_SOURCE_DIR "/deploy/fleets/mbzirc3.yaml");
   cfg.agents.resize(1);
   fleet.start_ground_station(arena, cfg);
-  fleet.ex().run_for(40s);
+  fleet.executor().run_for(40s);
   const RtcmDedupStats& d = fleet.agent(1).link().rtcm_stats();
   EXPECT_GT(d.passed, 40u);           // 1 Hz observations + 1005 every 5 s
   EXPECT_EQ(d.duplicates, d.passed);  // every frame came on both links
@@ -196,23 +199,24 @@ TEST(AgentNode, PassesEachCorrectionOnceFromTwoLinksAndGetsAFix) {
 }
 
 TEST(AgentNode, FallsBackThreeSecondsAfterTheGroundStationGoesSilent) {
-  testing::SilFleet fleet(one_mav());
+  sim::LockstepMission fleet(one_mav());
   coverage::Arena arena = coverage::load_arena(AERIE_SOURCE_DIR "/deploy/arenas/mbzirc_ch3.yaml");
   FleetConfig cfg = load_fleet(AERIE_SOURCE_DIR "/deploy/fleets/mbzirc3.yaml");
   cfg.agents.resize(1);
   EXPECT_TRUE(fleet.agent(1).fallback());  // nothing heard yet
   fleet.start_ground_station(arena, cfg);
-  fleet.ex().run_for(5s);
+  fleet.executor().run_for(5s);
   EXPECT_FALSE(fleet.agent(1).fallback());
   fleet.kill_ground_station();
-  const Time killed = fleet.ex().now();
-  while (!fleet.agent(1).fallback() && fleet.ex().now() - killed < 10s) fleet.ex().run_for(10ms);
+  const Time killed = fleet.executor().now();
+  while (!fleet.agent(1).fallback() && fleet.executor().now() - killed < 10s)
+    fleet.executor().run_for(10ms);
   // The last heartbeat came up to 1 s before the kill; fallback 3 s after it (0.1 s checks).
-  const double after = to_seconds(fleet.ex().now() - killed);
+  const double after = to_seconds(fleet.executor().now() - killed);
   EXPECT_GE(after, 2.0);
   EXPECT_LE(after, 3.2);
   fleet.start_ground_station(arena, cfg);
-  fleet.ex().run_for(2s);
+  fleet.executor().run_for(2s);
   EXPECT_FALSE(fleet.agent(1).fallback());
 }
 

@@ -6,8 +6,10 @@
 #include <cstdio>
 
 #include "aerie_msgs/mission_state_t.hpp"
+#include "coverage/arena.hpp"
 #include "coverage/flight_time.hpp"
-#include "tests/agent/sil_fleet.hpp"
+#include "groundstation/fleet_config.hpp"
+#include "sim/mission/lockstep_mission.hpp"
 
 namespace aerie {
 namespace {
@@ -25,7 +27,7 @@ sim::Scenario scenario(int mavs) {
 }
 
 // Lands within `tolerance` [m] (horizontal, true position) of its launch point; returns the miss.
-double expect_landed_at_launch(testing::SilFleet& fleet, int id, double tolerance) {
+double expect_landed_at_launch(sim::LockstepMission& fleet, int id, double tolerance) {
   const sim::MavState* m = fleet.world().mav(id);
   const auto& mission = fleet.agent(id).mission();
   if (m == nullptr || !mission) {
@@ -42,7 +44,7 @@ double expect_landed_at_launch(testing::SilFleet& fleet, int id, double toleranc
 }
 
 TEST(FleetFlight, OneMavFliesTheWholeMbzircArena) {
-  testing::SilFleet fleet(scenario(1));
+  sim::LockstepMission fleet(scenario(1));
   FleetConfig cfg = load_fleet(kFleet);
   cfg.agents.resize(1);
   cfg.agents[0].altitude_m = 5;
@@ -52,29 +54,32 @@ TEST(FleetFlight, OneMavFliesTheWholeMbzircArena) {
   AgentNode& a = fleet.agent(1);
   ASSERT_TRUE(a.explore_started() && a.explore_finished());
   const double flown = to_seconds(*a.explore_finished() - *a.explore_started());
-  const coverage::AgentPlan& plan = fleet.gs()->manager.initial_plan()->agents.at(0);
+  const coverage::AgentPlan& plan = fleet.plan()->agents.at(0);
+  const sim::MissionScore score = fleet.score();
   std::printf(
       "one MAV, MBZIRC arena at 5 m, 2 m/s, 4 m/s^2: exploration %.1f s (paper: under 300 s); "
       "planner: path %.1f s (sweeps %.1f s); position RMSE %.3f m; distance %.1f m; landed %.2f m "
       "from launch\n",
-      flown, plan.time_s, plan.sweep_time_s, fleet.tracks().at(1).rmse(),
-      fleet.tracks().at(1).distance_m, miss);
+      flown, plan.time_s, plan.sweep_time_s, score.agents.at(0).position_rmse_m,
+      score.agents.at(0).distance_m, miss);
   ::testing::Test::RecordProperty("exploration_s", std::to_string(flown));
   EXPECT_LT(flown, 1.25 * plan.time_s);
-  EXPECT_EQ(fleet.crashes(), 0);
+  EXPECT_EQ(fleet.count_events("crash"), 0);
   EXPECT_EQ(a.navigator().waypoint_index(), a.navigator().waypoint_count());
 }
 
 TEST(FleetFlight, ThreeMavsFinishTheirRegionsWhenTheGroundStationDies) {
-  testing::SilFleet fleet(scenario(3));
+  sim::LockstepMission fleet(scenario(3));
   fleet.start_ground_station(coverage::load_arena(kArena), load_fleet(kFleet));
-  while (!fleet.started_at() && fleet.ex().now() < Time{} + 5min) fleet.ex().run_for(1s);
+  while (!fleet.started_at() && fleet.executor().now() < Time{} + 5min)
+    fleet.executor().run_for(1s);
   ASSERT_TRUE(fleet.started_at());
-  fleet.ex().run_until(*fleet.started_at() + 60s);
+  fleet.executor().run_until(*fleet.started_at() + 60s);
   for (int id = 1; id <= 3; ++id)
     EXPECT_EQ(fleet.agent(id).state(), mission_state_t::EXPLORE) << "agent " << id;
   fleet.kill_ground_station();
   ASSERT_TRUE(fleet.run_until_landed(15min));
+  const sim::MissionScore score = fleet.score();
   // Corrections die with the ground station (it relays them): the fix falls to float, then
   // single, and the agents fly on visual-inertial odometry with degraded GNSS; they still land
   // within a metre of their launch points (RTK keeps the one-MAV case above within 0.3 m).
@@ -87,14 +92,15 @@ TEST(FleetFlight, ThreeMavsFinishTheirRegionsWhenTheGroundStationDies) {
     std::printf(
         "agent %d: position RMSE %.3f m, distance %.1f m, explored %.1f s, landed %.2f m from "
         "launch\n",
-        id, fleet.tracks().at(id).rmse(), fleet.tracks().at(id).distance_m,
+        id, score.agents.at(static_cast<std::size_t>(id - 1)).position_rmse_m,
+        score.agents.at(static_cast<std::size_t>(id - 1)).distance_m,
         to_seconds(*fleet.agent(id).explore_finished() - *fleet.agent(id).explore_started()), miss);
   }
   std::printf("three MAVs, ground station killed 60 s after START: min separation %.2f m\n",
-              fleet.min_separation());
-  EXPECT_GE(fleet.min_separation(), 2.0);
-  EXPECT_EQ(fleet.collisions(), 0);
-  EXPECT_EQ(fleet.crashes(), 0);
+              score.min_separation_m);
+  EXPECT_GE(score.min_separation_m, 2.0);
+  EXPECT_EQ(fleet.count_events("collision"), 0);
+  EXPECT_EQ(fleet.count_events("crash"), 0);
 }
 
 }  // namespace

@@ -1,0 +1,150 @@
+#include "sim/mission/lockstep_mission.hpp"
+
+#include "aerie_msgs/agent_status_t.hpp"
+#include "aerie_msgs/header_t.hpp"
+#include "aerie_msgs/mission_state_t.hpp"
+#include "aerie_msgs/odometry_t.hpp"
+#include "aerie_msgs/rtcm_t.hpp"
+#include "aerie_msgs/sim_ground_truth_t.hpp"
+#include "coverage/free_area.hpp"
+#include "protocol/channels.hpp"
+
+namespace aerie::sim {
+
+namespace {
+constexpr std::int32_t kGroundStation = aerie_msgs::header_t::GROUND_STATION;
+}  // namespace
+
+SigningKey simulation_key(std::int32_t id) {
+  SigningKey k;
+  k.id = id;
+  for (int i = 0; i < 32; ++i) k.secret.push_back(static_cast<std::uint8_t>(id * 31 + i * 7 + 1));
+  return k;
+}
+
+struct LockstepMission::GroundStation {
+  GroundStation(Bus& bus, LockstepExecutor& ex, const std::vector<SigningKey>& keys,
+                coverage::Arena arena, FleetConfig fleet, const LockstepMissionOptions& o)
+      : signer(simulation_key(kGroundStation)),
+        verifier(keys),
+        manager(bus, ex, signer, verifier, std::move(arena), std::move(fleet), log,
+                with_auto_start(o.manager)),
+        heartbeat(bus, ex, kGroundStation, aerie_msgs::heartbeat_t::ROLE_GROUND_STATION),
+        rtcm_pub(bus, ex, std::string(channels::kRtcm), kGroundStation) {
+    if (!o.semaphore_db.empty()) {
+      LeaseServerOptions lo;
+      lo.database = o.semaphore_db;
+      lease.emplace(bus, ex, signer, verifier, lo);
+    }
+  }
+  static MissionManagerOptions with_auto_start(MissionManagerOptions m) {
+    m.auto_start = true;
+    return m;
+  }
+
+  Signer signer;
+  Verifier verifier;
+  EventLog log;
+  MissionManager manager;
+  HeartbeatNode heartbeat;
+  Publisher<aerie_msgs::rtcm_t> rtcm_pub;
+  std::optional<LeaseServer> lease;
+  std::int64_t relay_seq = 0;
+};
+
+LockstepMission::LockstepMission(Scenario scenario, LockstepMissionOptions options)
+    : options_(std::move(options)),
+      bus_(ex_),
+      rig_(std::move(scenario), ex_, bus_, /*direct_rtcm=*/false) {
+  keys_.push_back(simulation_key(kGroundStation));
+  for (const MavStart& m : rig_.world().scenario().mavs) keys_.push_back(simulation_key(m.id));
+  for (const MavStart& m : rig_.world().scenario().mavs) {
+    AgentConfig c = options_.agent;
+    c.id = m.id;
+    Agent& a = agents_[m.id];
+    a.signer = std::make_unique<Signer>(simulation_key(m.id));
+    a.verifier = std::make_unique<Verifier>(keys_);
+    a.node = std::make_unique<AgentNode>(rig_.hal(m.id), bus_, ex_, rig_.world().frame(), *a.signer,
+                                         *a.verifier, c);
+  }
+  rig_.on_rtcm = [this](std::span<const std::uint8_t> frame) { relay(frame); };
+}
+
+LockstepMission::~LockstepMission() = default;
+
+void LockstepMission::start_ground_station(coverage::Arena arena, FleetConfig fleet) {
+  const double fov = fleet.params.fov_deg, aspect = fleet.params.aspect;
+  if (!scorer_) {
+    ScoreOptions so;
+    so.fov_deg = fov;
+    so.aspect = aspect;
+    scorer_ = std::make_unique<MissionScorer>(coverage::compute_free_area(arena), so);
+    truth_sub_ = subscribe<aerie_msgs::sim_ground_truth_t>(
+        bus_, std::string(channels::kSimGroundTruth),
+        [this](const aerie_msgs::sim_ground_truth_t& m, std::string_view) { scorer_->truth(m); });
+    status_sub_ = subscribe<aerie_msgs::agent_status_t>(
+        bus_, std::string(channels::kAgentStatus),
+        [this](const aerie_msgs::agent_status_t& m, std::string_view) { scorer_->status(m); });
+    odometry_sub_ = subscribe<aerie_msgs::odometry_t>(
+        bus_, std::string(channels::kOdometry),
+        [this](const aerie_msgs::odometry_t& m, std::string_view) { scorer_->odometry(m); });
+  }
+  gs_ = std::make_unique<GroundStation>(bus_, ex_, keys_, std::move(arena), std::move(fleet),
+                                        options_);
+  gs_->manager.start();
+  if (!plan_) plan_ = gs_->manager.initial_plan();
+}
+
+void LockstepMission::kill_ground_station() {
+  started_at_ = started_at();
+  gs_.reset();
+}
+
+std::optional<Time> LockstepMission::started_at() const {
+  if (gs_ && gs_->manager.auto_started_at()) return gs_->manager.auto_started_at();
+  return started_at_;
+}
+
+MissionManager* LockstepMission::manager() { return gs_ ? &gs_->manager : nullptr; }
+LeaseServer* LockstepMission::lease_server() { return gs_ && gs_->lease ? &*gs_->lease : nullptr; }
+EventLog* LockstepMission::event_log() { return gs_ ? &gs_->log : nullptr; }
+
+std::vector<int> LockstepMission::agent_ids() const {
+  std::vector<int> ids;
+  for (const auto& [id, a] : agents_) ids.push_back(id);
+  return ids;
+}
+
+bool LockstepMission::run_until_landed(Duration limit) {
+  const Time end = ex_.now() + limit;
+  while (ex_.now() < end) {
+    ex_.run_for(std::min<Duration>(std::chrono::seconds(1), end - ex_.now()));
+    bool all = true;
+    for (const auto& [id, a] : agents_)
+      all = all && a.node->state() == aerie_msgs::mission_state_t::LANDED;
+    if (all) return true;
+  }
+  return false;
+}
+
+void LockstepMission::relay(std::span<const std::uint8_t> frame) {
+  if (!gs_) return;  // corrections reach the agents through the ground station only
+  aerie_msgs::rtcm_t m{};
+  m.relay_seq = ++gs_->relay_seq;
+  m.link = aerie_msgs::rtcm_t::LINK_LCM;
+  m.length = static_cast<std::int32_t>(frame.size());
+  m.frame.assign(frame.begin(), frame.end());
+  gs_->rtcm_pub.publish(m);
+  m.link = aerie_msgs::rtcm_t::LINK_UDP_BROADCAST;
+  for (auto& [id, a] : agents_) a.node->link().rtcm(m);
+}
+
+MissionScore LockstepMission::score() const { return scorer_ ? scorer_->score() : MissionScore{}; }
+
+int LockstepMission::count_events(const std::string& kind) {
+  const std::vector<Event>& ev = rig_.world().events();
+  return static_cast<int>(
+      std::count_if(ev.begin(), ev.end(), [&](const Event& e) { return e.kind == kind; }));
+}
+
+}  // namespace aerie::sim

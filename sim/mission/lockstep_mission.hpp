@@ -1,0 +1,107 @@
+// A whole mission in one process on the simulated clock: the simulator world with its base
+// receiver, one real AgentNode per MAV on its SimHal, and the ground station's services (mission
+// manager planning with coverage/, heartbeat, drop-box semaphore server, correction relay), all
+// on one LockstepExecutor and one InProcessBus. Deterministic for a given scenario and seed.
+// What `aerie demo --lockstep` runs and what the SIL mission tests use.
+//
+// Every agent talks to the ground station through the bus only, as in the field. The scorer
+// (MissionScorer) listens on the bus like any other node; only it and the scoring read ground
+// truth.
+#pragma once
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "agent/agent_node.hpp"
+#include "coverage/arena.hpp"
+#include "groundstation/event_log.hpp"
+#include "groundstation/fleet_config.hpp"
+#include "groundstation/mission_manager.hpp"
+#include "protocol/heartbeat.hpp"
+#include "protocol/inprocess_bus.hpp"
+#include "protocol/lockstep_executor.hpp"
+#include "protocol/message_io.hpp"
+#include "protocol/signing.hpp"
+#include "semaphore/lease_server.hpp"
+#include "sim/lockstep_rig.hpp"
+#include "sim/score/mission_score.hpp"
+
+namespace aerie::sim {
+
+// Deterministic pre-shared keys for simulated runs (never for flying): the ground station's
+// (header_t::GROUND_STATION) and one per agent id.
+SigningKey simulation_key(std::int32_t id);
+
+struct LockstepMissionOptions {
+  AgentConfig agent;                   // for every agent (its id is set per MAV)
+  MissionManagerOptions manager;       // auto_start is forced on
+  std::filesystem::path semaphore_db;  // empty: no drop-box semaphore server
+};
+
+class LockstepMission {
+ public:
+  // One agent per MAV of `scenario`. The ground station is not running until
+  // start_ground_station(). @throws as Scenario, World and AgentNode.
+  explicit LockstepMission(Scenario scenario, LockstepMissionOptions options = {});
+  ~LockstepMission();
+  LockstepMission(const LockstepMission&) = delete;
+  LockstepMission& operator=(const LockstepMission&) = delete;
+
+  // Starts the ground station on `arena` and `fleet`: plans, sends the missions, and STARTs the
+  // fleet once every agent acknowledged and is healthy. @throws coverage::PlanError.
+  void start_ground_station(coverage::Arena arena, FleetConfig fleet);
+  // The ground station's process dies: nothing of it runs any more (its semaphore database
+  // stays, as a file would).
+  void kill_ground_station();
+  bool ground_station_running() const { return gs_ != nullptr; }
+
+  // Runs until every agent is LANDED, or for at most `limit`; true if all landed.
+  bool run_until_landed(Duration limit);
+
+  LockstepExecutor& executor() { return ex_; }
+  InProcessBus& bus() { return bus_; }
+  LockstepRig& rig() { return rig_; }
+  World& world() { return rig_.world(); }
+  AgentNode& agent(int id) { return *agents_.at(id).node; }
+  std::vector<int> agent_ids() const;
+  MissionManager* manager();
+  LeaseServer* lease_server();
+  EventLog* event_log();
+  // When the ground station sent START (kept after it was killed).
+  std::optional<Time> started_at() const;
+  // The initial plan, kept after the ground station was killed.
+  const std::optional<coverage::Plan>& plan() const { return plan_; }
+
+  // Scoring from the bus (truth, status, odometry) and the world's event log.
+  MissionScore score() const;
+  int count_events(const std::string& kind);
+
+ private:
+  struct Agent {
+    std::unique_ptr<Signer> signer;
+    std::unique_ptr<Verifier> verifier;
+    std::unique_ptr<AgentNode> node;
+  };
+  struct GroundStation;
+
+  void relay(std::span<const std::uint8_t> frame);
+
+  LockstepMissionOptions options_;
+  LockstepExecutor ex_;
+  InProcessBus bus_;
+  LockstepRig rig_;
+  std::vector<SigningKey> keys_;
+  std::map<int, Agent> agents_;
+  std::unique_ptr<GroundStation> gs_;
+  std::optional<coverage::Plan> plan_;
+  std::optional<Time> started_at_;
+  std::unique_ptr<MissionScorer> scorer_;
+  Subscription truth_sub_, status_sub_, odometry_sub_;
+};
+
+}  // namespace aerie::sim
