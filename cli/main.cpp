@@ -12,13 +12,14 @@
 #include <filesystem>
 #include <optional>
 
+#include "cli/demo.hpp"
 #include "coverage/arena.hpp"
 #include "coverage/coverage_check.hpp"
 #include "coverage/plan_io.hpp"
 #include "coverage/planner.hpp"
 #include "coverage/polygon.hpp"
-#include "protocol/config.hpp"
 #include "groundstation/flight_log.hpp"
+#include "protocol/config.hpp"
 #include "protocol/lcm_bus.hpp"
 #include "protocol/realtime_executor.hpp"
 #include "protocol/signing.hpp"
@@ -239,6 +240,26 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--out,-o", po.out,
                        "directory for plan.json, plan.geojson, plan.svg, *.plan");
 
+  aerie::cli::DemoOptions demo;
+  demo.source_dir = AERIE_SOURCE_DIR;
+  auto* demo_cmd = app.add_subcommand(
+      "demo", "fly a whole simulated mission (sim, ground station, agents) and score it");
+  demo_cmd->add_option("--agents,-n", demo.agents, "number of MAVs")->capture_default_str();
+  demo_cmd->add_option("--seed", demo.seed, "scenario seed (default: the scenario's)");
+  demo_cmd->add_option("--rate", demo.rate, "simulated / wall time (multi-process mode)")
+      ->capture_default_str();
+  demo_cmd->add_option("--duration", demo.duration_s, "simulated seconds at most")
+      ->capture_default_str();
+  demo_cmd->add_flag("--lockstep", demo.lockstep,
+                     "everything in this process on the simulated clock (deterministic)");
+  demo_cmd->add_option("--kill-gs-at", demo.kill_gs_at_s,
+                       "kill the ground station this many simulated seconds after START");
+  demo_cmd->add_option("--out,-o", demo.out, "directory for summary.json, events.log, flight.db")
+      ->capture_default_str();
+  demo_cmd->add_option("--scenario", demo.scenario, "simulator scenario (default: deploy/)");
+  demo_cmd->add_option("--arena", demo.arena, "arena file (default: deploy/)");
+  demo_cmd->add_option("--fleet", demo.fleet, "fleet file (default: deploy/)");
+
   LogOptions lo;
   auto* log_cmd = app.add_subcommand("log", "inspect, export and replay a telemetry database");
   log_cmd->require_subcommand(1);
@@ -297,6 +318,7 @@ int main(int argc, char** argv) {
         return 2;
       }
     }
+    if (demo_cmd->parsed()) return aerie::cli::run_demo(demo);
     if (arena->parsed()) return show_arena(arena_file);
     if (keygen->parsed()) {
       if (std::filesystem::exists(key_file) && !force) {

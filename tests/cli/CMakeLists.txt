@@ -36,3 +36,10 @@ set_tests_properties(cli.aerie-gs.semaphore_bad_db PROPERTIES
 add_test(NAME cli.aerie-agent.links_no_ground_station_libraries
   COMMAND sh -c "ldd \"$1\" | grep -E 'gmp|mpfr|sqlite|imgui' && exit 1; exit 0"
           sh $<TARGET_FILE:aerie-agent>)
+
+# A whole lockstep mission from the deploy/ configs (the real agents, ground-station services and
+# simulator in one process): summary.json, determinism, fault injection, bad options.
+add_test(NAME cli.aerie.demo_lockstep
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/demo_lockstep.sh $<TARGET_FILE:aerie>
+          ${CMAKE_CURRENT_BINARY_DIR}/demo_lockstep)
+set_tests_properties(cli.aerie.demo_lockstep PROPERTIES PASS_REGULAR_EXPRESSION "PASS" TIMEOUT 300)

@@ -1,0 +1,44 @@
+// `aerie demo`: a whole simulated mission, from the deploy/ configs to DIR/summary.json.
+//
+//   --lockstep   the simulator, the ground station's services and every agent in this process on
+//                the simulated clock (sim::LockstepMission): deterministic for a seed, as fast
+//                as the CPU allows.
+//   default      the same as separate processes over LCM (aerie-sim, aerie-gs, N x aerie-agent),
+//                following the simulator's clock at --rate.
+//
+// DIR receives summary.json (keys below), events.log (the simulator's world events, one line
+// each: byte-identical for identical lockstep runs), flight.db (the telemetry recorder's SQLite
+// database: `aerie log list DIR/flight.db`).
+//
+// summary.json: sim_time_s, wall_time_s, coverage_ratio, min_separation_m, collisions, crashes,
+// exploration_makespan_s, planned_makespan_s, seed, agents_requested, mode,
+// ground_station_killed_at_s (null if not), all_landed, and agents: [{id, distance_m, final_state,
+// rtk_fix_fraction, position_rmse_m}]. Figures are defined in sim/score/mission_score.hpp.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+
+namespace aerie::cli {
+
+struct DemoOptions {
+  std::filesystem::path source_dir;   // where deploy/ is (the defaults below are relative to it)
+  std::filesystem::path scenario;     // default deploy/scenarios/ch3.yaml
+  std::filesystem::path arena;        // default deploy/arenas/mbzirc_ch3.yaml
+  std::filesystem::path fleet;        // default deploy/fleets/mbzirc3.yaml
+  int agents = 3;                     // 1..the scenario's MAVs
+  std::optional<std::uint64_t> seed;  // default: the scenario's
+  double rate = 5;                    // real-time mode: simulated / wall time
+  double duration_s = 1200;           // [s] simulated; stops earlier when every agent landed
+  bool lockstep = false;
+  std::optional<double> kill_gs_at_s;  // [s] simulated, after the start
+  std::filesystem::path out = "build/demo";
+};
+
+// Runs the demo, printing progress on stdout. Returns the exit code: 0 when every agent landed
+// with no crash and no collision, 1 otherwise (the summary says why); 2 for bad options or
+// files (one line on stderr naming what is wrong).
+int run_demo(const DemoOptions& options);
+
+}  // namespace aerie::cli
