@@ -20,3 +20,9 @@ set_tests_properties(aerie_sim_realtime_smoke PROPERTIES TIMEOUT 30
 aerie_test(mission_score_test
   SOURCES mission_score_test.cpp
   LIBS aerie_sim_score)
+
+# A whole mission in lockstep with the relay and the drop-box semaphore in the loop.
+aerie_test(lockstep_mission_test
+  SOURCES lockstep_mission_test.cpp
+  LIBS aerie_sim_mission
+  PROPERTIES TIMEOUT 300)
