@@ -98,6 +98,10 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   const std::filesystem::path lease_db = o.out / "semaphore.db";
   std::filesystem::remove(lease_db);
   mo.semaphore_db = lease_db;
+  std::unique_ptr<Recorder> recorder;
+  mo.on_gs_event = [&recorder](const aerie::Event& e) {
+    if (recorder) recorder->record_event(e.at, e.agent, name_of(e.level), e.text);
+  };
   sim::LockstepMission mission(std::move(scenario), mo);
   const std::filesystem::path flight_db = o.out / "flight.db";
   for (const char* suffix : {"", "-wal", "-shm"})
@@ -108,7 +112,7 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   ro.notes = fmt::format("aerie demo --lockstep, {} agents, seed {}", o.agents,
                          mission.world().scenario().seed);
   ro.checkpoint_pages = 0;  // no background thread: the lockstep run stays deterministic
-  auto recorder = std::make_unique<Recorder>(mission.bus(), mission.executor(), ro);
+  recorder = std::make_unique<Recorder>(mission.bus(), mission.executor(), ro);
   mission.start_ground_station(std::move(arena), std::move(fleet));
 
   Outcome r;

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <string>
 #include <utility>
 
@@ -53,8 +54,12 @@ class EventLog {
         break;
     }
     events_.push_back(Event{++total_, at, level, agent, std::move(text)});
+    if (on_event) on_event(events_.back());
     while (events_.size() > capacity_) events_.pop_front();
   }
+
+  // Called with every event as it is added (e.g. to record it); must not add events.
+  std::function<void(const Event&)> on_event;
 
   // The newest `capacity` events, oldest first.
   const std::deque<Event>& events() const { return events_; }

@@ -7,6 +7,7 @@
 #include "aerie_msgs/rtcm_t.hpp"
 #include "aerie_msgs/sim_ground_truth_t.hpp"
 #include "coverage/free_area.hpp"
+#include "groundstation/fleet_view.hpp"
 #include "protocol/channels.hpp"
 
 namespace aerie::sim {
@@ -27,6 +28,7 @@ struct LockstepMission::GroundStation {
                 coverage::Arena arena, FleetConfig fleet, const LockstepMissionOptions& o)
       : signer(simulation_key(kGroundStation)),
         verifier(keys),
+        log(with_hook(o.on_gs_event)),
         manager(bus, ex, signer, verifier, std::move(arena), std::move(fleet), log,
                 with_auto_start(o.manager)),
         heartbeat(bus, ex, kGroundStation, aerie_msgs::heartbeat_t::ROLE_GROUND_STATION),
@@ -36,6 +38,12 @@ struct LockstepMission::GroundStation {
       lo.database = o.semaphore_db;
       lease.emplace(bus, ex, signer, verifier, lo);
     }
+    view.emplace(bus, ex, log, &manager, lease ? &*lease : nullptr);
+  }
+  static EventLog with_hook(std::function<void(const aerie::Event&)> hook) {
+    EventLog l;
+    l.on_event = std::move(hook);
+    return l;
   }
   static MissionManagerOptions with_auto_start(MissionManagerOptions m) {
     m.auto_start = true;
@@ -49,6 +57,7 @@ struct LockstepMission::GroundStation {
   HeartbeatNode heartbeat;
   Publisher<aerie_msgs::rtcm_t> rtcm_pub;
   std::optional<LeaseServer> lease;
+  std::optional<FleetView> view;
   std::int64_t relay_seq = 0;
 };
 
@@ -108,6 +117,7 @@ std::optional<Time> LockstepMission::started_at() const {
 MissionManager* LockstepMission::manager() { return gs_ ? &gs_->manager : nullptr; }
 LeaseServer* LockstepMission::lease_server() { return gs_ && gs_->lease ? &*gs_->lease : nullptr; }
 EventLog* LockstepMission::event_log() { return gs_ ? &gs_->log : nullptr; }
+FleetView* LockstepMission::fleet_view() { return gs_ && gs_->view ? &*gs_->view : nullptr; }
 
 std::vector<int> LockstepMission::agent_ids() const {
   std::vector<int> ids;

@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -21,6 +22,7 @@
 #include "coverage/arena.hpp"
 #include "groundstation/event_log.hpp"
 #include "groundstation/fleet_config.hpp"
+#include "groundstation/fleet_view.hpp"
 #include "groundstation/mission_manager.hpp"
 #include "protocol/heartbeat.hpp"
 #include "protocol/inprocess_bus.hpp"
@@ -41,6 +43,8 @@ struct LockstepMissionOptions {
   AgentConfig agent;                   // for every agent (its id is set per MAV)
   MissionManagerOptions manager;       // auto_start is forced on
   std::filesystem::path semaphore_db;  // empty: no drop-box semaphore server
+  // Every ground-station event as it is logged (e.g. into the telemetry recorder).
+  std::function<void(const aerie::Event&)> on_gs_event;
 };
 
 class LockstepMission {
@@ -72,6 +76,7 @@ class LockstepMission {
   MissionManager* manager();
   LeaseServer* lease_server();
   EventLog* event_log();
+  FleetView* fleet_view();
   // When the ground station sent START (kept after it was killed).
   std::optional<Time> started_at() const;
   // The initial plan, kept after the ground station was killed.
