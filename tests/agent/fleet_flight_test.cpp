@@ -49,7 +49,17 @@ TEST(FleetFlight, OneMavFliesTheWholeMbzircArena) {
   cfg.agents.resize(1);
   cfg.agents[0].altitude_m = 5;
   fleet.start_ground_station(coverage::load_arena(kArena), cfg);
+  // Tracking: the true position against the reference the controller was given, while exploring.
+  double track_sq = 0;
+  long track_n = 0;
+  TimerHandle tracking = fleet.executor().every(100ms, [&] {
+    const auto& sp = fleet.agent(1).last_setpoint();
+    if (!sp || fleet.agent(1).state() != mission_state_t::EXPLORE) return;
+    track_sq += (fleet.world().mavs()[0].position - sp->position).squaredNorm();
+    ++track_n;
+  });
   ASSERT_TRUE(fleet.run_until_landed(20min));
+  const double tracking_rmse = std::sqrt(track_sq / std::max(track_n, 1L));
   const double miss = expect_landed_at_launch(fleet, 1, 0.3);
   AgentNode& a = fleet.agent(1);
   ASSERT_TRUE(a.explore_started() && a.explore_finished());
@@ -58,10 +68,11 @@ TEST(FleetFlight, OneMavFliesTheWholeMbzircArena) {
   const sim::MissionScore score = fleet.score();
   std::printf(
       "one MAV, MBZIRC arena at 5 m, 2 m/s, 4 m/s^2: exploration %.1f s (paper: under 300 s); "
-      "planner: path %.1f s (sweeps %.1f s); position RMSE %.3f m; distance %.1f m; landed %.2f m "
-      "from launch\n",
-      flown, plan.time_s, plan.sweep_time_s, score.agents.at(0).position_rmse_m,
+      "planner: path %.1f s (sweeps %.1f s); position RMSE %.3f m; tracking RMSE %.3f m; "
+      "distance %.1f m; landed %.2f m from launch\n",
+      flown, plan.time_s, plan.sweep_time_s, score.agents.at(0).position_rmse_m, tracking_rmse,
       score.agents.at(0).distance_m, miss);
+  EXPECT_LT(tracking_rmse, 0.15);
   ::testing::Test::RecordProperty("exploration_s", std::to_string(flown));
   EXPECT_LT(flown, 1.25 * plan.time_s);
   EXPECT_EQ(fleet.count_events("crash"), 0);
