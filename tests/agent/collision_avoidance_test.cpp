@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -62,8 +63,10 @@ TEST(CollisionAvoidance, UnchangedWhenNothingIsNearAndObstaclesTimeOut) {
 struct PointMass {
   Eigen::Vector3d start, goal;
   double speed;
+  bool avoids = true;  // false: flies straight, ignoring everybody
   CollisionAvoidance ca;
   Eigen::Vector3d p, v = Eigen::Vector3d::Zero();
+  Eigen::Vector3d min_p = Eigen::Vector3d::Constant(1e9), max_p = -min_p;
 };
 
 double fly_points(std::vector<PointMass>& m, double t_end) {
@@ -76,14 +79,18 @@ double fly_points(std::vector<PointMass>& m, double t_end) {
         for (std::size_t j = 0; j < m.size(); ++j)
           if (i != j) m[j].ca.observe(static_cast<int>(i), now, m[i].p, m[i].v);
     for (PointMass& a : m) {
-      // The navigator's reference: towards the goal at the MAV's speed.
-      const Eigen::Vector3d to = a.goal - a.p;
+      // The navigator's reference: the straight line to the goal at the MAV's speed.
+      const Eigen::Vector3d line = a.goal - a.start;
+      const double s = std::min(a.speed * k * 0.01, line.norm());
       const Eigen::Vector3d vr =
-          to.norm() > 1e-9 ? Eigen::Vector3d(to.normalized() * std::min(a.speed, to.norm()))
-                           : Eigen::Vector3d::Zero();
-      const navigation::Setpoint out = a.ca.adjust(now, a.p, a.v, at(a.p, vr));
+          s < line.norm() ? Eigen::Vector3d(line.normalized() * a.speed) : Eigen::Vector3d::Zero();
+      const navigation::Setpoint ref = at(a.start + line.normalized() * s, vr);
+      const navigation::Setpoint out = a.avoids ? a.ca.adjust(now, a.p, a.v, ref) : ref;
+      // Ideal tracking: the MAV is where its (adjusted) reference is.
       a.v = out.velocity;
-      a.p += a.v * 0.01;
+      a.p = out.position;
+      a.min_p = a.min_p.cwiseMin(a.p);
+      a.max_p = a.max_p.cwiseMax(a.p);
     }
     for (std::size_t i = 0; i < m.size(); ++i)
       for (std::size_t j = i + 1; j < m.size(); ++j)
@@ -99,14 +106,34 @@ TEST(CollisionAvoidance, SymmetricHeadOnPassesOnTheRightWithoutDeadlock) {
   m[1].start = {10, 0, 3};
   m[1].goal = {-10, 0, 3};
   m[0].speed = m[1].speed = 2.0;
-  double max_dev0 = 0, max_dev1 = 0;
   const double min_d = fly_points(m, 20);
-  (void)max_dev0;
-  (void)max_dev1;
-  std::printf("ideal head-on: min distance %.3f m\n", min_d);
+  std::printf("ideal head-on: min distance %.3f m, MAV 1 swerved to y %.2f, MAV 2 to y %.2f m\n",
+              min_d, m[0].min_p.y(), m[1].max_p.y());
   EXPECT_GE(min_d, 2.0);
+  // Each swerved to its own right: MAV 1 (flying east) south, MAV 2 (flying west) north.
+  EXPECT_LT(m[0].min_p.y(), -0.5);
+  EXPECT_GT(m[1].max_p.y(), 0.5);
+  EXPECT_LT(m[0].max_p.y(), 0.05);
+  EXPECT_GT(m[1].min_p.y(), -0.05);
   EXPECT_LT((m[0].p - m[0].goal).norm(), 0.1);
   EXPECT_LT((m[1].p - m[1].goal).norm(), 0.1);
+}
+
+TEST(CollisionAvoidance, GivesWayAloneToAMavThatDoesNotAvoid) {
+  for (const double angle : {0.0, M_PI / 2, 3 * M_PI / 4}) {
+    std::vector<PointMass> m(2);
+    m[0].start = {-10, 0, 3};
+    m[0].goal = {10, 0, 3};
+    m[1].start = Eigen::Vector3d(10 * std::cos(angle), 10 * std::sin(angle), 3);
+    m[1].goal = -m[1].start + Eigen::Vector3d(0, 0, 6);
+    m[0].speed = m[1].speed = 2.0;
+    m[1].avoids = false;
+    const double min_d = fly_points(m, 25);
+    std::printf("ideal, other MAV not avoiding, %.0f deg: min distance %.3f m\n",
+                angle * 180 / M_PI, min_d);
+    EXPECT_GE(min_d, 2.0) << angle;
+    EXPECT_LT((m[0].p - m[0].goal).norm(), 0.1);
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -245,7 +272,13 @@ Outcome fly(const Encounter& enc, std::uint64_t seed) {
         out.nominal_separation = std::min(out.nominal_separation,
                                           (traj[i].at(t).position - traj[j].at(t).position).norm());
   constexpr double kTimeout = 12.0;  // [s] after the last nominal arrival
-  ex.run_for(from_seconds(t_nominal + kTimeout - kGround));
+  // Until every MAV is at its goal (and 1 s more), or the timeout.
+  ex.run_for(from_seconds(t_nominal - kGround));
+  for (double t = t_nominal; t < t_nominal + kTimeout; t += 1.0) {
+    if (std::all_of(reached.begin(), reached.end(), [&](double r) { return r >= 0 && r < t - 1; }))
+      break;
+    ex.run_for(1s);
+  }
   for (std::size_t i = 0; i < n; ++i) {
     if (reached[i] < 0)
       out.all_reached = false;

@@ -124,9 +124,10 @@ struct Tracking {
   double path_m = 0;
   int collisions = 0, crashes = 0;
   double wall_s = 0;
+  Eigen::Vector3d final_position = Eigen::Vector3d::Zero();
 };
 
-Tracking fly_lawnmower(std::uint64_t seed, double wind_speed, double gust_std) {
+Tracking fly_lawnmower(std::uint64_t seed, double wind_speed, double gust_std, double yaw = 0) {
   const auto wall0 = std::chrono::steady_clock::now();
   sim::Scenario s = sim::Scenario::load(AERIE_SOURCE_DIR "/deploy/scenarios/ch3.yaml");
   s.seed = seed;
@@ -154,7 +155,7 @@ Tracking fly_lawnmower(std::uint64_t seed, double wind_speed, double gust_std) {
     w.push_back({x, y, 5});
   }
   const double t_start = 20.5;
-  const RampTrajectory traj(w, 2.0, 4.0, t_start);
+  const RampTrajectory traj(w, 2.0, 4.0, t_start, yaw);
   const double t_measure = t_start + traj.duration(5 - ground.z()) + 2.0;  // after the climb
   Tracking r;
   double h2 = 0, z2 = 0;
@@ -181,6 +182,7 @@ Tracking fly_lawnmower(std::uint64_t seed, double wind_speed, double gust_std) {
     r.collisions += ev.kind == "collision";
     r.crashes += ev.kind == "crash";
   }
+  r.final_position = rig.world().mav(1)->position;
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return r;
 }
@@ -200,16 +202,25 @@ TEST(TrackingController, LawnmowerInFiveMetrePerSecondWindMeetsRmse) {
   EXPECT_EQ(r.crashes, 0);
 }
 
-TEST(TrackingController, LawnmowerRmseOverSeeds) {
+TEST(TrackingController, LawnmowerRmseOverSeedsAndHeadings) {
   double worst = 0;
-  for (std::uint64_t seed = 2; seed <= 4; ++seed) {
-    const Tracking r = fly_lawnmower(seed, 5.0, 1.5);
-    std::printf("seed %llu: RMSE 3d %.4f m, max horizontal %.3f m\n",
-                static_cast<unsigned long long>(seed), r.rmse_3d, r.max_h);
+  for (std::uint64_t seed = 2; seed <= 5; ++seed) {
+    // Seeds 4 and 5 fly with the nose 45 / -120 deg off east: the MPC's heading frame and the
+    // odom yaw conversion are exercised, and the legs need roll and pitch together.
+    const double yaw = seed == 4 ? M_PI / 4 : seed == 5 ? -2 * M_PI / 3 : 0;
+    const Tracking r = fly_lawnmower(seed, 5.0, 1.5, yaw);
+    std::printf("seed %llu yaw %.0f deg: RMSE 3d %.4f m, max horizontal %.3f m\n",
+                static_cast<unsigned long long>(seed), yaw * 180 / M_PI, r.rmse_3d, r.max_h);
     worst = std::max(worst, r.rmse_3d);
   }
   RecordProperty("worst_rmse_3d_m", std::to_string(worst));
   EXPECT_LE(worst, 0.15);
+}
+
+TEST(TrackingController, SameSeedSameFlight) {
+  const Tracking a = fly_lawnmower(9, 5.0, 1.5), b = fly_lawnmower(9, 5.0, 1.5);
+  EXPECT_EQ(a.rmse_3d, b.rmse_3d);
+  EXPECT_EQ(a.final_position, b.final_position);
 }
 
 TEST(TrackingController, HoverWithPayloadHasNoSteadyError) {
