@@ -85,6 +85,25 @@ navigation::Setpoint CollisionAvoidance::adjust(Time now, const Eigen::Vector3d&
   }
   v_c += cfg_.responsibility * change;
 
+  // Safety net: the closing speed on every obstacle stays below what braking at brake_accel
+  // can stop before min_distance + brake_buffer.
+  for (const auto& [id, ob] : obstacles_) {
+    const double age = to_seconds(now - ob.stamp);
+    const Eigen::Vector3d q = ob.position + ob.velocity * age;
+    if (std::abs(position.z() - q.z()) > safe) continue;
+    const Eigen::Vector2d r = p - q.head<2>();
+    const double d = r.norm();
+    if (d < 1e-6) continue;
+    const Eigen::Vector2d rh = r / d;
+    const double closing = -(v_c - ob.velocity.head<2>()).dot(rh);
+    const double room = std::max(0.0, d - cfg_.min_distance - cfg_.brake_buffer);
+    const double allowed = std::sqrt(2 * cfg_.brake_accel * room);
+    if (closing > allowed) {
+      conflict = true;
+      v_c += rh * (closing - allowed) * cfg_.responsibility;
+    }
+  }
+
   const Eigen::Vector2d rate_target = cap(v_c - v_ref, cfg_.max_speed);
   if (dt > 0) {
     o_accel_ =

@@ -19,6 +19,9 @@
 //   3. v_c += responsibility * sum of the changes. The obstacle's reported velocity already
 //      contains its own avoidance, so with the same algorithm on both (reciprocal) each takes
 //      about half; against a MAV that does not react this one does nearly all of it.
+//   3b. Safety net: the closing speed on each obstacle (radial) is cut to
+//      sqrt(2 brake_accel (d - min_distance - brake_buffer)), the speed from which braking
+//      stops in time (responsibility share of the excess).
 //   4. o' follows v_c - reference velocity (first order, time constant `rate_time_constant_s`,
 //      its rate limited to max_accel); o' is capped at max_speed.
 // Both MAVs run this independently, with only each other's odometry.
@@ -45,9 +48,11 @@ struct AvoidanceConfig {
   double responsibility = 0.8;         // [-] share of the needed relative-velocity change taken
   double repulsion_gain = 1.0;         // [m/s] scale of the close-range push
   double return_gain = 0.4;            // [1/s] pull of the offset back to zero
-  double max_speed = 3.0;              // [m/s] cap on the offset rate |o'|
+  double max_speed = 5.0;              // [m/s] cap on the offset rate |o'|
   double max_accel = 3.5;              // [m/s^2] cap on the offset acceleration |o''|
   double rate_time_constant_s = 0.25;  // [s] o' towards its target
+  double brake_accel = 2.0;   // [m/s^2] closing speed limit sqrt(2 brake_accel room), where
+  double brake_buffer = 0.5;  // [m] room = distance - min_distance - brake_buffer
 };
 
 class CollisionAvoidance {
