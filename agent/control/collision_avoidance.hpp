@@ -44,7 +44,7 @@ struct AvoidanceConfig {
   double margin = 1.0;                 // [m] planned clearance beyond min_distance
   double lookahead_s = 4.0;            // [s] conflicts further ahead are ignored (clamped)
   double min_time_s = 0.6;             // [s] a conflict is resolved over at least this long
-  double right_bias = 0.4;             // [m] right-hand tie break of the passing side
+  double right_bias = 1.0;             // [m] right-hand tie break of the passing side (hysteresis)
   double responsibility = 0.8;         // [-] share of the needed relative-velocity change taken
   double repulsion_gain = 1.0;         // [m/s] scale of the close-range push
   double return_gain = 0.4;            // [1/s] pull of the offset back to zero

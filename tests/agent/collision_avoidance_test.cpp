@@ -149,7 +149,9 @@ constexpr double kAltitude = 3.0;
 
 Encounter make_encounter(int index, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1, 1);
-  std::uniform_real_distribution<double> speed(1.5, 2.5);
+  // AERIE_ENCOUNTERS_FAST=1: a stress variant at 2.5..4 m/s (closing up to 8 m/s).
+  const bool fast = std::getenv("AERIE_ENCOUNTERS_FAST") != nullptr;
+  std::uniform_real_distribution<double> speed(fast ? 2.5 : 1.5, fast ? 4.0 : 2.5);
   Encounter e;
   const int kind = index % 4;
   const double half = 11;  // [m]
@@ -179,7 +181,7 @@ Encounter make_encounter(int index, std::mt19937_64& rng) {
   } else if (kind == 2) {
     e.kind = "overtaking";
     const double off = 0.6 * u(rng);
-    add({-half, 0}, {half, 0}, 2.5);
+    add({-half, 0}, {half, 0}, fast ? 4.0 : 2.5);
     add({-half + 6, off}, {half - 5, off}, 0.8 + 0.3 * u(rng));
   } else {
     e.kind = "three-way";
@@ -296,7 +298,10 @@ Outcome fly(const Encounter& enc, std::uint64_t seed) {
 
 TEST(CollisionAvoidance, HundredSeededEncountersKeepTwoMetres) {
   const auto wall0 = std::chrono::steady_clock::now();
-  std::mt19937_64 rng(2026);
+  // AERIE_ENCOUNTERS_SEED: another set of 100 (default 2026).
+  const char* seed_env = std::getenv("AERIE_ENCOUNTERS_SEED");
+  const std::uint64_t set_seed = seed_env ? std::strtoull(seed_env, nullptr, 10) : 2026;
+  std::mt19937_64 rng(set_seed);
   double min_all = std::numeric_limits<double>::infinity(), worst_reach = 0, worst_est = 0;
   int worst_index = -1, collisions = 0, crashes = 0, unreached = 0, conflicts = 0;
   double nominal_min = std::numeric_limits<double>::infinity();
@@ -304,7 +309,7 @@ TEST(CollisionAvoidance, HundredSeededEncountersKeepTwoMetres) {
   std::vector<double> per_kind_min(4, std::numeric_limits<double>::infinity());
   for (int i = 0; i < 100; ++i) {
     const Encounter enc = make_encounter(i, rng);
-    const Outcome o = fly(enc, 1000 + static_cast<std::uint64_t>(i));
+    const Outcome o = fly(enc, set_seed * 1000 + static_cast<std::uint64_t>(i));
     if (o.min_separation < min_all) {
       min_all = o.min_separation;
       worst_index = i;
