@@ -107,7 +107,10 @@ class TrackingController {
   // @pre reference non-empty, its stamps horizon_step_s apart from reference[0] (= now), dt > 0.
   hal::AttitudeThrustCommand update(const estimation::Estimate& est,
                                     std::span<const navigation::Setpoint> reference, double dt);
-  // Forgets the disturbance estimate and the previous commands (on the ground, after arming).
+  // Forgets the disturbance estimate and the previous commands. Call after arming, right before
+  // the take-off reference starts: while the MAV stands on the ground the ground reaction looks
+  // like an upward disturbance to the observer (the estimate would wind up towards
+  // disturbance_limit if the controller ran long on the ground with a reference below it).
   void reset();
   // [m/s^2] [enu] the estimated external acceleration (wind, extra mass), for status and tests.
   Eigen::Vector3d disturbance() const { return d_hat_; }

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -117,6 +118,8 @@ class Flyer {
   // Called after every control step with the (adjusted) setpoint for now.
   std::function<void(const estimation::Estimate&, const navigation::Setpoint&)> on_control;
   long avoidance_steps = 0;  // control steps with the avoidance active
+  long updates = 0;          // controller updates
+  double update_wall_s = 0;  // [s] wall time spent in TrackingController::update
 
  private:
   void react(const estimation::Estimate& e) {
@@ -135,7 +138,11 @@ class Flyer {
     }
     const double dt = last_ ? to_seconds(e.stamp - *last_) : 0.01;
     last_ = e.stamp;
-    hal_.command(controller_.update(e, horizon_, dt));
+    const auto c0 = std::chrono::steady_clock::now();
+    const hal::AttitudeThrustCommand cmd = controller_.update(e, horizon_, dt);
+    update_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+    ++updates;
+    hal_.command(cmd);
     if (on_control) on_control(e, horizon_.front());
   }
 

@@ -125,9 +125,13 @@ struct Tracking {
   int collisions = 0, crashes = 0;
   double wall_s = 0;
   Eigen::Vector3d final_position = Eigen::Vector3d::Zero();
+  double update_us = 0;  // [us] mean wall time of one controller update
 };
 
-Tracking fly_lawnmower(std::uint64_t seed, double wind_speed, double gust_std, double yaw = 0) {
+// `mismatch`: the simulated autopilot differs from the controller's model (gains, time
+// constants, drag): the observer has to absorb it.
+Tracking fly_lawnmower(std::uint64_t seed, double wind_speed, double gust_std, double yaw = 0,
+                       bool mismatch = false) {
   const auto wall0 = std::chrono::steady_clock::now();
   sim::Scenario s = sim::Scenario::load(AERIE_SOURCE_DIR "/deploy/scenarios/ch3.yaml");
   s.seed = seed;
@@ -135,6 +139,13 @@ Tracking fly_lawnmower(std::uint64_t seed, double wind_speed, double gust_std, d
   s.mavs = {sim::MavStart{1, Eigen::Vector3d(-30, -20, 0), 0}};
   s.wind.mean_mps = Eigen::Vector3d(0.8, 0.6, 0) * wind_speed;  // from the south-west
   s.wind.gust_std_mps = gust_std;
+  if (mismatch) {
+    s.mav.roll_gain = 0.68;    // model 0.75
+    s.mav.pitch_gain = 0.86;   // model 0.78
+    s.mav.roll_tau_s = 0.30;   // model 0.257
+    s.mav.pitch_tau_s = 0.22;  // model 0.259
+    s.mav.drag = 0.05;         // model 0.01: 5 m/s wind -> 0.25 m/s^2
+  }
   LockstepExecutor ex;
   InProcessBus bus(ex);
   sim::LockstepRig rig(std::move(s), ex, bus);
@@ -183,6 +194,7 @@ Tracking fly_lawnmower(std::uint64_t seed, double wind_speed, double gust_std, d
     r.crashes += ev.kind == "crash";
   }
   r.final_position = rig.world().mav(1)->position;
+  r.update_us = 1e6 * flyer.update_wall_s / std::max(1L, flyer.updates);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return r;
 }
@@ -191,8 +203,9 @@ TEST(TrackingController, LawnmowerInFiveMetrePerSecondWindMeetsRmse) {
   const Tracking r = fly_lawnmower(1, 5.0, 1.5);
   std::printf(
       "lawnmower 2 m/s 4 m/s^2, wind 5 m/s + 1.5 m/s gusts: RMSE 3d %.4f m (horizontal %.4f, "
-      "vertical %.4f), max horizontal %.3f m, %ld samples, %.0f m flown, wall %.2f s\n",
-      r.rmse_3d, r.rmse_h, r.rmse_z, r.max_h, r.samples, r.path_m, r.wall_s);
+      "vertical %.4f), max horizontal %.3f m, %ld samples, %.0f m flown, wall %.2f s, "
+      "%.1f us per controller update\n",
+      r.rmse_3d, r.rmse_h, r.rmse_z, r.max_h, r.samples, r.path_m, r.wall_s, r.update_us);
   RecordProperty("rmse_3d_m", std::to_string(r.rmse_3d));
   RecordProperty("rmse_horizontal_m", std::to_string(r.rmse_h));
   RecordProperty("max_horizontal_m", std::to_string(r.max_h));
@@ -215,6 +228,17 @@ TEST(TrackingController, LawnmowerRmseOverSeedsAndHeadings) {
   }
   RecordProperty("worst_rmse_3d_m", std::to_string(worst));
   EXPECT_LE(worst, 0.15);
+}
+
+TEST(TrackingController, LawnmowerWithAutopilotModelMismatch) {
+  const Tracking r = fly_lawnmower(6, 5.0, 1.5, 0, true);
+  std::printf(
+      "lawnmower with model mismatch (gains 0.68/0.86, tau 0.30/0.22 s, drag 0.05): RMSE 3d "
+      "%.4f m, max horizontal %.3f m\n",
+      r.rmse_3d, r.max_h);
+  RecordProperty("mismatch_rmse_3d_m", std::to_string(r.rmse_3d));
+  EXPECT_LE(r.rmse_3d, 0.15);
+  EXPECT_EQ(r.crashes, 0);
 }
 
 TEST(TrackingController, SameSeedSameFlight) {
