@@ -25,6 +25,13 @@
 //   4. o' follows v_c - reference velocity (first order, time constant `rate_time_constant_s`,
 //      its rate limited to max_accel); o' is capped at max_speed.
 // Both MAVs run this independently, with only each other's odometry.
+//
+// right_bias = 1 m: a MAV whose miss vector is less than about 1 m to the left still passes on
+// the right; this keeps the chosen side stable while the miss vector is near zero (at 0.4 m a
+// fast crossing flipped sides and came to 1.8 m; latching the side per conflict was worse still,
+// as the two MAVs latched at different instants and disagreed).
+// Limits: horizontal manoeuvres only (altitude untouched); no static obstacles; obstacles are
+// points (min_distance is centre to centre); assumes the other MAV's report is in the same enu.
 #pragma once
 
 #include <Eigen/Core>
