@@ -19,9 +19,19 @@
 //   3. v_c += responsibility * sum of the changes. The obstacle's reported velocity already
 //      contains its own avoidance, so with the same algorithm on both (reciprocal) each takes
 //      about half; against a MAV that does not react this one does nearly all of it.
+//   3b. Safety net: the closing speed on each obstacle (radial) is cut to
+//      sqrt(2 brake_accel (d - min_distance - brake_buffer)), the speed from which braking
+//      stops in time (responsibility share of the excess).
 //   4. o' follows v_c - reference velocity (first order, time constant `rate_time_constant_s`,
 //      its rate limited to max_accel); o' is capped at max_speed.
 // Both MAVs run this independently, with only each other's odometry.
+//
+// right_bias = 1 m: a MAV whose miss vector is less than about 1 m to the left still passes on
+// the right; this keeps the chosen side stable while the miss vector is near zero (at 0.4 m a
+// fast crossing flipped sides and came to 1.8 m; latching the side per conflict was worse still,
+// as the two MAVs latched at different instants and disagreed).
+// Limits: horizontal manoeuvres only (altitude untouched); no static obstacles; obstacles are
+// points (min_distance is centre to centre); assumes the other MAV's report is in the same enu.
 #pragma once
 
 #include <Eigen/Core>
@@ -41,13 +51,15 @@ struct AvoidanceConfig {
   double margin = 1.0;                 // [m] planned clearance beyond min_distance
   double lookahead_s = 4.0;            // [s] conflicts further ahead are ignored (clamped)
   double min_time_s = 0.6;             // [s] a conflict is resolved over at least this long
-  double right_bias = 0.4;             // [m] right-hand tie break of the passing side
+  double right_bias = 1.0;             // [m] right-hand tie break of the passing side (hysteresis)
   double responsibility = 0.8;         // [-] share of the needed relative-velocity change taken
   double repulsion_gain = 1.0;         // [m/s] scale of the close-range push
   double return_gain = 0.4;            // [1/s] pull of the offset back to zero
-  double max_speed = 3.0;              // [m/s] cap on the offset rate |o'|
+  double max_speed = 5.0;              // [m/s] cap on the offset rate |o'|
   double max_accel = 3.5;              // [m/s^2] cap on the offset acceleration |o''|
   double rate_time_constant_s = 0.25;  // [s] o' towards its target
+  double brake_accel = 2.0;   // [m/s^2] closing speed limit sqrt(2 brake_accel room), where
+  double brake_buffer = 0.5;  // [m] room = distance - min_distance - brake_buffer
 };
 
 class CollisionAvoidance {
