@@ -23,10 +23,15 @@ using mission::Event;
 // Reference samples handed to the predictive controller: now and every 0.1 s over 2 s.
 constexpr int kHorizonSamples = 21;
 constexpr Duration kHorizonStep = std::chrono::milliseconds(100);
-// Touchdown: slower than this for kTouchdownFor, within kTouchdownHeight of the standing height.
-constexpr double kTouchdownSpeed = 0.1;   // [m/s]
-constexpr double kTouchdownHeight = 0.3;  // [m]
-constexpr Duration kTouchdownFor = std::chrono::seconds(1);
+// Landing descends towards kLandBelow under the standing height at take-off, so the reference
+// keeps pressing down whatever the vertical estimate's error; touchdown is the descent stalling:
+// the reference at least kTouchdownPush below the estimate while the MAV moves slower than
+// kTouchdownSpeed for kTouchdownFor. (An estimated height alone is not trusted: without RTK the
+// vertical error can exceed the height of the last hover.)
+constexpr double kLandBelow = 0.5;       // [m]
+constexpr double kTouchdownPush = 0.3;   // [m]
+constexpr double kTouchdownSpeed = 0.1;  // [m/s]
+constexpr Duration kTouchdownFor = std::chrono::milliseconds(1500);
 // Mission arena origin agreement with the agent's frame.
 constexpr double kOriginDegTolerance = 1e-7;     // [deg] ~1 cm
 constexpr double kOriginHeightTolerance = 0.01;  // [m]
@@ -221,8 +226,9 @@ void AgentNode::enter(mission::State from, mission::State to, Event e) {
     case S::LAND: {
       land_here_ = e == Event::kLand;
       const Eigen::Vector3d home = vec(mission_->launch);
-      const Eigen::Vector3d at = land_here_ ? Eigen::Vector3d(p.x(), p.y(), takeoff_z_)
-                                            : Eigen::Vector3d(home.x(), home.y(), takeoff_z_);
+      const double z = takeoff_z_ - kLandBelow;
+      const Eigen::Vector3d at =
+          land_here_ ? Eigen::Vector3d(p.x(), p.y(), z) : Eigen::Vector3d(home.x(), home.y(), z);
       navigator_.land(now, p, at);
       slow_since_.reset();
       break;
@@ -265,16 +271,20 @@ void AgentNode::control_step() {
   navigator_.update(now, est->position, est->velocity);
   check_progress(*est);
   if (!airborne(state()) || !hal_.armed()) return;
-  std::vector<navigation::Setpoint> reference =
+  const std::vector<navigation::Setpoint> planned =
       navigator_.horizon(now, kHorizonStep, kHorizonSamples);
-  const navigation::Setpoint adjusted =
-      avoidance_.adjust(now, est->position, est->velocity, reference.front());
-  if (avoidance_.active()) {
-    // The predicted reference no longer holds while avoiding: track the adjusted point only.
-    reference.assign(1, adjusted);
-  }
+  const std::vector<navigation::Setpoint> reference =
+      avoidance_.adjust(now, est->position, est->velocity, planned);
   last_setpoint_ = reference.front();
-  hal_.command(controller_.update(*est, reference, std::max(dt, 1e-3)));
+  hal::AttitudeThrustCommand cmd = controller_.update(*est, reference, std::max(dt, 1e-3));
+  if (state() == S::LAND && slow_since_) {
+    // Touchdown suspected: level and idle thrust, as an autopilot's land detector spools down
+    // (pressing on the ground, the controller's tilt would turn into lift). A MAV still in the
+    // air would start falling, clear the suspicion, and the controller takes over again.
+    cmd.roll_rad = cmd.pitch_rad = 0;
+    cmd.thrust_mps2 = 0;
+  }
+  hal_.command(cmd);
 }
 
 void AgentNode::check_progress(const estimation::Estimate& e) {
@@ -298,14 +308,14 @@ void AgentNode::check_progress(const estimation::Estimate& e) {
       break;
     case S::LAND: {
       const bool slow = e.velocity.norm() < kTouchdownSpeed &&
-                        e.position.z() - takeoff_z_ < kTouchdownHeight &&
-                        navigator_.setpoint(now).position.z() <= takeoff_z_ + 1e-6;
+                        navigator_.setpoint(now).position.z() < e.position.z() - kTouchdownPush &&
+                        (navigator_.phase() == navigation::Phase::kLand ||
+                         navigator_.phase() == navigation::Phase::kLanded);
       if (!slow)
         slow_since_.reset();
       else if (!slow_since_)
         slow_since_ = now;
-      if (navigator_.done() || (slow_since_ && now - *slow_since_ >= kTouchdownFor))
-        fire(Event::kLanded);
+      if (slow_since_ && now - *slow_since_ >= kTouchdownFor) fire(Event::kLanded);
       break;
     }
     default:

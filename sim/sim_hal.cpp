@@ -98,11 +98,18 @@ void SimHal::sample_imu(double dt) {
   gyro_bias_ += normal3(imu_rng_) * (p.gyro_bias_walk * std::sqrt(dt));
   const Eigen::Vector3d an = normal3(imu_rng_) * p.accel_noise_std;
   const Eigen::Vector3d gn = normal3(imu_rng_) * p.gyro_noise_std;
-  if (!imu_handler_ || in_outage(p.outages, world_.time_s())) return;
   const MavState& m = mav();
+  // The accelerometer measures the mean specific force over its sampling interval (what a real
+  // IMU's filtered, integrated output is), so a touchdown's impulse shows up in the sample.
+  const Eigen::Vector3d kinematic = imu_last_velocity_ && dt > 0
+                                        ? Eigen::Vector3d((m.velocity - *imu_last_velocity_) / dt)
+                                        : m.accel;
+  imu_last_velocity_ = m.velocity;
+  if (!imu_handler_ || in_outage(p.outages, world_.time_s())) return;
   hal::ImuSample s;
   s.stamp = stamp();
-  s.accel = m.orientation().conjugate() * (m.accel + Eigen::Vector3d(0, 0, kG)) + accel_bias_ + an;
+  s.accel =
+      m.orientation().conjugate() * (kinematic + Eigen::Vector3d(0, 0, kG)) + accel_bias_ + an;
   s.gyro = m.omega_body + gyro_bias_ + gn;
   imu_handler_(s);
 }

@@ -71,6 +71,7 @@ class SimHal final : public hal::Hal {
   Eigen::Vector3d accel_bias_, gyro_bias_;
   Eigen::Vector3d vio_offset_ = Eigen::Vector3d::Zero();  // odom position - true position
   Eigen::Vector3d vio_position_, vio_last_true_;
+  std::optional<Eigen::Vector3d> imu_last_velocity_;  // [m/s] [enu] true, at the last sample
   double vio_yaw_ = 0;
   Eigen::Vector3d gnss_bias_ = Eigen::Vector3d::Zero();
   hal::FixType fix_ = hal::FixType::kSingle;
