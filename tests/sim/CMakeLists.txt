@@ -33,3 +33,9 @@ target_compile_definitions(sim_udpm_test PRIVATE
   AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(sim_udpm_test aerie-sim)
 gtest_discover_tests(sim_udpm_test DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)
+
+# A whole mission in lockstep with the relay and the drop-box semaphore in the loop.
+aerie_test(lockstep_mission_test
+  SOURCES lockstep_mission_test.cpp
+  LIBS aerie_sim_mission
+  PROPERTIES TIMEOUT 300)
