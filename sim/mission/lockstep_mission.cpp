@@ -8,7 +8,9 @@
 #include "aerie_msgs/sim_ground_truth_t.hpp"
 #include "coverage/free_area.hpp"
 #include "groundstation/fleet_view.hpp"
+#include "groundstation/rtcm_relay.hpp"
 #include "protocol/channels.hpp"
+#include "protocol/codec.hpp"
 
 namespace aerie::sim {
 
@@ -25,20 +27,24 @@ SigningKey simulation_key(std::int32_t id) {
 
 struct LockstepMission::GroundStation {
   GroundStation(Bus& bus, LockstepExecutor& ex, const std::vector<SigningKey>& keys,
-                coverage::Arena arena, FleetConfig fleet, const LockstepMissionOptions& o)
+                coverage::Arena arena, FleetConfig fleet, const LockstepMissionOptions& o,
+                RtcmDatagramSink second_link)
       : signer(simulation_key(kGroundStation)),
         verifier(keys),
         log(with_hook(o.on_gs_event)),
         manager(bus, ex, signer, verifier, std::move(arena), std::move(fleet), log,
                 with_auto_start(o.manager)),
         heartbeat(bus, ex, kGroundStation, aerie_msgs::heartbeat_t::ROLE_GROUND_STATION),
-        rtcm_pub(bus, ex, std::string(channels::kRtcm), kGroundStation) {
+        relay(bus, ex, RtcmRelayCoreOptions{"sim-base", std::chrono::seconds(5), kGroundStation},
+              std::move(second_link)),
+        relay_health(bus, ex, [this] { return relay.health(); }) {
     if (!o.semaphore_db.empty()) {
       LeaseServerOptions lo;
       lo.database = o.semaphore_db;
       lease.emplace(bus, ex, signer, verifier, lo);
     }
-    view.emplace(bus, ex, log, &manager, lease ? &*lease : nullptr);
+    view.emplace(bus, ex, log, &manager, lease ? &*lease : nullptr,
+                 [this] { return relay.health(); });
   }
   static EventLog with_hook(std::function<void(const aerie::Event&)> hook) {
     EventLog l;
@@ -55,10 +61,10 @@ struct LockstepMission::GroundStation {
   EventLog log;
   MissionManager manager;
   HeartbeatNode heartbeat;
-  Publisher<aerie_msgs::rtcm_t> rtcm_pub;
+  RtcmRelayCore relay;
+  RtcmHealthPublisher relay_health;
   std::optional<LeaseServer> lease;
   std::optional<FleetView> view;
-  std::int64_t relay_seq = 0;
 };
 
 LockstepMission::LockstepMission(Scenario scenario, LockstepMissionOptions options)
@@ -98,8 +104,16 @@ void LockstepMission::start_ground_station(coverage::Arena arena, FleetConfig fl
         bus_, std::string(channels::kOdometry),
         [this](const aerie_msgs::odometry_t& m, std::string_view) { scorer_->odometry(m); });
   }
+  // The relay's second link (UDP broadcast in the field) hands each datagram to every agent's
+  // second-link input, as RtcmUdpLink does on board.
+  RtcmDatagramSink second_link = [this](std::span<const std::uint8_t> datagram) {
+    auto msg = decode<aerie_msgs::rtcm_t>(datagram);
+    if (!msg) return false;
+    for (auto& [id, a] : agents_) a.node->link().rtcm(*msg);
+    return true;
+  };
   gs_ = std::make_unique<GroundStation>(bus_, ex_, keys_, std::move(arena), std::move(fleet),
-                                        options_);
+                                        options_, std::move(second_link));
   gs_->manager.start();
   if (!plan_) plan_ = gs_->manager.initial_plan();
 }
@@ -117,6 +131,7 @@ std::optional<Time> LockstepMission::started_at() const {
 MissionManager* LockstepMission::manager() { return gs_ ? &gs_->manager : nullptr; }
 LeaseServer* LockstepMission::lease_server() { return gs_ && gs_->lease ? &*gs_->lease : nullptr; }
 EventLog* LockstepMission::event_log() { return gs_ ? &gs_->log : nullptr; }
+RtcmRelayCore* LockstepMission::relay() { return gs_ ? &gs_->relay : nullptr; }
 FleetView* LockstepMission::fleet_view() { return gs_ && gs_->view ? &*gs_->view : nullptr; }
 
 std::vector<int> LockstepMission::agent_ids() const {
@@ -138,15 +153,9 @@ bool LockstepMission::run_until_landed(Duration limit) {
 }
 
 void LockstepMission::relay(std::span<const std::uint8_t> frame) {
-  if (!gs_) return;  // corrections reach the agents through the ground station only
-  aerie_msgs::rtcm_t m{};
-  m.relay_seq = ++gs_->relay_seq;
-  m.link = aerie_msgs::rtcm_t::LINK_LCM;
-  m.length = static_cast<std::int32_t>(frame.size());
-  m.frame.assign(frame.begin(), frame.end());
-  gs_->rtcm_pub.publish(m);
-  m.link = aerie_msgs::rtcm_t::LINK_UDP_BROADCAST;
-  for (auto& [id, a] : agents_) a.node->link().rtcm(m);
+  // The base receiver's stream goes to the ground station's relay (over TCP in the field);
+  // corrections reach the agents through it only.
+  if (gs_) gs_->relay.feed(frame);
 }
 
 MissionScore LockstepMission::score() const { return scorer_ ? scorer_->score() : MissionScore{}; }

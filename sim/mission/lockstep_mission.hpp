@@ -24,6 +24,7 @@
 #include "groundstation/fleet_config.hpp"
 #include "groundstation/fleet_view.hpp"
 #include "groundstation/mission_manager.hpp"
+#include "groundstation/rtcm_relay.hpp"
 #include "protocol/heartbeat.hpp"
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
@@ -76,6 +77,8 @@ class LockstepMission {
   MissionManager* manager();
   LeaseServer* lease_server();
   EventLog* event_log();
+  // The ground station's correction relay (between the simulated base and the agents).
+  RtcmRelayCore* relay();
   FleetView* fleet_view();
   // When the ground station sent START (kept after it was killed).
   std::optional<Time> started_at() const;

@@ -3,7 +3,8 @@
 // per agent (the real LeaseClient with that agent's key) plays the agent's part at the box: while
 // its agent explores it asks for the box at seeded random moments, holds it for a few seconds
 // and releases it. The test checks that nobody ever holds the box together with another, that
-// every request is served, and that the mission still completes.
+// every request is served, that the relay carried every correction on both links, and that the
+// mission still completes.
 #include "sim/mission/lockstep_mission.hpp"
 
 #include <gtest/gtest.h>
@@ -86,6 +87,20 @@ TEST(LockstepMission, ThreeAgentsExploreLandAndTakeTurnsAtTheBox) {
     holding_samples += holders > 0;
   });
   ASSERT_TRUE(mission.run_until_landed(10min));
+  // The relay carried the simulated base's stream on both links; each agent passed every frame
+  // once to its receiver and dropped the other link's copy.
+  ASSERT_NE(mission.relay(), nullptr);
+  const RtcmRelayHealth relay = mission.relay()->health();
+  EXPECT_GT(relay.source.frames, 200u);
+  EXPECT_EQ(relay.source.crc_errors, 0u);
+  EXPECT_EQ(relay.lcm.frames, relay.source.frames);
+  EXPECT_EQ(relay.udp.frames, relay.source.frames);
+  for (int id : mission.agent_ids()) {
+    const RtcmDedupStats& d = mission.agent(id).link().rtcm_stats();
+    EXPECT_EQ(d.passed, relay.source.frames) << "agent " << id;
+    EXPECT_EQ(d.duplicates, relay.source.frames) << "agent " << id;
+    EXPECT_EQ(mission.rig().hal(id).rtcm_stats().crc_errors, 0u) << "agent " << id;
+  }
   const MissionScore score = mission.score();
   EXPECT_EQ(max_holders, 1);
   int grants = 0, queued = 0;
