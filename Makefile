@@ -25,8 +25,10 @@ build: configure
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
+# A whole mission as separate processes over LCM (see README, Demo); the plan alone is
+# `aerie plan`, the deterministic one-process run `aerie demo --lockstep`.
 demo: build
-	$(BUILD)/bin/aerie plan deploy/arenas/mbzirc_ch3.yaml --agents 3 --out $(BUILD)/demo
+	deploy/with-loopback-multicast.sh $(BUILD)/bin/aerie demo --out $(BUILD)/demo
 
 bench: build
 	$(BUILD)/bin/protocol_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true

@@ -14,4 +14,5 @@ target_link_libraries(aerie_agent PUBLIC aerie_protocol aerie_semaphore Eigen3::
                       PRIVATE aerie_warnings)
 
 add_executable(aerie-agent main.cpp)
-target_link_libraries(aerie-agent PRIVATE aerie_agent CLI11::CLI11 aerie_warnings)
+# The simulator backend of the HAL is aerie_sim_link (protocol + Eigen: no world, no OpenCV).
+target_link_libraries(aerie-agent PRIVATE aerie_agent aerie_sim_link CLI11::CLI11 aerie_warnings)

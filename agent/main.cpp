@@ -1,21 +1,128 @@
-// aerie-agent: the autonomy stack of one MAV.
+// aerie-agent: the autonomy stack of one MAV (AgentNode) on its hardware interface.
+//
+// Today's backend is the simulator's: `--hal sim` flies the MAV that aerie-sim serves over the
+// bus (sim::RemoteHal), following the simulator's clock. The enu frame is the site's: the origin
+// of the arena file (--arena) or --origin, and missions whose arena has another origin are
+// refused.
+#include <spdlog/spdlog.h>
+
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "aerie_msgs/header_t.hpp"
-#include "aerie_msgs/heartbeat_t.hpp"
-#include "protocol/heartbeat.hpp"
+#include "agent/agent_node.hpp"
+#include "agent/fleet/rtcm_udp_link.hpp"
+#include "protocol/config.hpp"
+#include "protocol/geodesy.hpp"
 #include "protocol/node_process.hpp"
+#include "protocol/signing.hpp"
+#include "sim/remote_hal.hpp"
+
+namespace {
+
+// The enu origin of an arena YAML file (`origin: {latitude, longitude, height}`), without the
+// planner (which the agent does not link). @throws ConfigError naming file, line and key.
+aerie::Geodetic origin_of(const std::filesystem::path& arena) {
+  const aerie::Config c = aerie::Config::load(arena);
+  const aerie::Config o = c.child("origin");
+  return {o.get<double>("latitude"), o.get<double>("longitude"), o.get_or<double>("height", 0.0)};
+}
+
+struct Agent {
+  std::unique_ptr<aerie::Signer> signer;
+  std::unique_ptr<aerie::Verifier> verifier;
+  std::unique_ptr<aerie::sim::RemoteHal> hal;
+  std::unique_ptr<aerie::AgentNode> node;
+  std::unique_ptr<aerie::fleet::RtcmUdpLink> udp;
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"aerie-agent: the on-board autonomy stack of one MAV"};
   aerie::NodeProcessOptions options;
-  int id = 1;
-  app.add_option("--id", id, "agent id")
+  aerie::AgentConfig config;
+  std::string hal = "sim";
+  std::filesystem::path key_file, arena_file;
+  std::vector<double> origin;
+  std::string udp_address = "0.0.0.0";
+  int udp_port = 7702;
+  double fallback_s = aerie::to_seconds(config.link.fallback_after);
+  app.add_option("--id", config.id, "agent id")
+      ->required()
       ->check(CLI::Range(1, static_cast<int>(aerie_msgs::header_t::MAX_AGENT)));
   app.add_option("--bus", options.bus_url, "LCM URL of the fleet bus")->capture_default_str();
-  app.add_option("--duration", options.duration_s, "stop after this many seconds [s]");
+  app.add_option("--duration", options.duration_s, "stop after this many wall seconds [s]");
+  app.add_option("--hal", hal, "hardware backend: sim (the MAV aerie-sim serves on the bus)")
+      ->check(CLI::IsMember({"sim"}))
+      ->capture_default_str();
+  app.add_option("--keys", key_file,
+                 "signing key file (aerie keygen): the agent signs with the key of its id and "
+                 "verifies the ground station's")
+      ->required()
+      ->check(CLI::ExistingFile);
+  auto* arena_opt = app.add_option("--arena", arena_file,
+                                   "arena YAML with an origin: the site's enu frame origin")
+                        ->check(CLI::ExistingFile);
+  app.add_option("--origin", origin, "enu frame origin: LATITUDE LONGITUDE HEIGHT [deg, deg, m]")
+      ->expected(3)
+      ->excludes(arena_opt);
+  app.add_option("--rtcm-udp-address", udp_address,
+                 "local IPv4 address of the RTK second link (0.0.0.0 receives broadcasts)")
+      ->capture_default_str();
+  app.add_option("--rtcm-udp-port", udp_port, "UDP port of the RTK second link; 0: off")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  app.add_option("--fallback-after", fallback_s,
+                 "fly on alone after this long without the ground station's heartbeat [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_flag(
+      "--no-preflight", [&config](std::int64_t) { config.require_preflight = false; },
+      "take off without the estimator's pre-flight check (bench tests only)");
   CLI11_PARSE(app, argc, argv);
-  return aerie::run_node_process(options, [&](aerie::Bus& bus, aerie::RealtimeExecutor& ex) {
-    return std::make_shared<aerie::HeartbeatNode>(bus, ex, id, aerie_msgs::heartbeat_t::ROLE_AGENT);
-  });
+  config.link.fallback_after = aerie::from_seconds(fallback_s);
+
+  aerie::Geodetic frame_origin;
+  try {
+    if (!arena_file.empty())
+      frame_origin = origin_of(arena_file);
+    else if (origin.size() == 3)
+      frame_origin = {origin[0], origin[1], origin[2]};
+    else
+      throw std::runtime_error("the enu frame is needed: give --arena or --origin");
+  } catch (const std::exception& e) {
+    spdlog::error("aerie-agent: {}", e.what());
+    return 2;
+  }
+
+  return aerie::run_sim_node_process(
+      options, [&](aerie::Bus& bus, aerie::SimClockExecutor& ex, aerie::RealtimeExecutor& io) {
+        auto a = std::make_shared<Agent>();
+        std::vector<aerie::SigningKey> keys = aerie::load_keys(key_file);
+        auto own = std::find_if(keys.begin(), keys.end(),
+                                [&](const aerie::SigningKey& k) { return k.id == config.id; });
+        if (own == keys.end())
+          throw std::runtime_error(key_file.string() + " has no key with id " +
+                                   std::to_string(config.id) + " (the agent's own)");
+        a->signer = std::make_unique<aerie::Signer>(*own);
+        a->verifier = std::make_unique<aerie::Verifier>(std::move(keys));
+        a->hal = std::make_unique<aerie::sim::RemoteHal>(bus, ex, config.id);
+        a->node = std::make_unique<aerie::AgentNode>(
+            *a->hal, bus, ex, aerie::LocalFrame(frame_origin), *a->signer, *a->verifier, config);
+        if (udp_port != 0) {
+          a->udp = std::make_unique<aerie::fleet::RtcmUdpLink>(
+              io.io_context(), udp_address, static_cast<std::uint16_t>(udp_port),
+              [node = a->node.get()](const aerie_msgs::rtcm_t& m) { node->link().rtcm(m); });
+        }
+        spdlog::info("aerie-agent {} on {}: sim HAL, frame origin {:.7f} {:.7f} {:.2f}", config.id,
+                     options.bus_url, frame_origin.latitude_deg, frame_origin.longitude_deg,
+                     frame_origin.height_m);
+        return a;
+      });
 }

@@ -3,4 +3,5 @@ add_executable(aerie main.cpp demo.cpp)
 target_link_libraries(aerie PRIVATE aerie_coverage aerie_protocol aerie_groundstation aerie_sim_mission
                       nlohmann_json::nlohmann_json CLI11::CLI11 aerie_warnings)
 target_include_directories(aerie PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(aerie PRIVATE AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(aerie PRIVATE AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                         AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

@@ -1,20 +1,44 @@
 #include "cli/demo.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <netinet/in.h>
+#include <signal.h>
 #include <spdlog/spdlog.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <stdexcept>
+#include <thread>
 
+#include "aerie_msgs/agent_status_t.hpp"
+#include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/mission_state_t.hpp"
+#include "aerie_msgs/odometry_t.hpp"
+#include "aerie_msgs/sim_ground_truth_t.hpp"
 #include "coverage/arena.hpp"
+#include "coverage/free_area.hpp"
+#include "coverage/planner.hpp"
 #include "groundstation/fleet_config.hpp"
 #include "groundstation/recorder.hpp"
+#include "protocol/channels.hpp"
 #include "protocol/config.hpp"
+#include "protocol/lcm_bus.hpp"
+#include "protocol/message_io.hpp"
+#include "protocol/realtime_executor.hpp"
+#include "protocol/signing.hpp"
+#include "protocol/sim_clock_executor.hpp"
 #include "sim/mission/lockstep_mission.hpp"
 #include "sim/scenario.hpp"
+
+extern char** environ;
 
 namespace aerie::cli {
 
@@ -163,16 +187,257 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   return r.all_landed && r.collisions == 0 && r.crashes == 0 ? 0 : 1;
 }
 
+// A child process of the demo, its output in DIR/NAME.log; SIGTERM then SIGKILL when destroyed.
+class Process {
+ public:
+  Process(std::string name, const std::vector<std::string>& argv, const std::filesystem::path& log)
+      : name_(std::move(name)) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) throw std::runtime_error("cannot write " + log.string());
+    pid_ = ::fork();
+    if (pid_ < 0) throw std::runtime_error("cannot start " + name_);
+    if (pid_ == 0) {
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+      std::vector<char*> args;
+      for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+      args.push_back(nullptr);
+      ::execve(args[0], args.data(), environ);
+      std::fprintf(stderr, "cannot run %s\n", args[0]);
+      ::_exit(127);
+    }
+    ::close(fd);
+  }
+  ~Process() { stop(std::chrono::seconds(5)); }
+  Process(const Process&) = delete;
+  Process& operator=(const Process&) = delete;
+
+  // SIGKILL at once: the process dies as a crashed one would.
+  void kill() {
+    if (running()) ::kill(pid_, SIGKILL);
+    reap(true);
+  }
+  // SIGTERM, then SIGKILL after `grace`. Returns the exit status (-1 when killed or unknown).
+  int stop(std::chrono::milliseconds grace) {
+    if (!running()) return status_;
+    ::kill(pid_, SIGTERM);
+    const auto end = std::chrono::steady_clock::now() + grace;
+    while (std::chrono::steady_clock::now() < end) {
+      if (reap(false)) return status_;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ::kill(pid_, SIGKILL);
+    reap(true);
+    return status_;
+  }
+  bool running() {
+    reap(false);
+    return !reaped_;
+  }
+  const std::string& name() const { return name_; }
+
+ private:
+  bool reap(bool block) {
+    if (reaped_) return true;
+    int st = 0;
+    const pid_t r = ::waitpid(pid_, &st, block ? 0 : WNOHANG);
+    if (r == pid_) {
+      reaped_ = true;
+      status_ = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    }
+    return reaped_;
+  }
+  std::string name_;
+  pid_t pid_ = -1;
+  bool reaped_ = false;
+  int status_ = -1;
+};
+
+// A free TCP port on 127.0.0.1 (bound and released; the simulator binds it right after).
+int free_tcp_port() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof a;
+  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0)
+    throw std::runtime_error("no free TCP port on 127.0.0.1");
+  const int port = ntohs(a.sin_port);
+  ::close(fd);
+  return port;
+}
+
+// The fleet file for the first `agents` of `fleet`, written for aerie-gs (launch points come
+// from the arena as in the original file).
+void write_fleet(const std::filesystem::path& file, const FleetConfig& fleet, int agents) {
+  std::string y = fmt::format(
+      "# aerie demo: the first {} agents of {}\ncamera: {{fov_deg: {}, aspect: {}, overlap: "
+      "{}}}\nspeed_mps: {}\nacceleration_mps2: {}\naltitude_m: {}\naltitude_step_m: {}\n"
+      "agents:\n",
+      agents, fleet.source, fleet.params.fov_deg, fleet.params.aspect, fleet.params.overlap,
+      fleet.params.kinematics.speed, fleet.params.kinematics.acceleration, fleet.params.altitude_m,
+      fleet.params.altitude_step_m);
+  for (int i = 0; i < agents; ++i) {
+    const FleetAgent& a = fleet.agents[static_cast<std::size_t>(i)];
+    y += fmt::format("  - id: {}\n", a.id);
+    if (a.altitude_m) y += fmt::format("    altitude_m: {}\n", *a.altitude_m);
+    if (a.launch_enu)
+      y += fmt::format("    launch: {{east: {}, north: {}}}\n", a.launch_enu->x(),
+                       a.launch_enu->y());
+  }
+  write_atomically(file, y);
+}
+
+int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
+                  const std::filesystem::path& scenario_file,
+                  const std::filesystem::path& arena_file, const std::filesystem::path& fleet_file,
+                  coverage::Arena arena, const FleetConfig& fleet) {
+  std::filesystem::create_directories(o.out);
+  const std::filesystem::path fleet_used = o.out / "fleet.yaml";
+  write_fleet(fleet_used, fleet, o.agents);
+  (void)fleet_file;
+  const std::filesystem::path bin = std::filesystem::path(AERIE_BIN_DIR);
+  // Keys for this run: the ground station's, the operator's and one per agent.
+  std::vector<SigningKey> keys = {generate_key(aerie_msgs::header_t::GROUND_STATION),
+                                  generate_key(aerie_msgs::header_t::OPERATOR)};
+  for (int id = 1; id <= o.agents; ++id) keys.push_back(generate_key(id));
+  const std::filesystem::path key_file = o.out / "keys.txt";
+  write_keys(key_file, keys);
+  const std::filesystem::path flight_db = o.out / "flight.db";
+  for (const char* suffix : {"", "-wal", "-shm"})
+    std::filesystem::remove(flight_db.string() + suffix);
+  std::filesystem::remove(o.out / "events.log");
+  const int rtcm_port = free_tcp_port();
+  const std::string seed = std::to_string(scenario.seed);
+  const std::string rate = fmt::format("{}", o.rate);
+
+  // The scorer listens on the bus (it publishes nothing) and follows the simulated clock.
+  RealtimeExecutor driver;
+  LcmBus bus(o.bus_url);
+  bus.attach(driver);
+  SimClockExecutor clock(driver, bus);
+  sim::ScoreOptions so;
+  so.fov_deg = fleet.params.fov_deg;
+  so.aspect = fleet.params.aspect;
+  sim::MissionScorer scorer(coverage::compute_free_area(arena), so);
+  std::map<int, std::int8_t> states;
+  std::optional<Time> first_status;
+  std::optional<Time> started;
+  Subscription truth_sub = subscribe<aerie_msgs::sim_ground_truth_t>(
+      bus, std::string(channels::kSimGroundTruth),
+      [&](const aerie_msgs::sim_ground_truth_t& m, std::string_view) { scorer.truth(m); });
+  Subscription status_sub = subscribe<aerie_msgs::agent_status_t>(
+      bus, std::string(channels::kAgentStatus),
+      [&](const aerie_msgs::agent_status_t& m, std::string_view) {
+        scorer.status(m);
+        states[m.agent_id] = m.mission_state.value;
+        if (!started && m.mission_state.value == aerie_msgs::mission_state_t::TAKEOFF)
+          started = from_utime(m.header.utime);
+      });
+  Subscription odometry_sub = subscribe<aerie_msgs::odometry_t>(
+      bus, std::string(channels::kOdometry),
+      [&](const aerie_msgs::odometry_t& m, std::string_view) { scorer.odometry(m); });
+
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::vector<std::unique_ptr<Process>> agents;
+  auto sim_proc = std::make_unique<Process>(
+      "aerie-sim",
+      std::vector<std::string>{(bin / "aerie-sim").string(), "--bus", o.bus_url, "--scenario",
+                               scenario_file.string(), "--seed", seed, "--rate", rate,
+                               "--rtcm-port", std::to_string(rtcm_port), "--imu-batch", "4",
+                               "--event-log", (o.out / "events.log").string()},
+      o.out / "aerie-sim.log");
+  auto gs_proc = std::make_unique<Process>(
+      "aerie-gs",
+      std::vector<std::string>{(bin / "aerie-gs").string(), "--bus", o.bus_url, "--sim-clock",
+                               "--arena", arena_file.string(), "--fleet", fleet_used.string(),
+                               "--keys", key_file.string(), "--auto-start", "--rtcm-source",
+                               fmt::format("tcp://127.0.0.1:{}", rtcm_port), "--rtcm-no-udp",
+                               "--record", flight_db.string()},
+      o.out / "aerie-gs.log");
+  for (int id = 1; id <= o.agents; ++id) {
+    agents.push_back(std::make_unique<Process>(
+        fmt::format("aerie-agent-{}", id),
+        std::vector<std::string>{(bin / "aerie-agent").string(), "--id", std::to_string(id),
+                                 "--bus", o.bus_url, "--keys", key_file.string(), "--arena",
+                                 arena_file.string(), "--rtcm-udp-port", "0"},
+        o.out / fmt::format("aerie-agent-{}.log", id)));
+  }
+
+  Outcome r;
+  try {
+    const coverage::Plan plan =
+        coverage::plan_coverage(arena, agent_specs(fleet, arena), fleet.params);
+    r.planned_makespan_s = plan.makespan_s;
+  } catch (const std::exception&) {
+  }
+  Time next_progress{};
+  const auto wall_limit = std::chrono::duration<double>(o.duration_s / o.rate + 60);
+  while (std::chrono::steady_clock::now() - wall_start < wall_limit) {
+    driver.run_for(std::chrono::milliseconds(100));
+    if (!sim_proc->running()) {
+      fmt::print(stderr, "aerie demo: aerie-sim ended early (see {})\n",
+                 (o.out / "aerie-sim.log").string());
+      break;
+    }
+    if (!clock.synced()) continue;
+    const Time now = clock.now();
+    const double t = to_seconds(now - clock.first_time());
+    if (o.kill_gs_at_s && !r.killed_at_s && started &&
+        now >= *started + from_seconds(*o.kill_gs_at_s)) {
+      gs_proc->kill();
+      r.killed_at_s = t;
+      fmt::print("t={:6.1f} s  ground station killed (SIGKILL)\n", t);
+    }
+    if (now >= next_progress) {
+      std::string line = fmt::format("t={:6.1f} s ", t);
+      for (int id = 1; id <= o.agents; ++id)
+        line += fmt::format(" {}:{}", id, states.count(id) ? mission::state_name(states[id]) : "-");
+      fmt::print("{}\n", line);
+      std::fflush(stdout);
+      next_progress = now + std::chrono::seconds(30);
+    }
+    bool all = static_cast<int>(states.size()) >= o.agents;
+    for (const auto& [id, st] : states) all = all && st == aerie_msgs::mission_state_t::LANDED;
+    if (all) {
+      r.all_landed = true;
+      break;
+    }
+    if (t >= o.duration_s) break;
+  }
+  r.sim_time_s = clock.synced() ? to_seconds(clock.now() - clock.first_time()) : 0.0;
+  agents.clear();
+  gs_proc.reset();
+  sim_proc.reset();  // SIGTERM: it writes its event log
+  r.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  r.score = scorer.score();
+  std::erase_if(r.score.agents, [&](const sim::AgentScore& a) { return a.id > o.agents; });
+  std::ifstream events(o.out / "events.log");
+  for (std::string line; std::getline(events, line);) {
+    if (line.find(" collision ") != std::string::npos) ++r.collisions;
+    if (line.find(" crash ") != std::string::npos) ++r.crashes;
+  }
+  write_atomically(o.out / "summary.json", summary_json(o, scenario.seed, r).dump(2) + "\n");
+  print_summary(r);
+  fmt::print("wrote {} (logs of every process beside it)\n", (o.out / "summary.json").string());
+  return r.all_landed && r.collisions == 0 && r.crashes == 0 ? 0 : 1;
+}
+
 }  // namespace
 
 int run_demo(const DemoOptions& o) {
   sim::Scenario scenario;
   coverage::Arena arena;
   FleetConfig fleet;
+  const std::filesystem::path scenario_file = resolve(o, o.scenario, "deploy/scenarios/ch3.yaml");
+  const std::filesystem::path arena_file = resolve(o, o.arena, "deploy/arenas/mbzirc_ch3.yaml");
+  const std::filesystem::path fleet_file = resolve(o, o.fleet, "deploy/fleets/mbzirc3.yaml");
   try {
-    scenario = sim::Scenario::load(resolve(o, o.scenario, "deploy/scenarios/ch3.yaml"));
-    arena = coverage::load_arena(resolve(o, o.arena, "deploy/arenas/mbzirc_ch3.yaml"));
-    fleet = load_fleet(resolve(o, o.fleet, "deploy/fleets/mbzirc3.yaml"));
+    scenario = sim::Scenario::load(scenario_file);
+    arena = coverage::load_arena(arena_file);
+    fleet = load_fleet(fleet_file);
   } catch (const std::exception& e) {
     fmt::print(stderr, "aerie demo: {}\n", e.what());
     return 2;
@@ -193,8 +458,13 @@ int run_demo(const DemoOptions& o) {
   spdlog::set_level(spdlog::level::warn);
   try {
     if (o.lockstep) return run_lockstep(o, std::move(scenario), std::move(arena), std::move(fleet));
-    fmt::print(stderr, "aerie demo: the multi-process mode is not built yet; use --lockstep\n");
-    return 2;
+    if (arena_file.extension() != ".yaml" && arena_file.extension() != ".yml") {
+      fmt::print(stderr, "aerie demo: the agents take their frame from an arena YAML: {}\n",
+                 arena_file.string());
+      return 2;
+    }
+    return run_processes(o, scenario, scenario_file, arena_file, fleet_file, std::move(arena),
+                         fleet);
   } catch (const std::exception& e) {
     fmt::print(stderr, "aerie demo: {}\n", e.what());
     return 2;

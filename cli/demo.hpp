@@ -34,6 +34,7 @@ struct DemoOptions {
   bool lockstep = false;
   std::optional<double> kill_gs_at_s;  // [s] simulated, after the start
   std::filesystem::path out = "build/demo";
+  std::string bus_url = "udpm://239.255.76.67:7667?ttl=0";  // multi-process mode
 };
 
 // Runs the demo, printing progress on stdout. Returns the exit code: 0 when every agent landed

@@ -363,6 +363,8 @@ int main(int argc, char** argv) {
                        "kill the ground station this many simulated seconds after START");
   demo_cmd->add_option("--out,-o", demo.out, "directory for summary.json, events.log, flight.db")
       ->capture_default_str();
+  demo_cmd->add_option("--bus", demo.bus_url, "LCM URL of the multi-process run")
+      ->capture_default_str();
   demo_cmd->add_option("--scenario", demo.scenario, "simulator scenario (default: deploy/)");
   demo_cmd->add_option("--arena", demo.arena, "arena file (default: deploy/)");
   demo_cmd->add_option("--fleet", demo.fleet, "fleet file (default: deploy/)");

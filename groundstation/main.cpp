@@ -93,6 +93,10 @@ int main(int argc, char** argv) {
   app.add_option("--status-period", status_period_s, "period of the one-line fleet status log [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  bool sim_clock = false;
+  app.add_flag("--sim-clock", sim_clock,
+               "follow the simulator's clock (sim_clock_t) instead of the wall clock, as every "
+               "process of a multi-process simulation does; RTCM I/O stays on the wall clock");
   aerie::RecorderOptions record;
   app.add_option("--record", record.database,
                  "record every AERIE_* message and ground-station event into this SQLite file "
@@ -100,7 +104,9 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   semaphore.lease = aerie::from_seconds(lease_s);
 
-  return aerie::run_node_process(options, [&](aerie::Bus& bus, aerie::RealtimeExecutor& ex) {
+  // `ex` runs every node; `io` (the same executor unless --sim-clock) the relay's sockets.
+  const auto setup = [&](aerie::Bus& bus, aerie::Executor& ex,
+                         aerie::RealtimeExecutor& io) -> std::shared_ptr<void> {
     auto gs = std::make_shared<GroundStation>(bus, ex);
     if (!record.database.empty()) {
       record.flight_name = "aerie-gs";
@@ -127,7 +133,7 @@ int main(int argc, char** argv) {
       rtcm.source = aerie::RtcmSource::parse(rtcm_source);
       rtcm.stall_timeout = aerie::from_seconds(stall_s);
       rtcm.udp_enabled = !no_udp;
-      gs->rtcm = std::make_unique<aerie::RtcmRelay>(bus, ex, rtcm);
+      gs->rtcm = std::make_unique<aerie::RtcmRelay>(bus, io, rtcm);
       gs->rtcm_health = std::make_unique<aerie::RtcmHealthPublisher>(
           bus, ex, [relay = gs->rtcm.get()] { return relay->health(); });
     }
@@ -150,5 +156,13 @@ int main(int argc, char** argv) {
       spdlog::info("{}", view->snapshot()->summary());
     });
     return gs;
-  });
+  };
+  if (sim_clock) {
+    return aerie::run_sim_node_process(
+        options, [&](aerie::Bus& bus, aerie::SimClockExecutor& ex, aerie::RealtimeExecutor& io) {
+          return setup(bus, ex, io);
+        });
+  }
+  return aerie::run_node_process(
+      options, [&](aerie::Bus& bus, aerie::RealtimeExecutor& ex) { return setup(bus, ex, ex); });
 }

@@ -39,7 +39,7 @@ int run_sim_node_process(const NodeProcessOptions& options, const SimNodeSetup& 
     };
     auto held = std::make_shared<Held>();
     held->clock = std::make_unique<SimClockExecutor>(ex, bus);
-    held->nodes = setup(bus, *held->clock);
+    held->nodes = setup(bus, *held->clock, ex);
     return held;
   });
 }

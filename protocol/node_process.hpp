@@ -27,7 +27,9 @@ using NodeSetup = std::function<std::shared_ptr<void>(Bus&, RealtimeExecutor&)>;
 int run_node_process(const NodeProcessOptions& options, const NodeSetup& setup);
 
 // Creates the nodes of a process that follows a simulator's clock; what it returns owns them.
-using SimNodeSetup = std::function<std::shared_ptr<void>(Bus&, SimClockExecutor&)>;
+// `driver` is the real-time executor underneath (for sockets and wall-clock I/O).
+using SimNodeSetup =
+    std::function<std::shared_ptr<void>(Bus&, SimClockExecutor&, RealtimeExecutor& driver)>;
 
 // As run_node_process, for an agent or ground station in a multi-process simulation: the nodes
 // run on a SimClockExecutor that follows sim_clock_t on the bus (sim/README.md), driven by the

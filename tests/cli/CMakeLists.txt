@@ -31,15 +31,32 @@ add_test(NAME cli.aerie-gs.semaphore_bad_db
 set_tests_properties(cli.aerie-gs.semaphore_bad_db PROPERTIES
   PASS_REGULAR_EXPRESSION "/no/such/dir/semaphore.db")
 
-# The on-board binary stays light: none of the ground station's libraries (CGAL's GMP/MPFR,
-# SQLite, ImGui) are linked into aerie-agent.
-add_test(NAME cli.aerie-agent.links_no_ground_station_libraries
-  COMMAND sh -c "ldd \"$1\" | grep -E 'gmp|mpfr|sqlite|imgui' && exit 1; exit 0"
-          sh $<TARGET_FILE:aerie-agent>)
-
 # A whole lockstep mission from the deploy/ configs (the real agents, ground-station services and
 # simulator in one process): summary.json, determinism, fault injection, bad options.
 add_test(NAME cli.aerie.demo_lockstep
   COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/demo_lockstep.sh $<TARGET_FILE:aerie>
           ${CMAKE_CURRENT_BINARY_DIR}/demo_lockstep)
 set_tests_properties(cli.aerie.demo_lockstep PROPERTIES PASS_REGULAR_EXPRESSION "PASS" TIMEOUT 300)
+
+# aerie demo as separate processes over real LCM udpm (a private network namespace, as the
+# protocol udpm tests), the ground station killed mid-mission. Runs alone: five processes at
+# --rate 5 need the machine's two cores.
+add_executable(demo_udpm_test demo_udpm_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_main.cpp
+  ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp)
+target_link_libraries(demo_udpm_test PRIVATE aerie_protocol GTest::gtest nlohmann_json::nlohmann_json
+                      aerie_warnings)
+target_include_directories(demo_udpm_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(demo_udpm_test PRIVATE
+  AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(demo_udpm_test aerie aerie-gs aerie-agent aerie-sim)
+gtest_discover_tests(demo_udpm_test DISCOVERY_MODE PRE_TEST
+                     PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+
+# The on-board binary stays light: none of the ground station's libraries are in aerie-agent,
+# neither linked (CGAL's GMP/MPFR, SQLite, ImGui) nor compiled in (CGAL, Beast, ImGui symbols).
+add_test(NAME cli.aerie-agent.links_no_ground_station_libraries
+  COMMAND sh -c "! ldd \"$1\" | grep -i -E 'gmp|mpfr|sqlite|imgui|cgal' && ! nm -C \"$1\" | grep -E 'CGAL::|boost::beast|ImGui' && echo CLEAN"
+          sh $<TARGET_FILE:aerie-agent>)
+set_tests_properties(cli.aerie-agent.links_no_ground_station_libraries PROPERTIES
+  PASS_REGULAR_EXPRESSION "CLEAN")

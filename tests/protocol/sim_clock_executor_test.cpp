@@ -162,18 +162,19 @@ TEST(SimClockExecutor, RunsTheNodesOfADaemonInSimulatedTime) {
   int ticks = 0;
   std::vector<Time> at;
   const auto wall_start = std::chrono::steady_clock::now();
-  const int rc = run_sim_node_process({"memq://", 10.0},
-                                      [&](Bus& bus, SimClockExecutor& ex) -> std::shared_ptr<void> {
-                                        for (int i = 0; i <= 100; ++i) {
-                                          aerie_msgs::sim_clock_t m{};
-                                          m.sim_utime = to_utime(kT0 + 10ms * i);
-                                          bus.publish("AERIE_SIM_CLOCK", encode(m));
-                                        }
-                                        return std::make_shared<TimerHandle>(ex.every(10ms, [&] {
-                                          at.push_back(ex.now());
-                                          if (++ticks == 50) ex.stop();
-                                        }));
-                                      });
+  const int rc = run_sim_node_process(
+      {"memq://", 10.0},
+      [&](Bus& bus, SimClockExecutor& ex, RealtimeExecutor&) -> std::shared_ptr<void> {
+        for (int i = 0; i <= 100; ++i) {
+          aerie_msgs::sim_clock_t m{};
+          m.sim_utime = to_utime(kT0 + 10ms * i);
+          bus.publish("AERIE_SIM_CLOCK", encode(m));
+        }
+        return std::make_shared<TimerHandle>(ex.every(10ms, [&] {
+          at.push_back(ex.now());
+          if (++ticks == 50) ex.stop();
+        }));
+      });
   EXPECT_EQ(rc, 0);
   EXPECT_EQ(ticks, 50);
   ASSERT_EQ(at.size(), 50u);
