@@ -148,6 +148,8 @@ std::string AgentNode::accept_command(std::int8_t kind) {
     case K::START:
       if (!mission_) return "no mission on board";
       if (state() == S::IDLE || state() == S::LANDED) {
+        if (low_battery_since_)
+          return fmt::format("battery low ({:.2f} V): not taking off", battery_voltage_);
         if (config_.require_preflight) {
           const estimation::PreflightResult r = estimator_.preflight(config_.preflight);
           if (!r.ok) return "pre-flight check: " + r.reason;
@@ -331,7 +333,10 @@ void AgentNode::check_progress(const estimation::Estimate& e) {
 
 void AgentNode::battery(const hal::BatterySample& b) {
   battery_voltage_ = b.voltage_v;
-  const double per_cell = b.voltage_v / std::max(config_.battery_cells, 1);
+  // The open-circuit voltage (the loaded voltage plus the internal drop) follows the charge;
+  // the loaded voltage alone would recover at every landing.
+  battery_ocv_ = b.voltage_v + b.current_a * config_.battery_resistance_ohm;
+  const double per_cell = battery_ocv_ / std::max(config_.battery_cells, 1);
   const double remaining = std::clamp(
       (per_cell - config_.cell_empty_v) / (config_.cell_full_v - config_.cell_empty_v), 0.0, 1.0);
   if (remaining >= config_.low_battery_remaining)
@@ -364,7 +369,7 @@ void AgentNode::publish_status() {
   s.mission_state.value = state();
   s.mission_id = mission_ ? mission_->mission_id : 0;
   s.battery_voltage = battery_voltage_;
-  const double per_cell = battery_voltage_ / std::max(config_.battery_cells, 1);
+  const double per_cell = battery_ocv_ / std::max(config_.battery_cells, 1);
   s.battery_remaining = std::clamp(
       (per_cell - config_.cell_empty_v) / (config_.cell_full_v - config_.cell_empty_v), 0.0, 1.0);
   s.rtk_fix.value = static_cast<std::int8_t>(last_fix_ ? last_fix_->fix : hal::FixType::kNone);

@@ -56,8 +56,10 @@ struct AgentConfig {
   Duration odometry_period = std::chrono::milliseconds(200);
   Duration status_period = std::chrono::seconds(1);
   double safe_altitude_m = 10.0;  // [m] [enu z] ABORT climbs at least this high
-  // Battery: state of charge from the loaded pack voltage, linear between empty and full.
+  // Battery: state of charge from the open-circuit voltage (loaded voltage + current x internal
+  // resistance), linear between empty and full.
   int battery_cells = 4;
+  double battery_resistance_ohm = 0.015;               // [ohm] pack internal resistance
   double cell_full_v = 4.2, cell_empty_v = 3.3;        // [V]
   double low_battery_remaining = 0.15;                 // [-] RETURN below this ...
   Duration low_battery_for = std::chrono::seconds(5);  // ... for this long
@@ -132,9 +134,10 @@ class AgentNode {
   std::optional<navigation::Setpoint> last_setpoint_;
   std::optional<hal::GnssFix> last_fix_;
   std::optional<hal::ImuSample> last_imu_;
-  double battery_voltage_ = 0;
-  double takeoff_z_ = 0;    // [m] [enu] standing height at the launch point
-  bool land_here_ = false;  // operator LAND: descend where it is
+  double battery_voltage_ = 0;  // [V] loaded
+  double battery_ocv_ = 0;      // [V] open-circuit estimate
+  double takeoff_z_ = 0;        // [m] [enu] standing height at the launch point
+  bool land_here_ = false;      // operator LAND: descend where it is
   bool preflight_passed_ = false;
   bool gripper_contact_ = false, magnet_on_ = false;
   Subscription odometry_sub_;

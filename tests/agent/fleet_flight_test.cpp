@@ -116,3 +116,94 @@ TEST(FleetFlight, ThreeMavsFinishTheirRegionsWhenTheGroundStationDies) {
 
 }  // namespace
 }  // namespace aerie
+
+namespace aerie {
+namespace {
+
+using namespace std::chrono_literals;
+using aerie_msgs::command_kind_t;
+using aerie_msgs::mission_state_t;
+
+// Runs until `id` is in `state` (true) or `limit` passes.
+bool run_until_state(sim::LockstepMission& m, int id, std::int8_t state, Duration limit) {
+  const Time end = m.executor().now() + limit;
+  while (m.executor().now() < end && m.agent(id).state() != state) m.executor().run_for(100ms);
+  return m.agent(id).state() == state;
+}
+
+TEST(FleetFlight, OperatorCommandsPauseResumeReturnAbortAndLand) {
+  sim::LockstepMission fleet(scenario(2));
+  FleetConfig cfg = load_fleet(kFleet);
+  cfg.agents.resize(2);
+  fleet.start_ground_station(coverage::load_arena(kArena), cfg);
+  while (!fleet.started_at() && fleet.executor().now() < Time{} + 2min)
+    fleet.executor().run_for(1s);
+  ASSERT_TRUE(fleet.started_at());
+  fleet.executor().run_until(*fleet.started_at() + 40s);
+  ASSERT_EQ(fleet.agent(1).state(), mission_state_t::EXPLORE);
+  MissionManager& gs = *fleet.manager();
+
+  // PAUSE: agent 1 holds where it is; RESUME: it goes on from the waypoint it was flying to.
+  gs.command(1, command_kind_t::PAUSE);
+  ASSERT_TRUE(run_until_state(fleet, 1, mission_state_t::PAUSE, 2s));
+  const std::size_t paused_at = fleet.agent(1).navigator().waypoint_index();
+  fleet.executor().run_for(2s);  // brakes
+  const Eigen::Vector3d held = fleet.world().mav(1)->position;
+  fleet.executor().run_for(10s);
+  EXPECT_LT((fleet.world().mav(1)->position - held).norm(), 0.3);
+  gs.command(1, command_kind_t::RESUME);
+  ASSERT_TRUE(run_until_state(fleet, 1, mission_state_t::EXPLORE, 2s));
+  EXPECT_EQ(fleet.agent(1).navigator().waypoint_index(), paused_at);
+  fleet.executor().run_for(20s);
+  EXPECT_GT((fleet.world().mav(1)->position - held).norm(), 5.0);
+
+  // RETURN: agent 1 flies home and lands at its launch point.
+  gs.command(1, command_kind_t::RETURN_TO_LAUNCH);
+  ASSERT_TRUE(run_until_state(fleet, 1, mission_state_t::RETURN, 2s));
+  ASSERT_TRUE(run_until_state(fleet, 1, mission_state_t::LANDED, 3min));
+  expect_landed_at_launch(fleet, 1, 0.3);
+
+  // ABORT: agent 2 climbs to the safe altitude and holds; LAND: it lands where it is.
+  ASSERT_EQ(fleet.agent(2).state(), mission_state_t::EXPLORE);
+  gs.command(2, command_kind_t::ABORT);
+  ASSERT_TRUE(run_until_state(fleet, 2, mission_state_t::ABORT, 2s));
+  fleet.executor().run_for(15s);
+  const sim::MavState& m2 = *fleet.world().mav(2);
+  EXPECT_GT(m2.position.z(), AgentConfig{}.safe_altitude_m - 0.3);
+  EXPECT_LT(m2.velocity.norm(), 0.3);
+  const Eigen::Vector2d above = m2.position.head<2>();
+  gs.command(2, command_kind_t::LAND);
+  ASSERT_TRUE(run_until_state(fleet, 2, mission_state_t::LANDED, 2min));
+  EXPECT_LT((fleet.world().mav(2)->position.head<2>() - above).norm(), 0.5);
+  EXPECT_TRUE(fleet.world().mav(2)->on_ground);
+  // A refused command is acknowledged with the table's reason.
+  gs.command(2, command_kind_t::RESUME);
+  fleet.executor().run_for(1s);
+  EXPECT_EQ(fleet.agent(2).detail(), "refused RESUME in LANDED");
+  EXPECT_EQ(fleet.count_events("crash"), 0);
+  EXPECT_EQ(fleet.count_events("collision"), 0);
+}
+
+TEST(FleetFlight, LowBatteryReturnsHomeAndLands) {
+  sim::Scenario s = scenario(1);
+  s.battery.initial_charge = 0.18;  // a few minutes of flight above the 15 % threshold
+  sim::LockstepMission fleet(s);
+  FleetConfig cfg = load_fleet(kFleet);
+  cfg.agents.resize(1);
+  fleet.start_ground_station(coverage::load_arena(kArena), cfg);
+  ASSERT_TRUE(run_until_state(fleet, 1, mission_state_t::EXPLORE, 2min));
+  ASSERT_TRUE(run_until_state(fleet, 1, mission_state_t::RETURN, 10min));
+  EXPECT_LT(fleet.agent(1).navigator().waypoint_index(),
+            fleet.agent(1).navigator().waypoint_count());
+  ASSERT_TRUE(run_until_state(fleet, 1, mission_state_t::LANDED, 3min));
+  expect_landed_at_launch(fleet, 1, 0.3);
+  EXPECT_EQ(fleet.count_events("crash"), 0);
+  // On the ground with a battery this low, START is refused with the reason.
+  fleet.executor().run_for(10s);
+  fleet.manager()->command(1, command_kind_t::START);
+  fleet.executor().run_for(1s);
+  EXPECT_EQ(fleet.agent(1).state(), mission_state_t::LANDED);
+}
+
+}  // namespace
+}  // namespace aerie
