@@ -8,17 +8,25 @@ add_library(aerie_sim_link
 target_include_directories(aerie_sim_link PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerie_sim_link PUBLIC aerie_protocol Eigen3::Eigen PRIVATE aerie_warnings)
 
+# The camera of an agent process (RemoteCamera: renders from the published world state) with the
+# renderer and the scenario it reads; OpenCV core + imgproc, still no world. An agent without a
+# camera links aerie_sim_link alone.
 find_package(OpenCV REQUIRED core imgproc)
-add_library(aerie_sim
+add_library(aerie_sim_camera_link
   camera.cpp
+  remote_camera.cpp
+  scenario.cpp)
+target_link_libraries(aerie_sim_camera_link PUBLIC aerie_sim_link aerie_protocol ${OpenCV_LIBS}
+                      PRIVATE aerie_warnings)
+target_include_directories(aerie_sim_camera_link SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+add_library(aerie_sim
   hal_server.cpp
   rtcm_base.cpp
-  scenario.cpp
   sim_hal.cpp
   world.cpp)
-target_link_libraries(aerie_sim PUBLIC aerie_protocol aerie_agent aerie_sim_link ${OpenCV_LIBS}
-                      PRIVATE PkgConfig::GEOGRAPHICLIB aerie_warnings)
-target_include_directories(aerie_sim SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(aerie_sim PUBLIC aerie_protocol aerie_agent aerie_sim_link
+                      aerie_sim_camera_link PRIVATE PkgConfig::GEOGRAPHICLIB aerie_warnings)
 
 add_executable(aerie-sim main.cpp)
 target_link_libraries(aerie-sim PRIVATE aerie_sim CLI11::CLI11 aerie_warnings)

@@ -10,7 +10,6 @@
 
 #include "aerie_msgs/body_state_t.hpp"
 #include "aerie_msgs/object_color_t.hpp"
-#include "sim/world.hpp"
 
 namespace aerie::sim {
 namespace {
@@ -100,61 +99,46 @@ bool undistort(const hal::CameraIntrinsics& k, double max_angle, double u, doubl
 
 }  // namespace
 
-CameraConfig ch3_camera() {
+CameraConfig camera_config(const CameraParams& p, std::uint64_t seed) {
   CameraConfig c;
-  c.intrinsics.model = Model::kPinholeRadial;
-  c.intrinsics.width = 2048;
-  c.intrinsics.height = 1536;
-  c.intrinsics.fx = c.intrinsics.fy = 1024;  // 90 deg horizontal
-  c.intrinsics.cx = 1023.5;
-  c.intrinsics.cy = 767.5;
-  c.intrinsics.k1 = -0.08;
-  c.intrinsics.k2 = 0.01;
+  c.intrinsics = p.intrinsics;
+  c.seed = seed;
+  c.lighting_variation = p.lighting_variation;
+  c.brightness_amplitude = p.brightness_amplitude;
+  c.white_balance_amplitude = p.white_balance_amplitude;
+  c.lighting_period_s = p.lighting_period_s;
+  c.texture_m_per_px = p.texture_m_per_px;
+  c.texture_size_px = p.texture_size_px;
+  c.ground_downsample = p.ground_downsample;
+  c.max_view_angle_rad = p.max_view_angle_rad;
   return c;
 }
 
-CameraConfig ch1_camera() {
-  CameraConfig c;
-  c.intrinsics.model = Model::kEquidistant;
-  c.intrinsics.width = 752;
-  c.intrinsics.height = 480;
-  c.intrinsics.fx = c.intrinsics.fy = 338;  // half diagonal 443 px = 1.31 rad
-  c.intrinsics.cx = 375.5;
-  c.intrinsics.cy = 239.5;
-  c.max_view_angle_rad = 1.25;
-  c.ground_downsample = 2;
-  return c;
+std::uint64_t camera_seed(std::uint64_t scenario_seed, int mav_id) {
+  return derive_seed(scenario_seed, 0xCA3E7A, static_cast<std::uint64_t>(mav_id));
 }
 
-CameraScene scene_from_world(const World& world) {
-  CameraScene s;
-  const auto& o = world.scenario().objects;
-  for (const ObjectState& ob : world.objects()) {
-    if (ob.carried_by != 0) continue;
-    SceneBody b;
-    b.kind = ob.kind;
-    b.color = ob.color;
-    b.position = ob.position;
-    b.heading = ob.heading;
-    if (ob.kind == B::KIND_LARGE_OBJECT) {
-      b.size_m = 2.0;
-      b.width_m = 0.15;
-    } else if (ob.kind == B::KIND_DROPBOX) {
-      b.size_m = o.dropbox_size_m;
-    } else {
-      b.size_m = o.small_diameter_m;
-    }
-    s.bodies.push_back(b);
+CameraConfig ch3_camera() { return camera_config(CameraParams::ch3(), 1); }
+CameraConfig ch1_camera() { return camera_config(CameraParams::ch1(), 1); }
+
+SceneBody scene_body(std::int8_t kind, std::int8_t color, const Eigen::Vector3d& position,
+                     double heading, const Scenario& scenario) {
+  SceneBody b;
+  b.kind = kind;
+  b.color = color;
+  b.position = position;
+  b.heading = heading;
+  if (kind == B::KIND_LARGE_OBJECT) {
+    b.size_m = 2.0;
+    b.width_m = 0.15;
+  } else if (kind == B::KIND_DROPBOX) {
+    b.size_m = scenario.objects.dropbox_size_m;
+  } else if (kind == B::KIND_PLATFORM) {
+    b.size_m = scenario.platform.size_m;
+  } else {
+    b.size_m = scenario.objects.small_diameter_m;
   }
-  if (const auto& p = world.platform()) {
-    SceneBody b;
-    b.kind = B::KIND_PLATFORM;
-    b.position = p->position;
-    b.heading = p->heading;
-    b.size_m = world.scenario().platform.size_m;
-    s.bodies.push_back(b);
-  }
-  return s;
+  return b;
 }
 
 Eigen::Isometry3d nadir_camera_pose(const Eigen::Vector3d& position_enu,
@@ -165,6 +149,26 @@ Eigen::Isometry3d nadir_camera_pose(const Eigen::Vector3d& position_enu,
   t.linear() = enu_from_body.toRotationMatrix() * body_from_camera;
   t.translation() = position_enu;
   return t;
+}
+
+Eigen::Isometry3d body_from_camera(const CameraMount& mount) {
+  constexpr double kDeg = std::numbers::pi / 180;
+  Eigen::Isometry3d t =
+      nadir_camera_pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());  // nadir
+  const Eigen::Quaterniond r(Eigen::AngleAxisd(mount.yaw_deg * kDeg, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(mount.pitch_deg * kDeg, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(mount.roll_deg * kDeg, Eigen::Vector3d::UnitX()));
+  t.linear() = r.toRotationMatrix() * t.linear();
+  t.translation() = mount.offset_m;
+  return t;
+}
+
+Eigen::Isometry3d camera_pose(const Eigen::Vector3d& position_enu,
+                              const Eigen::Quaterniond& enu_from_body, const CameraMount& mount) {
+  Eigen::Isometry3d world_from_body = Eigen::Isometry3d::Identity();
+  world_from_body.linear() = enu_from_body.toRotationMatrix();
+  world_from_body.translation() = position_enu;
+  return world_from_body * body_from_camera(mount);
 }
 
 cv::Vec3b CameraRenderer::true_color(std::int8_t color) {

@@ -21,10 +21,9 @@
 #include <vector>
 
 #include "agent/hal/hal.hpp"
+#include "sim/scenario.hpp"
 
 namespace aerie::sim {
-
-class World;
 
 struct CameraConfig {
   hal::CameraIntrinsics intrinsics;
@@ -39,9 +38,17 @@ struct CameraConfig {
   double max_view_angle_rad = 1.30;  // rays beyond this (fisheye) show the horizon colour
 };
 
-// Challenge 3: 2048 x 1536 pinhole, about 90 deg horizontal field of view, mild barrel distortion.
+// The renderer's part of a scenario camera (the rate and mounting are the caller's), with the
+// texture and lighting seed `seed`.
+CameraConfig camera_config(const CameraParams& params, std::uint64_t seed);
+// The seed SimHal and RemoteCamera give MAV `mav_id`'s renderer in a scenario seeded
+// `scenario_seed`.
+std::uint64_t camera_seed(std::uint64_t scenario_seed, int mav_id);
+
+// Challenge 3: 2048 x 1536 pinhole, about 90 deg horizontal field of view, mild barrel distortion
+// (CameraParams::ch3(), seed 1).
 CameraConfig ch3_camera();
-// Challenge 1: 752 x 480 equidistant fisheye, about 150 deg diagonal.
+// Challenge 1: 752 x 480 equidistant fisheye, about 150 deg diagonal (CameraParams::ch1()).
 CameraConfig ch1_camera();
 
 // One renderable body (ObjectState / PlatformState reduced to what the camera sees).
@@ -58,13 +65,23 @@ struct CameraScene {
   std::vector<SceneBody> bodies;
 };
 
-// The camera-visible bodies of a world (objects not carried, the drop box, the platform).
-CameraScene scene_from_world(const World& world);
+// A renderable body of kind `kind` (body_state_t::KIND_*, not KIND_MAV) with its sizes from the
+// scenario (small disc diameter, drop box side, platform deck side; large objects 2 m x 0.15 m).
+// `position`: [m] [enu] top face centre (deck centre); `heading`: [rad] about enu z.
+SceneBody scene_body(std::int8_t kind, std::int8_t color, const Eigen::Vector3d& position,
+                     double heading, const Scenario& scenario);
+// (scene_from_world(), the visible bodies of a World, is in sim/sim_hal.hpp.)
 
 // OpenCV camera frame (x right, y down, z forward) of a nadir camera on a MAV: image up is body
 // forward. Returns world <- camera.
 Eigen::Isometry3d nadir_camera_pose(const Eigen::Vector3d& position_enu,
                                     const Eigen::Quaterniond& enu_from_body);
+// The mounting as a transform: body <- camera (OpenCV camera frame).
+Eigen::Isometry3d body_from_camera(const CameraMount& mount);
+// world (enu) <- camera of a camera mounted by `mount` on a MAV at `position_enu` [m] with
+// attitude `enu_from_body`. With the default mount this is nadir_camera_pose().
+Eigen::Isometry3d camera_pose(const Eigen::Vector3d& position_enu,
+                              const Eigen::Quaterniond& enu_from_body, const CameraMount& mount);
 
 class CameraRenderer {
  public:

@@ -13,8 +13,8 @@
 // events. Messages older than the newest applied one (header.seq not greater) are dropped, except
 // that seq 1 starts a new agent session; gaps in header.seq are counted as lost.
 //
-// The camera is not served (frames are rendered in the agent process from the published world
-// state in the design; RemoteHal delivers none yet).
+// The camera is not served: frames are rendered in the agent process from the published ground
+// truth (sim::RemoteCamera, sim/remote_camera.hpp).
 #pragma once
 
 #include <cstdint>

@@ -1,6 +1,7 @@
 // Everything a lockstep SIL run needs around the agents, in one object: the world on the
-// executor, one SimHal per MAV of the scenario, the base receiver's RTCM fed to every HAL (while
-// `rtcm_link_up`; a test cuts it to simulate a relay fault), and ground truth + clock on the bus.
+// executor, one SimHal per MAV of the scenario (its camera enabled when the scenario's is), the
+// base receiver's RTCM fed to every HAL (while `rtcm_link_up`; a test cuts it to simulate a relay
+// fault), and ground truth + clock on the bus.
 //
 //   aerie::LockstepExecutor ex;
 //   aerie::InProcessBus bus(ex);
@@ -33,8 +34,13 @@ class LockstepRig {
               world_.scenario().base.arp_period_s, world_.scenario().base.observation_period_s,
               derive_seed(world_.scenario().seed, 50)) {
     world_.start(ex);
-    for (const MavStart& m : world_.scenario().mavs)
-      hals_.emplace(m.id, std::make_unique<SimHal>(world_, ex, m.id));
+    for (const MavStart& m : world_.scenario().mavs) {
+      auto hal = std::make_unique<SimHal>(world_, ex, m.id);
+      // The scenario's camera (renders only while the agent takes frames).
+      if (const CameraParams& c = world_.scenario().camera_for(m.id); c.enabled)
+        hal->enable_camera(c);
+      hals_.emplace(m.id, std::move(hal));
+    }
     base_.on_frame([this, direct_rtcm](std::span<const std::uint8_t> f) {
       if (on_rtcm) on_rtcm(f);
       if (!direct_rtcm || !rtcm_link_up) return;

@@ -142,6 +142,16 @@ RemoteHal::RemoteHal(Bus& bus, SimClockExecutor& ex, int mav_id)
 
 RemoteHal::~RemoteHal() = default;
 
+void RemoteHal::on_camera(Handler<hal::CameraFrame> h) {
+  camera_handler_ = std::move(h);
+  if (camera_ != nullptr) camera_->on_camera(camera_handler_);
+}
+
+void RemoteHal::attach_camera(CameraSource* source) {
+  camera_ = source;
+  if (camera_ != nullptr) camera_->on_camera(camera_handler_);
+}
+
 bool RemoteHal::send(aerie_msgs::sim_actuator_t& m) {
   ++sent_;
   const bool ok = impl_->actuator.publish(m);

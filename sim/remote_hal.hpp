@@ -19,7 +19,9 @@
 // the simulator has not applied kArmRetry (simulated time) after it was made is sent again, so an
 // agent that arms before aerie-sim is up, or whose request was lost, still arms.
 //
-// Not served: the camera (on_camera keeps the Hal's default and never delivers a frame).
+// The camera: frames never cross the bus. A CameraSource attached with attach_camera() (a
+// sim::RemoteCamera, library aerie_sim_camera_link, which renders in this process from the
+// published world state) receives the on_camera() handler; without one no frame is delivered.
 #pragma once
 
 #include <array>
@@ -33,6 +35,14 @@
 #include "protocol/sim_clock_executor.hpp"
 
 namespace aerie::sim {
+
+// Something that delivers a HAL's camera frames (kept out of this library: it needs OpenCV).
+class CameraSource {
+ public:
+  virtual ~CameraSource() = default;
+  // Replaces the frame handler (an empty one stops delivery).
+  virtual void on_camera(hal::Hal::Handler<hal::CameraFrame> handler) = 0;
+};
 
 class RemoteHal final : public hal::Hal {
  public:
@@ -61,6 +71,11 @@ class RemoteHal final : public hal::Hal {
   void on_range(Handler<hal::RangeSample> h) override { range_handler_ = std::move(h); }
   void on_battery(Handler<hal::BatterySample> h) override { battery_handler_ = std::move(h); }
   void on_gripper(Handler<hal::GripperState> h) override { gripper_handler_ = std::move(h); }
+  // Passed on to the attached camera source (kept for one attached later).
+  void on_camera(Handler<hal::CameraFrame> h) override;
+  // Frames come from `source` from now on (nullptr: none); it gets the current handler.
+  // @pre source outlives the HAL or is detached (attach_camera(nullptr)) before it goes.
+  void attach_camera(CameraSource* source);
 
   // Sent in chunks of at most kRtcmChunk bytes.
   void send_rtcm(std::span<const std::uint8_t> bytes) override;
@@ -104,6 +119,8 @@ class RemoteHal final : public hal::Hal {
   Handler<hal::RangeSample> range_handler_;
   Handler<hal::BatterySample> battery_handler_;
   Handler<hal::GripperState> gripper_handler_;
+  Handler<hal::CameraFrame> camera_handler_;
+  CameraSource* camera_ = nullptr;
 };
 
 }  // namespace aerie::sim

@@ -6,13 +6,18 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
+#include "agent/hal/hal.hpp"
 #include "protocol/config.hpp"
 #include "protocol/geodesy.hpp"
 
 namespace aerie::sim {
+
+// A seed for component `component` (and `index`) derived from the scenario seed (splitmix64).
+std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t component, std::uint64_t index = 0);
 
 // A time window in which a sensor delivers nothing (or, for GNSS, reports no fix).
 struct Outage {
@@ -50,6 +55,35 @@ struct Wind {
   Eigen::Vector3d mean_mps = Eigen::Vector3d::Zero();  // [m/s] [enu]
   double gust_std_mps = 0.0;  // [m/s] standard deviation of each horizontal gust component
   double gust_tau_s = 2.0;    // [s] correlation time of the gusts (first-order filtered noise)
+};
+
+// How the camera sits on the MAV. The reference is the nadir mounting: optical axis along body -z,
+// image up (-y of the OpenCV camera frame) along body forward (+x). The angles rotate the camera
+// about the body axes from there: body_from_camera = Rz(yaw) Ry(pitch) Rx(roll) * nadir.
+struct CameraMount {
+  Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();  // [m] [body] optical centre
+  double roll_deg = 0, pitch_deg = 0, yaw_deg = 0;     // [deg] about body x, y, z
+};
+
+// The nadir camera of a MAV (issue 4). Presets: ch3() 2048 x 1536 pinhole with radial distortion
+// at 5 Hz; ch1() 752 x 480 equidistant fisheye at 50 Hz. Rendering happens only where a handler
+// takes frames (SimHal in lockstep, RemoteCamera in an agent process).
+struct CameraParams {
+  bool enabled = true;
+  double rate_hz = 5;                // [Hz] simulated time
+  hal::CameraIntrinsics intrinsics;  // model, resolution [px], fx fy cx cy [px], k1 k2 [-]
+  double max_view_angle_rad = 1.30;  // rays beyond this angle to the axis show the horizon
+  int ground_downsample = 4;         // ground sampled once per ds x ds pixel block, >= 1
+  bool lighting_variation = true;
+  double brightness_amplitude = 0.15;  // [-] relative
+  double white_balance_amplitude = 0.08;
+  double lighting_period_s = 60;   // [s]
+  double texture_m_per_px = 0.04;  // [m] ground texture resolution
+  int texture_size_px = 1024;      // ground texture tile side
+  CameraMount mount;
+
+  static CameraParams ch3();
+  static CameraParams ch1();
 };
 
 struct MavStart {
@@ -168,6 +202,17 @@ struct Scenario {
   BatterySensorParams battery_sensor;
   GripperParams gripper;
   BaseStation base;
+  // Every MAV's camera unless its MavStart has its own. Default: the ch1() preset when the
+  // platform is enabled, ch3() otherwise (YAML key `camera`, see deploy/scenarios/ch3.yaml).
+  CameraParams camera = CameraParams::ch3();
+  // Cameras of MAVs that differ from `camera` (YAML: `camera` in a `mavs` item), by MAV id.
+  std::map<int, CameraParams> mav_cameras;
+
+  // The camera of MAV `mav_id` (the scenario's for an id without its own, or not in the list).
+  const CameraParams& camera_for(int mav_id) const {
+    const auto it = mav_cameras.find(mav_id);
+    return it != mav_cameras.end() ? it->second : camera;
+  }
 
   // @throws ConfigError naming file, line, column and key for a bad or unknown key.
   static Scenario from_config(const Config& cfg);

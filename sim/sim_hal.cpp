@@ -33,7 +33,11 @@ Eigen::Vector3d normal3(std::mt19937_64& rng) {
 }  // namespace
 
 SimHal::SimHal(World& world, Executor& ex, int mav_id)
-    : world_(world), ex_(ex), id_(mav_id), start_(ex.now()) {
+    : world_(world),
+      ex_(ex),
+      id_(mav_id),
+      start_(ex.now()),
+      world_epoch_(ex.now() - world.elapsed()) {
   const auto& mavs = world.mavs();
   index_ = mavs.size();
   for (std::size_t i = 0; i < mavs.size(); ++i)
@@ -287,6 +291,7 @@ struct WorldPublisher::Impl {
       b.id = o.id;
       b.kind = o.kind;
       b.color.value = o.color;
+      b.carried_by = o.carried_by;
       fill(b, o.position, o.velocity,
            Eigen::Quaterniond(Eigen::AngleAxisd(o.heading, Eigen::Vector3d::UnitZ())));
       m.bodies.push_back(b);
@@ -300,6 +305,8 @@ struct WorldPublisher::Impl {
       m.bodies.push_back(b);
     }
     m.num_bodies = static_cast<std::int32_t>(m.bodies.size());
+    m.start_utime = to_utime(epoch);
+    m.seed = static_cast<std::int64_t>(world.scenario().seed);
     truth.publish(m);
   }
 
@@ -320,26 +327,49 @@ WorldPublisher::~WorldPublisher() = default;
 
 namespace aerie::sim {
 
-void SimHal::enable_camera(CameraConfig config, double rate_hz) {
+CameraScene scene_from_world(const World& world) {
+  CameraScene s;
+  for (const ObjectState& ob : world.objects()) {
+    if (ob.carried_by != 0) continue;
+    s.bodies.push_back(scene_body(ob.kind, ob.color, ob.position, ob.heading, world.scenario()));
+  }
+  if (const auto& p = world.platform()) {
+    s.bodies.push_back(scene_body(aerie_msgs::body_state_t::KIND_PLATFORM, 0, p->position,
+                                  p->heading, world.scenario()));
+  }
+  return s;
+}
+
+void SimHal::enable_camera(const CameraParams& params) {
+  enable_camera(camera_config(params, 0), params.rate_hz, params.mount);
+}
+
+void SimHal::enable_camera(CameraConfig config, double rate_hz, CameraMount mount) {
   if (!(rate_hz > 0)) throw std::invalid_argument("enable_camera: rate_hz must be > 0");
-  config.seed = derive_seed(world_.scenario().seed, 0xCA3E7A, static_cast<std::uint64_t>(id_));
-  camera_ = std::make_unique<CameraRenderer>(std::move(config));
+  config.seed = camera_seed(world_.scenario().seed, id_);
+  camera_config_ = std::move(config);
+  camera_mount_ = mount;
+  camera_.reset();
   camera_timer_ = ex_.every(from_seconds(1.0 / rate_hz), [this] {
     if (!camera_handler_) return;
+    if (!camera_) camera_ = std::make_unique<CameraRenderer>(*camera_config_);
     const MavState& m = mav();
-    const Eigen::Isometry3d pose = nadir_camera_pose(m.position, m.orientation());
+    const Eigen::Isometry3d pose = camera_pose(m.position, m.orientation(), camera_mount_);
     const auto& k = camera_->config().intrinsics;
     // A fresh buffer per frame (frames are shared and immutable); rendered in place.
     auto bgr = std::make_shared<std::vector<std::uint8_t>>(static_cast<std::size_t>(k.width) *
                                                            static_cast<std::size_t>(k.height) * 3);
     cv::Mat img(k.height, k.width, CV_8UC3, bgr->data());
-    camera_->render(scene_from_world(world_), pose, world_.time_s(), img);
+    // Lighting at the frame's time since the world's start (as RemoteCamera: header.utime -
+    // start_utime of the truth), not the world's step count, which may lag by a step here.
+    camera_->render(scene_from_world(world_), pose, to_seconds(stamp() - world_epoch_), img);
     hal::CameraFrame f;
     f.stamp = stamp();
     f.intrinsics = k;
     f.bgr = std::move(bgr);
-    f.body_from_camera = Eigen::Quaterniond(
-        nadir_camera_pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity()).linear());
+    const Eigen::Isometry3d mount_pose = body_from_camera(camera_mount_);
+    f.body_from_camera = Eigen::Quaterniond(mount_pose.linear());
+    f.camera_in_body = mount_pose.translation();
     camera_handler_(f);
   });
 }

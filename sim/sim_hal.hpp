@@ -35,8 +35,14 @@ class SimHal final : public hal::Hal {
   void on_gripper(Handler<hal::GripperState> h) override { gripper_handler_ = std::move(h); }
   void on_camera(Handler<hal::CameraFrame> h) override { camera_handler_ = std::move(h); }
   // Starts the nadir camera (off by default): a frame rendered from the world state every
-  // 1/rate_hz while a handler is set. @pre rate_hz > 0.
-  void enable_camera(CameraConfig config, double rate_hz);
+  // 1/rate_hz of simulated time from this call on, while a handler is set (the renderer is built
+  // at the first such frame). The renderer's seed is camera_seed(scenario seed, MAV id), whatever
+  // config.seed says; lighting follows the world's simulated time. Frames are stamped with the
+  // executor's time (handlers run with now() == stamp). @throws std::invalid_argument unless
+  // rate_hz > 0.
+  void enable_camera(CameraConfig config, double rate_hz, CameraMount mount = {});
+  // The same from a scenario camera (rate, renderer settings, mounting); ignores `enabled`.
+  void enable_camera(const CameraParams& params);
 
   void send_rtcm(std::span<const std::uint8_t> bytes) override;
   void command(const hal::AttitudeThrustCommand& cmd) override;
@@ -67,6 +73,7 @@ class SimHal final : public hal::Hal {
   int id_;
   std::size_t index_;
   Time start_;
+  Time world_epoch_;  // executor time of the world's simulated time zero
   std::mt19937_64 imu_rng_, vio_rng_, gnss_rng_, lidar_rng_, battery_rng_, gripper_rng_;
   Eigen::Vector3d accel_bias_, gyro_bias_;
   Eigen::Vector3d vio_offset_ = Eigen::Vector3d::Zero();  // odom position - true position
@@ -85,15 +92,22 @@ class SimHal final : public hal::Hal {
   Handler<hal::BatterySample> battery_handler_;
   Handler<hal::GripperState> gripper_handler_;
   Handler<hal::CameraFrame> camera_handler_;
+  std::optional<CameraConfig> camera_config_;
+  CameraMount camera_mount_;
   std::unique_ptr<CameraRenderer> camera_;
   TimerHandle camera_timer_;
   TimerHandle imu_timer_, vio_timer_, gnss_timer_, range_timer_, battery_timer_, gripper_timer_;
 };
 
+// The camera-visible bodies of a world (objects not carried, the drop box, the platform).
+CameraScene scene_from_world(const World& world);
+
 // Publishes sim_clock_t (AERIE_SIM_CLOCK) and sim_ground_truth_t (AERIE_SIM_TRUTH) of `world` on
-// the bus at the scenario's clock and truth rates (executor time; in real time the executor
-// runs the world `rate` times faster than the wall, see World::start). sim_clock_t.sim_utime is
-// the executor's time at the world's start plus the world's simulated time.
+// the bus at the scenario's clock and truth rates (sim_ground_truth_t also carries the world's
+// start time and seed, and each object's carrier, for cameras rendered in agent processes)
+// (executor time; in real time the executor runs the world `rate` times faster than the wall, see
+// World::start). sim_clock_t.sim_utime is the executor's time at the world's start plus the world's
+// simulated time.
 class WorldPublisher {
  public:
   // @param rate the speed factor reported in sim_clock_t (0: as fast as possible).

@@ -21,13 +21,6 @@ double wrap_pi(double a) { return std::remainder(a, 2 * kPi); }
 
 }  // namespace
 
-std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t component, std::uint64_t index) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (component * 1000003ull + index + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
 Eigen::Quaterniond MavState::orientation() const {
   return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
                             Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *

@@ -22,9 +22,6 @@
 
 namespace aerie::sim {
 
-// A seed for component `component` (and `index`) derived from the scenario seed (splitmix64).
-std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t component, std::uint64_t index = 0);
-
 struct Event {
   double t_s = 0;      // [s] since the start
   std::string kind;    // crash, landed, collision, pickup, pickup_failed, drop, lost, fix ...

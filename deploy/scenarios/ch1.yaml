@@ -17,5 +17,14 @@ platform:
     - {until_s: 720, speed_kmh: 10}
     - {until_s: 1200, speed_kmh: 5}
 wind: {mean_mps: [1.0, 0.0, 0.0], gust_std_mps: 0.5, gust_tau_s: 2.0}
+camera:                      # keys as in ch3.yaml; the ch1 preset is the default with a platform
+  enabled: true
+  preset: ch1                # 752 x 480 equidistant fisheye, fx = fy = 338 px, 50 Hz
+  model: equidistant
+  resolution: [752, 480]
+  rate_hz: 50
+  intrinsics: {fx: 338, fy: 338, cx: 375.5, cy: 239.5}
+  # max_view_angle_deg: 71.62  # (preset: 1.25 rad)
+  ground_downsample: 2
 sensors:
   lidar: {rate_hz: 100, noise_std: 0.02, max_range_m: 40}

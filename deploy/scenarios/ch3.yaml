@@ -24,6 +24,8 @@ mav_model:
 battery: {cells: 4, capacity_ah: 10, internal_resistance_ohm: 0.015, idle_current_a: 1.0,
           current_coeff: 0.15, initial_charge: 1.0, cell_full_v: 4.2, cell_empty_v: 3.3}
 wind: {mean_mps: [2.0, 1.0, 0.0], gust_std_mps: 1.0, gust_tau_s: 2.0}
+# A MAV with a camera of its own: `camera:` in its item, the same keys over the scenario's camera,
+# e.g. {id: 3, position: [-41, 3, 0], camera: {resolution: [1024, 768], rate_hz: 10}}.
 mavs:                        # the launch points of deploy/arenas/mbzirc_ch3.* (landing zone, west edge)
   - {id: 1, position: [-41, -3, 0], yaw_deg: 0}
   - {id: 2, position: [-41, 0, 0], yaw_deg: 0}
@@ -40,6 +42,25 @@ objects:
   margin_m: 3.0
   dropbox: [0, 0]            # [m] enu centre of the drop box (the DZ at the arena centre)
   dropbox_size_m: 1.0
+camera:                      # the nadir camera of every MAV (rendered only where an agent takes frames)
+  enabled: true
+  preset: ch3                # ch3: the values below; ch1: 752x480 equidistant fisheye at 50 Hz.
+                             # Default preset: ch1 when the platform is enabled, else ch3.
+                             # Keys below override the preset.
+  model: pinhole_radial      # pinhole_radial (k1, k2 as cv::projectPoints) or equidistant (fisheye)
+  resolution: [2048, 1536]   # [px] width, height; alone it keeps the field of view (scales fx..cy)
+  rate_hz: 5                 # [Hz] frames per simulated second
+  intrinsics: {fx: 1024, fy: 1024, cx: 1023.5, cy: 767.5}   # [px]; or instead:
+  # fov_deg: 90              # horizontal field of view; fx = fy from it, cx, cy at the centre
+  distortion: {k1: -0.08, k2: 0.01}   # pinhole_radial only
+  # max_view_angle_deg: 74.48  # (preset: 1.30 rad) rays further than this from the axis show the horizon colour
+  mount: {offset_m: [0, 0, 0], roll_deg: 0, pitch_deg: 0, yaw_deg: 0}
+                             # [m] [body] optical centre; angles about body x, y, z applied to
+                             # the nadir mounting (axis down body -z, image up = body forward)
+  ground_downsample: 4       # ground texture sampled once per 4 x 4 pixel block (speed)
+  lighting: {variation: true, brightness_amplitude: 0.15, white_balance_amplitude: 0.08,
+             period_s: 60}   # slow brightness and white-balance drift (seeded phases)
+  texture: {m_per_px: 0.04, size_px: 1024}   # ground texture: resolution [m], tile side [px]
 sensors:
   imu: {rate_hz: 200, accel_noise_std: 0.02, gyro_noise_std: 0.002, accel_bias_std: 0.05,
         gyro_bias_std: 0.005, accel_bias_walk: 0.001, gyro_bias_walk: 0.0001}

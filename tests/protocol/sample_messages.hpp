@@ -265,12 +265,15 @@ inline aerie_msgs::body_state_t sample(Rng& rng) {
   fill(m.orientation, rng);
   m.velocity = sample<aerie_msgs::vec3_t>(rng);
   m.color = sample<aerie_msgs::object_color_t>(rng);
+  m.carried_by = static_cast<std::int32_t>(integer(rng, 0, 3));
   return m;
 }
 template <>
 inline aerie_msgs::sim_ground_truth_t sample(Rng& rng) {
   aerie_msgs::sim_ground_truth_t m;
   m.header = sample<aerie_msgs::header_t>(rng);
+  m.start_utime = integer(rng, 0, INT64_MAX / 2);
+  m.seed = integer(rng, 0, INT64_MAX / 2);
   m.num_bodies = static_cast<std::int32_t>(integer(rng, 0, 30));
   for (int i = 0; i < m.num_bodies; ++i) m.bodies.push_back(sample<aerie_msgs::body_state_t>(rng));
   return m;

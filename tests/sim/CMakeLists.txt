@@ -1,6 +1,7 @@
 aerie_test(sim_test
   SOURCES
     camera_test.cpp
+    remote_camera_test.cpp
     remote_hal_test.cpp
     rtcm_base_test.cpp
     scenario_test.cpp
@@ -24,10 +25,11 @@ aerie_test(mission_score_test
 
 # The real-time multi-process mode: the aerie-sim binary on LCM over UDP multicast in the test's
 # private network namespace (see tests/protocol/udpm_main.cpp), this process as the agent. Links
-# only aerie_sim_link, as an agent process does.
+# only aerie_sim_link and aerie_sim_camera_link (no world), as an agent process with a camera does.
 add_executable(sim_udpm_test multiprocess_test.cpp ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_main.cpp
                              ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp)
-target_link_libraries(sim_udpm_test PRIVATE aerie_sim_link GTest::gtest aerie_warnings)
+target_link_libraries(sim_udpm_test PRIVATE aerie_sim_link aerie_sim_camera_link GTest::gtest
+                      aerie_warnings)
 target_include_directories(sim_udpm_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(sim_udpm_test PRIVATE
   AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

@@ -36,5 +36,95 @@ TEST(SimScenario, UnknownAndBadKeysAreRefused) {
                ConfigError);
 }
 
+TEST(SimScenario, ShippedCamerasAreTheIssuesDefaults) {
+  const Scenario ch3 = Scenario::load(AERIE_SOURCE_DIR "/deploy/scenarios/ch3.yaml");
+  const CameraParams& c3 = ch3.camera_for(2);
+  EXPECT_TRUE(c3.enabled);
+  EXPECT_EQ(c3.intrinsics.model, hal::CameraIntrinsics::Model::kPinholeRadial);
+  EXPECT_EQ(c3.intrinsics.width, 2048);
+  EXPECT_EQ(c3.intrinsics.height, 1536);
+  EXPECT_DOUBLE_EQ(c3.intrinsics.k1, -0.08);
+  EXPECT_DOUBLE_EQ(c3.rate_hz, 5);
+  EXPECT_DOUBLE_EQ(c3.max_view_angle_rad, CameraParams::ch3().max_view_angle_rad);
+  const Scenario ch1 = Scenario::load(AERIE_SOURCE_DIR "/deploy/scenarios/ch1.yaml");
+  const CameraParams& c1 = ch1.camera_for(1);
+  EXPECT_EQ(c1.intrinsics.model, hal::CameraIntrinsics::Model::kEquidistant);
+  EXPECT_EQ(c1.intrinsics.width, 752);
+  EXPECT_EQ(c1.intrinsics.height, 480);
+  EXPECT_DOUBLE_EQ(c1.rate_hz, 50);
+  EXPECT_DOUBLE_EQ(c1.intrinsics.fx, 338);
+  // Without a camera section: the preset follows the challenge (the platform means Challenge 1).
+  EXPECT_EQ(Scenario::from_config(Config::parse("seed: 1\n", "x")).camera.intrinsics.width, 2048);
+  EXPECT_EQ(Scenario::from_config(Config::parse("platform: {enabled: true}\n", "x"))
+                .camera.intrinsics.width,
+            752);
+}
+
+TEST(SimScenario, CameraKeysAndPerMavOverrides) {
+  const Scenario s = Scenario::from_config(Config::parse(R"(
+camera:
+  preset: ch1
+  model: pinhole_radial
+  resolution: [640, 480]
+  fov_deg: 90
+  distortion: {k1: -0.1}
+  rate_hz: 20
+  mount: {offset_m: [0.1, 0, -0.05], pitch_deg: 30}
+  lighting: {variation: false}
+mavs:
+  - {id: 1}
+  - {id: 2, camera: {enabled: false}}
+  - {id: 3, camera: {resolution: [320, 240], rate_hz: 10}}
+)",
+                                                         "cam.yaml"));
+  const CameraParams& a = s.camera_for(1);
+  EXPECT_EQ(a.intrinsics.model, hal::CameraIntrinsics::Model::kPinholeRadial);
+  EXPECT_DOUBLE_EQ(a.intrinsics.fx, 320);  // 90 deg over 640 px
+  EXPECT_DOUBLE_EQ(a.intrinsics.cx, 319.5);
+  EXPECT_DOUBLE_EQ(a.intrinsics.k1, -0.1);
+  EXPECT_DOUBLE_EQ(a.rate_hz, 20);
+  EXPECT_FALSE(a.lighting_variation);
+  EXPECT_DOUBLE_EQ(a.mount.pitch_deg, 30);
+  EXPECT_DOUBLE_EQ(a.mount.offset_m.x(), 0.1);
+  EXPECT_EQ(a.ground_downsample, 2);  // from the ch1 preset
+  EXPECT_FALSE(s.camera_for(2).enabled);
+  EXPECT_DOUBLE_EQ(s.camera_for(2).rate_hz, 20);  // the rest is the scenario's
+  const CameraParams& c = s.camera_for(3);
+  EXPECT_EQ(c.intrinsics.width, 320);
+  EXPECT_DOUBLE_EQ(c.intrinsics.fx, 160);  // the same field of view at half the size
+  EXPECT_DOUBLE_EQ(c.intrinsics.cx, 159.5);
+  EXPECT_DOUBLE_EQ(c.rate_hz, 10);
+  EXPECT_FALSE(c.lighting_variation);
+  EXPECT_EQ(&s.camera_for(99), &s.camera);
+}
+
+TEST(SimScenario, BadCameraKeysAreRefusedWithTheirPlace) {
+  auto error = [](const std::string& text) -> ConfigError {
+    try {
+      Scenario::from_config(Config::parse(text, "cam.yaml"));
+    } catch (const ConfigError& e) {
+      return e;
+    }
+    ADD_FAILURE() << "accepted: " << text;
+    return ConfigError("", 0, 0, "", "");
+  };
+  const ConfigError unknown = error("camera:\n  enabled: true\n  fov: 90\n");
+  EXPECT_EQ(unknown.line(), 3);
+  EXPECT_GT(unknown.column(), 0);
+  EXPECT_NE(std::string(unknown.what()).find("camera.fov"), std::string::npos) << unknown.what();
+  EXPECT_NE(std::string(unknown.what()).find("cam.yaml"), std::string::npos) << unknown.what();
+  EXPECT_EQ(error("mavs:\n  - id: 1\n    camera: {rate: 5}\n").line(), 3);
+  EXPECT_EQ(error("camera: {model: pinhole}\n").key(), "camera.model");
+  EXPECT_EQ(error("camera: {preset: ch2}\n").key(), "camera.preset");
+  EXPECT_EQ(error("camera: {rate_hz: 0}\n").key(), "camera.rate_hz");
+  EXPECT_EQ(error("camera: {resolution: [640]}\n").key(), "camera.resolution");
+  EXPECT_EQ(error("camera: {fov_deg: 90, intrinsics: {fx: 1}}\n").key(), "camera.fov_deg");
+  EXPECT_EQ(error("camera: {fov_deg: 200}\n").key(), "camera.fov_deg");
+  EXPECT_EQ(error("camera: {intrinsics: {fx: -1}}\n").key(), "camera.intrinsics.fx");
+  EXPECT_EQ(error("camera: {model: equidistant, distortion: {k1: 0.1}}\n").line(), 1);
+  EXPECT_EQ(error("camera: {mount: {offset_m: [1, 2]}}\n").key(), "camera.mount.offset_m");
+  EXPECT_EQ(error("camera: {ground_downsample: 0}\n").key(), "camera.ground_downsample");
+}
+
 }  // namespace
 }  // namespace aerie::sim

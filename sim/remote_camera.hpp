@@ -1,0 +1,89 @@
+// The nadir camera of a MAV in a multi-process SIL run, rendered in the agent's process (issue 4:
+// images never cross the network). It keeps a mirror of the world's renderable state from the
+// ground truth aerie-sim publishes (sim_ground_truth_t on AERIE_SIM_TRUTH: every body's kind,
+// colour, pose and carrier, the world's start time and seed) plus the static sizes from the same
+// scenario file the simulator loaded (small disc diameter, drop box and deck sides, the camera),
+// and renders the MAV's view with the CameraRenderer SimHal uses, so a frame equals the frame a
+// SimHal would render for the same world state (same seed, same lighting, same pixels).
+//
+// Time: frames are due every 1/rate_hz of simulated time at the simulator's own grid
+// (start_utime + k / rate_hz, as SimHal's timer from the world's start) on the agent's
+// SimClockExecutor, and are stamped with that time. Each truth message first advances the
+// executor to its stamp (truth is simulated time like any sensor stamp). A frame whose time is
+// covered by the truth received (newest truth stamp >= frame time) is rendered in its timer
+// reaction (the handler runs with now() == stamp); otherwise it waits for the truth that covers
+// it and is rendered and delivered then, late (now() > stamp, counted). The MAV's pose and every
+// body's are interpolated between the two truth messages around the frame time (linear position,
+// slerp attitude); on the truth grid (a 5 Hz camera, 50 Hz truth) they are the published values.
+// Frames stop when the truth stops. Renders on the thread that runs the bus (the driver).
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "aerie_msgs/sim_ground_truth_t.hpp"
+#include "protocol/bus.hpp"
+#include "protocol/sim_clock_executor.hpp"
+#include "sim/camera.hpp"
+#include "sim/remote_hal.hpp"
+#include "sim/scenario.hpp"
+
+namespace aerie::sim {
+
+class RemoteCamera final : public CameraSource {
+ public:
+  struct Stats {
+    std::uint64_t truth_messages = 0;  // received
+    std::uint64_t truth_stale = 0;     // dropped: stamp not newer than the last one
+    std::uint64_t frames = 0;          // delivered
+    std::uint64_t late = 0;            // delivered after simulated time had passed their stamp
+    std::uint64_t no_mav = 0;          // frames skipped: the MAV was not in the truth
+    double render_s = 0;               // [s] wall time spent rendering, total
+    double render_max_s = 0;           // [s] the slowest frame
+  };
+
+  // Camera of MAV hal.mav_id() as `scenario` (the file aerie-sim runs) describes it
+  // (Scenario::camera_for); attaches itself to `hal` (hal.on_camera reaches this camera).
+  // @pre hal, bus and ex outlive the camera; the bus dispatches on ex's driver, as for RemoteHal.
+  // @throws std::invalid_argument when the scenario's camera for the MAV is not enabled.
+  RemoteCamera(RemoteHal& hal, Bus& bus, SimClockExecutor& ex, const Scenario& scenario,
+               std::string truth_channel = "AERIE_SIM_TRUTH");
+  ~RemoteCamera() override;
+  RemoteCamera(const RemoteCamera&) = delete;
+  RemoteCamera& operator=(const RemoteCamera&) = delete;
+
+  void on_camera(hal::Hal::Handler<hal::CameraFrame> handler) override;
+
+  const Stats& stats() const { return stats_; }
+  const CameraParams& params() const { return params_; }
+  // The world's start and seed as the truth reported them (nullopt before the first message).
+  std::optional<Time> world_start() const { return start_; }
+
+  // The scene and the camera pose (world <- camera) at simulated time t from the truth mirror;
+  // false when the mirror does not cover t (no truth at or after t) or the MAV is missing.
+  bool scene_at(Time t, CameraScene& scene, Eigen::Isometry3d& world_from_camera) const;
+
+ private:
+  void on_truth(const aerie_msgs::sim_ground_truth_t& m);
+  void frame_due();
+  void render(Time t);
+
+  RemoteHal& hal_;
+  SimClockExecutor& ex_;
+  Scenario scenario_;
+  CameraParams params_;
+  hal::Hal::Handler<hal::CameraFrame> handler_;
+  std::unique_ptr<CameraRenderer> renderer_;
+  std::deque<aerie_msgs::sim_ground_truth_t> truth_;  // the newest few, oldest first
+  std::vector<Time> pending_;                         // frame times awaiting their truth
+  std::optional<Time> start_;
+  std::uint64_t seed_ = 0;
+  Stats stats_;
+  TimerHandle timer_;
+  Subscription sub_;
+};
+
+}  // namespace aerie::sim
