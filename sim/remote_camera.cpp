@@ -151,9 +151,12 @@ void RemoteCamera::render(Time t) {
     ++stats_.no_mav;
     return;
   }
-  if (!renderer_)  // once: the texture and the ray table (not counted as rendering)
+  if (!renderer_) {  // once: the texture and the ray table (not counted as rendering)
+    const auto t0 = std::chrono::steady_clock::now();
     renderer_ =
         std::make_unique<CameraRenderer>(camera_config(params_, camera_seed(seed_, hal_.mav_id())));
+    stats_.setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
   const auto wall0 = std::chrono::steady_clock::now();
   const auto& k = renderer_->config().intrinsics;
   auto bgr = std::make_shared<std::vector<std::uint8_t>>(static_cast<std::size_t>(k.width) *

@@ -43,6 +43,7 @@ class RemoteCamera final : public CameraSource {
     std::uint64_t no_mav = 0;          // frames skipped: the MAV was not in the truth
     double render_s = 0;               // [s] wall time spent rendering, total
     double render_max_s = 0;           // [s] the slowest frame
+    double setup_s = 0;                // [s] wall time building the renderer (once, 1st frame)
   };
 
   // Camera of MAV hal.mav_id() as `scenario` (the file aerie-sim runs) describes it

@@ -2,7 +2,8 @@
 // over UDP multicast (inside this test's private network namespace, see udpm_main.cpp), and this
 // process as the agent: a SimClockExecutor following the simulated clock, a RemoteHal, the test
 // Pilot, and an RTCM relay from the simulator's TCP base stream to the HAL. Links only
-// aerie_sim_link (no world, no OpenCV), as an agent process would.
+// aerie_sim_link and, for the cameras rendered here from the published world state,
+// aerie_sim_camera_link (no world), as an agent process would.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -21,6 +22,7 @@
 #include "protocol/message_io.hpp"
 #include "protocol/realtime_executor.hpp"
 #include "protocol/sim_clock_executor.hpp"
+#include "sim/remote_camera.hpp"
 #include "sim/remote_hal.hpp"
 #include "tests/protocol/udpm_env.hpp"
 #include "tests/sim/pilot.hpp"
@@ -333,6 +335,123 @@ TEST_P(MultiProcessRate, FollowsTheSimulatedClock) {
   EXPECT_NEAR(ctrl_hz, 100, 100 * 0.02);
   EXPECT_LE(static_cast<double>(lost), 0.001 * static_cast<double>(samples));
 }
+
+// The cameras of all three MAVs of Challenge 3 (2048 x 1536, 5 Hz), rendered in this process from
+// the ground truth aerie-sim publishes: frames arrive at their rate in simulated time, on the
+// simulator's 200 ms grid, at most a truth period late; figures: rendering cost per frame here and
+// the real-time factor with the cameras on. 4 s of wall time after 3 s of it.
+class MultiProcessCamera : public ::testing::TestWithParam<double> {};
+
+TEST_P(MultiProcessCamera, FramesArriveAtTheirRateInSimulatedTime) {
+  if (!test::udpm_skip_reason().empty()) GTEST_SKIP() << test::udpm_skip_reason();
+  const double rate = GetParam();
+  const std::string file = std::string(AERIE_SOURCE_DIR) + "/deploy/scenarios/ch3.yaml";
+  const Scenario scenario = Scenario::load(file);
+  const std::string url = test::udpm_url(7650 + static_cast<int>(rate));
+  char rate_arg[32];
+  std::snprintf(rate_arg, sizeof rate_arg, "%g", rate);
+  test::Child sim({std::string(AERIE_BIN_DIR) + "/aerie-sim", "--bus", url, "--rate", rate_arg,
+                   "--scenario", file, "--rtcm-port", "-1", "--duration", "40"});
+  RealtimeExecutor driver;
+  LcmBus bus(url);
+  bus.attach(driver);
+  SimClockExecutor ex(driver, bus);
+  struct Mav {
+    std::unique_ptr<RemoteHal> hal;
+    std::unique_ptr<RemoteCamera> camera;
+    std::vector<Time> stamps;
+    Duration max_delay{};
+    bool sizes_ok = true;
+  };
+  std::vector<Mav> mavs(3);
+  for (int id = 1; id <= 3; ++id) {
+    Mav& m = mavs[static_cast<std::size_t>(id - 1)];
+    m.hal = std::make_unique<RemoteHal>(bus, ex, id);
+    m.camera = std::make_unique<RemoteCamera>(*m.hal, bus, ex, scenario);
+    m.hal->on_camera([&m, &ex](const hal::CameraFrame& f) {
+      m.stamps.push_back(f.stamp);
+      m.max_delay = std::max(m.max_delay, ex.now() - f.stamp);
+      m.sizes_ok = m.sizes_ok && f.intrinsics.width == 2048 && f.intrinsics.height == 1536 &&
+                   f.bgr && f.bgr->size() == 2048u * 1536u * 3u;
+    });
+  }
+  struct Mark {
+    Time sim;
+    Steady::time_point wall;
+    std::array<std::size_t, 3> frames;
+    std::array<double, 3> render_s;
+    std::array<std::uint64_t, 3> rendered;
+  };
+  auto mark = [&] {
+    Mark k{ex.now(), Steady::now(), {}, {}, {}};
+    for (std::size_t i = 0; i < 3; ++i) {
+      k.frames[i] = mavs[i].stamps.size();
+      k.render_s[i] = mavs[i].camera->stats().render_s;
+      k.rendered[i] = mavs[i].camera->stats().frames;
+    }
+    return k;
+  };
+  std::optional<Mark> first, last;
+  // From 3 s of wall time on: the renderers are built at the first frames (texture and ray
+  // table, stats().setup_s), which stalls this process; it then catches up on the backlog.
+  auto begin = ex.after(from_seconds(3.0 * rate), [&] { first = mark(); });
+  std::optional<Steady::time_point> until;
+  auto watch = driver.every(20ms, [&] {
+    if (first && !until) until = Steady::now() + 4s;
+    if (until && Steady::now() >= *until) {
+      last = mark();
+      driver.stop();
+    }
+  });
+  driver.run_for(25s);
+  sim.signal(SIGINT);
+  EXPECT_TRUE(sim.wait(10s).has_value());
+  ASSERT_TRUE(first && last) << "no simulated clock arrived";
+  const double sim_s = to_seconds(last->sim - first->sim);
+  const double wall_s = to_seconds(last->wall - first->wall);
+  double render_s = 0, render_max_s = 0, setup_s = 0;
+  std::uint64_t rendered = 0, lost = 0, samples = 0, late = 0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const Mav& m = mavs[i];
+    const auto start = m.camera->world_start();
+    ASSERT_TRUE(start.has_value());
+    const double hz = static_cast<double>(last->frames[i] - first->frames[i]) / sim_s;
+    EXPECT_NEAR(hz, 5.0, 5.0 * 0.02 + 1.0 / sim_s) << "MAV " << i + 1;
+    EXPECT_TRUE(m.sizes_ok);
+    for (std::size_t j = 0; j < m.stamps.size(); ++j) {
+      ASSERT_EQ((m.stamps[j] - *start) % 200ms, Duration{}) << j;
+      if (j > 0) {
+        ASSERT_EQ(m.stamps[j] - m.stamps[j - 1], 200ms) << "MAV " << i + 1 << " " << j;
+      }
+    }
+    EXPECT_LE(m.max_delay, 20ms) << "MAV " << i + 1;
+    render_s += last->render_s[i] - first->render_s[i];
+    rendered += last->rendered[i] - first->rendered[i];
+    render_max_s = std::max(render_max_s, m.camera->stats().render_max_s);
+    late += m.camera->stats().late;
+    setup_s = std::max(setup_s, m.camera->stats().setup_s);
+    for (std::size_t k = 0; k < RemoteHal::kStreams; ++k) {
+      lost += m.hal->stats(static_cast<Stream>(k)).lost;
+      samples += m.hal->stats(static_cast<Stream>(k)).samples;
+    }
+  }
+  const double per_frame_ms = 1e3 * render_s / static_cast<double>(rendered);
+  std::printf(
+      "  --rate %g, 3 cameras 2048x1536 at 5 Hz rendered here: real-time factor %.3f over %.2f s "
+      "simulated / %.2f s wall; %llu frames, rendering %.2f ms per frame (max %.2f ms), %.0f %% of "
+      "one core; %llu late; renderer setup %.0f ms each; sensors %llu samples, %llu lost\n",
+      rate, sim_s / wall_s, sim_s, wall_s, static_cast<unsigned long long>(rendered), per_frame_ms,
+      1e3 * render_max_s, 100.0 * render_s / wall_s, static_cast<unsigned long long>(late),
+      1e3 * setup_s, static_cast<unsigned long long>(samples),
+      static_cast<unsigned long long>(lost));
+  EXPECT_GT(rendered, 0u);
+  EXPECT_NEAR(sim_s / wall_s, rate, rate * 0.15);
+}
+
+INSTANTIATE_TEST_SUITE_P(Rates, MultiProcessCamera, ::testing::Values(1.0, 5.0),
+                         [](const auto& info) {
+                           return "x" + std::to_string(static_cast<int>(info.param));
+                         });
 
 INSTANTIATE_TEST_SUITE_P(Rates, MultiProcessRate,
                          ::testing::Values(RateCase{1, 1}, RateCase{10, 1}, RateCase{20, 10}),
