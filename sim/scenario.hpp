@@ -59,7 +59,9 @@ struct Wind {
 
 // How the camera sits on the MAV. The reference is the nadir mounting: optical axis along body -z,
 // image up (-y of the OpenCV camera frame) along body forward (+x). The angles rotate the camera
-// about the body axes from there: body_from_camera = Rz(yaw) Ry(pitch) Rx(roll) * nadir.
+// about the body axes (x forward, y left, z up) from there:
+// body_from_camera = Rz(yaw) Ry(pitch) Rx(roll) * nadir, so a negative pitch_deg tilts the view
+// forward (the optical axis toward body +x), a positive roll_deg toward body +y (left).
 struct CameraMount {
   Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();  // [m] [body] optical centre
   double roll_deg = 0, pitch_deg = 0, yaw_deg = 0;     // [deg] about body x, y, z

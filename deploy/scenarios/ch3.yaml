@@ -56,7 +56,8 @@ camera:                      # the nadir camera of every MAV (rendered only wher
   # max_view_angle_deg: 74.48  # (preset: 1.30 rad) rays further than this from the axis show the horizon colour
   mount: {offset_m: [0, 0, 0], roll_deg: 0, pitch_deg: 0, yaw_deg: 0}
                              # [m] [body] optical centre; angles about body x, y, z applied to
-                             # the nadir mounting (axis down body -z, image up = body forward)
+                             # the nadir mounting (axis down body -z, image up = body forward);
+                             # body x forward, y left: pitch_deg < 0 looks ahead
   ground_downsample: 4       # ground texture sampled once per 4 x 4 pixel block (speed)
   lighting: {variation: true, brightness_amplitude: 0.15, white_balance_amplitude: 0.08,
              period_s: 60}   # slow brightness and white-balance drift (seeded phases)

@@ -265,6 +265,47 @@ TEST(Camera, SimHalDeliversFramesAtItsRate) {
   EXPECT_LT(cv::norm(got - px), 1.0);
 }
 
+TEST(Camera, SimHalFollowsTheScenarioMount) {
+  Scenario sc;
+  sc.objects.enabled = false;
+  sc.mavs = {MavStart{1, {0, 0, 0}, 0}};
+  LockstepExecutor ex;
+  World world(sc);
+  world.mavs()[0].position = {0, 0, 5};
+  ObjectState red;
+  red.kind = B::KIND_SMALL_OBJECT;
+  red.color = C::RED;
+  red.position = {1.5, 0.3, 0.05};  // ahead: where a camera pitched forward looks
+  world.objects().push_back(red);
+  SimHal hal(world, ex, 1);
+  CameraParams p = CameraParams::ch3();
+  p.lighting_variation = false;
+  p.rate_hz = 2;
+  p.mount.offset_m = {0.1, 0, -0.1};
+  p.mount.pitch_deg = -20;  // about body y (left): the optical axis tilts toward body +x
+  hal.enable_camera(p);
+  std::vector<hal::CameraFrame> frames;
+  hal.on_camera([&](const hal::CameraFrame& f) { frames.push_back(f); });
+  ex.run_for(from_seconds(1.0));
+  ASSERT_EQ(frames.size(), 2U);
+  const hal::CameraFrame& f = frames.back();
+  EXPECT_EQ(f.camera_in_body, p.mount.offset_m);
+  const Eigen::Vector3d axis = f.body_from_camera * Eigen::Vector3d::UnitZ();
+  EXPECT_NEAR(axis.x(), std::sin(20 * M_PI / 180), 1e-12);  // forward part of the optical axis
+  EXPECT_NEAR(axis.z(), -std::cos(20 * M_PI / 180), 1e-12);
+  const auto& m = world.mavs()[0];
+  const CameraRenderer cam(camera_config(p, 1));
+  cv::Point2d px;
+  ASSERT_TRUE(
+      cam.project(camera_pose(m.position, m.orientation(), p.mount).inverse() * red.position, px));
+  const cv::Mat img(1536, 2048, CV_8UC3, const_cast<std::uint8_t*>(f.bgr->data()));
+  cv::Point2d got;
+  ASSERT_TRUE(centroid(img, CameraRenderer::true_color(C::RED), got));
+  EXPECT_LT(cv::norm(got - px), 1.0);
+  // Nadir would put it 1.5 m ahead at 5 m: well above the centre; pitched, nearer it.
+  EXPECT_GT(got.y, 767.5 - 1024 * 1.5 / 5.0 + 50);
+}
+
 // With AERIE_CAMERA_DUMP=<dir>: example frames (Challenge 3 over the first object of the seeded
 // world, Challenge 1 over the platform) as PNG, for looking at.
 TEST(Camera, ExampleFrames) {
