@@ -160,6 +160,24 @@ TEST(RemoteCamera, OffTheTruthGridInterpolatesPosesWithin1px) {
   EXPECT_GE(yellow, 5);
 }
 
+TEST(RemoteCamera, ACarriedObjectLeavesTheSceneAsInSimHal) {
+  Twin t(CameraParams::ch3());
+  t.ex.run_for(4s);
+  CameraScene scene;
+  Eigen::Isometry3d pose;
+  ASSERT_TRUE(t.camera->scene_at(t.follower->now(), scene, pose));
+  EXPECT_EQ(scene.bodies.size(), 2u);
+  t.world->objects()[0].carried_by = 1;  // the red disc, as if picked
+  t.ex.run_for(1s);
+  ASSERT_TRUE(t.camera->scene_at(t.follower->now(), scene, pose));
+  ASSERT_EQ(scene.bodies.size(), 1u);
+  EXPECT_EQ(scene.bodies[0].color, C::YELLOW);
+  const auto& [stamp, rf] = *t.remote_frames.rbegin();
+  cv::Point2d c;
+  EXPECT_FALSE(centroid(view(rf), CameraRenderer::true_color(C::RED), c, 30));
+  EXPECT_EQ(cv::norm(view(rf), view(t.direct_frames.at(stamp)), cv::NORM_INF), 0.0);
+}
+
 TEST(RemoteCamera, RefusesADisabledCameraAndDeliversNothingWithoutAHandler) {
   LockstepExecutor ex{kT0};
   InProcessBus bus{ex};
