@@ -1,6 +1,7 @@
 #include "coverage/lanes.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -8,6 +9,8 @@ namespace aerie::coverage {
 namespace {
 
 constexpr double kInf = 1e300;
+// [lane spacings] how far a cut short of a gap in a lane moves into it (see share_lanes())
+constexpr double kSnap = 4;
 
 // Across-offsets of strip k's edges; the outermost strips reach a metre further out, so that
 // clipping with them keeps every piece whole.
@@ -24,6 +27,35 @@ Ring clip_box(const Ring& ring, const LaneGrid& g, double v_lo, double v_hi, dou
   if (!r.empty() && a_lo > -kInf) r = clip_left(r, g.along * a_lo, -g.across);
   if (!r.empty() && a_hi < kInf) r = clip_left(r, g.along * a_hi, g.across);
   return r;
+}
+
+// Across-offsets of the part of strip k only lane k sees (clipped to the strip).
+std::pair<double, double> core_band(const LaneGrid& g, int k) {
+  auto [lo, hi] = strip_edges(g, k);
+  if (g.swath > 0) {
+    if (k > 0) lo = std::max(lo, g.lane(k - 1) + g.swath / 2);
+    if (k + 1 < g.count) hi = std::min(hi, g.lane(k + 1) - g.swath / 2);
+  }
+  return {lo, std::max(lo, hi)};
+}
+
+// Along-extent of the pieces' part with across-offset in [v_lo, v_hi] and along in [a_lo, a_hi].
+std::optional<std::pair<double, double>> extent_in(const std::vector<Ring>& pieces,
+                                                   const LaneGrid& g, double v_lo, double v_hi,
+                                                   double a_lo, double a_hi) {
+  if (v_hi - v_lo < 1e-9 || a_hi - a_lo < 1e-9) return std::nullopt;
+  double lo = kInf, hi = -kInf;
+  for (const Ring& piece : pieces) {
+    const auto [p_lo, p_hi] = extent_along(piece, g.across);
+    if (p_hi <= v_lo || p_lo >= v_hi) continue;
+    const Ring strip = clip_box(piece, g, v_lo, v_hi, a_lo, a_hi);
+    if (strip.size() < 3 || std::abs(signed_area(strip)) < 1e-9) continue;
+    const auto [alo, ahi] = extent_along(strip, g.along);
+    lo = std::min(lo, alo);
+    hi = std::max(hi, ahi);
+  }
+  if (lo > hi) return std::nullopt;
+  return std::make_pair(lo, hi);
 }
 
 // Nearest point on the edges of `ring` to p.
@@ -96,15 +128,29 @@ std::optional<std::pair<double, double>> lane_interval(const std::vector<Ring>& 
                                                        const LaneGrid& g, const LaneSection& s,
                                                        double reach) {
   const auto [v_lo, v_hi] = strip_edges(g, s.lane);
-  double lo = kInf, hi = -kInf;  // along-extent of the strip's part of the pieces
-  for (const Ring& piece : pieces) {
-    const auto [p_lo, p_hi] = extent_along(piece, g.across);
-    if (p_hi <= v_lo || p_lo >= v_hi) continue;
-    const Ring strip = clip_box(piece, g, v_lo, v_hi, s.lo, s.hi);
-    if (strip.size() < 3 || std::abs(signed_area(strip)) < 1e-9) continue;
-    const auto [alo, ahi] = extent_along(strip, g.along);
-    lo = std::min(lo, alo);
-    hi = std::max(hi, ahi);
+  double lo = kInf, hi = -kInf;  // along-extent of what the lane must see
+  auto add = [&](const std::optional<std::pair<double, double>>& e) {
+    if (!e) return;
+    lo = std::min(lo, e->first);
+    hi = std::max(hi, e->second);
+  };
+  if (g.core.empty()) {
+    add(extent_in(pieces, g, v_lo, v_hi, s.lo, s.hi));
+  } else {
+    const auto [c_lo, c_hi] = core_band(g, s.lane);
+    add(extent_in(pieces, g, c_lo, c_hi, s.lo, s.hi));
+    // The strip's parts beside the neighbours, where a neighbour's core does not reach.
+    auto side = [&](double b_lo, double b_hi, int nb) {
+      if (b_hi - b_lo < 1e-9) return;
+      double from = -kInf;
+      for (const auto& [n_lo, n_hi] : g.core[static_cast<std::size_t>(nb)]) {
+        add(extent_in(pieces, g, b_lo, b_hi, std::max(s.lo, from), std::min(s.hi, n_lo)));
+        from = n_hi;
+      }
+      add(extent_in(pieces, g, b_lo, b_hi, std::max(s.lo, from), s.hi));
+    };
+    if (s.lane > 0) side(v_lo, std::min(c_lo, v_hi), s.lane - 1);
+    if (s.lane + 1 < g.count) side(std::max(c_hi, v_lo), v_hi, s.lane + 1);
   }
   if (lo > hi) return std::nullopt;
   double from = lo + reach, to = hi - reach;  // the footprint sees `reach` beyond the ends
@@ -114,6 +160,106 @@ std::optional<std::pair<double, double>> lane_interval(const std::vector<Ring>& 
     to = m + 0.05;
   }
   return std::make_pair(from, to);
+}
+
+void place_lanes(LaneGrid& g, const std::vector<Ring>& pieces, double swath, double d_max) {
+  const double e = (swath - g.spacing) / 2;
+  if (g.count < 2 || e < 1e-3) return;
+  constexpr int kM = 5;  // shifts -e, -e/2, 0, e/2, e; index kM: no neighbour
+  auto shift = [&](int i) { return e * (i - 2) / 2.0; };
+  const std::size_t n = static_cast<std::size_t>(g.count);
+  g.swath = swath;
+  // cost[k][a][c]: along-extent of lane k's core with lane k-1 shifted a, lane k+1 shifted c.
+  std::vector<std::array<std::array<double, kM + 1>, kM + 1>> cost(n);
+  LaneGrid t = g;
+  t.shift.assign(n, 0.0);
+  for (int k = 0; k < g.count; ++k) {
+    for (int a = 0; a <= kM; ++a) {
+      for (int c = 0; c <= kM; ++c) {
+        double& out = cost[static_cast<std::size_t>(k)][a][c];
+        out = kInf;
+        if ((k == 0) != (a == kM) || (k + 1 == g.count) != (c == kM)) continue;
+        if (k > 0) t.shift[static_cast<std::size_t>(k) - 1] = shift(a);
+        if (k + 1 < g.count) t.shift[static_cast<std::size_t>(k) + 1] = shift(c);
+        const auto [c_lo, c_hi] = core_band(t, k);
+        const auto ex = extent_in(pieces, t, c_lo, c_hi, -kInf, kInf);
+        out = ex ? ex->second - ex->first : 0.0;
+      }
+    }
+  }
+  auto fits = [&](int a, int b) {  // lane k shifted a, lane k+1 shifted b
+    const double gap = g.spacing + shift(b) - shift(a);
+    return gap <= d_max + 1e-9 && gap >= g.spacing / 4;
+  };
+  // f[a][b]: least cost of the lanes before k, lane k-1 shifted a, lane k shifted b.
+  using Table = std::array<std::array<double, kM + 1>, kM + 1>;
+  auto blank = [] {
+    Table x;
+    for (auto& row : x) row.fill(kInf);
+    return x;
+  };
+  std::vector<Table> f(n, blank());
+  std::vector<std::array<std::array<int, kM + 1>, kM + 1>> from(n);
+  for (int b = 0; b < kM; ++b) f[0][kM][b] = 1e-6 * std::abs(shift(b));
+  for (std::size_t k = 1; k < n; ++k) {
+    for (int a = 0; a < kM; ++a) {
+      for (int b = 0; b < kM; ++b) {
+        if (!fits(a, b)) continue;
+        for (int z = 0; z <= kM; ++z) {
+          if (f[k - 1][z][a] >= kInf) continue;
+          const double v = f[k - 1][z][a] + cost[k - 1][z][b] + 1e-6 * std::abs(shift(b));
+          if (v < f[k][a][b]) {
+            f[k][a][b] = v;
+            from[k][a][b] = z;
+          }
+        }
+      }
+    }
+  }
+  double best = kInf;
+  int ba = 0, bb = 2;
+  for (int a = 0; a < kM; ++a) {
+    for (int b = 0; b < kM; ++b) {
+      if (f[n - 1][a][b] >= kInf) continue;
+      const double v = f[n - 1][a][b] + cost[n - 1][a][kM];
+      if (v < best) {
+        best = v;
+        ba = a;
+        bb = b;
+      }
+    }
+  }
+  if (best >= kInf) return;
+  g.shift.assign(n, 0.0);
+  for (std::size_t k = n - 1;; --k) {
+    g.shift[k] = shift(bb);
+    if (k == 0) break;
+    const int z = from[k][ba][bb];
+    bb = ba;
+    ba = z;
+  }
+  // The along-intervals of each lane's core, overlapping piece extents merged.
+  g.core.assign(n, {});
+  for (int k = 0; k < g.count; ++k) {
+    const auto [c_lo, c_hi] = core_band(g, k);
+    std::vector<std::pair<double, double>> iv;
+    if (c_hi - c_lo > 1e-9) {
+      for (const Ring& piece : pieces) {
+        const Ring strip = clip_box(piece, g, c_lo, c_hi, -kInf, kInf);
+        if (strip.size() < 3 || std::abs(signed_area(strip)) < 1e-9) continue;
+        iv.push_back(extent_along(strip, g.along));
+      }
+    }
+    std::sort(iv.begin(), iv.end());
+    auto& out = g.core[static_cast<std::size_t>(k)];
+    for (const auto& p : iv) {
+      if (!out.empty() && p.first <= out.back().second + 1e-9) {
+        out.back().second = std::max(out.back().second, p.second);
+      } else {
+        out.push_back(p);
+      }
+    }
+  }
 }
 
 std::vector<std::optional<std::pair<double, double>>> whole_lanes(const std::vector<Ring>& pieces,
@@ -181,6 +327,11 @@ std::vector<LaneShare> share_lanes(
     const bool lower_near = (g.edge(p.first) + g.edge(p.last + 1)) / 2 < launch_across;
     if (!lower_near) std::reverse(parts.begin(), parts.end());
     const bool near_low = launch_along <= (p.lo + p.hi) / 2;
+    struct Cut {
+      std::size_t grp;
+      double a0, a1;
+    };
+    std::vector<Cut> cuts;
     double pos = 0;  // fraction of the range from the near end
     for (std::size_t j = 0; j < parts.size(); ++j) {
       const double f0 = pos, f1 = j + 1 == parts.size() ? 1.0 : pos + parts[j].second;
@@ -189,9 +340,33 @@ std::vector<LaneShare> share_lanes(
       double a1 = near_low ? p.lo + f1 * (p.hi - p.lo) : p.hi - f0 * (p.hi - p.lo);
       if (near_low ? f0 <= 0 : f1 >= 1) a0 = -kInf;  // the outermost sections own the ends
       if (near_low ? f1 >= 1 : f0 <= 0) a1 = kInf;
-      const std::size_t grp = parts[j].first;
-      for (int k = p.first; k <= p.last; ++k) out[grp].sections.push_back({k, a0, a1});
-      boxes[grp].push_back({v_lo, v_hi, a0, a1});
+      cuts.push_back({parts[j].first, a0, a1});
+    }
+    std::sort(cuts.begin(), cuts.end(), [](const Cut& a, const Cut& b) { return a.a0 < b.a0; });
+    for (int k = p.first; k <= p.last; ++k) {
+      // A cut just short of a gap in what lane k alone sees (an obstacle across it) moves into
+      // the gap: else the far group would fly a short stretch beside the obstacle and back.
+      std::vector<double> at;  // the cuts of lane k, in along order
+      for (std::size_t j = 0; j + 1 < cuts.size(); ++j) {
+        double x = cuts[j].a1;
+        if (!g.core.empty()) {
+          const auto& core = g.core[static_cast<std::size_t>(k)];
+          for (std::size_t c = 0; c + 1 < core.size(); ++c) {
+            const double gap_lo = core[c].second, gap_hi = core[c + 1].first;
+            if (x > gap_lo - kSnap * g.spacing && x < gap_lo) x = gap_lo;
+            if (x < gap_hi + kSnap * g.spacing && x > gap_hi) x = gap_hi;
+          }
+        }
+        if (!at.empty()) x = std::max(x, at.back());
+        at.push_back(x);
+      }
+      const auto [sv_lo, sv_hi] = strip_edges(g, k);
+      for (std::size_t j = 0; j < cuts.size(); ++j) {
+        const double a0 = j == 0 ? -kInf : at[j - 1], a1 = j + 1 == cuts.size() ? kInf : at[j];
+        if (a1 - a0 <= 1e-9) continue;
+        out[cuts[j].grp].sections.push_back({k, a0, a1});
+        boxes[cuts[j].grp].push_back({sv_lo, sv_hi, a0, a1});
+      }
     }
   }
   for (std::size_t i = 0; i < n; ++i) {

@@ -22,14 +22,29 @@ struct LaneGrid {
   Point along{1, 0};   // unit sweep direction
   Point across{0, 1};  // its left normal
   double v0 = 0;       // [m] offset across of the first lane's strip's low edge
-  double spacing = 0;  // [m] distance between lanes, <= d_max
+  double spacing = 0;  // [m] distance between the strips' middles, <= d_max
   int count = 0;       // number of lanes
-  double lane(int k) const { return v0 + (k + 0.5) * spacing; }
+  // Set by place_lanes(): lane k flies shift[k] across from its strip's middle, and sees `swath`
+  // [m] wide, so part of a strip beside a neighbour lane is that lane's to see (see
+  // lane_interval()). `core[k]`: along-intervals of the part of the pieces only lane k sees.
+  std::vector<double> shift;
+  double swath = 0;
+  std::vector<std::vector<std::pair<double, double>>> core;
+  double lane(int k) const {
+    return v0 + (k + 0.5) * spacing + (shift.empty() ? 0.0 : shift[static_cast<std::size_t>(k)]);
+  }
   double edge(int k) const { return v0 + k * spacing; }  // low edge of strip k
 };
 
 // The fewest equally spaced lanes in direction `along` (unit) over `pieces`, spacing <= d_max.
 LaneGrid lane_grid(const std::vector<Ring>& pieces, const Point& along, double d_max);
+
+// Moves the lanes of `grid` across by up to (swath - spacing) / 2 each (so each still sees its
+// whole strip), neighbours at most d_max apart, to shorten the lanes: a lane moved toward a
+// neighbour strip's thin part beside an obstacle sees it, and that neighbour's lane need not
+// fly along the obstacle. Lane positions are chosen by dynamic programming over five shifts
+// each, minimising the total along-extent of what each lane alone sees.
+void place_lanes(LaneGrid& grid, const std::vector<Ring>& pieces, double swath, double d_max);
 
 // A part of lane k a group owns: along-offsets [lo, hi] (infinite for the whole lane).
 struct LaneSection {
@@ -39,7 +54,9 @@ struct LaneSection {
 
 // The along-interval [from, to] lane k must be flown over so that its strip's part of `pieces`
 // with along-offset in [lo, hi] is seen: the strip's along-extent shortened by `reach` [m] (half
-// the footprint's along-track length) at both ends. Empty when the strip is empty.
+// the footprint's along-track length) at both ends. Empty when the strip is empty. After
+// place_lanes(), the part of the strip a neighbour lane sees (inside its footprint, along its
+// core intervals) is left out.
 std::optional<std::pair<double, double>> lane_interval(const std::vector<Ring>& pieces,
                                                        const LaneGrid& grid,
                                                        const LaneSection& section, double reach);

@@ -438,12 +438,15 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
         longest = e / e.norm();
       }
     }
-    double reach = std::numeric_limits<double>::infinity();
-    for (const AgentSpec& a : agents)
+    double reach = std::numeric_limits<double>::infinity(), swath = reach;
+    for (const AgentSpec& a : agents) {
+      swath = std::min(swath, footprint(a.altitude_m, params));
       reach = std::min(reach, params.aspect * footprint(a.altitude_m, params) / 2);
+    }
     for (const Point& d : {longest, Point(-longest.y(), longest.x())}) {
       auto grid = std::make_shared<LaneGrid>(lane_grid(rings, d, d_ref));
       if (grid->count == 0) continue;
+      place_lanes(*grid, rings, swath, d_ref);
       auto shares = std::make_shared<std::vector<LaneShare>>();
       auto whole = std::make_shared<const std::vector<std::optional<std::pair<double, double>>>>(
           whole_lanes(rings, *grid, reach));
@@ -510,7 +513,8 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
       }
       summarize(trial);
       if (!usable(trial)) trial.makespan_s = std::numeric_limits<double>::infinity();
-      stale = trial.makespan_s < strategy_best - 1e-6 ? 0 : stale + 1;
+      // Gains below 0.1 % (sweep counts being whole numbers, times move in steps) count as none.
+      stale = trial.makespan_s < strategy_best * (1 - 1e-3) ? 0 : stale + 1;
       strategy_best = std::min(strategy_best, trial.makespan_s);
       if (trial.makespan_s < best.makespan_s - 1e-9) {
         best = trial;

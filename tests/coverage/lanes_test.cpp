@@ -75,5 +75,25 @@ TEST(Lanes, WaypointsLeaveOutObstaclesAndMoveBlockedEnds) {
   EXPECT_LT((v[0] - Point(5, 0.5)).norm(), 1e-9);
 }
 
+TEST(Lanes, PlacedLanesSeeTheThinStripBesideAnObstacleForTheirNeighbour) {
+  // The MBZIRC arena: the edges at y = +-5 of the drop zone (in the middle) and the landing zone
+  // (on the west edge) lie 1.25 m inside the strips of lanes 2 and 5.
+  const std::vector<Ring> pieces{{{-45, -30}, {45, -30}, {45, -5}, {-45, -5}},
+                                 {{-45, 5}, {45, 5}, {45, 30}, {-45, 30}},
+                                 {{-37, -5}, {-5, -5}, {-5, 5}, {-37, 5}},
+                                 {{5, -5}, {45, -5}, {45, 5}, {5, 5}}};
+  LaneGrid g = lane_grid(pieces, Point(1, 0), 8);
+  place_lanes(g, pieces, 10, 8);
+  ASSERT_EQ(g.count, 8);
+  EXPECT_NEAR(g.lane(2), -10, 1e-9);  // its footprint reaches the drop zone's edge
+  EXPECT_NEAR(g.lane(5), 10, 1e-9);
+  for (int k = 0; k + 1 < g.count; ++k) EXPECT_LE(g.lane(k + 1) - g.lane(k), 8 + 1e-9);
+  // Lane 3's part east of x = -2 need not fly beside the drop zone: it starts east of it.
+  const auto iv = lane_interval(pieces, g, LaneSection{3, -2, 1e300}, 3.75);
+  ASSERT_TRUE(iv.has_value());
+  EXPECT_NEAR(iv->first, 8.75, 1e-9);
+  EXPECT_NEAR(iv->second, 41.25, 1e-9);
+}
+
 }  // namespace
 }  // namespace aerie::coverage
