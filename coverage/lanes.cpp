@@ -10,7 +10,7 @@ namespace {
 
 constexpr double kInf = 1e300;
 // [lane spacings] how far a cut short of a gap in a lane moves into it (see share_lanes())
-constexpr double kSnap = 4;
+constexpr double kSnap = 1;
 
 // Across-offsets of strip k's edges; the outermost strips reach a metre further out, so that
 // clipping with them keeps every piece whole.
@@ -160,6 +160,15 @@ std::optional<std::pair<double, double>> lane_interval(const std::vector<Ring>& 
     to = m + 0.05;
   }
   return std::make_pair(from, to);
+}
+
+std::vector<std::pair<double, double>> lane_gaps(const LaneGrid& g, int k) {
+  std::vector<std::pair<double, double>> out;
+  if (g.core.empty()) return out;
+  const auto& core = g.core[static_cast<std::size_t>(k)];
+  for (std::size_t c = 0; c + 1 < core.size(); ++c)
+    out.emplace_back(core[c].second, core[c + 1].first);
+  return out;
 }
 
 void place_lanes(LaneGrid& g, const std::vector<Ring>& pieces, double swath, double d_max) {

@@ -52,6 +52,9 @@ struct LaneSection {
   double lo = -1e300, hi = 1e300;
 };
 
+// The along-intervals between lane k's core intervals (empty before place_lanes()).
+std::vector<std::pair<double, double>> lane_gaps(const LaneGrid& grid, int k);
+
 // The along-interval [from, to] lane k must be flown over so that its strip's part of `pieces`
 // with along-offset in [lo, hi] is seen: the strip's along-extent shortened by `reach` [m] (half
 // the footprint's along-track length) at both ends. Empty when the strip is empty. After

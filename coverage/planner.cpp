@@ -172,25 +172,103 @@ AgentPlan route_lanes(const AgentSpec& agent, const LaneShare& share, const Lane
                       double reach, const Context& ctx) {
   AgentPlan out = start_plan(agent, ctx);
   std::vector<std::pair<Point, Point>> rows;
+  // The same rows split where the lane crosses a gap in what it must see (a keep-out across
+  // it), the lane of each part.
+  std::vector<std::pair<Point, Point>> parts;
+  std::vector<int> part_lane;
   for (const LaneSection& s : share.sections) {
     const bool all = s.lo <= -1e299 && s.hi >= 1e299;
     if (auto iv =
             all ? whole[static_cast<std::size_t>(s.lane)] : lane_interval(pieces, grid, s, reach)) {
       const Point c = grid.across * grid.lane(s.lane);
       rows.emplace_back(c + grid.along * iv->first, c + grid.along * iv->second);
+      double from = iv->first;
+      if (!grid.core.empty()) {
+        for (const auto& gap : lane_gaps(grid, s.lane)) {
+          const double g_lo = std::max(gap.first, s.lo), g_hi = std::min(gap.second, s.hi);
+          if (g_hi - g_lo <= 2 * reach || g_lo - reach <= from || g_hi + reach >= iv->second)
+            continue;
+          if (lane_interval(pieces, grid, LaneSection{s.lane, g_lo, g_hi}, reach)) continue;
+          parts.emplace_back(c + grid.along * from, c + grid.along * (g_lo - reach));
+          part_lane.push_back(s.lane);
+          from = g_hi + reach;
+        }
+      }
+      parts.emplace_back(c + grid.along * from, c + grid.along * iv->second);
+      part_lane.push_back(s.lane);
     }
   }
   const Point start = agent.start.value_or(agent.launch);
   std::vector<Point> order;
   double best = std::numeric_limits<double>::infinity();
-  for (int v = 0; v < 4 && !rows.empty(); ++v) {
-    Sweeps sw;
-    sw.lines = rows;
-    const std::vector<Point> lp = lawnmower_path(sw, v);
-    const double d = (lp.front() - start).norm() + (lp.back() - agent.launch).norm();
-    if (d < best - 1e-9) {
-      best = d;
-      order = lp;
+  if (!parts.empty() && parts.size() <= 8) {
+    // Few parts: the order and directions with the shortest straight transits (Held-Karp).
+    const std::size_t m = parts.size(), full = (std::size_t{1} << m) - 1;
+    auto end_of = [&](std::size_t i, int d) { return d ? parts[i].first : parts[i].second; };
+    auto begin_of = [&](std::size_t i, int d) { return d ? parts[i].second : parts[i].first; };
+    std::vector<double> f((full + 1) * m * 2, std::numeric_limits<double>::infinity());
+    std::vector<int> prev((full + 1) * m * 2, -1);
+    auto at = [&](std::size_t mask, std::size_t i, int d) { return (mask * m + i) * 2 + d; };
+    for (std::size_t i = 0; i < m; ++i) {
+      for (int d = 0; d < 2; ++d)
+        f[at(std::size_t{1} << i, i, d)] = (begin_of(i, d) - start).norm();
+    }
+    for (std::size_t mask = 1; mask <= full; ++mask) {
+      for (std::size_t i = 0; i < m; ++i) {
+        if (!(mask >> i & 1)) continue;
+        for (int d = 0; d < 2; ++d) {
+          const double v = f[at(mask, i, d)];
+          if (!std::isfinite(v)) continue;
+          for (std::size_t j = 0; j < m; ++j) {
+            if (mask >> j & 1) continue;
+            for (int e = 0; e < 2; ++e) {
+              const double w = v + (begin_of(j, e) - end_of(i, d)).norm();
+              const std::size_t to = at(mask | std::size_t{1} << j, j, e);
+              if (w < f[to] - 1e-9) {
+                f[to] = w;
+                prev[to] = static_cast<int>(i * 2 + static_cast<std::size_t>(d));
+              }
+            }
+          }
+        }
+      }
+    }
+    std::size_t bi = 0;
+    int bd = 0;
+    for (std::size_t i = 0; i < m; ++i) {
+      for (int d = 0; d < 2; ++d) {
+        const double v = f[at(full, i, d)] + (end_of(i, d) - agent.launch).norm();
+        if (v < best - 1e-9) {
+          best = v;
+          bi = i;
+          bd = d;
+        }
+      }
+    }
+    std::vector<std::pair<std::size_t, int>> seq;
+    for (std::size_t mask = full;;) {
+      seq.emplace_back(bi, bd);
+      const int p = prev[at(mask, bi, bd)];
+      mask &= ~(std::size_t{1} << bi);
+      if (p < 0) break;
+      bi = static_cast<std::size_t>(p) / 2;
+      bd = p % 2;
+    }
+    std::reverse(seq.begin(), seq.end());
+    for (const auto& [i, d] : seq) {
+      order.push_back(begin_of(i, d));
+      order.push_back(end_of(i, d));
+    }
+  } else {
+    for (int v = 0; v < 4 && !rows.empty(); ++v) {
+      Sweeps sw;
+      sw.lines = rows;
+      const std::vector<Point> lp = lawnmower_path(sw, v);
+      const double d = (lp.front() - start).norm() + (lp.back() - agent.launch).norm();
+      if (d < best - 1e-9) {
+        best = d;
+        order = lp;
+      }
     }
   }
   FreeSpace::Ignore start_zone;
@@ -203,8 +281,8 @@ AgentPlan route_lanes(const AgentSpec& agent, const LaneShare& share, const Lane
       first_sweep = std::min(first_sweep, path.size() - 1);
     }
     last_sweep = path.size() - 1;
-    ++out.sweeps;
   }
+  out.sweeps = static_cast<int>(rows.size());
   finish(out, agent, std::move(path), share.regions, first_sweep, last_sweep, ctx);
   return out;
 }
