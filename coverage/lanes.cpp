@@ -142,12 +142,29 @@ std::optional<std::pair<double, double>> lane_interval(const std::vector<Ring>& 
     // The strip's parts beside the neighbours, where a neighbour's core does not reach.
     auto side = [&](double b_lo, double b_hi, int nb) {
       if (b_hi - b_lo < 1e-9) return;
+      // Along-extents of the band's convex parts; a part meets an along-range over the overlap
+      // of the two.
+      std::vector<std::pair<double, double>> ext;
+      for (const Ring& piece : pieces) {
+        const auto [p_lo, p_hi] = extent_along(piece, g.across);
+        if (p_hi <= b_lo || p_lo >= b_hi) continue;
+        const Ring strip = clip_box(piece, g, b_lo, b_hi, s.lo, s.hi);
+        if (strip.size() < 3 || std::abs(signed_area(strip)) < 1e-9) continue;
+        ext.push_back(extent_along(strip, g.along));
+      }
+      if (ext.empty()) return;
+      auto uncovered = [&](double x0, double x1) {
+        for (const auto& [e_lo, e_hi] : ext) {
+          const double a = std::max(e_lo, x0), b = std::min(e_hi, x1);
+          if (b - a > 1e-9) add(std::make_pair(a, b));
+        }
+      };
       double from = -kInf;
       for (const auto& [n_lo, n_hi] : g.core[static_cast<std::size_t>(nb)]) {
-        add(extent_in(pieces, g, b_lo, b_hi, std::max(s.lo, from), std::min(s.hi, n_lo)));
+        uncovered(from, n_lo);
         from = n_hi;
       }
-      add(extent_in(pieces, g, b_lo, b_hi, std::max(s.lo, from), s.hi));
+      uncovered(from, kInf);
     };
     if (s.lane > 0) side(v_lo, std::min(c_lo, v_hi), s.lane - 1);
     if (s.lane + 1 < g.count) side(std::max(c_hi, v_lo), v_hi, s.lane + 1);
@@ -174,8 +191,8 @@ std::vector<std::pair<double, double>> lane_gaps(const LaneGrid& g, int k) {
 void place_lanes(LaneGrid& g, const std::vector<Ring>& pieces, double swath, double d_max) {
   const double e = (swath - g.spacing) / 2;
   if (g.count < 2 || e < 1e-3) return;
-  constexpr int kM = 5;  // shifts -e, -e/2, 0, e/2, e; index kM: no neighbour
-  auto shift = [&](int i) { return e * (i - 2) / 2.0; };
+  constexpr int kM = 3;  // shifts -e, 0, e; index kM: no neighbour
+  auto shift = [&](int i) { return e * (i - 1); };
   const std::size_t n = static_cast<std::size_t>(g.count);
   g.swath = swath;
   // cost[k][a][c]: along-extent of lane k's core with lane k-1 shifted a, lane k+1 shifted c.
@@ -183,6 +200,15 @@ void place_lanes(LaneGrid& g, const std::vector<Ring>& pieces, double swath, dou
   LaneGrid t = g;
   t.shift.assign(n, 0.0);
   for (int k = 0; k < g.count; ++k) {
+    // The pieces' parts in strip k, clipped once; a core band is clipped from them.
+    const auto [v_lo, v_hi] = strip_edges(g, k);
+    std::vector<Ring> in_strip;
+    for (const Ring& piece : pieces) {
+      const auto [p_lo, p_hi] = extent_along(piece, g.across);
+      if (p_hi <= v_lo || p_lo >= v_hi) continue;
+      Ring r = clip_box(piece, g, v_lo, v_hi, -kInf, kInf);
+      if (r.size() >= 3 && std::abs(signed_area(r)) >= 1e-9) in_strip.push_back(std::move(r));
+    }
     for (int a = 0; a <= kM; ++a) {
       for (int c = 0; c <= kM; ++c) {
         double& out = cost[static_cast<std::size_t>(k)][a][c];
@@ -191,7 +217,8 @@ void place_lanes(LaneGrid& g, const std::vector<Ring>& pieces, double swath, dou
         if (k > 0) t.shift[static_cast<std::size_t>(k) - 1] = shift(a);
         if (k + 1 < g.count) t.shift[static_cast<std::size_t>(k) + 1] = shift(c);
         const auto [c_lo, c_hi] = core_band(t, k);
-        const auto ex = extent_in(pieces, t, c_lo, c_hi, -kInf, kInf);
+        const auto ex =
+            c_hi - c_lo < 1e-9 ? std::nullopt : extent_in(in_strip, t, c_lo, c_hi, -kInf, kInf);
         out = ex ? ex->second - ex->first : 0.0;
       }
     }
@@ -226,7 +253,7 @@ void place_lanes(LaneGrid& g, const std::vector<Ring>& pieces, double swath, dou
     }
   }
   double best = kInf;
-  int ba = 0, bb = 2;
+  int ba = 0, bb = 1;
   for (int a = 0; a < kM; ++a) {
     for (int b = 0; b < kM; ++b) {
       if (f[n - 1][a][b] >= kInf) continue;

@@ -42,7 +42,7 @@ LaneGrid lane_grid(const std::vector<Ring>& pieces, const Point& along, double d
 // Moves the lanes of `grid` across by up to (swath - spacing) / 2 each (so each still sees its
 // whole strip), neighbours at most d_max apart, to shorten the lanes: a lane moved toward a
 // neighbour strip's thin part beside an obstacle sees it, and that neighbour's lane need not
-// fly along the obstacle. Lane positions are chosen by dynamic programming over five shifts
+// fly along the obstacle. Lane positions are chosen by dynamic programming over three shifts
 // each, minimising the total along-extent of what each lane alone sees.
 void place_lanes(LaneGrid& grid, const std::vector<Ring>& pieces, double swath, double d_max);
 

@@ -174,8 +174,9 @@ AgentPlan route_lanes(const AgentSpec& agent, const LaneShare& share, const Lane
   std::vector<std::pair<Point, Point>> rows;
   // The same rows split where the lane crosses a gap in what it must see (a keep-out across
   // it), the lane of each part.
+  constexpr std::size_t kMaxParts = 8;  // ordered by Held-Karp up to this many
   std::vector<std::pair<Point, Point>> parts;
-  std::vector<int> part_lane;
+  const bool few = share.sections.size() <= kMaxParts;
   for (const LaneSection& s : share.sections) {
     const bool all = s.lo <= -1e299 && s.hi >= 1e299;
     if (auto iv =
@@ -183,25 +184,23 @@ AgentPlan route_lanes(const AgentSpec& agent, const LaneShare& share, const Lane
       const Point c = grid.across * grid.lane(s.lane);
       rows.emplace_back(c + grid.along * iv->first, c + grid.along * iv->second);
       double from = iv->first;
-      if (!grid.core.empty()) {
+      if (few && !grid.core.empty()) {
         for (const auto& gap : lane_gaps(grid, s.lane)) {
           const double g_lo = std::max(gap.first, s.lo), g_hi = std::min(gap.second, s.hi);
           if (g_hi - g_lo <= 2 * reach || g_lo - reach <= from || g_hi + reach >= iv->second)
             continue;
           if (lane_interval(pieces, grid, LaneSection{s.lane, g_lo, g_hi}, reach)) continue;
           parts.emplace_back(c + grid.along * from, c + grid.along * (g_lo - reach));
-          part_lane.push_back(s.lane);
           from = g_hi + reach;
         }
       }
       parts.emplace_back(c + grid.along * from, c + grid.along * iv->second);
-      part_lane.push_back(s.lane);
     }
   }
   const Point start = agent.start.value_or(agent.launch);
   std::vector<Point> order;
   double best = std::numeric_limits<double>::infinity();
-  if (!parts.empty() && parts.size() <= 8) {
+  if (!parts.empty() && parts.size() <= kMaxParts) {
     // Few parts: the order and directions with the shortest straight transits (Held-Karp).
     const std::size_t m = parts.size(), full = (std::size_t{1} << m) - 1;
     auto end_of = [&](std::size_t i, int d) { return d ? parts[i].first : parts[i].second; };
