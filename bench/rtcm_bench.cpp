@@ -246,6 +246,44 @@ Figures direct_tcp(const std::vector<Bytes>& frames) {
   return figures("direct TCP (floor)", base.sent, as_optional(client.received));
 }
 
+// The LCM udpm transport alone: the same rtcm_t messages, published straight on the bus at the
+// base's pacing and received in this process. What the relay -> LCM figure costs beyond this is
+// the relay's own share.
+Figures lcm_floor(const std::vector<Bytes>& frames) {
+  aerie::RealtimeExecutor ex;
+  aerie::LcmBus lcm(aerie::test::udpm_url(7791));
+  lcm.attach(ex);
+  aerie::Publisher<aerie_msgs::rtcm_t> pub(lcm, ex, std::string(aerie::channels::kRtcm), 1000);
+  std::vector<Clock::time_point> sent;
+  std::vector<std::optional<Clock::time_point>> got(frames.size());
+  std::size_t n = 0;
+  auto sub = aerie::subscribe<aerie_msgs::rtcm_t>(
+      lcm, std::string(aerie::channels::kRtcm), [&](const aerie_msgs::rtcm_t& m, std::string_view) {
+        const auto i = static_cast<std::size_t>(m.relay_seq - 1);
+        if (i < got.size() && !got[i]) got[i] = Clock::now(), ++n;
+      });
+  std::mt19937 rng(21);
+  asio::steady_timer timer(ex.io_context());
+  std::function<void()> tick = [&] {
+    std::uniform_int_distribution<int> gap_us(5000, 15000);
+    timer.expires_after(std::chrono::microseconds(gap_us(rng)));
+    timer.async_wait([&](const boost::system::error_code& ec) {
+      if (ec || sent.size() >= frames.size()) return;
+      aerie_msgs::rtcm_t m{};
+      m.relay_seq = static_cast<std::int64_t>(sent.size()) + 1;
+      m.frame = frames[sent.size()];
+      m.length = static_cast<std::int32_t>(m.frame.size());
+      sent.push_back(Clock::now());
+      pub.publish(m);
+      tick();
+    });
+  };
+  tick();
+  run_until(
+      ex, [&] { return n >= frames.size(); }, 120s);
+  return figures("LCM udpm alone (floor)", sent, got);
+}
+
 // Base -> relay (tcp source) -> UDP link and LCM, received in this process.
 std::vector<Figures> relay(const std::vector<Bytes>& frames, bool udpm, bool isolated) {
   aerie::RealtimeExecutor ex;
@@ -372,6 +410,7 @@ int main(int argc, char** argv) {
       })->size());
   const Figures floor = direct_tcp(frames);
   print(floor);
+  if (udpm) print(lcm_floor(frames));
   const auto ours = relay(frames, udpm, why.empty());
   for (const auto& f : ours) print(f);
   const std::string exe = STR2STR;
