@@ -17,6 +17,24 @@
 namespace aerie::coverage {
 namespace {
 
+// Unit direction of the longest outer edge of the largest component of `area` (east if none).
+Point longest_edge_direction(const FreeArea& area_to_cover) {
+  const PolygonWithHoles* largest = &area_to_cover.components.front();
+  for (const PolygonWithHoles& c : area_to_cover.components) {
+    if (area(c) > area(*largest)) largest = &c;
+  }
+  Point longest(1, 0);
+  double longest_len = 0;
+  for (std::size_t i = 0; i < largest->outer.size(); ++i) {
+    const Point e = largest->outer[(i + 1) % largest->outer.size()] - largest->outer[i];
+    if (e.norm() > longest_len) {
+      longest_len = e.norm();
+      longest = e / e.norm();
+    }
+  }
+  return longest;
+}
+
 constexpr double kDegToRad = M_PI / 180;
 
 double footprint(double altitude, const PlanParams& p) {
@@ -473,19 +491,7 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
       });
   if (n > 1) {
     // Bands along the longest edge of the largest component, and across it.
-    const PolygonWithHoles* largest = &to_cover.components.front();
-    for (const PolygonWithHoles& c : to_cover.components) {
-      if (area(c) > area(*largest)) largest = &c;
-    }
-    Point longest(1, 0);
-    double longest_len = 0;
-    for (std::size_t i = 0; i < largest->outer.size(); ++i) {
-      const Point e = largest->outer[(i + 1) % largest->outer.size()] - largest->outer[i];
-      if (e.norm() > longest_len) {
-        longest_len = e.norm();
-        longest = e / e.norm();
-      }
-    }
+    const Point longest = longest_edge_direction(to_cover);
     const std::vector<Point> directions{longest, Point(-longest.y(), longest.x())};
     for (const Point& d : directions) {
       strategies.emplace_back("bands",
@@ -502,19 +508,7 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
   std::vector<Ring> rings;
   for (const Piece& pc : pieces) rings.push_back(pc.ring);
   {
-    const PolygonWithHoles* largest = &to_cover.components.front();
-    for (const PolygonWithHoles& c : to_cover.components) {
-      if (area(c) > area(*largest)) largest = &c;
-    }
-    Point longest(1, 0);
-    double longest_len = 0;
-    for (std::size_t i = 0; i < largest->outer.size(); ++i) {
-      const Point e = largest->outer[(i + 1) % largest->outer.size()] - largest->outer[i];
-      if (e.norm() > longest_len) {
-        longest_len = e.norm();
-        longest = e / e.norm();
-      }
-    }
+    const Point longest = longest_edge_direction(to_cover);
     double reach = std::numeric_limits<double>::infinity(), swath = reach;
     for (const AgentSpec& a : agents) {
       swath = std::min(swath, footprint(a.altitude_m, params));
