@@ -7,7 +7,8 @@ add_library(aerie_groundstation
   flight_log.cpp
   mission_manager.cpp
   recorder.cpp
-  rtcm_relay.cpp)
+  rtcm_relay.cpp
+  rtcm_relay_core.cpp)
 target_include_directories(aerie_groundstation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerie_groundstation
   PUBLIC aerie_protocol aerie_coverage aerie_semaphore aerie_semaphore_server

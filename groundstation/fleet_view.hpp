@@ -21,7 +21,7 @@
 #include "aerie_msgs/agent_status_t.hpp"
 #include "aerie_msgs/odometry_t.hpp"
 #include "groundstation/event_log.hpp"
-#include "groundstation/rtcm_relay.hpp"
+#include "groundstation/rtcm_relay_core.hpp"
 #include "protocol/bus.hpp"
 #include "protocol/executor.hpp"
 #include "protocol/message_io.hpp"

@@ -8,7 +8,7 @@
 #include "aerie_msgs/sim_ground_truth_t.hpp"
 #include "coverage/free_area.hpp"
 #include "groundstation/fleet_view.hpp"
-#include "groundstation/rtcm_relay.hpp"
+#include "groundstation/rtcm_relay_core.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/codec.hpp"
 

@@ -24,7 +24,7 @@
 #include "groundstation/fleet_config.hpp"
 #include "groundstation/fleet_view.hpp"
 #include "groundstation/mission_manager.hpp"
-#include "groundstation/rtcm_relay.hpp"
+#include "groundstation/rtcm_relay_core.hpp"
 #include "protocol/heartbeat.hpp"
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "groundstation/rtcm_relay.hpp"
+#include "groundstation/rtcm_relay_core.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/codec.hpp"
 #include "protocol/inprocess_bus.hpp"

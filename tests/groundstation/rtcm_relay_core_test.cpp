@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "aerie_msgs/rtcm_relay_health_t.hpp"
-#include "groundstation/rtcm_relay.hpp"
+#include "groundstation/rtcm_relay_core.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/codec.hpp"
 #include "protocol/enum_names.hpp"
