@@ -1,6 +1,7 @@
 aerie_test(protocol_test
   SOURCES
     config_test.cpp
+    enum_names_test.cpp
     geodesy_test.cpp
     heartbeat_test.cpp
     inprocess_bus_test.cpp
