@@ -11,23 +11,12 @@
 #include <string>
 #include <utility>
 
+#include "protocol/enum_names.hpp"
 #include "protocol/time.hpp"
 
 namespace aerie {
 
-enum class EventLevel { kInfo, kWarning, kError };
-
-inline const char* name_of(EventLevel l) {
-  switch (l) {
-    case EventLevel::kInfo:
-      return "INFO";
-    case EventLevel::kWarning:
-      return "WARNING";
-    case EventLevel::kError:
-      return "ERROR";
-  }
-  return "?";
-}
+AERIE_ENUM(EventLevel, std::uint8_t, kInfo, kWarning, kError);
 
 struct Event {
   std::uint64_t seq = 0;  // 1, 2, 3, ... over the log's life

@@ -11,20 +11,6 @@
 
 namespace aerie {
 
-std::string_view name_of(RtcmSourceState state) {
-  switch (state) {
-    case RtcmSourceState::kConnecting:
-      return "CONNECTING";
-    case RtcmSourceState::kConnected:
-      return "CONNECTED";
-    case RtcmSourceState::kWaitingToReconnect:
-      return "WAITING_TO_RECONNECT";
-    case RtcmSourceState::kFinished:
-      return "FINISHED";
-  }
-  return "?";
-}
-
 RtcmRelayCore::RtcmRelayCore(Bus& bus, Executor& executor, RtcmRelayCoreOptions options,
                              RtcmDatagramSink second_link)
     : executor_(executor),
@@ -162,20 +148,9 @@ aerie_msgs::rtcm_relay_health_t to_message(const RtcmRelayHealth& h) {
   using M = aerie_msgs::rtcm_relay_health_t;
   aerie_msgs::rtcm_relay_health_t m{};
   m.source_url = h.source.url;
-  switch (h.source.state) {
-    case RtcmSourceState::kConnecting:
-      m.source_state = M::CONNECTING;
-      break;
-    case RtcmSourceState::kConnected:
-      m.source_state = M::CONNECTED;
-      break;
-    case RtcmSourceState::kWaitingToReconnect:
-      m.source_state = M::WAITING_TO_RECONNECT;
-      break;
-    case RtcmSourceState::kFinished:
-      m.source_state = M::FINISHED;
-      break;
-  }
+  // The message's constants carry the same names as RtcmSourceState.
+  m.source_state =
+      static_cast<std::int8_t>(constant_value<M>(name_of(h.source.state)).value_or(M::CONNECTING));
   m.last_error = h.source.last_error;
   m.bytes_per_s = h.source.bytes_per_s;
   m.frames_per_s = h.source.frames_per_s;

@@ -18,14 +18,14 @@
 #include "aerie_msgs/rtcm_relay_health_t.hpp"
 #include "aerie_msgs/rtcm_t.hpp"
 #include "protocol/bus.hpp"
+#include "protocol/enum_names.hpp"
 #include "protocol/executor.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/rtcm3.hpp"
 
 namespace aerie {
 
-enum class RtcmSourceState { kConnecting, kConnected, kWaitingToReconnect, kFinished };
-std::string_view name_of(RtcmSourceState state);
+AERIE_ENUM(RtcmSourceState, std::uint8_t, kConnecting, kConnected, kWaitingToReconnect, kFinished);
 
 // Health of the input side, for the ground-station view.
 struct RtcmSourceHealth {
