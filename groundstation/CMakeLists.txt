@@ -3,10 +3,15 @@ find_package(SQLite3 REQUIRED)
 
 add_library(aerie_groundstation
   fleet_config.cpp
+  fleet_registry.cpp
   fleet_view.cpp
   flight_log.cpp
+  mission_distribution.cpp
   mission_manager.cpp
+  operator_gateway.cpp
   recorder.cpp
+  reliable_commands.cpp
+  replanner.cpp
   rtcm_relay.cpp
   rtcm_relay_core.cpp)
 target_include_directories(aerie_groundstation PUBLIC ${PROJECT_SOURCE_DIR})

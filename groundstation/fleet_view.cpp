@@ -2,9 +2,6 @@
 
 #include <fmt/format.h>
 
-#include "aerie_msgs/estimator_health_t.hpp"
-#include "aerie_msgs/header_t.hpp"
-#include "aerie_msgs/heartbeat_t.hpp"
 #include "aerie_msgs/mission_state_t.hpp"
 #include "groundstation/mission_manager.hpp"
 #include "protocol/channels.hpp"
@@ -37,81 +34,18 @@ std::string FleetSnapshot::summary() const {
 
 FleetView::FleetView(Bus& bus, Executor& executor, EventLog& log, const MissionManager* manager,
                      const LeaseServer* lease, RtkHealthFn rtk, FleetViewOptions options)
-    : bus_(bus),
-      executor_(executor),
+    : executor_(executor),
       log_(log),
       manager_(manager),
       lease_(lease),
       rtk_(std::move(rtk)),
       options_(options),
+      registry_(manager != nullptr
+                    ? &manager->registry()
+                    : &own_registry_.emplace(bus, executor, log, std::vector<int>{},
+                                             FleetRegistryOptions{options.lost_after})),
       snapshot_(std::make_shared<const FleetSnapshot>()) {
-  if (manager_ != nullptr) {
-    for (const auto& [id, t] : manager_->agents()) mavs_[id];
-  }
-  status_sub_ = subscribe<aerie_msgs::agent_status_t>(
-      bus, std::string(channels::kAgentStatus),
-      [this](const aerie_msgs::agent_status_t& s, std::string_view) { on_status(s); }, &drops_);
-  odometry_sub_ = subscribe<aerie_msgs::odometry_t>(
-      bus, std::string(channels::kOdometry),
-      [this](const aerie_msgs::odometry_t& o, std::string_view) {
-        ++messages_;
-        if (o.agent_id < 1 || o.agent_id > aerie_msgs::header_t::MAX_AGENT) return;
-        Mav& m = mav(o.agent_id);
-        m.position = {o.position.x, o.position.y, o.position.z};
-        m.velocity = {o.velocity.x, o.velocity.y, o.velocity.z};
-        m.odometry_at = m.heard_at = executor_.now();
-      },
-      &drops_);
-  heartbeat_sub_ = subscribe<aerie_msgs::heartbeat_t>(
-      bus, std::string(channels::kHeartbeat),
-      [this](const aerie_msgs::heartbeat_t& hb, std::string_view) {
-        ++messages_;
-        if (hb.role != aerie_msgs::heartbeat_t::ROLE_AGENT) return;
-        if (hb.header.sender < 1 || hb.header.sender > aerie_msgs::header_t::MAX_AGENT) return;
-        mav(hb.header.sender).heard_at = executor_.now();
-      },
-      &drops_);
   timer_ = executor.every(options_.snapshot_period, [this] { rebuild(); });
-}
-
-FleetView::Mav& FleetView::mav(int id) {
-  auto it = mavs_.find(id);
-  if (it != mavs_.end()) return it->second;
-  log_.add(executor_.now(), manager_ != nullptr ? EventLevel::kWarning : EventLevel::kInfo, id,
-           fmt::format("agent {} appeared{}", id,
-                       manager_ != nullptr ? " (not in the fleet file)" : ""));
-  return mavs_[id];
-}
-
-void FleetView::on_status(const aerie_msgs::agent_status_t& s) {
-  ++messages_;
-  if (s.agent_id < 1 || s.agent_id > aerie_msgs::header_t::MAX_AGENT) return;
-  Mav& m = mav(s.agent_id);
-  const Time now = executor_.now();
-  const int id = s.agent_id;
-  if (!m.status || m.status->mission_state.value != s.mission_state.value) {
-    log_.add(now, EventLevel::kInfo, id,
-             fmt::format("agent {} state {} -> {}", id,
-                         m.status ? name_of(m.status->mission_state) : std::string("(none)"),
-                         name_of(s.mission_state)));
-  }
-  if ((!m.status && s.estimator_health.value != aerie_msgs::estimator_health_t::OK &&
-       s.estimator_health.value != aerie_msgs::estimator_health_t::INITIALIZING) ||
-      (m.status && m.status->estimator_health.value != s.estimator_health.value)) {
-    const bool bad = s.estimator_health.value == aerie_msgs::estimator_health_t::DEGRADED ||
-                     s.estimator_health.value == aerie_msgs::estimator_health_t::FAILED;
-    log_.add(now, bad ? EventLevel::kWarning : EventLevel::kInfo, id,
-             fmt::format("agent {} estimator {}", id, name_of(s.estimator_health)));
-  }
-  if (!s.detail.empty() && (!m.status || m.status->detail != s.detail)) {
-    log_.add(now, EventLevel::kWarning, id, fmt::format("agent {} fault: {}", id, s.detail));
-  }
-  if (s.autonomous_fallback && (!m.status || !m.status->autonomous_fallback)) {
-    log_.add(now, EventLevel::kWarning, id,
-             fmt::format("agent {} flies on its own (no ground-station heartbeat)", id));
-  }
-  m.status = s;
-  m.status_at = m.heard_at = now;
 }
 
 void FleetView::rebuild() {
@@ -123,26 +57,20 @@ void FleetView::rebuild() {
     // The lease may have expired without a release; the server ends it on its own timer.
     snap->semaphore_holder = lease_->holder()->agent_id;
   }
-  snap->mavs.reserve(mavs_.size());
+  snap->mavs.reserve(registry_->mavs().size());
   FleetTotals& tot = snap->totals;
-  for (const auto& [id, m] : mavs_) {
+  for (const auto& [id, m] : registry_->mavs()) {
     MavView v;
     v.id = id;
-    const MissionManager::AgentTrack* track = nullptr;
     if (manager_ != nullptr) {
-      auto it = manager_->agents().find(id);
-      if (it != manager_->agents().end()) track = &it->second;
+      auto it = manager_->missions().find(id);
+      if (it != manager_->missions().end()) {
+        v.mission_sent = it->second.mission_id;
+        v.mission_acked = it->second.mission_acked;
+      }
     }
-    if (m.heard_at) v.link_age_s = to_seconds(now - *m.heard_at);
-    if (track != nullptr) {
-      v.link = std::string(name_of(track->link));
-      v.mission_sent = track->mission_id;
-      v.mission_acked = track->mission_acked;
-    } else if (!m.heard_at) {
-      v.link = "NEVER_HEARD";
-    } else {
-      v.link = now - *m.heard_at >= options_.lost_after ? "LOST" : "UP";
-    }
+    v.link = m.link;
+    if (m.last_message) v.link_age_s = to_seconds(now - *m.last_message);
     if (m.odometry_at) {
       v.has_odometry = true;
       v.odometry_age_s = to_seconds(now - *m.odometry_at);
@@ -169,9 +97,17 @@ void FleetView::rebuild() {
     }
     v.semaphore_holder = snap->semaphore_holder == id;
     ++tot.mavs;
-    if (v.link == "UP") ++tot.up;
-    if (v.link == "LOST") ++tot.lost;
-    if (v.link == "NEVER_HEARD") ++tot.never_heard;
+    switch (v.link) {
+      case LinkState::kUp:
+        ++tot.up;
+        break;
+      case LinkState::kLost:
+        ++tot.lost;
+        break;
+      case LinkState::kNeverHeard:
+        ++tot.never_heard;
+        break;
+    }
     if (v.mission_acked) ++tot.missions_acked;
     tot.objects_carried += v.objects_carried;
     tot.objects_delivered += v.objects_delivered;
@@ -179,13 +115,14 @@ void FleetView::rebuild() {
     tot.waypoints_total += v.waypoint_count;
     snap->mavs.push_back(std::move(v));
   }
-  if (drops_.undecodable > undecodable_logged_) {
+  const DropCounter& drops = registry_->drops();
+  if (drops.undecodable > undecodable_logged_) {
     log_.add(now, EventLevel::kWarning, 0,
              fmt::format("{} undecodable status/odometry/heartbeat message(s) refused",
-                         drops_.undecodable - undecodable_logged_));
-    undecodable_logged_ = drops_.undecodable;
+                         drops.undecodable - undecodable_logged_));
+    undecodable_logged_ = drops.undecodable;
   }
-  tot.refused_messages = drops_.undecodable + drops_.unauthenticated;
+  tot.refused_messages = drops.undecodable + drops.unauthenticated;
   if (manager_ != nullptr) {
     tot.replans = manager_->replans();
     tot.refused_messages += manager_->refused_messages();

@@ -2,10 +2,10 @@
 // console): per MAV link, mission, position, velocity, battery, RTK, estimator, progress, objects
 // and drop-box holder; fleet totals; RTK relay link health; the event log.
 //
-// A node on the executor: it keeps the newest agent_status_t, odometry_t and heartbeat_t of every
-// MAV and rebuilds an immutable Snapshot every `snapshot_period`. snapshot() may be called from
-// any thread (a UI thread): it hands out a shared_ptr<const Snapshot> that stays valid and never
-// changes.
+// A node on the executor: it reads what the FleetRegistry knows (the mission manager's when there
+// is one, else its own) and rebuilds an immutable Snapshot every `snapshot_period`. snapshot() may
+// be called from any thread (a UI thread): it hands out a shared_ptr<const Snapshot> that stays
+// valid and never changes.
 #pragma once
 
 #include <Eigen/Core>
@@ -21,6 +21,7 @@
 #include "aerie_msgs/agent_status_t.hpp"
 #include "aerie_msgs/odometry_t.hpp"
 #include "groundstation/event_log.hpp"
+#include "groundstation/fleet_registry.hpp"
 #include "groundstation/rtcm_relay_core.hpp"
 #include "protocol/bus.hpp"
 #include "protocol/executor.hpp"
@@ -33,17 +34,17 @@ class LeaseServer;
 
 struct FleetViewOptions {
   Duration snapshot_period = std::chrono::milliseconds(200);
-  Duration lost_after = std::chrono::seconds(3);  // used when there is no MissionManager
+  Duration lost_after = std::chrono::seconds(3);  // of its own registry (no MissionManager)
   std::size_t event_capacity = 200;               // events copied into each snapshot
 };
 
 struct MavView {
   int id = 0;
-  std::string link;                  // "UP", "LOST", "NEVER_HEARD"
-  std::optional<double> link_age_s;  // [s] since anything was heard from it
-  std::string mission_state;         // the agent's own name ("EXPLORE"); "" before any status
-  std::int64_t mission_id = 0;       // reported by the agent
-  std::int64_t mission_sent = 0;     // sent by the ground station (0: none)
+  LinkState link = LinkState::kNeverHeard;  // name_of(link): "UP", "LOST", "NEVER_HEARD"
+  std::optional<double> link_age_s;         // [s] since anything was heard from it
+  std::string mission_state;      // the agent's own name ("EXPLORE"); "" before any status
+  std::int64_t mission_id = 0;    // reported by the agent
+  std::int64_t mission_sent = 0;  // sent by the ground station (0: none)
   bool mission_acked = false;
   Eigen::Vector3d position{0, 0, 0};  // [m] [enu]
   Eigen::Vector3d velocity{0, 0, 0};  // [m/s] [enu]
@@ -99,7 +100,9 @@ class FleetView {
  public:
   using RtkHealthFn = std::function<RtcmRelayHealth()>;
 
-  // `manager` (link states, missions, replan), `lease` (drop-box holder) and `rtk` are optional.
+  // `manager` (its registry, missions, replan), `lease` (drop-box holder) and `rtk` are optional.
+  // Without a manager the view follows the fleet with a FleetRegistry of its own (no fleet file:
+  // every MAV heard is shown).
   // @pre bus, executor, log, manager and lease outlive the view.
   FleetView(Bus& bus, Executor& executor, EventLog& log, const MissionManager* manager = nullptr,
             const LeaseServer* lease = nullptr, RtkHealthFn rtk = {},
@@ -113,34 +116,27 @@ class FleetView {
   // Builds a new snapshot now (on the executor thread); the timer calls this.
   void rebuild();
 
-  std::uint64_t messages() const { return messages_; }
+  // The registry the view reads (the manager's, or its own).
+  const FleetRegistry& registry() const { return *registry_; }
+
+  // Status, odometry and heartbeat messages the registry received.
+  std::uint64_t messages() const { return registry_->messages(); }
 
  private:
-  struct Mav {
-    std::optional<aerie_msgs::agent_status_t> status;
-    std::optional<Time> status_at, odometry_at, heard_at;
-    Eigen::Vector3d position{0, 0, 0}, velocity{0, 0, 0};
-  };
-  Mav& mav(int id);
-  void on_status(const aerie_msgs::agent_status_t& s);
-
-  Bus& bus_;
   Executor& executor_;
   EventLog& log_;
   const MissionManager* manager_;
   const LeaseServer* lease_;
   RtkHealthFn rtk_;
   FleetViewOptions options_;
-  std::map<int, Mav> mavs_;
-  DropCounter drops_;
-  std::uint64_t messages_ = 0;
+  std::optional<FleetRegistry> own_registry_;  // when there is no manager
+  const FleetRegistry* registry_;
   std::uint64_t version_ = 0;
   std::uint64_t undecodable_logged_ = 0;
 
   mutable std::mutex mutex_;  // guards snapshot_ (the pointer only)
   std::shared_ptr<const FleetSnapshot> snapshot_;
 
-  Subscription status_sub_, odometry_sub_, heartbeat_sub_;
   TimerHandle timer_;
 };
 

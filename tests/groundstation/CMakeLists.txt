@@ -11,9 +11,18 @@ aerie_test(groundstation_test
   LIBS aerie_groundstation)
 target_compile_definitions(groundstation_test PRIVATE STR2STR="${STR2STR}")
 
-# Mission distribution and fleet view, on the lockstep executor with test agents.
+# The mission side, the fleet registry and view, on the lockstep executor with test agents
+# (mission_test_rig.hpp).
 aerie_test(mission_manager_test
-  SOURCES mission_manager_test.cpp
+  SOURCES
+    fleet_config_test.cpp
+    fleet_registry_test.cpp
+    fleet_view_test.cpp
+    mission_distribution_test.cpp
+    mission_manager_test.cpp
+    operator_gateway_test.cpp
+    reliable_commands_test.cpp
+    replanner_test.cpp
   LIBS aerie_groundstation)
 # The telemetry recorder: real SQLite files in a temp dir, the in-process bus on the lockstep
 # executor, and a writer process killed with SIGKILL mid-write (aerie-test-recorder-writer).

@@ -1,0 +1,150 @@
+// The fleet registry: link states decided once (NEVER_HEARD -> UP -> LOST -> UP) with the 3 s
+// loss time-out, listeners told of every change, newest status and odometry kept, agents outside
+// the fleet tracked and logged, undecodable messages counted.
+#include "groundstation/fleet_registry.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "aerie_msgs/heartbeat_t.hpp"
+#include "aerie_msgs/mission_state_t.hpp"
+#include "protocol/channels.hpp"
+#include "protocol/inprocess_bus.hpp"
+#include "protocol/lockstep_executor.hpp"
+#include "protocol/message_io.hpp"
+
+namespace aerie {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct RegistryRig {
+  LockstepExecutor ex;
+  InProcessBus bus{ex};
+  EventLog log;
+  FleetRegistry registry{bus, ex, log, {1, 2}};
+  std::vector<std::tuple<int, LinkState, LinkState>> changes;
+
+  RegistryRig() {
+    registry.on_link_change(
+        [this](int id, LinkState from, LinkState to) { changes.emplace_back(id, from, to); });
+  }
+  void heartbeat(int id, std::int8_t role = aerie_msgs::heartbeat_t::ROLE_AGENT) {
+    Publisher<aerie_msgs::heartbeat_t> pub(bus, ex, std::string(channels::kHeartbeat), id);
+    aerie_msgs::heartbeat_t hb{};
+    hb.role = role;
+    pub.publish(hb);
+  }
+  void status(int id, std::int8_t state) {
+    Publisher<aerie_msgs::agent_status_t> pub(bus, ex, std::string(channels::kAgentStatus), id);
+    aerie_msgs::agent_status_t s{};
+    s.agent_id = id;
+    s.mission_state.value = state;
+    pub.publish(s);
+  }
+  void odometry(int id, double east) {
+    Publisher<aerie_msgs::odometry_t> pub(bus, ex, std::string(channels::kOdometry), id);
+    aerie_msgs::odometry_t o{};
+    o.agent_id = id;
+    o.position.x = east;
+    o.orientation[0] = 1;
+    pub.publish(o);
+  }
+  bool logged(const std::string& part) const {
+    return std::any_of(log.events().begin(), log.events().end(),
+                       [&](const Event& e) { return e.text.find(part) != std::string::npos; });
+  }
+};
+
+TEST(FleetRegistry, LinkIsUpWhenHeardLostAfter3sOfSilenceAndUpAgainWhenHeard) {
+  RegistryRig rig;
+  EXPECT_EQ(rig.registry.link(1), LinkState::kNeverHeard);
+  EXPECT_EQ(rig.registry.link(2), LinkState::kNeverHeard);
+  EXPECT_EQ(rig.registry.link(9), LinkState::kNeverHeard);  // never tracked
+  rig.heartbeat(1);
+  rig.ex.run_for(10ms);
+  EXPECT_EQ(rig.registry.link(1), LinkState::kUp);
+  EXPECT_TRUE(rig.logged("agent 1 link up"));
+  const Time heard = *rig.registry.find(1)->last_heard;
+  // Odometry alone does not keep a MAV up.
+  for (int i = 0; i < 20; ++i) {
+    rig.odometry(1, i);
+    rig.ex.run_for(200ms);
+  }
+  EXPECT_EQ(rig.registry.link(1), LinkState::kLost);
+  EXPECT_GE(rig.ex.now() - heard, 3s);
+  EXPECT_TRUE(rig.logged("agent 1 lost: nothing heard for 3.0 s (last state no status)"));
+  EXPECT_DOUBLE_EQ(rig.registry.find(1)->position.x(), 19);
+  rig.status(1, aerie_msgs::mission_state_t::EXPLORE);
+  rig.ex.run_for(10ms);
+  EXPECT_EQ(rig.registry.link(1), LinkState::kUp);
+  const std::vector<std::tuple<int, LinkState, LinkState>> expected = {
+      {1, LinkState::kNeverHeard, LinkState::kUp},
+      {1, LinkState::kUp, LinkState::kLost},
+      {1, LinkState::kLost, LinkState::kUp}};
+  EXPECT_EQ(rig.changes, expected);
+  EXPECT_EQ(rig.registry.link(2), LinkState::kNeverHeard);
+  EXPECT_EQ(name_of(LinkState::kNeverHeard), "NEVER_HEARD");
+  EXPECT_EQ(name_of(LinkState::kLost), "LOST");
+}
+
+TEST(FleetRegistry, LossIsDecidedWithinOneCheckPeriodAfterTheTimeOut) {
+  RegistryRig rig;
+  rig.heartbeat(2);
+  rig.ex.run_for(1ms);
+  const Time heard = rig.ex.now();
+  rig.ex.run_until(heard + 2900ms);
+  EXPECT_EQ(rig.registry.link(2), LinkState::kUp);
+  rig.ex.run_until(heard + 3100ms);
+  EXPECT_EQ(rig.registry.link(2), LinkState::kLost);
+}
+
+TEST(FleetRegistry, KeepsStatusOdometryAndAgentsOutsideTheFleet) {
+  RegistryRig rig;
+  rig.status(7, aerie_msgs::mission_state_t::TAKEOFF);
+  rig.odometry(7, 4.5);
+  rig.heartbeat(1, aerie_msgs::heartbeat_t::ROLE_GROUND_STATION);  // not an agent
+  rig.ex.run_for(10ms);
+  EXPECT_TRUE(rig.logged("agent 7 appeared (not in the fleet file)"));
+  EXPECT_TRUE(rig.logged("agent 7 state (none) -> TAKEOFF"));
+  const TrackedMav* m = rig.registry.find(7);
+  ASSERT_NE(m, nullptr);
+  EXPECT_FALSE(m->in_fleet);
+  EXPECT_EQ(m->link, LinkState::kUp);
+  ASSERT_TRUE(m->status.has_value());
+  EXPECT_EQ(m->status->mission_state.value, aerie_msgs::mission_state_t::TAKEOFF);
+  EXPECT_DOUBLE_EQ(m->position.x(), 4.5);
+  EXPECT_TRUE(m->odometry_at.has_value());
+  EXPECT_EQ(rig.registry.link(1), LinkState::kNeverHeard);
+  EXPECT_TRUE(rig.registry.find(1)->in_fleet);
+  rig.status(7, aerie_msgs::mission_state_t::EXPLORE);
+  const std::vector<std::uint8_t> garbage = {1, 2, 3};
+  rig.bus.publish(channels::kOdometry, garbage);
+  rig.ex.run_for(10ms);
+  EXPECT_TRUE(rig.logged("agent 7 state TAKEOFF -> EXPLORE"));
+  EXPECT_EQ(rig.registry.drops().undecodable, 1u);
+  EXPECT_EQ(rig.registry.messages(), 4u);  // the garbage did not decode
+}
+
+TEST(FleetRegistry, WithoutAFleetEveryAgentIsWelcome) {
+  LockstepExecutor ex;
+  InProcessBus bus(ex);
+  EventLog log;
+  FleetRegistry registry(bus, ex, log);
+  Publisher<aerie_msgs::heartbeat_t> pub(bus, ex, std::string(channels::kHeartbeat), 3);
+  aerie_msgs::heartbeat_t hb{};
+  hb.role = aerie_msgs::heartbeat_t::ROLE_AGENT;
+  pub.publish(hb);
+  ex.run_for(10ms);
+  ASSERT_FALSE(log.events().empty());
+  EXPECT_EQ(log.events().front().text, "agent 3 appeared");
+  EXPECT_EQ(log.events().front().level, EventLevel::kInfo);
+  EXPECT_EQ(registry.link(3), LinkState::kUp);
+}
+
+}  // namespace
+}  // namespace aerie
