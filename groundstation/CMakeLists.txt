@@ -6,6 +6,7 @@ add_library(aerie_groundstation
   fleet_registry.cpp
   fleet_view.cpp
   flight_log.cpp
+  ground_station.cpp
   mission_distribution.cpp
   mission_manager.cpp
   operator_gateway.cpp

@@ -1,48 +1,18 @@
-// aerie-gs: the ground station daemon.
-#include <spdlog/spdlog.h>
-
+// aerie-gs: the ground station daemon: its options, then the GroundStation composition.
 #include <CLI/CLI.hpp>
-#include <algorithm>
 #include <filesystem>
 #include <memory>
-#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "aerie_msgs/header_t.hpp"
-#include "aerie_msgs/heartbeat_t.hpp"
-#include "groundstation/event_log.hpp"
 #include "groundstation/fleet_config.hpp"
-#include "groundstation/fleet_view.hpp"
-#include "groundstation/mission_manager.hpp"
+#include "groundstation/ground_station.hpp"
 #include "groundstation/recorder.hpp"
 #include "groundstation/rtcm_relay.hpp"
-#include "protocol/heartbeat.hpp"
 #include "protocol/node_process.hpp"
 #include "protocol/signing.hpp"
 #include "semaphore/lease_server.hpp"
-
-namespace {
-
-// The nodes of one ground station process, in construction order.
-struct GroundStation {
-  GroundStation(aerie::Bus& bus, aerie::Executor& ex)
-      : heartbeat(bus, ex, aerie_msgs::header_t::GROUND_STATION,
-                  aerie_msgs::heartbeat_t::ROLE_GROUND_STATION) {}
-  aerie::HeartbeatNode heartbeat;
-  std::optional<aerie::Signer> signer;
-  std::optional<aerie::Verifier> verifier;
-  std::optional<aerie::LeaseServer> semaphore;
-  std::unique_ptr<aerie::RtcmRelay> rtcm;
-  std::unique_ptr<aerie::RtcmHealthPublisher> rtcm_health;
-  aerie::EventLog events;
-  std::unique_ptr<aerie::MissionManager> missions;
-  std::unique_ptr<aerie::FleetView> view;
-  aerie::TimerHandle status_log;
-  std::unique_ptr<aerie::Recorder> recorder;
-};
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -107,54 +77,37 @@ int main(int argc, char** argv) {
   // `ex` runs every node; `io` (the same executor unless --sim-clock) the relay's sockets.
   const auto setup = [&](aerie::Bus& bus, aerie::Executor& ex,
                          aerie::RealtimeExecutor& io) -> std::shared_ptr<void> {
-    auto gs = std::make_shared<GroundStation>(bus, ex);
-    if (!record.database.empty()) {
-      record.flight_name = "aerie-gs";
-      gs->recorder = std::make_unique<aerie::Recorder>(bus, ex, record);
-      gs->recorder->record_event(ex.now(), aerie_msgs::header_t::GROUND_STATION, "gs_started",
-                                 "aerie-gs started on " + options.bus_url);
-    }
     if (arena_file.empty() != fleet_file.empty())
       throw std::runtime_error("--arena and --fleet go together");
     if (auto_start && arena_file.empty()) throw std::runtime_error("--auto-start needs --arena");
-    if (!key_file.empty()) {
-      std::vector<aerie::SigningKey> keys = aerie::load_keys(key_file);
-      auto own = std::find_if(keys.begin(), keys.end(), [](const aerie::SigningKey& k) {
-        return k.id == aerie_msgs::header_t::GROUND_STATION;
-      });
-      gs->signer.emplace(own != keys.end() ? *own : keys.front());
-      gs->verifier.emplace(std::move(keys));
+    if (!semaphore.database.empty() && key_file.empty())
+      throw std::runtime_error("--semaphore-db needs --keys");
+    if (!arena_file.empty() && key_file.empty()) throw std::runtime_error("--arena needs --keys");
+    aerie::GroundStationOptions o;
+    if (!record.database.empty()) {
+      o.record = record;
+      o.record.flight_name = "aerie-gs";
     }
-    if (!semaphore.database.empty()) {
-      if (!gs->signer) throw std::runtime_error("--semaphore-db needs --keys");
-      gs->semaphore.emplace(bus, ex, *gs->signer, *gs->verifier, semaphore);
-    }
+    if (!key_file.empty()) o.keys = aerie::load_keys(key_file);
+    if (!semaphore.database.empty()) o.semaphore = semaphore;
     if (!rtcm_source.empty()) {
       rtcm.source = aerie::RtcmSource::parse(rtcm_source);
       rtcm.stall_timeout = aerie::from_seconds(stall_s);
       rtcm.udp_enabled = !no_udp;
-      gs->rtcm = std::make_unique<aerie::RtcmRelay>(bus, io, rtcm);
-      gs->rtcm_health = std::make_unique<aerie::RtcmHealthPublisher>(
-          bus, ex, [relay = gs->rtcm.get()] { return relay->health(); });
+      o.rtcm_source = rtcm;
     }
     if (!arena_file.empty()) {
-      if (!gs->signer) throw std::runtime_error("--arena needs --keys");
-      aerie::MissionManagerOptions mo;
-      mo.replan = !no_replan;
-      mo.auto_start = auto_start;
-      gs->missions = std::make_unique<aerie::MissionManager>(
-          bus, ex, *gs->signer, *gs->verifier, aerie::coverage::load_arena(arena_file),
-          aerie::load_fleet(fleet_file), gs->events, mo);
-      gs->missions->start();
+      o.arena = aerie::coverage::load_arena(arena_file);
+      o.fleet = aerie::load_fleet(fleet_file);
+      o.missions.replan = !no_replan;
+      o.missions.auto_start = auto_start;
     }
-    aerie::FleetView::RtkHealthFn rtk_health;
-    if (gs->rtcm) rtk_health = [relay = gs->rtcm.get()] { return relay->health(); };
-    gs->view = std::make_unique<aerie::FleetView>(bus, ex, gs->events, gs->missions.get(),
-                                                  gs->semaphore ? &*gs->semaphore : nullptr,
-                                                  std::move(rtk_health));
-    gs->status_log = ex.every(aerie::from_seconds(status_period_s), [view = gs->view.get()] {
-      spdlog::info("{}", view->snapshot()->summary());
-    });
+    o.status_period = aerie::from_seconds(status_period_s);
+    auto gs = std::make_shared<aerie::GroundStation>(bus, ex, &io, std::move(o));
+    if (gs->recorder() != nullptr) {
+      gs->recorder()->record_event(ex.now(), aerie_msgs::header_t::GROUND_STATION, "gs_started",
+                                   "aerie-gs started on " + options.bus_url);
+    }
     return gs;
   };
   if (sim_clock) {

@@ -1,0 +1,87 @@
+#include "groundstation/ground_station.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "aerie_msgs/header_t.hpp"
+#include "aerie_msgs/heartbeat_t.hpp"
+
+namespace aerie {
+
+namespace {
+
+constexpr std::int32_t kGroundStation = aerie_msgs::header_t::GROUND_STATION;
+
+void check(const GroundStationOptions& o, const RealtimeExecutor* io) {
+  if (o.arena.has_value() != o.fleet.has_value())
+    throw std::invalid_argument("ground station: an arena and a fleet go together");
+  if (o.arena && o.keys.empty())
+    throw std::invalid_argument("ground station: missions need signing keys");
+  if (o.semaphore && o.keys.empty())
+    throw std::invalid_argument("ground station: the drop-box semaphore needs signing keys");
+  if (o.rtcm_source && o.rtcm_feed)
+    throw std::invalid_argument("ground station: one RTCM input, a source or a feed");
+  if (o.rtcm_source && io == nullptr)
+    throw std::invalid_argument("ground station: an RTCM source needs a real-time executor");
+}
+
+}  // namespace
+
+GroundStation::GroundStation(Bus& bus, Executor& executor, RealtimeExecutor* io,
+                             GroundStationOptions options)
+    : options_(std::move(options)) {
+  check(options_, io);
+  if (!options_.record.database.empty())
+    recorder_ = std::make_unique<Recorder>(bus, executor, options_.record);
+  if (!options_.keys.empty()) {
+    auto own = std::find_if(options_.keys.begin(), options_.keys.end(),
+                            [](const SigningKey& k) { return k.id == kGroundStation; });
+    signer_.emplace(own != options_.keys.end() ? *own : options_.keys.front());
+    verifier_.emplace(options_.keys);
+  }
+  events_.on_event = options_.on_event;
+  if (options_.arena) {
+    missions_ = std::make_unique<MissionManager>(
+        bus, executor, *signer_, *verifier_, std::move(*options_.arena), std::move(*options_.fleet),
+        events_, options_.missions);
+  }
+  heartbeat_.emplace(bus, executor, kGroundStation, aerie_msgs::heartbeat_t::ROLE_GROUND_STATION);
+  if (options_.rtcm_source) {
+    rtcm_relay_ = std::make_unique<RtcmRelay>(bus, *io, *options_.rtcm_source);
+    rtcm_health_ = std::make_unique<RtcmHealthPublisher>(
+        bus, executor, [relay = rtcm_relay_.get()] { return relay->health(); });
+  } else if (options_.rtcm_feed) {
+    rtcm_core_ = std::make_unique<RtcmRelayCore>(bus, executor, options_.rtcm_feed->core,
+                                                 std::move(options_.rtcm_feed->second_link));
+    rtcm_health_ = std::make_unique<RtcmHealthPublisher>(
+        bus, executor, [core = rtcm_core_.get()] { return core->health(); });
+  }
+  if (options_.semaphore) lease_.emplace(bus, executor, *signer_, *verifier_, *options_.semaphore);
+  FleetView::RtkHealthFn rtk;
+  if (rtcm_relay_ || rtcm_core_) rtk = [this] { return *rtcm_health(); };
+  view_ = std::make_unique<FleetView>(bus, executor, events_, missions_.get(),
+                                      lease_ ? &*lease_ : nullptr, std::move(rtk), options_.view);
+  if (options_.status_period > Duration::zero()) {
+    status_log_ = executor.every(options_.status_period, [view = view_.get()] {
+      spdlog::info("{}", view->snapshot()->summary());
+    });
+  }
+  if (missions_) missions_->start();
+}
+
+GroundStation::~GroundStation() = default;
+
+void GroundStation::feed_rtcm(std::span<const std::uint8_t> bytes) {
+  if (!rtcm_core_) throw std::logic_error("ground station: no in-process RTCM feed");
+  rtcm_core_->feed(bytes);
+}
+
+std::optional<RtcmRelayHealth> GroundStation::rtcm_health() const {
+  if (rtcm_relay_) return rtcm_relay_->health();
+  if (rtcm_core_) return rtcm_core_->health();
+  return std::nullopt;
+}
+
+}  // namespace aerie
