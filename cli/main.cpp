@@ -16,7 +16,6 @@
 #include <string>
 #include <vector>
 
-#include "aerie_msgs/command_kind_t.hpp"
 #include "aerie_msgs/command_t.hpp"
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/operator_reply_t.hpp"
@@ -27,6 +26,7 @@
 #include "coverage/planner.hpp"
 #include "coverage/polygon.hpp"
 #include "groundstation/flight_log.hpp"
+#include "groundstation/operator_client.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/config.hpp"
 #include "protocol/lcm_bus.hpp"
@@ -218,24 +218,10 @@ struct CommandOptions {
   double resend_s = 0.5;
 };
 
-std::int8_t command_kind(const std::string& name) {
-  using K = aerie_msgs::command_kind_t;
-  if (name == "start") return K::START;
-  if (name == "pause") return K::PAUSE;
-  if (name == "resume") return K::RESUME;
-  if (name == "abort") return K::ABORT;
-  if (name == "land") return K::LAND;
-  if (name == "return") return K::RETURN_TO_LAUNCH;
-  throw std::invalid_argument("unknown command '" + name + "'");
-}
-
 // Exit codes: 0 accepted, 1 refused by the ground station, 2 bad input, 3 no answer in time.
 int operator_command(const CommandOptions& o) {
-  constexpr std::int32_t kOperator = aerie_msgs::header_t::OPERATOR;
   const std::vector<aerie::SigningKey> keys = aerie::load_keys(o.keys);
-  auto own = std::find_if(keys.begin(), keys.end(),
-                          [](const aerie::SigningKey& k) { return k.id == kOperator; });
-  const aerie::Signer signer(own != keys.end() ? *own : keys.front());
+  const aerie::Signer signer(aerie::operator_key(keys));
   aerie::Verifier verifier(keys);
   constexpr std::int32_t kGs = aerie_msgs::header_t::GROUND_STATION;
   if (keys.size() > 1 && std::none_of(keys.begin(), keys.end(),
@@ -245,61 +231,42 @@ int operator_command(const CommandOptions& o) {
                "verified\n",
                o.keys.string(), kGs);
   }
+  const std::int32_t target = o.fleet ? aerie_msgs::command_t::FLEET : *o.agent;
+  const std::int8_t kind = aerie::operator_command_kind(o.kind);
 
   aerie::RealtimeExecutor ex;
   aerie::LcmBus bus(o.bus);
   bus.attach(ex);
-  aerie::Publisher<aerie_msgs::command_t> pub(
-      bus, ex, std::string(aerie::channels::kOperatorCommand), kOperator, &signer);
-  aerie_msgs::command_t request{};
-  request.command_id = aerie::to_utime(ex.now());  // unique per operator (one request per us)
-  request.target = o.fleet ? aerie_msgs::command_t::FLEET : *o.agent;
-  request.kind.value = command_kind(o.kind);
-
+  aerie::OperatorClientOptions co;
+  co.resend_period = aerie::from_seconds(o.resend_s);
+  aerie::OperatorClient client(bus, ex, signer, verifier, co);
   std::optional<aerie_msgs::operator_reply_t> answer;
-  aerie::DropCounter unverified;
-  auto sub = aerie::subscribe_signed<aerie_msgs::operator_reply_t>(
-      bus, std::string(aerie::channels::kOperatorReply), verifier, ex,
-      [&](const aerie_msgs::operator_reply_t& r, std::string_view) {
-        if (r.header.sender != aerie_msgs::header_t::GROUND_STATION || r.operator_id != kOperator ||
-            r.request_id != request.command_id)
-          return;
-        answer = r;
-        ex.stop();
-      },
-      &unverified);
-  int sends = 0;
-  // Re-sent (freshly signed) until answered: the ground station executes a request once.
-  aerie::TimerHandle resend = ex.every(
-      aerie::from_seconds(o.resend_s),
-      [&] {
-        ++sends;
-        pub.publish(request);
-      },
-      aerie::Duration::zero());
+  const std::int64_t request = client.request(target, kind, [&](const auto& r) {
+    answer = r;
+    ex.stop();
+  });
   aerie::TimerHandle deadline = ex.after(aerie::from_seconds(o.timeout_s), [&] { ex.stop(); });
   boost::asio::signal_set signals(ex.io_context(), SIGINT, SIGTERM);
   signals.async_wait([&](const boost::system::error_code&, int) { ex.stop(); });
   ex.run();
   if (!answer) {
-    if (unverified.unauthenticated + unverified.undecodable > 0) {
+    if (client.unverified() > 0) {
       fmt::print(stderr,
                  "aerie command: {} answer(s) on {} could not be verified with the keys of {}; "
                  "the request may have been executed\n",
-                 unverified.unauthenticated + unverified.undecodable,
-                 aerie::channels::kOperatorReply, o.keys.string());
+                 client.unverified(), aerie::channels::kOperatorReply, o.keys.string());
     }
     fmt::print(stderr,
                "aerie command: no answer from the ground station on {} within {:.1f} s ({} "
                "sends); is aerie-gs running with --arena, --fleet and keys that know key {}?\n",
-               o.bus, o.timeout_s, sends, signer.key_id());
+               o.bus, o.timeout_s, client.sends(request), signer.key_id());
     return 3;
   }
   if (answer->accepted) {
-    fmt::print("accepted: {} (request {})\n", answer->reason, request.command_id);
+    fmt::print("accepted: {} (request {})\n", answer->reason, request);
     return 0;
   }
-  fmt::print(stderr, "refused: {} (request {})\n", answer->reason, request.command_id);
+  fmt::print(stderr, "refused: {} (request {})\n", answer->reason, request);
   return 1;
 }
 

@@ -9,6 +9,7 @@ add_library(aerie_groundstation
   ground_station.cpp
   mission_distribution.cpp
   mission_manager.cpp
+  operator_client.cpp
   operator_gateway.cpp
   recorder.cpp
   reliable_commands.cpp

@@ -11,8 +11,8 @@ aerie_test(groundstation_test
   LIBS aerie_groundstation)
 target_compile_definitions(groundstation_test PRIVATE STR2STR="${STR2STR}")
 
-# The mission side, the fleet registry and view and the ground-station composition, on the
-# lockstep executor with test agents (mission_test_rig.hpp).
+# The mission side, the fleet registry and view, the operator client and the ground-station
+# composition, on the lockstep executor with test agents (mission_test_rig.hpp).
 aerie_test(mission_manager_test
   SOURCES
     fleet_config_test.cpp
@@ -21,6 +21,7 @@ aerie_test(mission_manager_test
     ground_station_test.cpp
     mission_distribution_test.cpp
     mission_manager_test.cpp
+    operator_client_test.cpp
     operator_gateway_test.cpp
     reliable_commands_test.cpp
     replanner_test.cpp
