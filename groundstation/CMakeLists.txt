@@ -14,8 +14,14 @@ add_library(aerie_groundstation
   recorder.cpp
   reliable_commands.cpp
   replanner.cpp
+  rtcm_file_transport.cpp
   rtcm_relay.cpp
-  rtcm_relay_core.cpp)
+  rtcm_relay_core.cpp
+  rtcm_serial_transport.cpp
+  rtcm_source.cpp
+  rtcm_tcp_transport.cpp
+  rtcm_transport.cpp
+  rtcm_udp_transport.cpp)
 target_include_directories(aerie_groundstation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerie_groundstation
   PUBLIC aerie_protocol aerie_coverage aerie_semaphore aerie_semaphore_server

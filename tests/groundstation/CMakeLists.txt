@@ -4,8 +4,13 @@
 find_program(STR2STR str2str)
 aerie_test(groundstation_test
   SOURCES
-    rtcm_relay_test.cpp
+    rtcm_file_transport_test.cpp
     rtcm_relay_core_test.cpp
+    rtcm_relay_test.cpp
+    rtcm_serial_transport_test.cpp
+    rtcm_source_test.cpp
+    rtcm_tcp_transport_test.cpp
+    rtcm_udp_transport_test.cpp
     netns.cpp
     ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp
   LIBS aerie_groundstation)
