@@ -1,7 +1,7 @@
 // Ground-station cost of fleet traffic: 100 MAVs, each sending odometry_t at 5 Hz, agent_status_t
-// at 1 Hz and heartbeat_t at 1 Hz, into the mission manager (link tracking, lost-agent check) and
-// the fleet view (state, events, a snapshot rebuilt at 5 Hz) on one InProcessBus and lockstep
-// executor. One iteration is one simulated second of traffic; its CPU time is the ground
+// at 1 Hz and heartbeat_t at 1 Hz, into the mission manager (its fleet registry: link tracking,
+// lost-agent check) and the fleet view (a snapshot rebuilt at 5 Hz) on one InProcessBus and
+// lockstep executor. One iteration is one simulated second of traffic; its CPU time is the ground
 // station's cost per second: the target is below 0.25 s (a quarter of one core). The message
 // bytes are encoded outside the timed part (the agents' cost, not the ground station's); bus
 // delivery, decoding and every reaction are inside it. Missions are not re-sent (steady state:
