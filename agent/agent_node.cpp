@@ -189,7 +189,7 @@ bool AgentNode::fire(Event e) {
 
 void AgentNode::enter(mission::State from, mission::State to, Event e) {
   spdlog::info("agent {}: {} -> {} on {}", config_.id, mission::state_name(from),
-               mission::state_name(to), mission::event_name(e));
+               mission::state_name(to), name_of(e));
   const Time now = executor_.now();
   // Transitions are only fired with an estimate (commands check it, the rest come from the
   // control step).

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "protocol/codec.hpp"
+#include "protocol/enum_names.hpp"
 #include "protocol/time.hpp"
 
 namespace aerie {
@@ -74,7 +75,8 @@ class Signer {
   SigningKey key_;
 };
 
-enum class Verdict { kAccepted, kUnsigned, kUnknownKey, kBadMac, kStale, kReplayed };
+// name_of: "ACCEPTED", "UNSIGNED", "UNKNOWN_KEY", "BAD_MAC", "STALE", "REPLAYED".
+AERIE_ENUM(Verdict, std::uint8_t, kAccepted, kUnsigned, kUnknownKey, kBadMac, kStale, kReplayed);
 
 struct Verification {
   Verdict verdict;

@@ -13,22 +13,6 @@ namespace aerie {
 
 using aerie_msgs::dropbox_deny_t;
 
-std::string_view name_of(LeaseState s) {
-  switch (s) {
-    case LeaseState::kIdle:
-      return "IDLE";
-    case LeaseState::kRequesting:
-      return "REQUESTING";
-    case LeaseState::kQueued:
-      return "QUEUED";
-    case LeaseState::kHolding:
-      return "HOLDING";
-    case LeaseState::kUnreachable:
-      return "UNREACHABLE";
-  }
-  return "?";
-}
-
 namespace {
 std::int32_t checked(std::int32_t agent_id, const LeaseClientOptions& o) {
   if (agent_id < 1 || agent_id > aerie_msgs::header_t::MAX_AGENT) {

@@ -36,16 +36,15 @@
 #include "aerie_msgs/dropbox_release_t.hpp"
 #include "aerie_msgs/dropbox_request_t.hpp"
 #include "protocol/bus.hpp"
+#include "protocol/enum_names.hpp"
 #include "protocol/executor.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/signing.hpp"
 
 namespace aerie {
 
-enum class LeaseState { kIdle, kRequesting, kQueued, kHolding, kUnreachable };
-
-// "IDLE", "REQUESTING", "QUEUED", "HOLDING", "UNREACHABLE".
-std::string_view name_of(LeaseState s);
+// name_of: "IDLE", "REQUESTING", "QUEUED", "HOLDING", "UNREACHABLE".
+AERIE_ENUM(LeaseState, std::uint8_t, kIdle, kRequesting, kQueued, kHolding, kUnreachable);
 
 struct LeaseClientOptions {
   Duration retry_interval = std::chrono::seconds(1);     // re-send of a pending request, > 0

@@ -66,42 +66,6 @@ static_assert(unique_rows(kTable), "two rows for one (state, event)");
 
 }  // namespace
 
-std::string event_name(Event e) {
-  switch (e) {
-    case Event::kStart:
-      return "START";
-    case Event::kTakeoffDone:
-      return "TAKEOFF_DONE";
-    case Event::kPathDone:
-      return "PATH_DONE";
-    case Event::kObjectSeen:
-      return "OBJECT_SEEN";
-    case Event::kPicked:
-      return "PICKED";
-    case Event::kPickFailed:
-      return "PICK_FAILED";
-    case Event::kDropped:
-      return "DROPPED";
-    case Event::kPause:
-      return "PAUSE";
-    case Event::kResume:
-      return "RESUME";
-    case Event::kAbort:
-      return "ABORT";
-    case Event::kLand:
-      return "LAND";
-    case Event::kReturn:
-      return "RETURN";
-    case Event::kLowBattery:
-      return "LOW_BATTERY";
-    case Event::kLanded:
-      return "LANDED";
-    case Event::kArrivedHome:
-      return "ARRIVED_HOME";
-  }
-  return "UNKNOWN_EVENT(" + std::to_string(static_cast<int>(e)) + ")";
-}
-
 std::string state_name(State s) {
   if (s == kHistory) return "HISTORY";
   return constant_name<M>(s);
@@ -126,7 +90,7 @@ std::optional<State> MissionMachine::handle(Event e) {
     if (on_enter) on_enter(previous, next, e);
     return next;
   }
-  refusal_ = "refused " + event_name(e) + " in " + state_name(state_);
+  refusal_ = "refused " + std::string(name_of(e)) + " in " + state_name(state_);
   return std::nullopt;
 }
 

@@ -24,30 +24,28 @@
 #include <string>
 
 #include "aerie_msgs/mission_state_t.hpp"
+#include "protocol/enum_names.hpp"
 
 namespace aerie::mission {
 
 using State = std::int8_t;  // an aerie_msgs::mission_state_t constant
 
-enum class Event : std::int8_t {
-  kStart,        // operator START with a mission on board
-  kTakeoffDone,  // exploration altitude reached
-  kPathDone,     // the last waypoint of the exploration path reached
-  kObjectSeen,   // perception: a pickable object in the own region
-  kPicked,       // gripper contact holding
-  kPickFailed,   // give up on this object
-  kDropped,      // object released (in the box or the dropping zone)
-  kPause,
-  kResume,
-  kAbort,
-  kLand,
-  kReturn,       // operator commands
-  kLowBattery,   // battery below the return threshold
-  kLanded,       // touchdown detected
-  kArrivedHome,  // above the launch point (RETURN, then lands)
-};
+// name_of(e): "START", "TAKEOFF_DONE", ... (the operator and the logs see these).
+AERIE_ENUM(Event, std::int8_t,
+           kStart,        // operator START with a mission on board
+           kTakeoffDone,  // exploration altitude reached
+           kPathDone,     // the last waypoint of the exploration path reached
+           kObjectSeen,   // perception: a pickable object in the own region
+           kPicked,       // gripper contact holding
+           kPickFailed,   // give up on this object
+           kDropped,      // object released (in the box or the dropping zone)
+           kPause,        // operator commands: PAUSE, RESUME, ABORT, LAND, RETURN
+           kResume, kAbort, kLand, kReturn,
+           kLowBattery,  // battery below the return threshold
+           kLanded,      // touchdown detected
+           kArrivedHome  // above the launch point (RETURN, then lands)
+);
 
-std::string event_name(Event e);  // e.g. "LOW_BATTERY"
 std::string state_name(State s);  // from mission_state_t (e.g. "EXPLORE"); kHistory: "HISTORY"
 
 // Pseudo-target of a table row: "the state before the last PAUSE" (the history entry), so the

@@ -28,7 +28,7 @@ const std::set<State> kAirborne = {M::TAKEOFF, M::EXPLORE, M::PICKUP, M::DROPOFF
 
 MissionMachine replay(const std::vector<Event>& events) {
   MissionMachine m;
-  for (Event e : events) EXPECT_TRUE(m.handle(e).has_value()) << event_name(e);
+  for (Event e : events) EXPECT_TRUE(m.handle(e).has_value()) << name_of(e);
   return m;
 }
 
@@ -57,14 +57,15 @@ TEST(MissionMachine, TableHasNoDuplicateStateEventPairs) {
   std::set<std::pair<State, Event>> keys;
   for (const Transition& t : MissionMachine::table())
     EXPECT_TRUE(keys.insert({t.from, t.event}).second)
-        << state_name(t.from) << " " << event_name(t.event);
+        << state_name(t.from) << " " << name_of(t.event);
   EXPECT_EQ(keys.size(), MissionMachine::table().size());
 }
 
 TEST(MissionMachine, EveryRowIsReachableAndBehaves) {
   const auto paths = reachable();
   for (const Transition& t : MissionMachine::table()) {
-    SCOPED_TRACE(state_name(t.from) + " -" + event_name(t.event) + "-> " + state_name(t.to));
+    SCOPED_TRACE(state_name(t.from) + " -" + std::string(name_of(t.event)) + "-> " +
+                 state_name(t.to));
     ASSERT_TRUE(paths.count(t.from)) << "row's state is unreachable";
     MissionMachine m = replay(paths.at(t.from));
     ASSERT_EQ(m.state(), t.from);
@@ -108,7 +109,7 @@ TEST(MissionMachine, NominalMission) {
       {Event::kDropped, M::EXPLORE},   {Event::kPathDone, M::LAND},
       {Event::kLanded, M::LANDED},     {Event::kStart, M::TAKEOFF}};
   for (const auto& [e, s] : steps) {
-    EXPECT_EQ(m.handle(e), std::optional<State>(s)) << event_name(e) << ": " << m.refusal();
+    EXPECT_EQ(m.handle(e), std::optional<State>(s)) << name_of(e) << ": " << m.refusal();
   }
 }
 
@@ -134,8 +135,8 @@ TEST(MissionMachine, NothingButStartLeavesTheGround) {
       if (e == Event::kStart) {
         EXPECT_EQ(next, std::optional<State>(M::TAKEOFF));
       } else {
-        EXPECT_FALSE(next) << state_name(ground) << " took " << event_name(e);
-        EXPECT_EQ(m.refusal(), "refused " + event_name(e) + " in " + state_name(ground));
+        EXPECT_FALSE(next) << state_name(ground) << " took " << name_of(e);
+        EXPECT_EQ(m.refusal(), "refused " + std::string(name_of(e)) + " in " + state_name(ground));
       }
     }
   }
@@ -178,7 +179,7 @@ TEST(MissionMachine, AbortLeavesOnlyByLandOrReturn) {
     } else if (e == Event::kReturn || e == Event::kLowBattery) {
       EXPECT_EQ(next, std::optional<State>(M::RETURN));
     } else {
-      EXPECT_FALSE(next) << "ABORT took " << event_name(e);
+      EXPECT_FALSE(next) << "ABORT took " << name_of(e);
     }
   }
 }
@@ -223,8 +224,11 @@ TEST(MissionMachine, NamesComeFromTheProtocol) {
   EXPECT_EQ(state_name(kHistory), "HISTORY");
   EXPECT_EQ(state_name(99), "UNKNOWN(99)");
   std::set<std::string> names;
-  for (Event e : kAllEvents) EXPECT_TRUE(names.insert(event_name(e)).second) << event_name(e);
-  EXPECT_EQ(event_name(Event::kArrivedHome), "ARRIVED_HOME");
+  for (Event e : kAllEvents)
+    EXPECT_TRUE(names.insert(std::string(name_of(e))).second) << name_of(e);
+  EXPECT_EQ(name_of(Event::kArrivedHome), "ARRIVED_HOME");
+  EXPECT_EQ(name_of(Event::kTakeoffDone), "TAKEOFF_DONE");
+  EXPECT_EQ(enum_names(Event{}).size(), kAllEvents.size());
 }
 
 TEST(MissionMachine, Deterministic) {

@@ -39,6 +39,13 @@ TEST(Signing, SignedCommandIsAccepted) {
   EXPECT_TRUE(v.ok()) << v.reason;
 }
 
+TEST(Signing, VerdictsHaveNames) {
+  EXPECT_EQ(name_of(Verdict::kAccepted), "ACCEPTED");
+  EXPECT_EQ(name_of(Verdict::kUnknownKey), "UNKNOWN_KEY");
+  EXPECT_EQ(name_of(Verdict::kBadMac), "BAD_MAC");
+  EXPECT_EQ(enum_from_name<Verdict>("REPLAYED"), Verdict::kReplayed);
+}
+
 TEST(Signing, TamperedCommandIsRejected) {
   Signer signer(key(1, 0xAB));
   Verifier verifier({key(1, 0xAB)});
