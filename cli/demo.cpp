@@ -22,6 +22,7 @@
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/mission_state_t.hpp"
 #include "aerie_msgs/odometry_t.hpp"
+#include "aerie_msgs/sim_event_t.hpp"
 #include "aerie_msgs/sim_ground_truth_t.hpp"
 #include "coverage/arena.hpp"
 #include "coverage/free_area.hpp"
@@ -173,8 +174,8 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   r.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   r.score = mission.score();
-  r.collisions = mission.count_events("collision");
-  r.crashes = mission.count_events("crash");
+  r.collisions = mission.count_events(aerie_msgs::sim_event_kind_t::COLLISION);
+  r.crashes = mission.count_events(aerie_msgs::sim_event_kind_t::CRASH);
   {
     std::ostringstream events;
     mission.world().write_log(events);
@@ -251,6 +252,29 @@ class Process {
   pid_t pid_ = -1;
   bool reaped_ = false;
   int status_ = -1;
+};
+
+// The simulator's events heard on the bus, counted by kind. Each sim_event_t carries how many of
+// its kind came before it, so a lost message is still counted when a later one of its kind
+// arrives; header.seq counts all of them, so the number that never arrived is known too.
+class SimEventCounts {
+ public:
+  void add(const aerie_msgs::sim_event_t& m) {
+    int& n = by_kind_[m.kind.value];
+    n = std::max(n, m.kind_count);
+    ++received_;
+    last_seq_ = std::max(last_seq_, m.header.seq);
+  }
+  int count(std::int8_t kind) const {
+    const auto it = by_kind_.find(kind);
+    return it != by_kind_.end() ? it->second : 0;
+  }
+  std::int64_t missed() const { return last_seq_ - received_; }
+
+ private:
+  std::map<std::int8_t, int> by_kind_;
+  std::int64_t received_ = 0;
+  std::int64_t last_seq_ = 0;
 };
 
 // A free TCP port on 127.0.0.1 (bound and released; the simulator binds it right after).
@@ -338,6 +362,10 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   Subscription odometry_sub = subscribe<aerie_msgs::odometry_t>(
       bus, std::string(channels::kOdometry),
       [&](const aerie_msgs::odometry_t& m, std::string_view) { scorer.odometry(m); });
+  SimEventCounts sim_events;
+  Subscription event_sub = subscribe<aerie_msgs::sim_event_t>(
+      bus, std::string(channels::kSimEvent),
+      [&](const aerie_msgs::sim_event_t& m, std::string_view) { sim_events.add(m); });
 
   const auto wall_start = std::chrono::steady_clock::now();
   std::vector<std::unique_ptr<Process>> agents;
@@ -410,14 +438,19 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   agents.clear();
   gs_proc.reset();
   sim_proc.reset();  // SIGTERM: it writes its event log
+  // The simulator's last events may still be in the socket's buffer.
+  driver.run_for(std::chrono::milliseconds(200));
   r.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   r.score = scorer.score();
   std::erase_if(r.score.agents, [&](const sim::AgentScore& a) { return a.id > o.agents; });
-  std::ifstream events(o.out / "events.log");
-  for (std::string line; std::getline(events, line);) {
-    if (line.find(" collision ") != std::string::npos) ++r.collisions;
-    if (line.find(" crash ") != std::string::npos) ++r.crashes;
+  r.collisions = sim_events.count(aerie_msgs::sim_event_kind_t::COLLISION);
+  r.crashes = sim_events.count(aerie_msgs::sim_event_kind_t::CRASH);
+  if (sim_events.missed() > 0) {
+    fmt::print(stderr,
+               "aerie demo: {} simulator events did not arrive (counted by kind where a later "
+               "event of the same kind did)\n",
+               sim_events.missed());
   }
   write_atomically(o.out / "summary.json", summary_json(o, scenario.seed, r).dump(2) + "\n");
   print_summary(r);

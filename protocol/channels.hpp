@@ -28,6 +28,7 @@ inline constexpr std::string_view kDropboxGrant = "AERIE_DROPBOX_GRANT";      //
 inline constexpr std::string_view kDropboxDeny = "AERIE_DROPBOX_DENY";        // gs -> agents
 inline constexpr std::string_view kSimClock = "AERIE_SIM_CLOCK";              // sim_clock_t
 inline constexpr std::string_view kSimGroundTruth = "AERIE_SIM_TRUTH";        // sim only
+inline constexpr std::string_view kSimEvent = "AERIE_SIM_EVENT";  // sim_event_t, sim only
 
 // Per agent: mission_t from the ground station to agent `agent_id`.
 inline constexpr std::string_view kMissionPrefix = "AERIE_MISSION_";

@@ -54,8 +54,8 @@ struct SimProcess {
         world(with_clock_rate(std::move(scenario), o.clock_rate_hz)),
         log_path(o.event_log) {
     world.on_event = [](const aerie::sim::Event& e) {
-      spdlog::info("sim t={:.3f} {} body {} other {} value {:.3f} {}", e.t_s, e.kind, e.body,
-                   e.other, e.value, e.detail);
+      spdlog::info("sim t={:.3f} {} body {} other {} value {:.3f} {}", e.t_s,
+                   aerie::sim::event_kind_name(e.kind), e.body, e.other, e.value, e.detail);
     };
     // Construction order is the order of simultaneous events: physics step, clock and truth,
     // then the sensors (so a sample at t is taken after the step to t, and the clock message

@@ -1,11 +1,13 @@
 #include "sim/sim_hal.hpp"
 
 #include <cmath>
+#include <map>
 #include <stdexcept>
 
 #include "aerie_msgs/body_state_t.hpp"
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/sim_clock_t.hpp"
+#include "aerie_msgs/sim_event_t.hpp"
 #include "aerie_msgs/sim_ground_truth_t.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/message_io.hpp"
@@ -166,8 +168,8 @@ void SimHal::sample_gnss(double dt) {
       fix = hal::FixType::kFloat;
   }
   if (fix != fix_) {
-    world_.log(
-        {world_.time_s(), "fix", id_, 0, 0, hal::fix_name(fix_) + "->" + hal::fix_name(fix)});
+    world_.log({world_.time_s(), aerie_msgs::sim_event_kind_t::FIX, id_, 0, 0,
+                hal::fix_name(fix_) + "->" + hal::fix_name(fix)});
     fix_ = fix;
   }
   // Float and single errors are a slowly varying bias (first-order Gauss-Markov, unit variance,
@@ -251,14 +253,34 @@ struct WorldPublisher::Impl {
         rate(r),
         epoch(ex.now() - w.elapsed()),
         clock(bus, ex, std::string(channels::kSimClock), aerie_msgs::header_t::SIMULATOR),
-        truth(bus, ex, std::string(channels::kSimGroundTruth), aerie_msgs::header_t::SIMULATOR) {
+        truth(bus, ex, std::string(channels::kSimGroundTruth), aerie_msgs::header_t::SIMULATOR),
+        events(bus, ex, std::string(channels::kSimEvent), aerie_msgs::header_t::SIMULATOR) {
     const Scenario& s = w.scenario();
     clock_timer = ex.every(
         from_seconds(1.0 / s.clock_rate_hz), [this] { publish_clock(); }, Duration{});
     truth_timer = ex.every(from_seconds(1.0 / s.truth_rate_hz), [this] { publish_truth(); });
   }
 
+  // The world's events since the last call, each as a sim_event_t, before the clock that
+  // follows them.
+  void publish_events() {
+    const std::vector<Event>& all = world.events();
+    for (; published_events < all.size(); ++published_events) {
+      const Event& e = all[published_events];
+      aerie_msgs::sim_event_t m{};
+      m.t_s = e.t_s;
+      m.kind.value = e.kind;
+      m.body = e.body;
+      m.other = e.other;
+      m.value = e.value;
+      m.detail = e.detail;
+      m.kind_count = ++kind_counts[e.kind];
+      events.publish(m);
+    }
+  }
+
   void publish_clock() {
+    publish_events();
     aerie_msgs::sim_clock_t m{};
     m.sim_utime = to_utime(epoch + world.elapsed());
     m.rate = rate;
@@ -316,6 +338,9 @@ struct WorldPublisher::Impl {
   Time epoch;  // the executor's time at simulated time zero
   Publisher<aerie_msgs::sim_clock_t> clock;
   Publisher<aerie_msgs::sim_ground_truth_t> truth;
+  Publisher<aerie_msgs::sim_event_t> events;
+  std::size_t published_events = 0;
+  std::map<EventKind, std::int32_t> kind_counts;
   TimerHandle clock_timer, truth_timer;
 };
 

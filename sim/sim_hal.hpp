@@ -103,11 +103,12 @@ class SimHal final : public hal::Hal {
 CameraScene scene_from_world(const World& world);
 
 // Publishes sim_clock_t (AERIE_SIM_CLOCK) and sim_ground_truth_t (AERIE_SIM_TRUTH) of `world` on
-// the bus at the scenario's clock and truth rates (sim_ground_truth_t also carries the world's
-// start time and seed, and each object's carrier, for cameras rendered in agent processes)
-// (executor time; in real time the executor runs the world `rate` times faster than the wall, see
-// World::start). sim_clock_t.sim_utime is the executor's time at the world's start plus the world's
-// simulated time.
+// the bus at the scenario's clock and truth rates, and each of the world's events as a
+// sim_event_t (AERIE_SIM_EVENT) just before the first clock message after it (sim_ground_truth_t
+// also carries the world's start time and seed, and each object's carrier, for cameras rendered in
+// agent processes) (executor time; in real time the executor runs the world `rate` times faster
+// than the wall, see World::start). sim_clock_t.sim_utime is the executor's time at the world's
+// start plus the world's simulated time.
 class WorldPublisher {
  public:
   // @param rate the speed factor reported in sim_clock_t (0: as fast as possible).

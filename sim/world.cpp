@@ -2,14 +2,19 @@
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
 #include "aerie_msgs/body_state_t.hpp"
 #include "aerie_msgs/object_color_t.hpp"
+#include "protocol/enum_names.hpp"
 
 namespace aerie::sim {
+
+using K = aerie_msgs::sim_event_kind_t;
+
 namespace {
 
 constexpr double kG = 9.80665;
@@ -238,7 +243,7 @@ bool World::arm(int mav_id, bool armed) {
   MavState* m = mav(mav_id);
   if (m == nullptr) return false;
   if (armed && (m->crashed || m->charge_ah <= 0)) return false;
-  if (m->armed != armed) log({t_, armed ? "armed" : "disarmed", mav_id, 0, 0, ""});
+  if (m->armed != armed) log({t_, armed ? K::ARMED : K::DISARMED, mav_id, 0, 0, ""});
   m->armed = armed;
   return true;
 }
@@ -252,7 +257,7 @@ void World::set_magnet(int mav_id, bool on) {
     o.carried_by = 0;
     o.falling = true;
     m->carrying = -1;
-    log({t_, "drop", m->id, o.id, m->position.z(), ""});
+    log({t_, K::DROP, m->id, o.id, m->position.z(), ""});
   }
 }
 
@@ -266,15 +271,27 @@ bool World::pad_contact(int mav_id) const {
   return false;
 }
 
+std::string event_kind_name(EventKind kind) {
+  std::string name = constant_name<K>(kind);
+  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return name;
+}
+
 void World::log(Event e) {
+  ++event_counts_[e.kind];
   events_.push_back(std::move(e));
   if (on_event) on_event(events_.back());
 }
 
+int World::event_count(EventKind kind) const {
+  const auto it = event_counts_.find(kind);
+  return it != event_counts_.end() ? it->second : 0;
+}
+
 void World::write_log(std::ostream& out) const {
   for (const Event& e : events_)
-    out << fmt::format("{:.4f} {} {} {} {:.4f} {}\n", e.t_s, e.kind, e.body, e.other, e.value,
-                       e.detail);
+    out << fmt::format("{:.4f} {} {} {} {:.4f} {}\n", e.t_s, event_kind_name(e.kind), e.body,
+                       e.other, e.value, e.detail);
 }
 
 void World::step(double dt) {
@@ -337,7 +354,7 @@ void World::step_mav(MavState& m, double dt) {
       m.position += m.velocity * dt;
       m.position.z() = surface + mm.leg_height_m;
     } else {
-      if (m.on_ground) log({t_, "takeoff", m.id, 0, 0, ""});
+      if (m.on_ground) log({t_, K::TAKEOFF, m.id, 0, 0, ""});
       m.on_ground = false;
       m.velocity += a * dt;
       m.position += m.velocity * dt;
@@ -353,9 +370,9 @@ void World::step_mav(MavState& m, double dt) {
         if (impact > mm.crash_speed_mps) {
           m.crashed = true;
           m.armed = false;
-          log({t_, "crash", m.id, 0, impact, floor > mm.leg_height_m ? "platform" : "ground"});
+          log({t_, K::CRASH, m.id, 0, impact, floor > mm.leg_height_m ? "platform" : "ground"});
         } else {
-          log({t_, "landed", m.id, 0, impact, floor > mm.leg_height_m ? "platform" : "ground"});
+          log({t_, K::LANDED, m.id, 0, impact, floor > mm.leg_height_m ? "platform" : "ground"});
         }
       }
     }
@@ -370,7 +387,7 @@ void World::step_mav(MavState& m, double dt) {
   m.current_a = bm.idle_current_a + bm.current_coeff * std::pow(m.thrust_force_n, 1.5);
   const bool had_charge = m.charge_ah > 0;
   m.charge_ah = std::max(0.0, m.charge_ah - m.current_a * dt / 3600);
-  if (had_charge && m.charge_ah <= 0) log({t_, "battery_empty", m.id, 0, 0, ""});
+  if (had_charge && m.charge_ah <= 0) log({t_, K::BATTERY_EMPTY, m.id, 0, 0, ""});
   const double soc = m.charge_ah / bm.capacity_ah;
   m.voltage_v = bm.cells * (bm.cell_empty_v + (bm.cell_full_v - bm.cell_empty_v) * soc) -
                 m.current_a * bm.internal_resistance_ohm;
@@ -400,7 +417,7 @@ void World::step_objects(double dt) {
                             std::abs(rel.y()) <= cfg.dropbox_size_m / 2;
         o.delivered = in_box;
         o.moving = false;
-        log({t_, "landed_object", 0, o.id, 0, in_box ? "in_box" : "outside"});
+        log({t_, K::LANDED_OBJECT, 0, o.id, 0, in_box ? "in_box" : "outside"});
       }
     } else if (o.moving && !o.delivered) {
       o.velocity = Eigen::Vector3d(std::cos(o.heading), std::sin(o.heading), 0) * o.speed;
@@ -439,7 +456,7 @@ void World::step_gripper(MavState& m, double dt) {
         o.carried_by = 0;
         o.falling = true;
         m.carrying = -1;
-        log({t_, "lost", m.id, o.id, m.position.z(), "weak_magnet"});
+        log({t_, K::LOST, m.id, o.id, m.position.z(), "weak_magnet"});
       }
     }
     return;
@@ -467,7 +484,7 @@ void World::step_gripper(MavState& m, double dt) {
   if (touched < 0 || !m.magnet_on || was) return;
   ObjectState& o = objects_[static_cast<std::size_t>(touched)];
   if (o.kind == aerie_msgs::body_state_t::KIND_LARGE_OBJECT) {
-    log({t_, "pickup_failed", m.id, o.id, 0, "large_object"});
+    log({t_, K::PICKUP_FAILED, m.id, o.id, 0, "large_object"});
     return;
   }
   const double descent = std::max(0.0, -(m.velocity.z() - o.velocity.z()));
@@ -479,9 +496,9 @@ void World::step_gripper(MavState& m, double dt) {
     o.carried_by = m.id;
     o.moving = false;
     o.delivered = false;
-    log({t_, "pickup", m.id, o.id, misalignment, fmt::format("p={:.3f}", p)});
+    log({t_, K::PICKUP, m.id, o.id, misalignment, fmt::format("p={:.3f}", p)});
   } else {
-    log({t_, "pickup_failed", m.id, o.id, misalignment, fmt::format("p={:.3f}", p)});
+    log({t_, K::PICKUP_FAILED, m.id, o.id, misalignment, fmt::format("p={:.3f}", p)});
   }
 }
 
@@ -491,7 +508,7 @@ void World::check_collisions() {
     for (std::size_t j = i + 1; j < mavs_.size(); ++j) {
       const double d = (mavs_[i].position - mavs_[j].position).norm();
       const bool close = d < r;
-      if (close && !in_contact_[i][j]) log({t_, "collision", mavs_[i].id, mavs_[j].id, d, ""});
+      if (close && !in_contact_[i][j]) log({t_, K::COLLISION, mavs_[i].id, mavs_[j].id, d, ""});
       in_contact_[i][j] = close;
     }
 }

@@ -9,12 +9,14 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <ostream>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "aerie_msgs/sim_event_kind_t.hpp"
 #include "agent/hal/hal.hpp"
 #include "protocol/executor.hpp"
 #include "protocol/geodesy.hpp"
@@ -22,9 +24,16 @@
 
 namespace aerie::sim {
 
+// What happened: an aerie_msgs::sim_event_kind_t constant (CRASH, LANDED, COLLISION, PICKUP, ...),
+// the kinds the simulator publishes in sim_event_t.
+using EventKind = std::int8_t;
+
+// The kind's name as events.log writes it: the constant's name in lower case ("pickup_failed").
+std::string event_kind_name(EventKind kind);
+
 struct Event {
   double t_s = 0;      // [s] since the start
-  std::string kind;    // crash, landed, collision, pickup, pickup_failed, drop, lost, fix ...
+  EventKind kind = 0;  // a sim_event_kind_t constant
   int body = 0;        // MAV id (or first body)
   int other = 0;       // second body (object id, other MAV), 0 if none
   double value = 0;    // impact speed [m/s], distance [m], ... (kind-specific)
@@ -136,6 +145,8 @@ class World {
 
   void log(Event e);
   const std::vector<Event>& events() const { return events_; }
+  // How many events of `kind` were logged so far.
+  int event_count(EventKind kind) const;
   // One line per event, fixed formatting: byte-identical for identical runs.
   void write_log(std::ostream& out) const;
   // Called for every event as it is logged (e.g. to print it).
@@ -163,6 +174,7 @@ class World {
   std::vector<std::vector<bool>> in_contact_;  // MAV pair currently closer than the radius
   std::vector<bool> pad_touching_;             // per MAV: pad touched an object last step
   std::vector<Event> events_;
+  std::map<EventKind, int> event_counts_;
   TimerHandle timer_;
 };
 

@@ -160,10 +160,6 @@ void LockstepMission::relay(std::span<const std::uint8_t> frame) {
 
 MissionScore LockstepMission::score() const { return scorer_ ? scorer_->score() : MissionScore{}; }
 
-int LockstepMission::count_events(const std::string& kind) {
-  const std::vector<Event>& ev = rig_.world().events();
-  return static_cast<int>(
-      std::count_if(ev.begin(), ev.end(), [&](const Event& e) { return e.kind == kind; }));
-}
+int LockstepMission::count_events(EventKind kind) { return rig_.world().event_count(kind); }
 
 }  // namespace aerie::sim

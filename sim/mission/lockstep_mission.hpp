@@ -87,7 +87,8 @@ class LockstepMission {
 
   // Scoring from the bus (truth, status, odometry) and the world's event log.
   MissionScore score() const;
-  int count_events(const std::string& kind);
+  // Events of `kind` (a sim_event_kind_t constant) the world has logged so far.
+  int count_events(EventKind kind);
 
  private:
   struct Agent {

@@ -290,8 +290,8 @@ Outcome fly(const Encounter& enc, std::uint64_t seed) {
     out.avoidance_steps += flyers[i]->avoidance_steps;
   }
   for (const sim::Event& ev : rig.world().events()) {
-    out.collisions += ev.kind == "collision";
-    out.crashes += ev.kind == "crash";
+    out.collisions += ev.kind == aerie_msgs::sim_event_kind_t::COLLISION;
+    out.crashes += ev.kind == aerie_msgs::sim_event_kind_t::CRASH;
   }
   return out;
 }

@@ -75,7 +75,7 @@ TEST(FleetFlight, OneMavFliesTheWholeMbzircArena) {
   EXPECT_LT(tracking_rmse, 0.15);
   ::testing::Test::RecordProperty("exploration_s", std::to_string(flown));
   EXPECT_LT(flown, 1.25 * plan.time_s);
-  EXPECT_EQ(fleet.count_events("crash"), 0);
+  EXPECT_EQ(fleet.count_events(aerie_msgs::sim_event_kind_t::CRASH), 0);
   EXPECT_EQ(a.navigator().waypoint_index(), a.navigator().waypoint_count());
 }
 
@@ -110,8 +110,8 @@ TEST(FleetFlight, ThreeMavsFinishTheirRegionsWhenTheGroundStationDies) {
   std::printf("three MAVs, ground station killed 60 s after START: min separation %.2f m\n",
               score.min_separation_m);
   EXPECT_GE(score.min_separation_m, 2.0);
-  EXPECT_EQ(fleet.count_events("collision"), 0);
-  EXPECT_EQ(fleet.count_events("crash"), 0);
+  EXPECT_EQ(fleet.count_events(aerie_msgs::sim_event_kind_t::COLLISION), 0);
+  EXPECT_EQ(fleet.count_events(aerie_msgs::sim_event_kind_t::CRASH), 0);
 }
 
 }  // namespace
@@ -180,8 +180,8 @@ TEST(FleetFlight, OperatorCommandsPauseResumeReturnAbortAndLand) {
   gs.command(2, command_kind_t::RESUME);
   fleet.executor().run_for(1s);
   EXPECT_EQ(fleet.agent(2).detail(), "refused RESUME in LANDED");
-  EXPECT_EQ(fleet.count_events("crash"), 0);
-  EXPECT_EQ(fleet.count_events("collision"), 0);
+  EXPECT_EQ(fleet.count_events(aerie_msgs::sim_event_kind_t::CRASH), 0);
+  EXPECT_EQ(fleet.count_events(aerie_msgs::sim_event_kind_t::COLLISION), 0);
 }
 
 TEST(FleetFlight, LowBatteryReturnsHomeAndLands) {
@@ -197,7 +197,7 @@ TEST(FleetFlight, LowBatteryReturnsHomeAndLands) {
             fleet.agent(1).navigator().waypoint_count());
   ASSERT_TRUE(run_until_state(fleet, 1, mission_state_t::LANDED, 3min));
   expect_landed_at_launch(fleet, 1, 0.3);
-  EXPECT_EQ(fleet.count_events("crash"), 0);
+  EXPECT_EQ(fleet.count_events(aerie_msgs::sim_event_kind_t::CRASH), 0);
   // On the ground with a battery this low, START is refused with the reason.
   fleet.executor().run_for(10s);
   fleet.manager()->command(1, command_kind_t::START);

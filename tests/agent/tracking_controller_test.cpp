@@ -190,8 +190,8 @@ Tracking fly_lawnmower(std::uint64_t seed, double wind_speed, double gust_std, d
   r.rmse_z = std::sqrt(z2 / n);
   r.rmse_3d = std::sqrt((h2 + z2) / n);
   for (const sim::Event& ev : rig.world().events()) {
-    r.collisions += ev.kind == "collision";
-    r.crashes += ev.kind == "crash";
+    r.collisions += ev.kind == aerie_msgs::sim_event_kind_t::COLLISION;
+    r.crashes += ev.kind == aerie_msgs::sim_event_kind_t::CRASH;
   }
   r.final_position = rig.world().mav(1)->position;
   r.update_us = 1e6 * flyer.update_wall_s / std::max(1L, flyer.updates);
@@ -297,7 +297,8 @@ TEST(TrackingController, HoverWithPayloadHasNoSteadyError) {
   EXPECT_LT(mean.norm(), 0.03);
   EXPECT_LT(max_late, 0.10);
   EXPECT_NEAR(d.z(), 9.80665 * (1 - 5.5 / 3.5), 0.3);
-  for (const sim::Event& ev : rig.world().events()) EXPECT_NE(ev.kind, "crash");
+  for (const sim::Event& ev : rig.world().events())
+    EXPECT_NE(ev.kind, aerie_msgs::sim_event_kind_t::CRASH);
 }
 
 }  // namespace

@@ -56,6 +56,7 @@ AERIE_ENUM_SAMPLE(rtk_fix_t, 3)
 AERIE_ENUM_SAMPLE(estimator_health_t, 3)
 AERIE_ENUM_SAMPLE(command_kind_t, 5)
 AERIE_ENUM_SAMPLE(object_color_t, 5)
+AERIE_ENUM_SAMPLE(sim_event_kind_t, 12)
 #undef AERIE_ENUM_SAMPLE
 
 template <>
@@ -276,6 +277,20 @@ inline aerie_msgs::sim_ground_truth_t sample(Rng& rng) {
   m.seed = integer(rng, 0, INT64_MAX / 2);
   m.num_bodies = static_cast<std::int32_t>(integer(rng, 0, 30));
   for (int i = 0; i < m.num_bodies; ++i) m.bodies.push_back(sample<aerie_msgs::body_state_t>(rng));
+  return m;
+}
+
+template <>
+inline aerie_msgs::sim_event_t sample(Rng& rng) {
+  aerie_msgs::sim_event_t m;
+  m.header = sample<aerie_msgs::header_t>(rng);
+  m.t_s = real(rng);
+  m.kind = sample<aerie_msgs::sim_event_kind_t>(rng);
+  m.body = static_cast<std::int32_t>(integer(rng, 0, 16));
+  m.other = static_cast<std::int32_t>(integer(rng, 0, 120));
+  m.value = real(rng);
+  m.detail = text(rng);
+  m.kind_count = static_cast<std::int32_t>(integer(rng, 1, 1000));
   return m;
 }
 

@@ -118,8 +118,8 @@ TEST(LockstepMission, ThreeAgentsExploreLandAndTakeTurnsAtTheBox) {
   EXPECT_EQ(mission.lease_server()->stats().refused, 0u);
   EXPECT_GE(score.coverage_ratio, 0.99);
   EXPECT_GE(score.min_separation_m, 2.0);
-  EXPECT_EQ(mission.count_events("collision"), 0);
-  EXPECT_EQ(mission.count_events("crash"), 0);
+  EXPECT_EQ(mission.count_events(aerie_msgs::sim_event_kind_t::COLLISION), 0);
+  EXPECT_EQ(mission.count_events(aerie_msgs::sim_event_kind_t::CRASH), 0);
   for (const AgentScore& a : score.agents) {
     EXPECT_EQ(a.final_state, "LANDED") << a.id;
     EXPECT_EQ(a.rtk_fix_fraction, 1.0) << a.id;

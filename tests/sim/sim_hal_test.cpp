@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "aerie_msgs/sim_clock_t.hpp"
+#include "aerie_msgs/sim_event_t.hpp"
 #include "aerie_msgs/sim_ground_truth_t.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/inprocess_bus.hpp"
@@ -106,7 +107,7 @@ struct RtkRig {
   std::vector<std::string> fix_changes() const {
     std::vector<std::string> out;
     for (const Event& e : world.events())
-      if (e.kind == "fix") out.push_back(e.detail);
+      if (e.kind == aerie_msgs::sim_event_kind_t::FIX) out.push_back(e.detail);
     return out;
   }
   LockstepExecutor ex;
@@ -292,6 +293,38 @@ TEST(SimHal, PublishesGroundTruthAndClock) {
   EXPECT_NEAR(truths, 100, 1);
   EXPECT_NEAR(clocks, 21, 1);
   EXPECT_EQ(bodies, 1u + 1 + 10 + 6 + 3);
+}
+
+TEST(SimHal, PublishesEveryWorldEventBeforeTheNextClock) {
+  using K = aerie_msgs::sim_event_kind_t;
+  Scenario s;
+  LockstepExecutor ex;
+  InProcessBus bus(ex);
+  World world(s);
+  world.start(ex);
+  WorldPublisher pub(world, bus, ex, 0);
+  std::vector<aerie_msgs::sim_event_t> got;
+  auto sub = subscribe<aerie_msgs::sim_event_t>(
+      bus, std::string(channels::kSimEvent),
+      [&](const aerie_msgs::sim_event_t& m, std::string_view) { got.push_back(m); });
+  ex.run_for(std::chrono::milliseconds(500));
+  world.log({world.time_s(), K::COLLISION, 1, 2, 0.75, ""});
+  world.log({world.time_s(), K::CRASH, 2, 0, 4.5, "ground"});
+  world.log({world.time_s(), K::COLLISION, 2, 3, 0.5, ""});
+  ex.run_for(std::chrono::milliseconds(150));  // one clock period (10 Hz) and a bit
+  ASSERT_EQ(got.size(), world.events().size());
+  const std::size_t first = got.size() - 3;
+  EXPECT_EQ(got[first].kind.value, K::COLLISION);
+  EXPECT_EQ(got[first].kind_count, 1);
+  EXPECT_EQ(got[first].body, 1);
+  EXPECT_EQ(got[first].other, 2);
+  EXPECT_DOUBLE_EQ(got[first].value, 0.75);
+  EXPECT_EQ(got[first + 1].kind.value, K::CRASH);
+  EXPECT_EQ(got[first + 1].detail, "ground");
+  EXPECT_EQ(got[first + 1].kind_count, world.event_count(K::CRASH));
+  EXPECT_EQ(got[first + 2].kind_count, 2);
+  EXPECT_EQ(got.back().header.seq, static_cast<std::int64_t>(got.size()));
+  EXPECT_EQ(got.back().header.sender, aerie_msgs::header_t::SIMULATOR);
 }
 
 // A 3-MAV Challenge 3 mission in lockstep: take off, cross paths, land; returns the event log.

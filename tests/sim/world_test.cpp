@@ -35,7 +35,9 @@ hal::AttitudeThrustCommand thrust(double t, double roll = 0, double pitch = 0) {
   return c;
 }
 
-const Event* find(const World& w, const std::string& kind) {
+using K = aerie_msgs::sim_event_kind_t;
+
+const Event* find(const World& w, EventKind kind) {
   for (const Event& e : w.events())
     if (e.kind == kind) return &e;
   return nullptr;
@@ -96,7 +98,7 @@ TEST(SimWorld, FreeFallThenCrashWithImpactSpeed) {
   run(w, 1.0);
   EXPECT_NEAR(w.mavs()[0].position.z(), 20 - kG / 2, 0.02);  // semi-implicit Euler at 400 Hz
   run(w, 3.0);
-  const Event* crash = find(w, "crash");
+  const Event* crash = find(w, K::CRASH);
   ASSERT_NE(crash, nullptr);
   const double h = 20 - s.mav.leg_height_m;
   EXPECT_NEAR(crash->value, std::sqrt(2 * kG * h), 0.05);
@@ -112,16 +114,16 @@ TEST(SimWorld, SoftTouchdownIsALandingNotACrash) {
   ASSERT_TRUE(w.arm(1, true));
   w.command(1, thrust(kG - 0.3));
   run(w, 6);
-  const Event* landed = find(w, "landed");
+  const Event* landed = find(w, K::LANDED);
   ASSERT_NE(landed, nullptr);
   EXPECT_LT(landed->value, 2.0);
-  EXPECT_EQ(find(w, "crash"), nullptr);
+  EXPECT_EQ(find(w, K::CRASH), nullptr);
   EXPECT_TRUE(w.mavs()[0].on_ground);
   EXPECT_NEAR(w.mavs()[0].velocity.norm(), 0, 1e-12);
   // Resting on the ground: no sinking, then take-off with thrust above g.
   w.command(1, thrust(kG + 1));
   run(w, 1);
-  EXPECT_NE(find(w, "takeoff"), nullptr);
+  EXPECT_NE(find(w, K::TAKEOFF), nullptr);
   EXPECT_GT(w.mavs()[0].position.z(), 0.6);
 }
 
@@ -146,11 +148,11 @@ TEST(SimWorld, EmptyBatteryCutsThrust) {
   ASSERT_TRUE(w.arm(1, true));
   w.command(1, thrust(kG));
   run(w, 5);
-  const Event* empty = find(w, "battery_empty");
+  const Event* empty = find(w, K::BATTERY_EMPTY);
   ASSERT_NE(empty, nullptr);
   EXPECT_NEAR(empty->t_s, 0.01 * 3600 / (1.0 + 0.15 * std::pow(3.5 * kG, 1.5)), 0.01);
   // No thrust from then on: it falls the 1.15 m to its legs and hits at ~4.7 m/s, a crash.
-  const Event* crash = find(w, "crash");
+  const Event* crash = find(w, K::CRASH);
   ASSERT_NE(crash, nullptr);
   EXPECT_NEAR(crash->value, std::sqrt(2 * kG * 1.15), 0.1);
   EXPECT_FALSE(w.arm(1, true));
@@ -166,7 +168,7 @@ TEST(SimWorld, CollisionBetweenMavsIsRecorded) {
   w.command(1, thrust(kG / std::cos(0.2 * 0.78), 0, 0.2));
   w.command(2, thrust(kG / std::cos(0.2 * 0.78), 0, -0.2));
   run(w, 5);
-  const Event* c = find(w, "collision");
+  const Event* c = find(w, K::COLLISION);
   ASSERT_NE(c, nullptr);
   EXPECT_EQ(c->body, 1);
   EXPECT_EQ(c->other, 2);
@@ -189,7 +191,7 @@ TEST(SimWorld, GripperPicksCarriesAndDrops) {
   w.set_magnet(1, true);
   w.command(1, thrust(kG - 0.5));
   run(w, 3);
-  const Event* pick = find(w, "pickup");
+  const Event* pick = find(w, K::PICKUP);
   std::ostringstream log;
   w.write_log(log);
   ASSERT_NE(pick, nullptr) << log.str();
@@ -203,8 +205,8 @@ TEST(SimWorld, GripperPicksCarriesAndDrops) {
   w.command(1, thrust(kG * 4.0 / 3.5));
   w.set_magnet(1, false);
   run(w, 2);
-  ASSERT_NE(find(w, "drop"), nullptr);
-  const Event* landed = find(w, "landed_object");
+  ASSERT_NE(find(w, K::DROP), nullptr);
+  const Event* landed = find(w, K::LANDED_OBJECT);
   ASSERT_NE(landed, nullptr);
   EXPECT_EQ(landed->detail, "outside");
   EXPECT_NEAR(w.objects()[1].position.z(), 0.05, 1e-9);
@@ -304,7 +306,7 @@ TEST(SimWorld, MavLandedOnThePlatformRidesIt) {
   ASSERT_TRUE(w.arm(1, true));
   w.command(1, thrust(kG - 0.5));
   run(w, 4.5);
-  const Event* landed = find(w, "landed");
+  const Event* landed = find(w, K::LANDED);
   ASSERT_NE(landed, nullptr);
   EXPECT_EQ(landed->detail, "platform");
   w.command(1, thrust(5));
@@ -312,7 +314,24 @@ TEST(SimWorld, MavLandedOnThePlatformRidesIt) {
   const MavState& m = w.mavs()[0];
   EXPECT_NEAR((m.position.head<2>() - w.platform()->position.head<2>()).norm(), 0, 0.05);
   EXPECT_NEAR(m.position.z(), 1.5 + s.mav.leg_height_m, 1e-9);
-  EXPECT_EQ(find(w, "crash"), nullptr);
+  EXPECT_EQ(find(w, K::CRASH), nullptr);
+}
+
+TEST(SimWorld, EventsAreCountedByKindAndNamedInLowerCase) {
+  World w(bare());
+  EXPECT_EQ(event_kind_name(K::PICKUP_FAILED), "pickup_failed");
+  EXPECT_EQ(event_kind_name(K::CRASH), "crash");
+  w.log({1.5, K::COLLISION, 1, 2, 0.25, ""});
+  w.log({2.0, K::PICKUP_FAILED, 1, 101, 0, "large_object"});
+  w.log({2.5, K::COLLISION, 2, 3, 0.5, ""});
+  EXPECT_EQ(w.event_count(K::COLLISION), 2);
+  EXPECT_EQ(w.event_count(K::PICKUP_FAILED), 1);
+  EXPECT_EQ(w.event_count(K::CRASH), 0);
+  std::ostringstream log;
+  w.write_log(log);
+  EXPECT_EQ(log.str(),
+            "1.5000 collision 1 2 0.2500 \n2.0000 pickup_failed 1 101 0.0000 large_object\n"
+            "2.5000 collision 2 3 0.5000 \n");
 }
 
 }  // namespace
