@@ -12,8 +12,6 @@
 #include <lcm/eventlog.h>
 #include <signal.h>
 #include <sqlite3.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -21,6 +19,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -28,6 +27,7 @@
 
 #include "aerie_msgs/heartbeat_t.hpp"
 #include "groundstation/recorder.hpp"
+#include "protocol/child_process.hpp"
 #include "protocol/codec.hpp"
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lcm_bus.hpp"
@@ -134,34 +134,11 @@ BENCHMARK(BM_RecordThroughInProcessBus)->MinTime(2.0)->UseRealTime();
 
 // --- end to end on udpm ------------------------------------------------------------------------
 
-struct Proc {
-  pid_t pid = -1;
-  rusage ru{};
-  int status = 0;
-  double cpu_s() const {
-    return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
-           static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-6;
-  }
-};
-
-Proc spawn(const std::vector<std::string>& argv) {
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  Proc p;
-  p.pid = fork();
-  if (p.pid == 0) {
-    execv(args[0], args.data());
-    std::perror(args[0]);
-    _exit(127);
-  }
-  return p;
-}
-
-void stop(Proc& p) {
-  if (p.pid < 0) return;
-  kill(p.pid, SIGINT);
-  wait4(p.pid, &p.status, 0, &p.ru);
+// SIGINT (as an operator's Ctrl-C) and wait: the recorder commits its open batch.
+void stop(std::unique_ptr<aerie::ChildProcess>& p) {
+  if (!p) return;
+  p->signal(SIGINT);
+  p->wait();
 }
 
 std::int64_t db_count(const fs::path& db, const char* channel) {
@@ -202,12 +179,13 @@ void end_to_end(int rate, double seconds, bool with_logger) {
   const fs::path log = dir / ("e2e_" + std::to_string(rate) + ".lcmlog");
   fs::remove(db);
   fs::remove(log);
-  Proc gs =
-      spawn({std::string(AERIE_BIN_DIR) + "/aerie-gs", "--bus", url, "--record", db.string()});
-  Proc logger;
+  auto gs = std::make_unique<aerie::ChildProcess>(std::vector<std::string>{
+      std::string(AERIE_BIN_DIR) + "/aerie-gs", "--bus", url, "--record", db.string()});
+  std::unique_ptr<aerie::ChildProcess> logger;
   if (with_logger) {
-    logger = spawn({LCM_LOGGER, "--lcm-url=" + url, "-c", "AERIE_.*", "-f", "-q",
-                    "--flush-interval=100", log.string()});
+    logger = std::make_unique<aerie::ChildProcess>(
+        std::vector<std::string>{LCM_LOGGER, "--lcm-url=" + url, "-c", "AERIE_.*", "-f", "-q",
+                                 "--flush-interval=100", log.string()});
   }
   aerie::LcmBus tx(url);
   // Warm up until both recorders have something of ours.
@@ -248,16 +226,16 @@ void end_to_end(int rate, double seconds, bool with_logger) {
       "      aerie-gs --record  received %8lld  lost %8lld (%5.2f %%)  CPU %.2f s (%.0f %% of %.2f "
       "s)\n",
       static_cast<long long>(got_gs), static_cast<long long>(n - got_gs),
-      100.0 * static_cast<double>(n - got_gs) / static_cast<double>(n), gs.cpu_s(),
-      100.0 * gs.cpu_s() / took, took);
+      100.0 * static_cast<double>(n - got_gs) / static_cast<double>(n), gs->cpu_seconds(),
+      100.0 * gs->cpu_seconds() / took, took);
   if (with_logger)
     std::printf(
         "      lcm-logger         received %8lld  lost %8lld (%5.2f %%)  CPU %.2f s (%.0f %% of "
         "%.2f "
         "s)\n",
         static_cast<long long>(got_logger), static_cast<long long>(n - got_logger),
-        100.0 * static_cast<double>(n - got_logger) / static_cast<double>(n), logger.cpu_s(),
-        100.0 * logger.cpu_s() / took, took);
+        100.0 * static_cast<double>(n - got_logger) / static_cast<double>(n), logger->cpu_seconds(),
+        100.0 * logger->cpu_seconds() / took, took);
   std::fflush(stdout);
 }
 

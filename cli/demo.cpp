@@ -1,22 +1,16 @@
 #include "cli/demo.hpp"
 
-#include <fcntl.h>
 #include <fmt/format.h>
 #include <netinet/in.h>
-#include <signal.h>
 #include <spdlog/spdlog.h>
 #include <sys/socket.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
-#include <csignal>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <set>
+#include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include "aerie_msgs/agent_status_t.hpp"
 #include "aerie_msgs/header_t.hpp"
@@ -29,7 +23,9 @@
 #include "coverage/planner.hpp"
 #include "groundstation/fleet_config.hpp"
 #include "groundstation/recorder.hpp"
+#include "protocol/atomic_file.hpp"
 #include "protocol/channels.hpp"
+#include "protocol/child_process.hpp"
 #include "protocol/config.hpp"
 #include "protocol/lcm_bus.hpp"
 #include "protocol/message_io.hpp"
@@ -38,8 +34,6 @@
 #include "protocol/sim_clock_executor.hpp"
 #include "sim/mission/lockstep_mission.hpp"
 #include "sim/scenario.hpp"
-
-extern char** environ;
 
 namespace aerie::cli {
 
@@ -50,18 +44,6 @@ using namespace std::chrono_literals;
 std::filesystem::path resolve(const DemoOptions& o, const std::filesystem::path& given,
                               const char* fallback) {
   return given.empty() ? o.source_dir / fallback : given;
-}
-
-// Writes `text` to `file` through a temporary file renamed over it: never half-written.
-void write_atomically(const std::filesystem::path& file, const std::string& text) {
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  std::filesystem::rename(tmp, file);
 }
 
 struct Outcome {
@@ -179,80 +161,24 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   {
     std::ostringstream events;
     mission.world().write_log(events);
-    write_atomically(o.out / "events.log", events.str());
+    write_file_atomically(o.out / "events.log", events.str());
   }
-  write_atomically(o.out / "summary.json",
-                   summary_json(o, mission.world().scenario().seed, r).dump(2) + "\n");
+  write_file_atomically(o.out / "summary.json",
+                        summary_json(o, mission.world().scenario().seed, r).dump(2) + "\n");
   print_summary(r);
   fmt::print("wrote {}\n", (o.out / "summary.json").string());
   return r.all_landed && r.collisions == 0 && r.crashes == 0 ? 0 : 1;
 }
 
-// A child process of the demo, its output in DIR/NAME.log; SIGTERM then SIGKILL when destroyed.
-class Process {
- public:
-  Process(std::string name, const std::vector<std::string>& argv, const std::filesystem::path& log)
-      : name_(std::move(name)) {
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) throw std::runtime_error("cannot write " + log.string());
-    pid_ = ::fork();
-    if (pid_ < 0) throw std::runtime_error("cannot start " + name_);
-    if (pid_ == 0) {
-      ::dup2(fd, 1);
-      ::dup2(fd, 2);
-      std::vector<char*> args;
-      for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-      args.push_back(nullptr);
-      ::execve(args[0], args.data(), environ);
-      std::fprintf(stderr, "cannot run %s\n", args[0]);
-      ::_exit(127);
-    }
-    ::close(fd);
-  }
-  ~Process() { stop(std::chrono::seconds(5)); }
-  Process(const Process&) = delete;
-  Process& operator=(const Process&) = delete;
-
-  // SIGKILL at once: the process dies as a crashed one would.
-  void kill() {
-    if (running()) ::kill(pid_, SIGKILL);
-    reap(true);
-  }
-  // SIGTERM, then SIGKILL after `grace`. Returns the exit status (-1 when killed or unknown).
-  int stop(std::chrono::milliseconds grace) {
-    if (!running()) return status_;
-    ::kill(pid_, SIGTERM);
-    const auto end = std::chrono::steady_clock::now() + grace;
-    while (std::chrono::steady_clock::now() < end) {
-      if (reap(false)) return status_;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    ::kill(pid_, SIGKILL);
-    reap(true);
-    return status_;
-  }
-  bool running() {
-    reap(false);
-    return !reaped_;
-  }
-  const std::string& name() const { return name_; }
-
- private:
-  bool reap(bool block) {
-    if (reaped_) return true;
-    int st = 0;
-    const pid_t r = ::waitpid(pid_, &st, block ? 0 : WNOHANG);
-    if (r == pid_) {
-      reaped_ = true;
-      status_ = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    }
-    return reaped_;
-  }
-  std::string name_;
-  pid_t pid_ = -1;
-  bool reaped_ = false;
-  int status_ = -1;
-};
+// A process of the demo, its output in `log`; it dies with the demo, and SIGTERM then SIGKILL
+// (after 5 s) end it when it is destroyed.
+std::unique_ptr<ChildProcess> launch(std::vector<std::string> argv,
+                                     const std::filesystem::path& log) {
+  ChildOptions o;
+  o.argv = std::move(argv);
+  o.log = log;
+  return std::make_unique<ChildProcess>(std::move(o));
+}
 
 // The simulator's events heard on the bus, counted by kind. Each sim_event_t carries how many of
 // its kind came before it, so a lost message is still counted when a later one of its kind
@@ -310,7 +236,7 @@ void write_fleet(const std::filesystem::path& file, const FleetConfig& fleet, in
       y += fmt::format("    launch: {{east: {}, north: {}}}\n", a.launch_enu->x(),
                        a.launch_enu->y());
   }
-  write_atomically(file, y);
+  write_file_atomically(file, y);
 }
 
 int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
@@ -368,16 +294,14 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
       [&](const aerie_msgs::sim_event_t& m, std::string_view) { sim_events.add(m); });
 
   const auto wall_start = std::chrono::steady_clock::now();
-  std::vector<std::unique_ptr<Process>> agents;
-  auto sim_proc = std::make_unique<Process>(
-      "aerie-sim",
+  std::vector<std::unique_ptr<ChildProcess>> agents;
+  auto sim_proc = launch(
       std::vector<std::string>{(bin / "aerie-sim").string(), "--bus", o.bus_url, "--scenario",
                                scenario_file.string(), "--seed", seed, "--rate", rate,
                                "--rtcm-port", std::to_string(rtcm_port), "--imu-batch", "4",
                                "--event-log", (o.out / "events.log").string()},
       o.out / "aerie-sim.log");
-  auto gs_proc = std::make_unique<Process>(
-      "aerie-gs",
+  auto gs_proc = launch(
       std::vector<std::string>{(bin / "aerie-gs").string(), "--bus", o.bus_url, "--sim-clock",
                                "--arena", arena_file.string(), "--fleet", fleet_used.string(),
                                "--keys", key_file.string(), "--auto-start", "--rtcm-source",
@@ -385,12 +309,11 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
                                "--record", flight_db.string()},
       o.out / "aerie-gs.log");
   for (int id = 1; id <= o.agents; ++id) {
-    agents.push_back(std::make_unique<Process>(
-        fmt::format("aerie-agent-{}", id),
-        std::vector<std::string>{(bin / "aerie-agent").string(), "--id", std::to_string(id),
-                                 "--bus", o.bus_url, "--keys", key_file.string(), "--arena",
-                                 arena_file.string(), "--rtcm-udp-port", "0"},
-        o.out / fmt::format("aerie-agent-{}.log", id)));
+    agents.push_back(
+        launch(std::vector<std::string>{(bin / "aerie-agent").string(), "--id", std::to_string(id),
+                                        "--bus", o.bus_url, "--keys", key_file.string(), "--arena",
+                                        arena_file.string(), "--rtcm-udp-port", "0"},
+               o.out / fmt::format("aerie-agent-{}.log", id)));
   }
 
   Outcome r;
@@ -448,11 +371,11 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   r.crashes = sim_events.count(aerie_msgs::sim_event_kind_t::CRASH);
   if (sim_events.missed() > 0) {
     fmt::print(stderr,
-               "aerie demo: {} simulator events did not arrive (counted by kind where a later "
-               "event of the same kind did)\n",
+               "aerie demo: {} simulator events did not arrive (counted by kind where a "
+               "later event of the same kind did)\n",
                sim_events.missed());
   }
-  write_atomically(o.out / "summary.json", summary_json(o, scenario.seed, r).dump(2) + "\n");
+  write_file_atomically(o.out / "summary.json", summary_json(o, scenario.seed, r).dump(2) + "\n");
   print_summary(r);
   fmt::print("wrote {} (logs of every process beside it)\n", (o.out / "summary.json").string());
   return r.all_landed && r.collisions == 0 && r.crashes == 0 ? 0 : 1;

@@ -2,9 +2,10 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+
+#include "protocol/atomic_file.hpp"
 
 namespace aerie::coverage {
 namespace {
@@ -23,23 +24,6 @@ json ring_json(const LocalFrame& f, const Ring& r) {
   for (const Point& p : r) ring.push_back(lonlat(f, p));
   ring.push_back(lonlat(f, r.front()));
   return ring;
-}
-
-void write_atomically(const std::filesystem::path& file, const std::string& text) {
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(tmp.string() + ": cannot write");
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error(tmp.string() + ": write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw std::runtime_error(file.string() + ": cannot write: " + ec.message());
-  }
 }
 
 }  // namespace
@@ -239,7 +223,7 @@ void write_plan(const std::filesystem::path& dir, const Plan& plan, const PlanFi
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error(dir.string() + ": cannot create directory: " + ec.message());
-  for (const auto& [name, text] : files) write_atomically(dir / name, text);
+  for (const auto& [name, text] : files) write_file_atomically(dir / name, text);
 }
 
 }  // namespace aerie::coverage

@@ -1,7 +1,6 @@
 #include "groundstation/flight_log.hpp"
 
 #include <lcm/eventlog.h>
-#include <sqlite3.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -9,38 +8,11 @@
 #include <stdexcept>
 #include <utility>
 
+#include "protocol/atomic_file.hpp"
+
 namespace aerie {
 
 namespace {
-
-// A prepared statement finalized at scope exit.
-class Query {
- public:
-  Query(const TelemetryDb& db, const char* sql) : db_(db), s_(db.prepare(sql)) {}
-  ~Query() { sqlite3_finalize(s_); }
-  Query(const Query&) = delete;
-  Query& operator=(const Query&) = delete;
-  Query& bind(int i, std::int64_t v) {
-    sqlite3_bind_int64(s_, i, v);
-    return *this;
-  }
-  bool step() {
-    const int rc = sqlite3_step(s_);
-    if (rc == SQLITE_ROW) return true;
-    if (rc != SQLITE_DONE) db_.fail(sqlite3_sql(s_));
-    return false;
-  }
-  std::int64_t i64(int c) const { return sqlite3_column_int64(s_, c); }
-  bool null(int c) const { return sqlite3_column_type(s_, c) == SQLITE_NULL; }
-  std::string text(int c) const {
-    const auto* t = sqlite3_column_text(s_, c);
-    return t != nullptr ? std::string(reinterpret_cast<const char*>(t)) : std::string();
-  }
-
- private:
-  const TelemetryDb& db_;
-  sqlite3_stmt* s_;
-};
 
 constexpr const char* kFlightSelect =
     "SELECT f.id, f.name, f.notes, f.start_utime, f.end_utime,"
@@ -51,30 +23,30 @@ constexpr const char* kFlightSelect =
     "     coalesce((SELECT max(utime) FROM events e WHERE e.flight = f.id), 0))"
     " FROM flights f";
 
-FlightInfo read_flight(const Query& q) {
+FlightInfo read_flight(const sqlite::Statement& q) {
   FlightInfo f;
-  f.id = q.i64(0);
-  f.name = q.text(1);
-  f.notes = q.text(2);
-  f.start_utime = q.i64(3);
-  if (!q.null(4)) f.end_utime = q.i64(4);
-  f.messages = static_cast<std::uint64_t>(q.i64(5));
-  f.events = static_cast<std::uint64_t>(q.i64(6));
-  f.last_utime = q.i64(7);
+  f.id = q.column_int64(0);
+  f.name = std::string(q.column_text(1));
+  f.notes = std::string(q.column_text(2));
+  f.start_utime = q.column_int64(3);
+  if (!q.is_null(4)) f.end_utime = q.column_int64(4);
+  f.messages = static_cast<std::uint64_t>(q.column_int64(5));
+  f.events = static_cast<std::uint64_t>(q.column_int64(6));
+  f.last_utime = q.column_int64(7);
   return f;
 }
 
 void count_groups(const TelemetryDb& db, const char* sql, std::optional<std::int64_t> id,
                   std::vector<ChannelCount>& out) {
-  Query q(db, sql);
-  q.bind(1, id.value_or(0)).bind(2, id.has_value() ? 0 : 1);
+  sqlite::Statement q = db.prepare(sql);
+  q.bind(1, id.value_or(0)).bind(2, std::int64_t{id.has_value() ? 0 : 1});
   while (q.step()) {
     ChannelCount c;
-    c.name = q.null(0) ? "none" : q.text(0);
-    c.messages = static_cast<std::uint64_t>(q.i64(1));
-    c.bytes = static_cast<std::uint64_t>(q.i64(2));
-    c.first_utime = q.i64(3);
-    c.last_utime = q.i64(4);
+    c.name = q.is_null(0) ? "none" : std::string(q.column_text(0));
+    c.messages = static_cast<std::uint64_t>(q.column_int64(1));
+    c.bytes = static_cast<std::uint64_t>(q.column_int64(2));
+    c.first_utime = q.column_int64(3);
+    c.last_utime = q.column_int64(4);
     out.push_back(std::move(c));
   }
 }
@@ -94,14 +66,14 @@ TelemetryDb open_log(const std::filesystem::path& file) {
 }
 
 std::vector<FlightInfo> list_flights(const TelemetryDb& db) {
-  Query q(db, (std::string(kFlightSelect) + " ORDER BY f.id").c_str());
+  sqlite::Statement q = db.prepare(std::string(kFlightSelect) + " ORDER BY f.id");
   std::vector<FlightInfo> out;
   while (q.step()) out.push_back(read_flight(q));
   return out;
 }
 
 FlightInfo flight(const TelemetryDb& db, std::int64_t id) {
-  Query q(db, (std::string(kFlightSelect) + " WHERE f.id = ?1").c_str());
+  sqlite::Statement q = db.prepare(std::string(kFlightSelect) + " WHERE f.id = ?1");
   q.bind(1, id);
   if (!q.step()) {
     throw std::runtime_error("no flight " + std::to_string(id) + " in '" + db.file().string() +
@@ -131,13 +103,13 @@ FlightSummary summarize(const TelemetryDb& db, std::optional<std::int64_t> id) {
     s.last_utime = std::max(s.last_utime, c.last_utime);
     s.messages += c.messages;
   }
-  Query e(db,
-          "SELECT utime, agent, kind, text FROM events WHERE (flight = ?1 OR ?2) "
-          "ORDER BY utime, id");
-  e.bind(1, id.value_or(0)).bind(2, id.has_value() ? 0 : 1);
+  sqlite::Statement e = db.prepare(
+      "SELECT utime, agent, kind, text FROM events WHERE (flight = ?1 OR ?2) "
+      "ORDER BY utime, id");
+  e.bind(1, id.value_or(0)).bind(2, std::int64_t{id.has_value() ? 0 : 1});
   while (e.step()) {
-    s.events.push_back(
-        EventRow{e.i64(0), static_cast<std::int32_t>(e.i64(1)), e.text(2), e.text(3)});
+    s.events.push_back(EventRow{e.column_int64(0), e.column_int(1), std::string(e.column_text(2)),
+                                std::string(e.column_text(3))});
   }
   return s;
 }
@@ -145,40 +117,37 @@ FlightSummary summarize(const TelemetryDb& db, std::optional<std::int64_t> id) {
 std::uint64_t export_lcm_log(const TelemetryDb& db, std::int64_t id,
                              const std::filesystem::path& out) {
   flight(db, id);  // throws for an unknown flight, before anything is written
-  const std::filesystem::path tmp = out.string() + ".tmp";
-  lcm_eventlog_t* log = lcm_eventlog_create(tmp.c_str(), "w");
+  AtomicFile file(out);
+  lcm_eventlog_t* log = lcm_eventlog_create(file.temp_path().c_str(), "w");
   if (log == nullptr) {
     throw std::runtime_error("cannot write '" + out.string() + "': " + std::strerror(errno));
   }
   std::uint64_t n = 0;
   try {
-    sqlite3_stmt* s = db.prepare(
+    sqlite::Statement s = db.prepare(
         "SELECT recv_utime, channel, data FROM messages WHERE flight = ?1 "
         "ORDER BY recv_utime, id");
-    sqlite3_bind_int64(s, 1, id);
-    int rc;
-    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+    s.bind(1, id);
+    while (s.step()) {
+      const std::string_view channel = s.column_text(1);
+      const std::span<const std::uint8_t> data = s.column_blob(2);
       lcm_eventlog_event_t ev{};
-      ev.timestamp = sqlite3_column_int64(s, 0);
-      ev.channel = const_cast<char*>(reinterpret_cast<const char*>(sqlite3_column_text(s, 1)));
-      ev.channellen = sqlite3_column_bytes(s, 1);
-      ev.data = const_cast<void*>(sqlite3_column_blob(s, 2));
-      ev.datalen = sqlite3_column_bytes(s, 2);
+      ev.timestamp = s.column_int64(0);
+      ev.channel = const_cast<char*>(channel.data());
+      ev.channellen = static_cast<std::int32_t>(channel.size());
+      ev.data = const_cast<std::uint8_t*>(data.data());
+      ev.datalen = static_cast<std::int32_t>(data.size());
       if (lcm_eventlog_write_event(log, &ev) != 0) {
-        sqlite3_finalize(s);
         throw std::runtime_error("cannot write '" + out.string() + "': " + std::strerror(errno));
       }
       ++n;
     }
-    sqlite3_finalize(s);
-    if (rc != SQLITE_DONE) db.fail("reading flight " + std::to_string(id));
   } catch (...) {
     lcm_eventlog_destroy(log);
-    std::filesystem::remove(tmp);
     throw;
   }
   lcm_eventlog_destroy(log);
-  std::filesystem::rename(tmp, out);
+  file.commit();
   return n;
 }
 
@@ -193,27 +162,19 @@ LogReplayer::LogReplayer(const TelemetryDb& db, Bus& bus, Executor& executor, Re
   flight(db_, options_.flight);  // throws for an unknown flight
   cursor_ = db_.prepare(
       "SELECT recv_utime, channel, data FROM messages WHERE flight = ?1 ORDER BY recv_utime, id");
-  sqlite3_bind_int64(cursor_, 1, options_.flight);
-  const int rc = sqlite3_step(cursor_);
-  if (rc != SQLITE_ROW && rc != SQLITE_DONE) {
-    sqlite3_finalize(cursor_);
-    db_.fail("reading flight " + std::to_string(options_.flight));
-  }
-  have_row_ = rc == SQLITE_ROW;
-  if (have_row_) first_recv_ = sqlite3_column_int64(cursor_, 0);
+  cursor_->bind(1, options_.flight);
+  have_row_ = cursor_->step();
+  if (have_row_) first_recv_ = cursor_->column_int64(0);
   start_ = executor_.now();
   timer_ = executor_.after(Duration::zero(), [this] { step(); });
 }
 
-LogReplayer::~LogReplayer() {
-  timer_.reset();
-  sqlite3_finalize(cursor_);
-}
+LogReplayer::~LogReplayer() { timer_.reset(); }
 
 void LogReplayer::step() {
   constexpr int kMaxPerReaction = 1000;  // let other reactions (the bus) run in between
   for (int i = 0; have_row_ && i < kMaxPerReaction; ++i) {
-    const auto offset = std::chrono::microseconds(sqlite3_column_int64(cursor_, 0) - first_recv_);
+    const auto offset = std::chrono::microseconds(cursor_->column_int64(0) - first_recv_);
     const Time due =
         start_ + std::chrono::duration_cast<Duration>(
                      std::chrono::duration<double, std::micro>(offset.count() / options_.speed));
@@ -222,18 +183,12 @@ void LogReplayer::step() {
       timer_ = executor_.after(due - now, [this] { step(); });
       return;
     }
-    const std::string_view channel(reinterpret_cast<const char*>(sqlite3_column_text(cursor_, 1)),
-                                   static_cast<std::size_t>(sqlite3_column_bytes(cursor_, 1)));
-    const auto* data = static_cast<const std::uint8_t*>(sqlite3_column_blob(cursor_, 2));
-    const auto size = static_cast<std::size_t>(sqlite3_column_bytes(cursor_, 2));
-    if (bus_.publish(channel, std::span<const std::uint8_t>(data, size))) {
+    if (bus_.publish(cursor_->column_text(1), cursor_->column_blob(2))) {
       ++published_;
     } else {
       ++refused_;
     }
-    const int rc = sqlite3_step(cursor_);
-    if (rc != SQLITE_ROW && rc != SQLITE_DONE) db_.fail("reading flight during replay");
-    have_row_ = rc == SQLITE_ROW;
+    have_row_ = cursor_->step();
   }
   if (have_row_) {
     timer_ = executor_.after(Duration::zero(), [this] { step(); });

@@ -63,8 +63,8 @@ FlightInfo flight(const TelemetryDb& db, std::int64_t id);
 FlightSummary summarize(const TelemetryDb& db, std::optional<std::int64_t> id);
 
 // Writes the flight's messages, in receive order with their receive times, to an LCM log file
-// (LCM's eventlog format: lcm-logplayer, lcm-spy, the LCM log readers). Writes to OUT.tmp and
-// renames, so OUT is never half-written. Returns the number of messages written.
+// (LCM's eventlog format: lcm-logplayer, lcm-spy, the LCM log readers) through an AtomicFile
+// (protocol/atomic_file.hpp), so OUT is never half-written. Returns the number of messages.
 // @throws std::runtime_error for an unknown flight (nothing written) or a write error.
 std::uint64_t export_lcm_log(const TelemetryDb& db, std::int64_t id,
                              const std::filesystem::path& out);
@@ -98,7 +98,7 @@ class LogReplayer {
   Executor& executor_;
   ReplayOptions options_;
   std::function<void()> on_done_;
-  sqlite3_stmt* cursor_ = nullptr;
+  std::optional<sqlite::Statement> cursor_;
   bool have_row_ = false;
   std::int64_t first_recv_ = 0;
   Time start_;

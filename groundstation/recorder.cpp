@@ -1,7 +1,6 @@
 #include "groundstation/recorder.hpp"
 
 #include <spdlog/spdlog.h>
-#include <sqlite3.h>
 
 #include <algorithm>
 #include <array>
@@ -87,15 +86,6 @@ std::uint32_t be32(const std::uint8_t* p) {
          std::uint32_t{p[3]};
 }
 
-int pragma_int(const TelemetryDb& db, const char* sql) {
-  sqlite3_stmt* s = db.prepare(sql);
-  const int rc = sqlite3_step(s);
-  const int v = rc == SQLITE_ROW ? sqlite3_column_int(s, 0) : 0;
-  sqlite3_finalize(s);
-  if (rc != SQLITE_ROW && rc != SQLITE_DONE) db.fail(sql);
-  return v;
-}
-
 }  // namespace
 
 std::optional<std::uint64_t> lcm_fingerprint(std::span<const std::uint8_t> data) {
@@ -114,119 +104,67 @@ std::optional<RawHeader> parse_header(std::span<const std::uint8_t> data) {
 
 // --- TelemetryDb -------------------------------------------------------------------------------
 
-TelemetryDb::TelemetryDb(const std::filesystem::path& file, Mode mode) : file_(file) {
-  const int flags = mode == Mode::kReadOnly
-                        ? SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX
-                        : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX;
-  const int rc = sqlite3_open_v2(file.c_str(), &db_, flags, nullptr);
-  if (rc != SQLITE_OK) {
-    const std::string why = db_ != nullptr ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
-    sqlite3_close(db_);
-    db_ = nullptr;
-    throw std::runtime_error("telemetry database '" + file.string() + "': cannot open: " + why);
-  }
+TelemetryDb::TelemetryDb(const std::filesystem::path& file, Mode mode)
+    : db_(file,
+          mode == Mode::kReadOnly ? sqlite::OpenMode::kReadOnly
+                                  : sqlite::OpenMode::kReadWriteCreate,
+          "telemetry database") {
+  db_.busy_timeout(std::chrono::milliseconds(2000));
+  // Reading first: a file that is not a database fails here, before anything is written.
   try {
-    sqlite3_extended_result_codes(db_, 1);
-    sqlite3_busy_timeout(db_, 2000);
-    // Reading first: a file that is not a database fails here, before anything is written.
-    if (sqlite3_exec(db_, "SELECT 1 FROM sqlite_master LIMIT 1", nullptr, nullptr, nullptr) !=
-        SQLITE_OK) {
-      throw std::runtime_error(
-          "telemetry database '" + file.string() +
-          "': not a database (corrupt, or not a SQLite file): " + sqlite3_errmsg(db_));
-    }
-    const int version = pragma_int(*this, "PRAGMA user_version");
-    const int app = pragma_int(*this, "PRAGMA application_id");
-    const int tables = pragma_int(*this, "SELECT count(*) FROM sqlite_master");
-    const bool empty = version == 0 && app == 0 && tables == 0;
-    if (!empty && app != kApplicationId) {
+    db_.exec("SELECT 1 FROM sqlite_master LIMIT 1");
+  } catch (const sqlite::Error& e) {
+    throw sqlite::Error("telemetry database '" + file.string() +
+                            "': not a database (corrupt, or not a SQLite file): " + e.reason(),
+                        e.code(), e.reason());
+  }
+  const std::int64_t version = db_.query_int("PRAGMA user_version");
+  const std::int64_t app = db_.query_int("PRAGMA application_id");
+  const std::int64_t tables = db_.query_int("SELECT count(*) FROM sqlite_master");
+  const bool empty = version == 0 && app == 0 && tables == 0;
+  if (!empty && app != kApplicationId) {
+    throw std::runtime_error("telemetry database '" + file.string() +
+                             "': not a telemetry database (another program's SQLite file)");
+  }
+  if (version > kSchemaVersion) {
+    throw std::runtime_error("telemetry database '" + file.string() + "': schema version " +
+                             std::to_string(version) + " is newer than this program's (" +
+                             std::to_string(kSchemaVersion) + "); use a newer aerie");
+  }
+  if (mode == Mode::kReadOnly) {
+    if (empty) {
       throw std::runtime_error("telemetry database '" + file.string() +
-                               "': not a telemetry database (another program's SQLite file)");
+                               "': empty (nothing was ever recorded in it)");
     }
-    if (version > kSchemaVersion) {
-      throw std::runtime_error("telemetry database '" + file.string() + "': schema version " +
-                               std::to_string(version) + " is newer than this program's (" +
-                               std::to_string(kSchemaVersion) + "); use a newer aerie");
-    }
-    if (mode == Mode::kReadOnly) {
-      if (empty) {
-        throw std::runtime_error("telemetry database '" + file.string() +
-                                 "': empty (nothing was ever recorded in it)");
-      }
-      return;
-    }
-    {
-      const std::string jm = journal_mode();
-      if (jm != "wal") {
-        exec("PRAGMA journal_mode=WAL");
-        if (journal_mode() != "wal") fail("journal_mode is '" + journal_mode() + "', not 'wal'");
-      }
-    }
-    exec("PRAGMA synchronous=NORMAL");
-    if (synchronous() != 1) fail("PRAGMA synchronous=NORMAL did not take");
-    exec("PRAGMA cache_size=-65536");  // 64 MiB: the indexes' hot pages stay in memory
-    if (version < kSchemaVersion) {
-      exec("BEGIN IMMEDIATE");
-      try {
-        // Version 0 -> 1: the whole schema. Later versions add their steps here.
-        exec(kSchema);
-        exec(("PRAGMA application_id=" + std::to_string(kApplicationId)).c_str());
-        exec(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
-        exec("COMMIT");
-      } catch (...) {
-        sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-        throw;
-      }
-    }
-  } catch (...) {
-    sqlite3_close(db_);
-    db_ = nullptr;
-    throw;
+    return;
+  }
+  if (journal_mode() != "wal") {
+    const std::string jm = db_.query_text("PRAGMA journal_mode=WAL");
+    if (jm != "wal") db_.fail("journal_mode is '" + jm + "', not 'wal'");
+  }
+  db_.exec("PRAGMA synchronous=NORMAL");
+  if (synchronous() != 1) db_.fail("PRAGMA synchronous=NORMAL did not take");
+  db_.exec("PRAGMA cache_size=-65536");  // 64 MiB: the indexes' hot pages stay in memory
+  if (version < kSchemaVersion) {
+    sqlite::Transaction t(db_);
+    // Version 0 -> 1: the whole schema. Later versions add their steps here. PRAGMA takes no
+    // bound values; both numbers are this program's constants.
+    db_.exec(kSchema);
+    db_.exec("PRAGMA application_id=" + std::to_string(kApplicationId));
+    db_.exec("PRAGMA user_version=" + std::to_string(kSchemaVersion));
+    t.commit();
   }
 }
 
-TelemetryDb::~TelemetryDb() {
-  if (db_ != nullptr) sqlite3_close(db_);
+std::string TelemetryDb::journal_mode() const { return db_.query_text("PRAGMA journal_mode"); }
+
+int TelemetryDb::synchronous() const {
+  return static_cast<int>(db_.query_int("PRAGMA synchronous"));
 }
 
-void TelemetryDb::fail(std::string_view what) const {
-  std::string msg = "telemetry database '" + file_.string() + "': " + std::string(what);
-  if (db_ != nullptr && sqlite3_errcode(db_) != SQLITE_OK) {
-    msg += ": ";
-    msg += sqlite3_errmsg(db_);
-  }
-  throw std::runtime_error(msg);
+int TelemetryDb::user_version() const {
+  return static_cast<int>(db_.query_int("PRAGMA user_version"));
 }
-
-void TelemetryDb::exec(const char* sql) const {
-  char* err = nullptr;
-  if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
-    const std::string why = err != nullptr ? err : "error";
-    sqlite3_free(err);
-    throw std::runtime_error("telemetry database '" + file_.string() + "': " + why);
-  }
-}
-
-sqlite3_stmt* TelemetryDb::prepare(const char* sql) const {
-  sqlite3_stmt* s = nullptr;
-  if (sqlite3_prepare_v3(db_, sql, -1, SQLITE_PREPARE_PERSISTENT, &s, nullptr) != SQLITE_OK) {
-    fail(std::string("prepare ") + sql);
-  }
-  return s;
-}
-
-std::string TelemetryDb::journal_mode() const {
-  sqlite3_stmt* s = prepare("PRAGMA journal_mode");
-  std::string mode;
-  if (sqlite3_step(s) == SQLITE_ROW) {
-    mode = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
-  }
-  sqlite3_finalize(s);
-  return mode;
-}
-
-int TelemetryDb::synchronous() const { return pragma_int(*this, "PRAGMA synchronous"); }
-int TelemetryDb::user_version() const { return pragma_int(*this, "PRAGMA user_version"); }
 
 // --- Recorder ---
 
@@ -235,17 +173,8 @@ int TelemetryDb::user_version() const { return pragma_int(*this, "PRAGMA user_ve
 // clock). PASSIVE checkpoints never block the writer.
 class Recorder::Checkpointer {
  public:
-  Checkpointer(const std::filesystem::path& file, int pages) : pages_(pages) {
-    if (sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX, nullptr) !=
-        SQLITE_OK) {
-      const std::string why = sqlite3_errmsg(db_);
-      sqlite3_close(db_);
-      throw std::runtime_error("telemetry database '" + file.string() +
-                               "': cannot open the checkpoint connection: " + why);
-    }
-    sqlite3_exec(db_, "PRAGMA wal_autocheckpoint=0", nullptr, nullptr, nullptr);
-    thread_ = std::thread([this] { run(); });
-  }
+  Checkpointer(const std::filesystem::path& file, int pages)
+      : db_(open(file)), pages_(pages), thread_([this] { run(); }) {}
   ~Checkpointer() {
     {
       std::lock_guard lock(mutex_);
@@ -253,7 +182,6 @@ class Recorder::Checkpointer {
     }
     cv_.notify_one();
     thread_.join();
-    sqlite3_close(db_);
   }
   // From the writer's WAL hook, after each commit.
   void wal_grew(int frames) {
@@ -267,6 +195,17 @@ class Recorder::Checkpointer {
   std::uint64_t done() const { return done_.load(); }
 
  private:
+  static sqlite::Database open(const std::filesystem::path& file) {
+    try {
+      sqlite::Database db(file, sqlite::OpenMode::kReadWrite, "telemetry database");
+      db.exec("PRAGMA wal_autocheckpoint=0");
+      return db;
+    } catch (const sqlite::Error& e) {
+      throw sqlite::Error(std::string(e.what()) + " (the checkpoint connection)", e.code(),
+                          e.reason());
+    }
+  }
+
   void run() {
     std::unique_lock lock(mutex_);
     while (true) {
@@ -274,25 +213,24 @@ class Recorder::Checkpointer {
       if (stop_) return;
       wanted_ = false;
       lock.unlock();
-      int log = 0, ckpt = 0;
-      const int rc =
-          sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_PASSIVE, &log, &ckpt);
-      if (rc != SQLITE_OK && rc != SQLITE_BUSY) {
-        spdlog::warn("telemetry checkpoint failed: {}", sqlite3_errmsg(db_));
+      try {
+        db_.checkpoint_passive();  // false (busy): the next commit asks again
+      } catch (const std::exception& e) {
+        spdlog::warn("telemetry checkpoint failed: {}", e.what());
       }
       ++done_;
       lock.lock();
     }
   }
 
-  sqlite3* db_ = nullptr;
+  sqlite::Database db_;
   int pages_;
   std::mutex mutex_;
   std::condition_variable cv_;
   bool stop_ = false;
   bool wanted_ = false;
   std::atomic<std::uint64_t> done_{0};
-  std::thread thread_;
+  std::thread thread_;  // last: starts once everything above is in place
 };
 
 Recorder::Recorder(Bus& bus, Executor& executor, RecorderOptions options)
@@ -303,47 +241,33 @@ Recorder::Recorder(Bus& bus, Executor& executor, RecorderOptions options)
   if (options_.batch_period <= Duration::zero()) {
     throw std::invalid_argument("recorder: batch_period must be > 0");
   }
-  try {
-    {
-      sqlite3_stmt* s =
-          db_.prepare("INSERT INTO flights(name, notes, start_utime) VALUES (?1, ?2, ?3)");
-      sqlite3_bind_text(s, 1, options_.flight_name.c_str(), -1, SQLITE_STATIC);
-      sqlite3_bind_text(s, 2, options_.notes.c_str(), -1, SQLITE_STATIC);
-      sqlite3_bind_int64(s, 3, to_utime(executor_.now()));
-      const int rc = sqlite3_step(s);
-      sqlite3_finalize(s);
-      if (rc != SQLITE_DONE) db_.fail("cannot start a flight");
-      flight_id_ = sqlite3_last_insert_rowid(db_.handle());
-    }
-    insert_message_ = db_.prepare(
-        "INSERT INTO messages(flight, recv_utime, channel, utime, sender, seq, fingerprint, data) "
-        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
-    insert_event_ = db_.prepare(
-        "INSERT INTO events(flight, utime, agent, kind, text) VALUES (?1, ?2, ?3, ?4, ?5)");
-    if (options_.checkpoint_pages > 0) {
-      db_.exec("PRAGMA wal_autocheckpoint=0");
-      checkpointer_ = std::make_unique<Checkpointer>(db_.file(), options_.checkpoint_pages);
-      sqlite3_wal_hook(
-          db_.handle(),
-          [](void* self, sqlite3*, const char*, int frames) {
-            static_cast<Checkpointer*>(self)->wal_grew(frames);
-            return SQLITE_OK;
-          },
-          checkpointer_.get());
-    }
-    sqlite3_bind_int64(insert_message_, 1, flight_id_);
-    sqlite3_bind_int64(insert_event_, 1, flight_id_);
-    // A database error (disk full, I/O error) must not stop the ground station: the handlers
-    // count it, log it (the first and every 1000th), drop the open batch and carry on.
-    sub_ = bus.subscribe(options_.pattern, [this](const BusMessage& m) {
-      guarded([&] { record_message(m.channel, m.data, executor_.now()); });
-    });
-    timer_ = executor_.every(options_.batch_period, [this] { guarded([this] { flush(); }); });
-  } catch (...) {
-    sqlite3_finalize(insert_message_);
-    sqlite3_finalize(insert_event_);
-    throw;
+  {
+    sqlite::Statement s =
+        db_.prepare("INSERT INTO flights(name, notes, start_utime) VALUES (?1, ?2, ?3)");
+    s.bind(1, options_.flight_name).bind(2, options_.notes).bind(3, to_utime(executor_.now()));
+    s.run();
+    flight_id_ = db_.sql().last_insert_rowid();
   }
+  insert_message_ = db_.prepare(
+      "INSERT INTO messages(flight, recv_utime, channel, utime, sender, seq, fingerprint, data) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+  insert_event_ = db_.prepare(
+      "INSERT INTO events(flight, utime, agent, kind, text) VALUES (?1, ?2, ?3, ?4, ?5)");
+  begin_ = db_.prepare("BEGIN");
+  commit_ = db_.prepare("COMMIT");
+  if (options_.checkpoint_pages > 0) {
+    db_.exec("PRAGMA wal_autocheckpoint=0");
+    checkpointer_ = std::make_unique<Checkpointer>(db_.file(), options_.checkpoint_pages);
+    db_.sql().on_wal_commit([c = checkpointer_.get()](int frames) { c->wal_grew(frames); });
+  }
+  insert_message_->bind(1, flight_id_);
+  insert_event_->bind(1, flight_id_);
+  // A database error (disk full, I/O error) must not stop the ground station: the handlers
+  // count it, log it (the first and every 1000th), drop the open batch and carry on.
+  sub_ = bus.subscribe(options_.pattern, [this](const BusMessage& m) {
+    guarded([&] { record_message(m.channel, m.data, executor_.now()); });
+  });
+  timer_ = executor_.every(options_.batch_period, [this] { guarded([this] { flush(); }); });
   spdlog::info("recording {} into {} (flight {})", options_.pattern, db_.file().string(),
                flight_id_);
 }
@@ -353,18 +277,15 @@ Recorder::~Recorder() {
   sub_.reset();
   try {
     flush();
-    sqlite3_stmt* s = db_.prepare("UPDATE flights SET end_utime = ?2 WHERE id = ?1");
-    sqlite3_bind_int64(s, 1, flight_id_);
-    sqlite3_bind_int64(s, 2, to_utime(executor_.now()));
-    sqlite3_step(s);
-    sqlite3_finalize(s);
+    db_.prepare("UPDATE flights SET end_utime = ?2 WHERE id = ?1")
+        .bind(1, flight_id_)
+        .bind(2, to_utime(executor_.now()))
+        .run();
   } catch (const std::exception& e) {
     spdlog::error("recorder: {}", e.what());
   }
-  sqlite3_wal_hook(db_.handle(), nullptr, nullptr);
+  db_.sql().on_wal_commit({});
   checkpointer_.reset();
-  sqlite3_finalize(insert_message_);
-  sqlite3_finalize(insert_event_);
 }
 
 void Recorder::guarded(const std::function<void()>& f) {
@@ -375,7 +296,7 @@ void Recorder::guarded(const std::function<void()>& f) {
       spdlog::error("recorder: {} ({} errors so far)", e.what(), stats_.write_errors);
     }
     if (in_transaction_) {
-      sqlite3_exec(db_.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
+      db_.sql().rollback_quietly();
       in_transaction_ = false;
       stats_.lost_messages += open_messages_;
       stats_.messages -= open_messages_;
@@ -389,7 +310,7 @@ void Recorder::guarded(const std::function<void()>& f) {
 
 void Recorder::begin_if_needed() {
   if (in_transaction_) return;
-  db_.exec("BEGIN");
+  begin_->run();
   in_transaction_ = true;
 }
 
@@ -401,27 +322,26 @@ void Recorder::row_added() {
 void Recorder::record_message(std::string_view channel, std::span<const std::uint8_t> data,
                               Time received) {
   begin_if_needed();
-  sqlite3_stmt* s = insert_message_;
-  sqlite3_bind_int64(s, 2, to_utime(received));
-  sqlite3_bind_text(s, 3, channel.data(), static_cast<int>(channel.size()), SQLITE_STATIC);
+  sqlite::Statement& s = *insert_message_;
+  s.bind(2, to_utime(received));
+  s.bind_static(3, channel);
   if (const auto h = parse_header(data)) {
-    sqlite3_bind_int64(s, 4, h->utime);
-    sqlite3_bind_int(s, 5, h->sender);
-    sqlite3_bind_int64(s, 6, h->seq);
+    s.bind(4, h->utime).bind(5, h->sender).bind(6, h->seq);
   } else {
-    sqlite3_bind_null(s, 4);
-    sqlite3_bind_null(s, 5);
-    sqlite3_bind_null(s, 6);
+    s.bind_null(4).bind_null(5).bind_null(6);
   }
   if (const auto f = lcm_fingerprint(data)) {
-    sqlite3_bind_int64(s, 7, static_cast<std::int64_t>(*f));
+    s.bind(7, static_cast<std::int64_t>(*f));
   } else {
-    sqlite3_bind_null(s, 7);
+    s.bind_null(7);
   }
-  sqlite3_bind_blob(s, 8, data.data(), static_cast<int>(data.size()), SQLITE_STATIC);
-  const int rc = sqlite3_step(s);
-  sqlite3_reset(s);
-  if (rc != SQLITE_DONE) db_.fail("cannot store a message on " + std::string(channel));
+  s.bind_blob_static(8, data);
+  try {
+    s.run();
+  } catch (const sqlite::Error& e) {
+    throw sqlite::Error(std::string(e.what()) + " (a message on " + std::string(channel) + ")",
+                        e.code(), e.reason());
+  }
   ++stats_.messages;
   ++open_messages_;
   row_added();
@@ -430,14 +350,9 @@ void Recorder::record_message(std::string_view channel, std::span<const std::uin
 void Recorder::record_event(Time time, std::int32_t agent, std::string_view kind,
                             std::string_view text) {
   begin_if_needed();
-  sqlite3_stmt* s = insert_event_;
-  sqlite3_bind_int64(s, 2, to_utime(time));
-  sqlite3_bind_int(s, 3, agent);
-  sqlite3_bind_text(s, 4, kind.data(), static_cast<int>(kind.size()), SQLITE_STATIC);
-  sqlite3_bind_text(s, 5, text.data(), static_cast<int>(text.size()), SQLITE_STATIC);
-  const int rc = sqlite3_step(s);
-  sqlite3_reset(s);
-  if (rc != SQLITE_DONE) db_.fail("cannot store an event");
+  sqlite::Statement& s = *insert_event_;
+  s.bind(2, to_utime(time)).bind(3, agent).bind_static(4, kind).bind_static(5, text);
+  s.run();
   ++stats_.events;
   ++open_events_;
   row_added();
@@ -448,7 +363,7 @@ void Recorder::flush() {
 }
 
 void Recorder::commit() {
-  db_.exec("COMMIT");
+  commit_->run();
   in_transaction_ = false;
   open_rows_ = 0;
   stats_.committed_messages += open_messages_;

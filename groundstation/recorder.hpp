@@ -19,10 +19,8 @@
 
 #include "protocol/bus.hpp"
 #include "protocol/executor.hpp"
+#include "protocol/sqlite.hpp"
 #include "protocol/time.hpp"
-
-struct sqlite3;
-struct sqlite3_stmt;
 
 namespace aerie {
 
@@ -50,26 +48,22 @@ class TelemetryDb {
   enum class Mode { kReadOnly, kReadWrite };
 
   // Opens (kReadWrite: creates if missing and migrates an empty file to the schema) `file`.
-  // @throws std::runtime_error naming the file: cannot open or create it, not a SQLite
+  // @throws std::runtime_error (sqlite::Error) naming the file: cannot open or create it, not a
+  // SQLite
   //         database (nothing is written to it then), a schema newer than this program's, or
   //         WAL / synchronous=NORMAL did not take.
   TelemetryDb(const std::filesystem::path& file, Mode mode);
-  ~TelemetryDb();
-  TelemetryDb(TelemetryDb&& other) noexcept
-      : file_(std::move(other.file_)), db_(std::exchange(other.db_, nullptr)) {}
-  TelemetryDb& operator=(TelemetryDb&&) = delete;
-  TelemetryDb(const TelemetryDb&) = delete;
-  TelemetryDb& operator=(const TelemetryDb&) = delete;
 
-  const std::filesystem::path& file() const { return file_; }
-  sqlite3* handle() const { return db_; }
+  const std::filesystem::path& file() const { return db_.file(); }
+  const sqlite::Database& sql() const { return db_; }
+  sqlite::Database& sql() { return db_; }
 
-  // Runs SQL without results. @throws std::runtime_error naming the file and SQLite's reason.
-  void exec(const char* sql) const;
-  // Prepares a statement (caller finalizes). @throws std::runtime_error.
-  sqlite3_stmt* prepare(const char* sql) const;
-  // Throws std::runtime_error "telemetry database 'FILE': WHAT: sqlite's message".
-  [[noreturn]] void fail(std::string_view what) const;
+  // Runs SQL without values. @throws sqlite::Error naming the file and SQLite's reason.
+  void exec(std::string_view sql) const { db_.exec(sql); }
+  // Prepares a statement. @throws sqlite::Error.
+  sqlite::Statement prepare(std::string_view sql) const { return db_.prepare(sql); }
+  // Throws "telemetry database 'FILE': WHAT: sqlite's message".
+  [[noreturn]] void fail(std::string_view what) const { db_.fail(what); }
 
   // Read back after opening a writable database: "wal" and 1 (NORMAL).
   std::string journal_mode() const;
@@ -77,8 +71,7 @@ class TelemetryDb {
   int user_version() const;
 
  private:
-  std::filesystem::path file_;
-  sqlite3* db_ = nullptr;
+  sqlite::Database db_;
 };
 
 struct RecorderOptions {
@@ -150,8 +143,9 @@ class Recorder {
   Executor& executor_;
   RecorderOptions options_;
   TelemetryDb db_;
-  sqlite3_stmt* insert_message_ = nullptr;
-  sqlite3_stmt* insert_event_ = nullptr;
+  std::optional<sqlite::Statement> insert_message_;  // prepared once, re-bound per row
+  std::optional<sqlite::Statement> insert_event_;
+  std::optional<sqlite::Statement> begin_, commit_;
   std::int64_t flight_id_ = 0;
   bool in_transaction_ = false;
   std::size_t open_rows_ = 0;

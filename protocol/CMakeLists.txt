@@ -25,6 +25,8 @@ target_include_directories(aerie_msgs SYSTEM INTERFACE ${AERIE_MSGS_DIR})
 target_link_libraries(aerie_msgs INTERFACE PkgConfig::LCM)
 
 add_library(aerie_protocol
+  atomic_file.cpp
+  child_process.cpp
   config.cpp
   geodesy.cpp
   heartbeat.cpp
@@ -43,3 +45,10 @@ target_link_libraries(aerie_protocol
   PUBLIC aerie_msgs Eigen3::Eigen Boost::headers OpenSSL::Crypto yaml-cpp spdlog::spdlog
          Threads::Threads
   PRIVATE PkgConfig::GEOGRAPHICLIB aerie_warnings)
+
+# The SQLite layer, a target of its own: what stores something links it (the lease server, the
+# recorder and the flight-log readers); the agent, which links aerie_protocol, never does.
+find_package(SQLite3 REQUIRED)
+add_library(aerie_sqlite sqlite.cpp)
+target_include_directories(aerie_sqlite PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(aerie_sqlite PRIVATE SQLite::SQLite3 aerie_warnings)

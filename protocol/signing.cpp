@@ -4,13 +4,14 @@
 #include <openssl/evp.h>
 #include <openssl/hmac.h>
 #include <openssl/rand.h>
-#include <sys/stat.h>
 
 #include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+
+#include "protocol/atomic_file.hpp"
 
 namespace aerie {
 namespace {
@@ -85,29 +86,18 @@ SigningKey generate_key(std::int32_t id) {
 }
 
 void write_keys(const std::filesystem::path& file, const std::vector<SigningKey>& keys) {
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    const mode_t old = umask(077);
-    std::ofstream out(tmp, std::ios::trunc);
-    umask(old);
-    if (!out) throw std::runtime_error(tmp.string() + ": cannot write key file");
-    out << "# Aerie signing keys: ID HEX. Keep this file secret.\n";
-    static const char* digits = "0123456789abcdef";
-    for (const auto& key : keys) {
-      check_key(key);
-      out << key.id << ' ';
-      for (std::uint8_t b : key.secret) out << digits[b >> 4] << digits[b & 15];
-      out << '\n';
+  std::string text = "# Aerie signing keys: ID HEX. Keep this file secret.\n";
+  static const char* digits = "0123456789abcdef";
+  for (const auto& key : keys) {
+    check_key(key);
+    text += std::to_string(key.id) + ' ';
+    for (std::uint8_t b : key.secret) {
+      text += digits[b >> 4];
+      text += digits[b & 15];
     }
-    out.flush();
-    if (!out) throw std::runtime_error(tmp.string() + ": write failed");
+    text += '\n';
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw std::runtime_error(file.string() + ": cannot replace key file: " + ec.message());
-  }
+  write_file_atomically(file, text, 0600);
 }
 
 Mac hmac_sha256(const SigningKey& key, std::span<const std::uint8_t> data) {

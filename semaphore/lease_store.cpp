@@ -1,7 +1,5 @@
 #include "semaphore/lease_store.hpp"
 
-#include <sqlite3.h>
-
 #include <stdexcept>
 
 namespace aerie {
@@ -31,206 +29,143 @@ CREATE TABLE IF NOT EXISTS queue(
 CREATE TABLE IF NOT EXISTS agents(agent_id INTEGER PRIMARY KEY, last_request_id INTEGER NOT NULL);
 )sql";
 
-GrantRecord read_grant(sqlite3_stmt* s) {
+GrantRecord read_grant(const sqlite::Statement& s) {
   GrantRecord g;
-  g.lease.token = sqlite3_column_int64(s, 0);
-  g.lease.agent_id = sqlite3_column_int(s, 1);
-  g.lease.request_id = sqlite3_column_int64(s, 2);
-  g.lease.granted = from_utime(sqlite3_column_int64(s, 3));
-  g.lease.expiry = from_utime(sqlite3_column_int64(s, 4));
-  if (sqlite3_column_type(s, 5) != SQLITE_NULL) g.ended = from_utime(sqlite3_column_int64(s, 5));
-  if (const unsigned char* r = sqlite3_column_text(s, 6))
-    g.end_reason = reinterpret_cast<const char*>(r);
+  g.lease.token = s.column_int64(0);
+  g.lease.agent_id = s.column_int(1);
+  g.lease.request_id = s.column_int64(2);
+  g.lease.granted = from_utime(s.column_int64(3));
+  g.lease.expiry = from_utime(s.column_int64(4));
+  if (!s.is_null(5)) g.ended = from_utime(s.column_int64(5));
+  g.end_reason = std::string(s.column_text(6));
   return g;
 }
 
 }  // namespace
 
-// A cached prepared statement in use: binds, steps, and resets when it goes out of scope.
-class LeaseStore::Stmt {
+// A kept statement in use: reset when it goes out of scope, so no read stays open.
+class LeaseStore::Use {
  public:
-  Stmt(const LeaseStore& store, const char* sql) : store_(store), s_(store.prepare(sql)) {}
-  ~Stmt() {
-    sqlite3_reset(s_);
-    sqlite3_clear_bindings(s_);
-  }
-  Stmt(const Stmt&) = delete;
-  Stmt& operator=(const Stmt&) = delete;
+  Use(const LeaseStore& store, const char* sql) : s_(store.statement(sql)) {}
+  ~Use() { s_.reset(); }
+  Use(const Use&) = delete;
+  Use& operator=(const Use&) = delete;
 
-  Stmt& bind(int i, std::int64_t v) {
-    if (sqlite3_bind_int64(s_, i, v) != SQLITE_OK) store_.fail("bind");
+  Use& bind(int i, std::int64_t v) {
+    s_.bind(i, v);
     return *this;
   }
-  Stmt& bind(int i, std::string_view v) {
-    if (sqlite3_bind_text(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT) !=
-        SQLITE_OK) {
-      store_.fail("bind");
-    }
+  Use& bind(int i, std::string_view v) {
+    s_.bind(i, v);
     return *this;
   }
-  // True while there is a row to read.
-  bool step() {
-    const int rc = sqlite3_step(s_);
-    if (rc == SQLITE_ROW) return true;
-    if (rc == SQLITE_DONE) return false;
-    store_.fail(sqlite3_sql(s_));
-  }
-  void run() {
-    while (step()) {
-    }
-  }
-  sqlite3_stmt* get() const { return s_; }
+  bool step() { return s_.step(); }
+  void run() { s_.run(); }
+  const sqlite::Statement& row() const { return s_; }
 
  private:
-  const LeaseStore& store_;
-  sqlite3_stmt* s_;
+  sqlite::Statement& s_;
 };
 
-LeaseStore::LeaseStore(const std::filesystem::path& file) : file_(file) {
-  const int rc =
-      sqlite3_open_v2(file.c_str(), &db_,
-                      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr);
-  if (rc != SQLITE_OK) {
-    const std::string why = db_ != nullptr ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
-    sqlite3_close(db_);
-    db_ = nullptr;
-    throw std::runtime_error("semaphore database '" + file.string() + "': cannot open: " + why);
-  }
+LeaseStore::LeaseStore(const std::filesystem::path& file)
+    : db_(file, sqlite::OpenMode::kReadWriteCreate, "semaphore database") {
   try {
-    sqlite3_extended_result_codes(db_, 1);
     // Exclusive locking: the first write takes the lock and keeps it until close, so a second
     // server on the same file fails here. WAL without shared memory then, which is fine.
-    exec("PRAGMA locking_mode=EXCLUSIVE");
-    {
-      Stmt s(*this, "PRAGMA journal_mode=WAL");
-      if (!s.step()) fail("journal_mode");
-      const std::string mode = reinterpret_cast<const char*>(sqlite3_column_text(s.get(), 0));
-      if (mode != "wal") fail("journal_mode is '" + mode + "', not 'wal'");
-    }
-    int version = 0;
-    {
-      Stmt s(*this, "PRAGMA user_version");
-      if (s.step()) version = sqlite3_column_int(s.get(), 0);
-    }
+    db_.exec("PRAGMA locking_mode=EXCLUSIVE");
+    const std::string mode = db_.query_text("PRAGMA journal_mode=WAL");
+    if (mode != "wal") db_.fail("journal_mode is '" + mode + "', not 'wal'");
+    const std::int64_t version = db_.query_int("PRAGMA user_version");
     if (version > kSchemaVersion) {
-      fail("schema version " + std::to_string(version) + " is newer than this program's (" +
-           std::to_string(kSchemaVersion) + ")");
+      db_.fail("schema version " + std::to_string(version) + " is newer than this program's (" +
+               std::to_string(kSchemaVersion) + ")");
     }
     set_synchronous("FULL");
-    exec("BEGIN IMMEDIATE");
-    exec(kSchema);
-    exec(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
-    exec("COMMIT");
+    sqlite::Transaction t(db_);
+    db_.exec(kSchema);
+    // PRAGMA takes no bound values; the version is this program's constant.
+    db_.exec("PRAGMA user_version=" + std::to_string(kSchemaVersion));
+    t.commit();
     set_synchronous("NORMAL");
-  } catch (...) {
-    for (auto& [sql, s] : stmts_) sqlite3_finalize(s);
-    stmts_.clear();
-    sqlite3_close(db_);
-    db_ = nullptr;
-    throw;
+  } catch (const sqlite::Error& e) {
+    if (!e.busy()) throw;
+    throw sqlite::Error(std::string(e.what()) + " (is another server using it?)", e.code(),
+                        e.reason());
   }
 }
 
-LeaseStore::~LeaseStore() {
-  for (auto& [sql, s] : stmts_) sqlite3_finalize(s);
-  sqlite3_close(db_);
-}
+// The kept statements are members declared after the connection: they are finalized first.
+LeaseStore::~LeaseStore() = default;
 
-void LeaseStore::fail(std::string_view what) const {
-  std::string msg = "semaphore database '" + file_.string() + "': " + std::string(what);
-  if (db_ != nullptr && sqlite3_errcode(db_) != SQLITE_OK) {
-    msg += ": ";
-    msg += sqlite3_errmsg(db_);
-    if ((sqlite3_errcode(db_) & 0xff) == SQLITE_BUSY) msg += " (is another server using it?)";
-  }
-  throw std::runtime_error(msg);
-}
-
-void LeaseStore::exec(const char* sql) const {
-  char* err = nullptr;
-  if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
-    const std::string why = err != nullptr ? err : "error";
-    sqlite3_free(err);
-    std::string msg = "semaphore database '" + file_.string() + "': " + why;
-    if ((sqlite3_errcode(db_) & 0xff) == SQLITE_BUSY) msg += " (is another server using it?)";
-    throw std::runtime_error(msg);
-  }
-}
-
-sqlite3_stmt* LeaseStore::prepare(const char* sql) const {
+sqlite::Statement& LeaseStore::statement(const char* sql) const {
   auto it = stmts_.find(sql);
-  if (it != stmts_.end()) return it->second;
-  sqlite3_stmt* s = nullptr;
-  if (sqlite3_prepare_v3(db_, sql, -1, SQLITE_PREPARE_PERSISTENT, &s, nullptr) != SQLITE_OK) {
-    fail(std::string("prepare ") + sql);
-  }
-  stmts_.emplace(sql, s);
-  return s;
+  if (it == stmts_.end()) it = stmts_.emplace(sql, db_.prepare(sql)).first;
+  return it->second;
 }
 
 void LeaseStore::set_synchronous(const char* level) const {
-  exec((std::string("PRAGMA synchronous=") + level).c_str());
+  const bool full = std::string_view(level) == "FULL";
+  Use(*this, full ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=NORMAL").run();
   // Read back: 1 NORMAL, 2 FULL.
-  Stmt s(*this, "PRAGMA synchronous");
-  const int want = std::string_view(level) == "FULL" ? 2 : 1;
-  if (!s.step() || sqlite3_column_int(s.get(), 0) != want) {
-    fail(std::string("PRAGMA synchronous=") + level + " did not take");
+  Use s(*this, "PRAGMA synchronous");
+  if (!s.step() || s.row().column_int(0) != (full ? 2 : 1)) {
+    db_.fail(std::string("PRAGMA synchronous=") + level + " did not take");
   }
 }
 
 std::optional<Lease> LeaseStore::open_lease() const {
-  Stmt s(*this,
-         "SELECT token, agent_id, request_id, granted_utime, expiry_utime, ended_utime, "
-         "end_reason FROM grants WHERE ended_utime IS NULL");
+  Use s(*this,
+        "SELECT token, agent_id, request_id, granted_utime, expiry_utime, ended_utime, "
+        "end_reason FROM grants WHERE ended_utime IS NULL");
   if (!s.step()) return std::nullopt;
-  return read_grant(s.get()).lease;
+  return read_grant(s.row()).lease;
 }
 
 std::vector<QueuedRequest> LeaseStore::queue() const {
-  Stmt s(*this, "SELECT agent_id, request_id, enqueued_utime FROM queue ORDER BY position");
+  Use s(*this, "SELECT agent_id, request_id, enqueued_utime FROM queue ORDER BY position");
   std::vector<QueuedRequest> out;
   while (s.step()) {
-    out.push_back(QueuedRequest{sqlite3_column_int(s.get(), 0), sqlite3_column_int64(s.get(), 1),
-                                from_utime(sqlite3_column_int64(s.get(), 2))});
+    out.push_back(QueuedRequest{s.row().column_int(0), s.row().column_int64(1),
+                                from_utime(s.row().column_int64(2))});
   }
   return out;
 }
 
 std::int64_t LeaseStore::last_token() const {
-  Stmt s(*this, "SELECT value FROM meta WHERE key = 'last_token'");
-  if (!s.step()) fail("meta.last_token is missing");
-  return sqlite3_column_int64(s.get(), 0);
+  Use s(*this, "SELECT value FROM meta WHERE key = 'last_token'");
+  if (!s.step()) db_.fail("meta.last_token is missing");
+  return s.row().column_int64(0);
 }
 
 std::map<std::int32_t, std::int64_t> LeaseStore::last_request_ids() const {
-  Stmt s(*this, "SELECT agent_id, last_request_id FROM agents");
+  Use s(*this, "SELECT agent_id, last_request_id FROM agents");
   std::map<std::int32_t, std::int64_t> out;
-  while (s.step()) out[sqlite3_column_int(s.get(), 0)] = sqlite3_column_int64(s.get(), 1);
+  while (s.step()) out[s.row().column_int(0)] = s.row().column_int64(1);
   return out;
 }
 
 std::map<std::int32_t, std::int64_t> LeaseStore::last_granted_request_ids() const {
-  Stmt s(*this, "SELECT agent_id, MAX(request_id) FROM grants GROUP BY agent_id");
+  Use s(*this, "SELECT agent_id, MAX(request_id) FROM grants GROUP BY agent_id");
   std::map<std::int32_t, std::int64_t> out;
-  while (s.step()) out[sqlite3_column_int(s.get(), 0)] = sqlite3_column_int64(s.get(), 1);
+  while (s.step()) out[s.row().column_int(0)] = s.row().column_int64(1);
   return out;
 }
 
 std::optional<GrantRecord> LeaseStore::grant(std::int64_t token) const {
-  Stmt s(*this,
-         "SELECT token, agent_id, request_id, granted_utime, expiry_utime, ended_utime, "
-         "end_reason FROM grants WHERE token = ?1");
+  Use s(*this,
+        "SELECT token, agent_id, request_id, granted_utime, expiry_utime, ended_utime, "
+        "end_reason FROM grants WHERE token = ?1");
   s.bind(1, token);
   if (!s.step()) return std::nullopt;
-  return read_grant(s.get());
+  return read_grant(s.row());
 }
 
 std::vector<GrantRecord> LeaseStore::grants() const {
-  Stmt s(*this,
-         "SELECT token, agent_id, request_id, granted_utime, expiry_utime, ended_utime, "
-         "end_reason FROM grants ORDER BY token");
+  Use s(*this,
+        "SELECT token, agent_id, request_id, granted_utime, expiry_utime, ended_utime, "
+        "end_reason FROM grants ORDER BY token");
   std::vector<GrantRecord> out;
-  while (s.step()) out.push_back(read_grant(s.get()));
+  while (s.step()) out.push_back(read_grant(s.row()));
   return out;
 }
 
@@ -238,22 +173,22 @@ Lease LeaseStore::grant(const QueuedRequest& req, Time at, Duration duration) {
   Lease lease{req.agent_id, req.request_id, 0, at, at + duration};
   set_synchronous("FULL");
   try {
-    exec("BEGIN IMMEDIATE");
+    Use(*this, "BEGIN IMMEDIATE").run();
     lease.token = last_token() + 1;
-    Stmt(*this, "UPDATE meta SET value = ?1 WHERE key = 'last_token'").bind(1, lease.token).run();
-    Stmt(*this,
-         "INSERT INTO grants(token, agent_id, request_id, granted_utime, expiry_utime) "
-         "VALUES (?1, ?2, ?3, ?4, ?5)")
+    Use(*this, "UPDATE meta SET value = ?1 WHERE key = 'last_token'").bind(1, lease.token).run();
+    Use(*this,
+        "INSERT INTO grants(token, agent_id, request_id, granted_utime, expiry_utime) "
+        "VALUES (?1, ?2, ?3, ?4, ?5)")
         .bind(1, lease.token)
         .bind(2, lease.agent_id)
         .bind(3, lease.request_id)
         .bind(4, to_utime(lease.granted))
         .bind(5, to_utime(lease.expiry))
         .run();
-    Stmt(*this, "DELETE FROM queue WHERE agent_id = ?1").bind(1, req.agent_id).run();
-    exec("COMMIT");
+    Use(*this, "DELETE FROM queue WHERE agent_id = ?1").bind(1, req.agent_id).run();
+    Use(*this, "COMMIT").run();
   } catch (...) {
-    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    db_.rollback_quietly();
     set_synchronous("NORMAL");
     throw;
   }
@@ -262,39 +197,39 @@ Lease LeaseStore::grant(const QueuedRequest& req, Time at, Duration duration) {
 }
 
 void LeaseStore::end(std::int64_t token, Time at, std::string_view reason) {
-  Stmt s(*this,
-         "UPDATE grants SET ended_utime = ?2, end_reason = ?3 "
-         "WHERE token = ?1 AND ended_utime IS NULL");
+  Use s(*this,
+        "UPDATE grants SET ended_utime = ?2, end_reason = ?3 "
+        "WHERE token = ?1 AND ended_utime IS NULL");
   s.bind(1, token).bind(2, to_utime(at)).bind(3, reason).run();
-  if (sqlite3_changes(db_) != 1) fail("lease " + std::to_string(token) + " is not open");
+  if (db_.changes() != 1) db_.fail("lease " + std::to_string(token) + " is not open");
 }
 
 void LeaseStore::enqueue(const QueuedRequest& req) {
-  exec("BEGIN IMMEDIATE");
+  Use(*this, "BEGIN IMMEDIATE").run();
   try {
-    Stmt(*this,
-         "INSERT INTO queue(agent_id, request_id, enqueued_utime) VALUES (?1, ?2, ?3) "
-         "ON CONFLICT(agent_id) DO UPDATE SET request_id = excluded.request_id")
+    Use(*this,
+        "INSERT INTO queue(agent_id, request_id, enqueued_utime) VALUES (?1, ?2, ?3) "
+        "ON CONFLICT(agent_id) DO UPDATE SET request_id = excluded.request_id")
         .bind(1, req.agent_id)
         .bind(2, req.request_id)
         .bind(3, to_utime(req.enqueued))
         .run();
-    Stmt(*this,
-         "INSERT INTO agents(agent_id, last_request_id) VALUES (?1, ?2) "
-         "ON CONFLICT(agent_id) DO UPDATE SET last_request_id = "
-         "MAX(last_request_id, excluded.last_request_id)")
+    Use(*this,
+        "INSERT INTO agents(agent_id, last_request_id) VALUES (?1, ?2) "
+        "ON CONFLICT(agent_id) DO UPDATE SET last_request_id = "
+        "MAX(last_request_id, excluded.last_request_id)")
         .bind(1, req.agent_id)
         .bind(2, req.request_id)
         .run();
-    exec("COMMIT");
+    Use(*this, "COMMIT").run();
   } catch (...) {
-    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    db_.rollback_quietly();
     throw;
   }
 }
 
 void LeaseStore::dequeue(std::int32_t agent_id) {
-  Stmt(*this, "DELETE FROM queue WHERE agent_id = ?1").bind(1, agent_id).run();
+  Use(*this, "DELETE FROM queue WHERE agent_id = ?1").bind(1, agent_id).run();
 }
 
 }  // namespace aerie

@@ -19,10 +19,8 @@
 #include <string_view>
 #include <vector>
 
+#include "protocol/sqlite.hpp"
 #include "protocol/time.hpp"
-
-struct sqlite3;
-struct sqlite3_stmt;
 
 namespace aerie {
 
@@ -88,18 +86,16 @@ class LeaseStore {
   // Removes the agent's request from the queue, if there is one.
   void dequeue(std::int32_t agent_id);
 
-  const std::filesystem::path& file() const { return file_; }
+  const std::filesystem::path& file() const { return db_.file(); }
 
  private:
-  class Stmt;
-  [[noreturn]] void fail(std::string_view what) const;
-  void exec(const char* sql) const;
-  sqlite3_stmt* prepare(const char* sql) const;
+  class Use;
+  // The statement of `sql` (a literal), prepared on first use and kept.
+  sqlite::Statement& statement(const char* sql) const;
   void set_synchronous(const char* level) const;
 
-  std::filesystem::path file_;
-  sqlite3* db_ = nullptr;
-  mutable std::map<const char*, sqlite3_stmt*> stmts_;  // prepared once, keyed by SQL literal
+  sqlite::Database db_;
+  mutable std::map<const char*, sqlite::Statement> stmts_;  // keyed by the SQL literal
 };
 
 }  // namespace aerie

@@ -16,6 +16,7 @@
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/rtcm_relay_health_t.hpp"
 #include "protocol/channels.hpp"
+#include "protocol/child_process.hpp"
 #include "protocol/lcm_bus.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/realtime_executor.hpp"
@@ -63,10 +64,10 @@ class CommandUdpmTest : public ::testing::Test {
     for (const auto& a : args) cmd += " '" + a + "'";
     const fs::path out = dir / "out.txt", err = dir / "err.txt";
     cmd += " >" + out.string() + " 2>" + err.string();
-    test::Child c({"/bin/sh", "-c", cmd});
+    ChildProcess c({"/bin/sh", "-c", cmd});
     CliRun r;
-    const auto rc = c.wait(60000ms);
-    r.rc = rc.value_or(-1);
+    const auto rc = c.wait_for(60000ms);
+    r.rc = rc ? rc->shell_code() : -1;
     r.out = slurp(out);
     r.err = slurp(err);
     return r;
@@ -78,13 +79,13 @@ class CommandUdpmTest : public ::testing::Test {
 TEST_F(CommandUdpmTest, OperatorCommandsThroughARealGroundStation) {
   const fs::path gs_log = dir / "gs.log";
   const std::string capture = std::string(AERIE_SOURCE_DIR) + "/tests/data/rtcm/bend_orgn.rtcm3";
-  test::Child gs({"/bin/sh", "-c",
-                  "exec " + std::string(AERIE_BIN_DIR) + "/aerie-gs --bus '" + url + "' --keys " +
-                      keys.string() + " --arena " + AERIE_SOURCE_DIR +
-                      "/deploy/arenas/mbzirc_ch3.geojson --fleet " + AERIE_SOURCE_DIR +
-                      "/deploy/fleets/mbzirc3.yaml --rtcm-source 'file://" + capture +
-                      "?rate=1000&loop=1' --rtcm-udp-address 127.0.0.1 --duration 60 >" +
-                      gs_log.string() + " 2>&1"});
+  ChildProcess gs({"/bin/sh", "-c",
+                   "exec " + std::string(AERIE_BIN_DIR) + "/aerie-gs --bus '" + url + "' --keys " +
+                       keys.string() + " --arena " + AERIE_SOURCE_DIR +
+                       "/deploy/arenas/mbzirc_ch3.geojson --fleet " + AERIE_SOURCE_DIR +
+                       "/deploy/fleets/mbzirc3.yaml --rtcm-source 'file://" + capture +
+                       "?rate=1000&loop=1' --rtcm-udp-address 127.0.0.1 --duration 60 >" +
+                       gs_log.string() + " 2>&1"});
 
   // The relay's health on the bus, 1 Hz, from the ground station.
   {
@@ -146,7 +147,7 @@ TEST_F(CommandUdpmTest, OperatorCommandsThroughARealGroundStation) {
   EXPECT_NE(r.err.find("missing.keys"), std::string::npos) << r.err;
 
   gs.signal(SIGINT);
-  EXPECT_TRUE(gs.wait(10000ms).has_value());
+  EXPECT_TRUE(gs.wait_for(10000ms).has_value());
   const std::string log = slurp(gs_log);
   EXPECT_NE(log.find("operator request"), std::string::npos) << log;
   EXPECT_NE(log.find("PAUSE to FLEET"), std::string::npos);

@@ -19,6 +19,7 @@
 #include "aerie_msgs/heartbeat_t.hpp"
 #include "aerie_msgs/odometry_t.hpp"
 #include "groundstation/flight_log.hpp"
+#include "protocol/child_process.hpp"
 #include "protocol/codec.hpp"
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
@@ -310,7 +311,7 @@ TEST_F(RecorderTest, AFullDiskIsCountedNotFatalAndCommittedRowsStay) {
   ex.run_for(60ms);
   ASSERT_EQ(rec.stats().committed_messages, 300u);
   // Cap the file at its current size: the next pages cannot be written (SQLITE_FULL).
-  sqlite3_exec(rec.db().handle(), "PRAGMA max_page_count = 1", nullptr, nullptr, nullptr);
+  rec.db().exec("PRAGMA max_page_count = 1");
   for (int i = 0; i < 3000; ++i) bus.publish("AERIE_X", b);
   ex.run_for(200ms);  // no exception escapes the handlers or the timer
   EXPECT_GT(rec.stats().write_errors, 0u);
@@ -329,7 +330,8 @@ TEST_F(RecorderTest, UnknownFlightIsRefusedAndNothingIsWritten) {
   const std::string e = error_of([&] { export_lcm_log(db, 7, out); });
   EXPECT_NE(e.find("no flight 7 in"), std::string::npos) << e;
   EXPECT_FALSE(fs::exists(out));
-  EXPECT_FALSE(fs::exists(out.string() + ".tmp"));
+  for (const auto& f : fs::directory_iterator(dir))  // no temporary left beside it either
+    EXPECT_EQ(f.path().string().find("out.lcmlog"), std::string::npos) << f.path();
   EXPECT_NE(error_of([&] {
               LogReplayer r(db, bus, ex, {7, 1.0});
             }).find("no flight 7"),
@@ -426,7 +428,7 @@ TEST_F(RecorderTest, KillNineLosesAtMostTheOpenBatch) {
   std::uint64_t last_reported = 0;
   int reports = 0;
   {
-    test::Child child({writer, db_path.string(), std::to_string(fds[1]), "1000"});
+    ChildProcess child({writer, db_path.string(), std::to_string(fds[1]), "1000"});
     ::close(fds[1]);
     std::string buf;
     const auto deadline = std::chrono::steady_clock::now() + 60s;
@@ -445,7 +447,7 @@ TEST_F(RecorderTest, KillNineLosesAtMostTheOpenBatch) {
       }
     }
     child.signal(SIGKILL);
-    const auto rc = child.wait(5s);
+    const auto rc = child.wait_for(5s);
     ASSERT_TRUE(rc.has_value());
     EXPECT_EQ(*rc, 128 + SIGKILL);
   }

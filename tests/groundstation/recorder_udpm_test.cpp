@@ -12,6 +12,7 @@
 
 #include "groundstation/flight_log.hpp"
 #include "groundstation/recorder.hpp"
+#include "protocol/child_process.hpp"
 #include "protocol/codec.hpp"
 #include "protocol/lcm_bus.hpp"
 #include "protocol/realtime_executor.hpp"
@@ -106,9 +107,9 @@ TEST_F(RecorderUdpmTest, RecordsExportsAndReplaysEveryMessageByteForByte) {
   {
     LcmBus bus(url);
     Sink sink(bus);
-    test::Child player({LCM_LOGPLAYER, "--lcm-url=" + url, lcmlog.string()});
-    std::optional<int> rc;
-    while (!(rc = player.wait(1ms))) bus.handle(20ms);
+    ChildProcess player({LCM_LOGPLAYER, "--lcm-url=" + url, lcmlog.string()});
+    std::optional<ExitStatus> rc;
+    while (!(rc = player.wait_for(1ms))) bus.handle(20ms);
     bus.handle(300ms);
     EXPECT_EQ(rc, 0);
     EXPECT_EQ(sink.got, sent) << "lcm-logplayer delivered " << sink.got.size() << " of "
@@ -127,10 +128,10 @@ TEST_F(RecorderUdpmTest, RecordsExportsAndReplaysEveryMessageByteForByte) {
     LcmBus bus(url);
     Sink sink(bus);
     const auto t0 = std::chrono::steady_clock::now();
-    test::Child replay({std::string(AERIE_BIN_DIR) + "/aerie", "log", "replay", db.string(),
-                        "--flight", "1", "--bus", url, "--speed", "4"});
-    std::optional<int> rc;
-    while (!(rc = replay.wait(1ms))) bus.handle(5ms);
+    ChildProcess replay({std::string(AERIE_BIN_DIR) + "/aerie", "log", "replay", db.string(),
+                         "--flight", "1", "--bus", url, "--speed", "4"});
+    std::optional<ExitStatus> rc;
+    while (!(rc = replay.wait_for(1ms))) bus.handle(5ms);
     const double took =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     bus.handle(300ms);

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "protocol/channels.hpp"
+#include "protocol/child_process.hpp"
 #include "protocol/codec.hpp"
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/message_io.hpp"
@@ -544,8 +545,8 @@ TEST_F(RtcmRelayTest, ThroughRtklibStr2str) {
     if (!connected) connected = ex.now();
     return ex.now() - *connected > 300ms;
   };
-  test::Child s2s({str2str, "-in", "tcpcli://127.0.0.1:" + std::to_string(base.port()), "-out",
-                   "tcpsvr://:" + std::to_string(out_port)});
+  ChildProcess s2s({str2str, "-in", "tcpcli://127.0.0.1:" + std::to_string(base.port()), "-out",
+                    "tcpsvr://:" + std::to_string(out_port)});
   RtcmRelay relay(bus, ex, options_for("tcp://127.0.0.1:" + std::to_string(out_port), rx));
   relay_ptr = &relay;
   const bool ok = run_until(

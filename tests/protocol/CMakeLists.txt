@@ -1,5 +1,7 @@
 aerie_test(protocol_test
   SOURCES
+    atomic_file_test.cpp
+    child_process_test.cpp
     config_test.cpp
     enum_names_test.cpp
     geodesy_test.cpp
@@ -13,7 +15,8 @@ aerie_test(protocol_test
     rtcm_dedup_test.cpp
     signing_test.cpp
     sim_clock_executor_test.cpp
-  LIBS aerie_protocol)
+    sqlite_test.cpp
+  LIBS aerie_protocol aerie_sqlite)
 
 # Tests on real LCM over UDP multicast, across real processes. Each test process moves itself
 # into a network namespace of its own (as root) with a multicast route on its loopback, so tests

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "aerie_msgs/odometry_t.hpp"
+#include "protocol/child_process.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/realtime_executor.hpp"
 #include "tests/protocol/sample_messages.hpp"
@@ -70,8 +71,8 @@ TEST(LcmBus, CarriesMessagesBetweenTwoProcesses) {
         if (first.size() == sent.size() && second.size() == sent.size()) ex.stop();
       });
 
-  test::Child peer({std::string(AERIE_BIN_DIR) + "/aerie-test-bus-peer", "--url", url, "--count",
-                    std::to_string(kCount), "--timeout", "30"});
+  ChildProcess peer({std::string(AERIE_BIN_DIR) + "/aerie-test-bus-peer", "--url", url, "--count",
+                     std::to_string(kCount), "--timeout", "30"});
   ex.run_for(30s);
   ASSERT_TRUE(peer_ready) << "the peer process never announced itself";
   ASSERT_EQ(first.size(), sent.size());
@@ -80,7 +81,7 @@ TEST(LcmBus, CarriesMessagesBetweenTwoProcesses) {
     EXPECT_TRUE(first[i] == sent[i]) << "raw subscriber, message " << i << " differs";
     EXPECT_TRUE(second[i] == sent[i]) << "typed subscriber, message " << i << " differs";
   }
-  EXPECT_EQ(peer.wait(5s), 0);
+  EXPECT_EQ(peer.wait_for(5s), 0);
 }
 
 TEST(LcmBus, UnsubscribingInsideAHandlerIsSafe) {

@@ -9,6 +9,7 @@
 #include <map>
 #include <thread>
 
+#include "protocol/child_process.hpp"
 #include "protocol/codec.hpp"
 #include "protocol/lcm_bus.hpp"
 #include "tests/protocol/sample_messages.hpp"
@@ -69,8 +70,8 @@ TEST(LcmInterop, LoggerRecordsAndLogplayerReplaysEveryMessageType) {
 
   {
     LcmBus bus(url);
-    test::Child logger({LCM_LOGGER, "--lcm-url=" + url, "-c", "AERIE_.*", "--flush-interval=10",
-                        "-f", "-q", log_path});
+    ChildProcess logger({LCM_LOGGER, "--lcm-url=" + url, "-c", "AERIE_.*", "--flush-interval=10",
+                         "-f", "-q", log_path});
     // Wait until the logger records: publish a warm-up message until it shows up in the file.
     const std::vector<std::uint8_t> warm{0};
     bool recording = false;
@@ -87,7 +88,7 @@ TEST(LcmInterop, LoggerRecordsAndLogplayerReplaysEveryMessageType) {
     }
     std::this_thread::sleep_for(300ms);
     logger.signal(SIGINT);
-    ASSERT_TRUE(logger.wait(5s).has_value()) << "lcm-logger did not stop on SIGINT";
+    ASSERT_TRUE(logger.wait_for(5s).has_value()) << "lcm-logger did not stop on SIGINT";
   }
 
   std::vector<std::pair<std::string, std::vector<std::uint8_t>>> logged;
@@ -113,9 +114,9 @@ TEST(LcmInterop, LoggerRecordsAndLogplayerReplaysEveryMessageType) {
       ++failed;
     }
   });
-  test::Child player({LCM_LOGPLAYER, "--lcm-url=" + url, "-s", "4", log_path});
-  std::optional<int> rc;
-  while (!(rc = player.wait(1ms))) bus.handle(20ms);
+  ChildProcess player({LCM_LOGPLAYER, "--lcm-url=" + url, "-s", "4", log_path});
+  std::optional<ExitStatus> rc;
+  while (!(rc = player.wait_for(1ms))) bus.handle(20ms);
   bus.handle(200ms);
   EXPECT_EQ(rc, 0);
   EXPECT_EQ(failed, 0u);

@@ -1,13 +1,9 @@
 // Test environment for LCM over UDP multicast: an isolated network namespace with a multicast
-// route on its loopback, and child processes that inherit it.
+// route on its loopback. Child processes (aerie::ChildProcess, protocol/child_process.hpp)
+// inherit it.
 #pragma once
 
-#include <sys/types.h>
-
-#include <chrono>
-#include <optional>
 #include <string>
-#include <vector>
 
 namespace aerie::test {
 
@@ -21,23 +17,5 @@ const std::string& udpm_skip_reason();
 
 // A udpm URL that stays on this host (ttl=0), on `port`.
 std::string udpm_url(int port);
-
-// A child process started with execv; killed (SIGKILL) if still running when destroyed.
-class Child {
- public:
-  explicit Child(const std::vector<std::string>& argv);
-  ~Child();
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-
-  // Exit status if it ended within `timeout`, nullopt otherwise.
-  std::optional<int> wait(std::chrono::milliseconds timeout);
-  void signal(int signo);
-  pid_t pid() const { return pid_; }
-
- private:
-  pid_t pid_ = -1;
-  bool reaped_ = false;
-};
 
 }  // namespace aerie::test

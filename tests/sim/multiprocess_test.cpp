@@ -18,6 +18,7 @@
 
 #include "aerie_msgs/sim_ground_truth_t.hpp"
 #include "protocol/channels.hpp"
+#include "protocol/child_process.hpp"
 #include "protocol/lcm_bus.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/realtime_executor.hpp"
@@ -92,9 +93,9 @@ TEST(MultiProcessSim, FliesAMavToAWaypointAndBackOverLcmAtRate5) {
   const double rate = 5;
   const std::string url = test::udpm_url(7671);
   const std::uint16_t rtcm_port = 7702;
-  test::Child sim({std::string(AERIE_BIN_DIR) + "/aerie-sim", "--bus", url, "--rate", "5",
-                   "--scenario", std::string(AERIE_SOURCE_DIR) + "/deploy/scenarios/ch3.yaml",
-                   "--rtcm-port", std::to_string(rtcm_port), "--duration", "60"});
+  ChildProcess sim({std::string(AERIE_BIN_DIR) + "/aerie-sim", "--bus", url, "--rate", "5",
+                    "--scenario", std::string(AERIE_SOURCE_DIR) + "/deploy/scenarios/ch3.yaml",
+                    "--rtcm-port", std::to_string(rtcm_port), "--duration", "60"});
 
   RealtimeExecutor driver;
   LcmBus bus(url);
@@ -149,7 +150,7 @@ TEST(MultiProcessSim, FliesAMavToAWaypointAndBackOverLcmAtRate5) {
   });
   driver.run_for(40s);  // wall time: the flight needs about 30 s simulated, 6 s at rate 5
   sim.signal(SIGINT);
-  const std::optional<int> rc = sim.wait(10s);
+  const std::optional<ExitStatus> rc = sim.wait_for(10s);
   EXPECT_TRUE(rc && *rc == 0) << "aerie-sim did not exit cleanly on SIGINT";
 
   ASSERT_TRUE(pilot) << "no simulated clock or odometry arrived";
@@ -221,8 +222,8 @@ TEST(MultiProcessSim, FliesAMavToAWaypointAndBackOverLcmAtRate5) {
 TEST(MultiProcessSim, AProcessWithoutAHalFollowsTheClockMessages) {
   if (!test::udpm_skip_reason().empty()) GTEST_SKIP() << test::udpm_skip_reason();
   const std::string url = test::udpm_url(7699);
-  test::Child sim({std::string(AERIE_BIN_DIR) + "/aerie-sim", "--bus", url, "--rate", "5",
-                   "--rtcm-port", "-1", "--duration", "30"});
+  ChildProcess sim({std::string(AERIE_BIN_DIR) + "/aerie-sim", "--bus", url, "--rate", "5",
+                    "--rtcm-port", "-1", "--duration", "30"});
   RealtimeExecutor driver;
   LcmBus bus(url);
   bus.attach(driver);
@@ -241,7 +242,7 @@ TEST(MultiProcessSim, AProcessWithoutAHalFollowsTheClockMessages) {
   });
   driver.run_for(20s);
   sim.signal(SIGINT);
-  EXPECT_TRUE(sim.wait(10s).has_value());
+  EXPECT_TRUE(sim.wait_for(10s).has_value());
   ASSERT_TRUE(first);
   const double sim_s = to_seconds(ex.now() - first->first);
   const double wall_s = to_seconds(Steady::now() - first->second);
@@ -277,9 +278,9 @@ TEST_P(MultiProcessRate, FollowsTheSimulatedClock) {
   const std::string url = test::udpm_url(7672 + static_cast<int>(rate));
   char rate_arg[32];
   std::snprintf(rate_arg, sizeof rate_arg, "%g", rate);
-  test::Child sim({std::string(AERIE_BIN_DIR) + "/aerie-sim", "--bus", url, "--rate", rate_arg,
-                   "--scenario", std::string(AERIE_SOURCE_DIR) + "/deploy/scenarios/ch3.yaml",
-                   "--rtcm-port", "-1", "--duration", "30", "--imu-batch", std::to_string(batch)});
+  ChildProcess sim({std::string(AERIE_BIN_DIR) + "/aerie-sim", "--bus", url, "--rate", rate_arg,
+                    "--scenario", std::string(AERIE_SOURCE_DIR) + "/deploy/scenarios/ch3.yaml",
+                    "--rtcm-port", "-1", "--duration", "30", "--imu-batch", std::to_string(batch)});
   RealtimeExecutor driver;
   LcmBus bus(url);
   bus.attach(driver);
@@ -305,7 +306,7 @@ TEST_P(MultiProcessRate, FollowsTheSimulatedClock) {
   });
   driver.run_for(20s);
   sim.signal(SIGINT);
-  EXPECT_TRUE(sim.wait(10s).has_value());
+  EXPECT_TRUE(sim.wait_for(10s).has_value());
   ASSERT_TRUE(first && last) << "no simulated clock arrived";
   const double sim_s = to_seconds(last->sim - first->sim);
   const double wall_s = to_seconds(last->wall - first->wall);
@@ -350,8 +351,8 @@ TEST_P(MultiProcessCamera, FramesArriveAtTheirRateInSimulatedTime) {
   const std::string url = test::udpm_url(7650 + static_cast<int>(rate));
   char rate_arg[32];
   std::snprintf(rate_arg, sizeof rate_arg, "%g", rate);
-  test::Child sim({std::string(AERIE_BIN_DIR) + "/aerie-sim", "--bus", url, "--rate", rate_arg,
-                   "--scenario", file, "--rtcm-port", "-1", "--duration", "40"});
+  ChildProcess sim({std::string(AERIE_BIN_DIR) + "/aerie-sim", "--bus", url, "--rate", rate_arg,
+                    "--scenario", file, "--rtcm-port", "-1", "--duration", "40"});
   RealtimeExecutor driver;
   LcmBus bus(url);
   bus.attach(driver);
@@ -405,7 +406,7 @@ TEST_P(MultiProcessCamera, FramesArriveAtTheirRateInSimulatedTime) {
   });
   driver.run_for(25s);
   sim.signal(SIGINT);
-  EXPECT_TRUE(sim.wait(10s).has_value());
+  EXPECT_TRUE(sim.wait_for(10s).has_value());
   ASSERT_TRUE(first && last) << "no simulated clock arrived";
   const double sim_s = to_seconds(last->sim - first->sim);
   const double wall_s = to_seconds(last->wall - first->wall);
