@@ -32,6 +32,7 @@
 
 #include "groundstation/rtcm_relay.hpp"
 #include "protocol/channels.hpp"
+#include "protocol/child_process.hpp"
 #include "protocol/codec.hpp"
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lcm_bus.hpp"
@@ -350,14 +351,14 @@ std::optional<Figures> str2str(const std::vector<Bytes>& frames, const std::stri
                                   asio::ip::tcp::endpoint(asio::ip::make_address("127.0.0.1"), 0));
     out_port = probe.local_endpoint().port();
   }
-  aerie::test::Child child({exe, "-in", "tcpcli://127.0.0.1:" + std::to_string(base.port()), "-out",
-                            "tcpsvr://:" + std::to_string(out_port)});
+  aerie::ChildProcess child({exe, "-in", "tcpcli://127.0.0.1:" + std::to_string(base.port()),
+                             "-out", "tcpsvr://:" + std::to_string(out_port)});
   StreamClient client(ex.io_context(), out_port);
   base.gate = [&] { return client.connected_at && Clock::now() - *client.connected_at > 500ms; };
   run_until(
       ex, [&] { return client.received.size() >= frames.size(); }, 120s);
   child.signal(SIGINT);
-  child.wait(2s);
+  child.wait_for(2s);
   return figures("RTKLIB str2str", base.sent, as_optional(client.received));
 }
 
