@@ -1,4 +1,6 @@
 # On-board autonomy stack. The agent never links ground-station libraries.
+add_subdirectory(hal)
+
 add_library(aerie_agent
   agent_node.cpp
   control/collision_avoidance.cpp
@@ -10,9 +12,10 @@ add_library(aerie_agent
   mission/mission_machine.cpp
   navigation/navigator.cpp)
 target_include_directories(aerie_agent PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(aerie_agent PUBLIC aerie_protocol aerie_semaphore Eigen3::Eigen
+target_link_libraries(aerie_agent PUBLIC aerie_protocol aerie_hal aerie_semaphore Eigen3::Eigen
                       PRIVATE aerie_warnings)
 
 add_executable(aerie-agent main.cpp)
-# The simulator backend of the HAL is aerie_sim_link (protocol + Eigen: no world, no OpenCV).
-target_link_libraries(aerie-agent PRIVATE aerie_agent aerie_sim_link CLI11::CLI11 aerie_warnings)
+# The HAL's backends (agent/hal/): protocol + Eigen, no world, no OpenCV.
+target_link_libraries(aerie-agent PRIVATE aerie_agent aerie_hal_backends CLI11::CLI11
+                      aerie_warnings)

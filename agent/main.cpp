@@ -1,7 +1,8 @@
 // aerie-agent: the autonomy stack of one MAV (AgentNode) on its hardware interface.
 //
-// Today's backend is the simulator's: `--hal sim` flies the MAV that aerie-sim serves over the
-// bus (sim::RemoteHal), following the simulator's clock. The enu frame is the site's: the origin
+// `--hal NAME` picks the hardware backend (agent/hal/hal_factory.hpp), which also decides the
+// clock the process follows: today's only backend, `sim`, flies the MAV that aerie-sim serves over
+// the bus and follows the simulator's clock. The enu frame is the site's: the origin
 // of the arena file (--arena) or --origin, and missions whose arena has another origin are
 // refused.
 #include <spdlog/spdlog.h>
@@ -17,11 +18,11 @@
 #include "aerie_msgs/header_t.hpp"
 #include "agent/agent_node.hpp"
 #include "agent/fleet/rtcm_udp_link.hpp"
+#include "agent/hal/hal_factory.hpp"
 #include "protocol/config.hpp"
 #include "protocol/geodesy.hpp"
 #include "protocol/node_process.hpp"
 #include "protocol/signing.hpp"
-#include "sim/remote_hal.hpp"
 
 namespace {
 
@@ -36,7 +37,6 @@ aerie::Geodetic origin_of(const std::filesystem::path& arena) {
 struct Agent {
   std::unique_ptr<aerie::Signer> signer;
   std::unique_ptr<aerie::Verifier> verifier;
-  std::unique_ptr<aerie::sim::RemoteHal> hal;
   std::unique_ptr<aerie::AgentNode> node;
   std::unique_ptr<aerie::fleet::RtcmUdpLink> udp;
 };
@@ -58,8 +58,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, static_cast<int>(aerie_msgs::header_t::MAX_AGENT)));
   app.add_option("--bus", options.bus_url, "LCM URL of the fleet bus")->capture_default_str();
   app.add_option("--duration", options.duration_s, "stop after this many wall seconds [s]");
-  app.add_option("--hal", hal, "hardware backend: sim (the MAV aerie-sim serves on the bus)")
-      ->check(CLI::IsMember({"sim"}))
+  app.add_option("--hal", hal, aerie::hal::backends_help())
+      ->check(CLI::IsMember(aerie::hal::backend_names()))
       ->capture_default_str();
   app.add_option("--keys", key_file,
                  "signing key file (aerie keygen): the agent signs with the key of its id and "
@@ -101,8 +101,9 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  return aerie::run_sim_node_process(
-      options, [&](aerie::Bus& bus, aerie::SimClockExecutor& ex, aerie::RealtimeExecutor& io) {
+  return aerie::hal::run_on_hal(
+      hal, options, config.id,
+      [&](aerie::hal::Hal& h, aerie::Bus& bus, aerie::Executor& ex, aerie::RealtimeExecutor& io) {
         auto a = std::make_shared<Agent>();
         std::vector<aerie::SigningKey> keys = aerie::load_keys(key_file);
         auto own = std::find_if(keys.begin(), keys.end(),
@@ -112,16 +113,15 @@ int main(int argc, char** argv) {
                                    std::to_string(config.id) + " (the agent's own)");
         a->signer = std::make_unique<aerie::Signer>(*own);
         a->verifier = std::make_unique<aerie::Verifier>(std::move(keys));
-        a->hal = std::make_unique<aerie::sim::RemoteHal>(bus, ex, config.id);
-        a->node = std::make_unique<aerie::AgentNode>(
-            *a->hal, bus, ex, aerie::LocalFrame(frame_origin), *a->signer, *a->verifier, config);
+        a->node = std::make_unique<aerie::AgentNode>(h, bus, ex, aerie::LocalFrame(frame_origin),
+                                                     *a->signer, *a->verifier, config);
         if (udp_port != 0) {
           a->udp = std::make_unique<aerie::fleet::RtcmUdpLink>(
               io.io_context(), udp_address, static_cast<std::uint16_t>(udp_port),
               [node = a->node.get()](const aerie_msgs::rtcm_t& m) { node->link().rtcm(m); });
         }
-        spdlog::info("aerie-agent {} on {}: sim HAL, frame origin {:.7f} {:.7f} {:.2f}", config.id,
-                     options.bus_url, frame_origin.latitude_deg, frame_origin.longitude_deg,
+        spdlog::info("aerie-agent {} on {}: {} HAL, frame origin {:.7f} {:.7f} {:.2f}", config.id,
+                     options.bus_url, hal, frame_origin.latitude_deg, frame_origin.longitude_deg,
                      frame_origin.height_m);
         return a;
       });

@@ -6,7 +6,7 @@ target_include_directories(protocol_bench PRIVATE ${PROJECT_SOURCE_DIR})
 # RTCM framer throughput and relay latency, with RTKLIB's str2str in the same run when present.
 find_program(STR2STR str2str)
 add_executable(rtcm_bench rtcm_bench.cpp ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp)
-target_link_libraries(rtcm_bench PRIVATE aerie_groundstation benchmark::benchmark aerie_warnings)
+target_link_libraries(rtcm_bench PRIVATE aerie_groundstation aerie_udpm_sandbox benchmark::benchmark aerie_warnings)
 target_include_directories(rtcm_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(rtcm_bench PRIVATE
   AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" STR2STR="${STR2STR}")
@@ -33,8 +33,8 @@ target_compile_definitions(sim_bench PRIVATE AERIE_SOURCE_DIR="${PROJECT_SOURCE_
 # Telemetry recorder: insert rate from an in-process feed, and end to end on LCM udpm against the
 # stock lcm-logger (see the file's header).
 find_package(SQLite3 REQUIRED)
-add_executable(recorder_bench recorder_bench.cpp ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp)
-target_link_libraries(recorder_bench PRIVATE aerie_groundstation SQLite::SQLite3
+add_executable(recorder_bench recorder_bench.cpp)
+target_link_libraries(recorder_bench PRIVATE aerie_groundstation aerie_udpm_sandbox SQLite::SQLite3
                       benchmark::benchmark aerie_warnings)
 target_include_directories(recorder_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(recorder_bench PRIVATE

@@ -32,7 +32,7 @@
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lcm_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
-#include "tests/protocol/udpm_env.hpp"
+#include "protocol/udpm_sandbox.hpp"
 
 namespace {
 

@@ -37,6 +37,7 @@
 #include "protocol/lcm_bus.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/rtcm3.hpp"
+#include "protocol/udpm_sandbox.hpp"
 #include "tests/protocol/udpm_env.hpp"
 
 namespace {

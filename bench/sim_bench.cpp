@@ -12,10 +12,10 @@
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "sim/camera.hpp"
+#include "sim/pilot.hpp"
 #include "sim/rtcm_base.hpp"
 #include "sim/sim_hal.hpp"
 #include "sim/world.hpp"
-#include "tests/sim/pilot.hpp"
 
 namespace {
 
@@ -40,7 +40,7 @@ void BM_LockstepCh3ThreeMavs(benchmark::State& state) {
     if (with_bus) pub = std::make_unique<WorldPublisher>(world, bus, ex, 0);
     RtcmBase base(s.base.position, s.base.station_id, 5, 1, 7);
     std::vector<std::unique_ptr<SimHal>> hals;
-    std::vector<std::unique_ptr<testing::Pilot>> pilots;
+    std::vector<std::unique_ptr<Pilot>> pilots;
     std::uint64_t imu = 0;
     for (const MavStart& m : s.mavs) {
       hals.push_back(std::make_unique<SimHal>(world, ex, m.id));
@@ -57,13 +57,13 @@ void BM_LockstepCh3ThreeMavs(benchmark::State& state) {
     for (std::size_t i = 0; i < hals.size(); ++i) {
       const Eigen::Vector3d p = s.mavs[i].position;
       const double alt = 4 + static_cast<double>(i);
-      pilots.push_back(std::make_unique<testing::Pilot>(
-          *hals[i],
-          std::vector<Eigen::Vector3d>{p + Eigen::Vector3d(0, 0, alt),
-                                       {30, p.y() + 40, alt},
-                                       {-30, p.y() + 45, alt},
-                                       {30, p.y() + 50, alt}},
-          false, 2.0));
+      pilots.push_back(
+          std::make_unique<Pilot>(*hals[i],
+                                  std::vector<Eigen::Vector3d>{p + Eigen::Vector3d(0, 0, alt),
+                                                               {30, p.y() + 40, alt},
+                                                               {-30, p.y() + 45, alt},
+                                                               {30, p.y() + 50, alt}},
+                                  false, 2.0));
     }
     TimerHandle camera_timer;
     if (cameras)

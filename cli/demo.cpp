@@ -21,10 +21,7 @@
 #include "aerie_msgs/agent_status_t.hpp"
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/mission_state_t.hpp"
-#include "aerie_msgs/odometry_t.hpp"
-#include "aerie_msgs/sim_ground_truth_t.hpp"
 #include "coverage/arena.hpp"
-#include "coverage/free_area.hpp"
 #include "coverage/planner.hpp"
 #include "groundstation/fleet_config.hpp"
 #include "groundstation/recorder.hpp"
@@ -35,7 +32,7 @@
 #include "protocol/realtime_executor.hpp"
 #include "protocol/signing.hpp"
 #include "protocol/sim_clock_executor.hpp"
-#include "sim/mission/lockstep_mission.hpp"
+#include "sil/lockstep_mission.hpp"
 #include "sim/scenario.hpp"
 
 extern char** environ;
@@ -64,7 +61,7 @@ void write_atomically(const std::filesystem::path& file, const std::string& text
 }
 
 struct Outcome {
-  sim::MissionScore score;
+  sil::MissionScore score;
   double sim_time_s = 0;
   double wall_time_s = 0;
   int collisions = 0;
@@ -91,7 +88,7 @@ nlohmann::json summary_json(const DemoOptions& o, std::uint64_t seed, const Outc
   j["ground_station_killed_at_s"] =
       r.killed_at_s ? nlohmann::json(*r.killed_at_s) : nlohmann::json(nullptr);
   nlohmann::json agents = nlohmann::json::array();
-  for (const sim::AgentScore& a : r.score.agents) {
+  for (const sil::AgentScore& a : r.score.agents) {
     agents.push_back({{"id", a.id},
                       {"distance_m", a.distance_m},
                       {"final_state", a.final_state},
@@ -109,7 +106,7 @@ void print_summary(const Outcome& r) {
       r.sim_time_s, r.wall_time_s, r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0,
       r.score.coverage_ratio, r.score.exploration_makespan_s, r.planned_makespan_s,
       r.score.min_separation_m, r.collisions, r.crashes);
-  for (const sim::AgentScore& a : r.score.agents)
+  for (const sil::AgentScore& a : r.score.agents)
     fmt::print("  agent {}: {:<8} flew {:6.1f} m, RTK fixed {:5.1f} %, position RMSE {:.3f} m\n",
                a.id, a.final_state, a.distance_m, 100 * a.rtk_fix_fraction, a.position_rmse_m);
 }
@@ -118,7 +115,7 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
                  FleetConfig fleet) {
   std::filesystem::create_directories(o.out);
   const auto wall_start = std::chrono::steady_clock::now();
-  sim::LockstepMissionOptions mo;
+  sil::LockstepMissionOptions mo;
   const std::filesystem::path lease_db = o.out / "semaphore.db";
   std::filesystem::remove(lease_db);
   mo.semaphore_db = lease_db;
@@ -126,7 +123,7 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   mo.on_gs_event = [&recorder](const aerie::Event& e) {
     if (recorder) recorder->record_event(e.at, e.agent, name_of(e.level), e.text);
   };
-  sim::LockstepMission mission(std::move(scenario), mo);
+  sil::LockstepMission mission(std::move(scenario), mo);
   const std::filesystem::path flight_db = o.out / "flight.db";
   for (const char* suffix : {"", "-wal", "-shm"})
     std::filesystem::remove(flight_db.string() + suffix);
@@ -317,27 +314,16 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   LcmBus bus(o.bus_url);
   bus.attach(driver);
   SimClockExecutor clock(driver, bus);
-  sim::ScoreOptions so;
-  so.fov_deg = fleet.params.fov_deg;
-  so.aspect = fleet.params.aspect;
-  sim::MissionScorer scorer(coverage::compute_free_area(arena), so);
+  sil::BusScorer scorer(bus, arena, fleet.params);
   std::map<int, std::int8_t> states;
-  std::optional<Time> first_status;
   std::optional<Time> started;
-  Subscription truth_sub = subscribe<aerie_msgs::sim_ground_truth_t>(
-      bus, std::string(channels::kSimGroundTruth),
-      [&](const aerie_msgs::sim_ground_truth_t& m, std::string_view) { scorer.truth(m); });
   Subscription status_sub = subscribe<aerie_msgs::agent_status_t>(
       bus, std::string(channels::kAgentStatus),
       [&](const aerie_msgs::agent_status_t& m, std::string_view) {
-        scorer.status(m);
         states[m.agent_id] = m.mission_state.value;
         if (!started && m.mission_state.value == aerie_msgs::mission_state_t::TAKEOFF)
           started = from_utime(m.header.utime);
       });
-  Subscription odometry_sub = subscribe<aerie_msgs::odometry_t>(
-      bus, std::string(channels::kOdometry),
-      [&](const aerie_msgs::odometry_t& m, std::string_view) { scorer.odometry(m); });
 
   const auto wall_start = std::chrono::steady_clock::now();
   std::vector<std::unique_ptr<Process>> agents;
@@ -413,7 +399,7 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   r.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   r.score = scorer.score();
-  std::erase_if(r.score.agents, [&](const sim::AgentScore& a) { return a.id > o.agents; });
+  std::erase_if(r.score.agents, [&](const sil::AgentScore& a) { return a.id > o.agents; });
   std::ifstream events(o.out / "events.log");
   for (std::string line; std::getline(events, line);) {
     if (line.find(" collision ") != std::string::npos) ++r.collisions;

@@ -1,7 +1,7 @@
 // `aerie demo`: a whole simulated mission, from the deploy/ configs to DIR/summary.json.
 //
 //   --lockstep   the simulator, the ground station's services and every agent in this process on
-//                the simulated clock (sim::LockstepMission): deterministic for a seed, as fast
+//                the simulated clock (sil::LockstepMission): deterministic for a seed, as fast
 //                as the CPU allows.
 //   default      the same as separate processes over LCM (aerie-sim, aerie-gs, N x aerie-agent),
 //                following the simulator's clock at --rate.
@@ -13,7 +13,7 @@
 // summary.json: sim_time_s, wall_time_s, coverage_ratio, min_separation_m, collisions, crashes,
 // exploration_makespan_s, planned_makespan_s, seed, agents_requested, mode,
 // ground_station_killed_at_s (null if not), all_landed, and agents: [{id, distance_m, final_state,
-// rtk_fix_fraction, position_rmse_m}]. Figures are defined in sim/score/mission_score.hpp.
+// rtk_fix_fraction, position_rmse_m}]. Figures are defined in sil/mission_score.hpp.
 #pragma once
 
 #include <cstdint>

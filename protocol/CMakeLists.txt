@@ -43,3 +43,8 @@ target_link_libraries(aerie_protocol
   PUBLIC aerie_msgs Eigen3::Eigen Boost::headers OpenSSL::Crypto yaml-cpp spdlog::spdlog
          Threads::Threads
   PRIVATE PkgConfig::GEOGRAPHICLIB aerie_warnings)
+
+# LCM udpm kept on this host (a private network namespace with multicast on lo) for tests and
+# benchmarks; no daemon links it.
+add_library(aerie_udpm_sandbox udpm_sandbox.cpp)
+target_link_libraries(aerie_udpm_sandbox PUBLIC aerie_protocol PRIVATE aerie_warnings)

@@ -1,7 +1,7 @@
 // Executor of a process that follows the simulated clock of another process (aerie-sim) in a
 // multi-process software-in-the-loop run. Its now() is the newest simulated time it has been
 // told of: every sim_clock_t.sim_utime on the clock channel, and every sensor stamp a backend
-// (sim::RemoteHal) passes to advance_to(). Its timers fire when that time passes them, in order of
+// (hal::RemoteHal) passes to advance_to(). Its timers fire when that time passes them, in order of
 // (due time, scheduling order) exactly as on the LockstepExecutor, each with now() equal to its
 // due time; so nodes (a 100 Hz control loop, a 1 Hz status) run unchanged and their ticks fall
 // on exact multiples of their period in simulated time. Simulated time never goes backwards:

@@ -7,9 +7,9 @@
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/sim_autopilot_t.hpp"
 #include "aerie_msgs/sim_imu_t.hpp"
+#include "agent/hal/sim/sim_link.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/message_io.hpp"
-#include "sim/sim_link.hpp"
 
 namespace aerie::sim {
 
@@ -31,7 +31,7 @@ struct HalServer::Impl {
     if (!(o.autopilot_rate_hz > 0))
       throw std::invalid_argument("HalServer: autopilot_rate_hz must be > 0");
     hal.on_imu([this](const hal::ImuSample& s) {
-      imu_batch.samples.push_back(link::to_msg(s));
+      imu_batch.samples.push_back(hal::sim_link::to_msg(s));
       ++stats.imu_samples;
       if (static_cast<int>(imu_batch.samples.size()) < options.imu_batch) return;
       imu_batch.mav_id = id;
@@ -41,27 +41,27 @@ struct HalServer::Impl {
       ++stats.imu_messages;
     });
     hal.on_odometry([this](const hal::VioOdometry& o) {
-      auto m = link::to_msg(o, id);
+      auto m = hal::sim_link::to_msg(o, id);
       vio.publish(m);
       ++stats.vio;
     });
     hal.on_gnss([this](const hal::GnssFix& g) {
-      auto m = link::to_msg(g, id);
+      auto m = hal::sim_link::to_msg(g, id);
       gnss.publish(m);
       ++stats.gnss;
     });
     hal.on_range([this](const hal::RangeSample& r) {
-      auto m = link::to_msg(r, id);
+      auto m = hal::sim_link::to_msg(r, id);
       range.publish(m);
       ++stats.range;
     });
     hal.on_battery([this](const hal::BatterySample& b) {
-      auto m = link::to_msg(b, id);
+      auto m = hal::sim_link::to_msg(b, id);
       battery.publish(m);
       ++stats.battery;
     });
     hal.on_gripper([this](const hal::GripperState& g) {
-      auto m = link::to_msg(g, id);
+      auto m = hal::sim_link::to_msg(g, id);
       gripper.publish(m);
       ++stats.gripper;
     });
@@ -107,7 +107,7 @@ struct HalServer::Impl {
     ++stats.actuator_received;
     switch (m.kind) {
       case A::KIND_ATTITUDE:
-        hal.command(link::attitude_from_msg(m));
+        hal.command(hal::sim_link::attitude_from_msg(m));
         break;
       case A::KIND_ARM:
         hal.arm(m.on);

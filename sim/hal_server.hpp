@@ -1,5 +1,5 @@
 // The simulator's end of the HAL in multi-process runs: serves one MAV's SimHal over the bus to
-// an agent in another process, whose RemoteHal (sim/remote_hal.hpp) is its other end.
+// an agent in another process, whose RemoteHal (agent/hal/sim/remote_hal.hpp) is its other end.
 //
 // Every sensor sample the SimHal produces (on the simulator's executor, in simulated time) is
 // published at once, in the sampling reaction, on the MAV's channels (protocol/channels.hpp):

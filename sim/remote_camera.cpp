@@ -44,8 +44,8 @@ const B* find(const aerie_msgs::sim_ground_truth_t& m, std::size_t hint, std::in
 
 }  // namespace
 
-RemoteCamera::RemoteCamera(RemoteHal& hal, Bus& bus, SimClockExecutor& ex, const Scenario& scenario,
-                           std::string truth_channel)
+RemoteCamera::RemoteCamera(hal::RemoteHal& hal, Bus& bus, SimClockExecutor& ex,
+                           const Scenario& scenario, std::string truth_channel)
     : hal_(hal), ex_(ex), scenario_(scenario), params_(scenario.camera_for(hal.mav_id())) {
   if (!params_.enabled)
     throw std::invalid_argument("RemoteCamera: the scenario's camera of MAV " +

@@ -25,15 +25,15 @@
 #include <vector>
 
 #include "aerie_msgs/sim_ground_truth_t.hpp"
+#include "agent/hal/sim/remote_hal.hpp"
 #include "protocol/bus.hpp"
 #include "protocol/sim_clock_executor.hpp"
 #include "sim/camera.hpp"
-#include "sim/remote_hal.hpp"
 #include "sim/scenario.hpp"
 
 namespace aerie::sim {
 
-class RemoteCamera final : public CameraSource {
+class RemoteCamera final : public hal::CameraSource {
  public:
   struct Stats {
     std::uint64_t truth_messages = 0;  // received
@@ -50,7 +50,7 @@ class RemoteCamera final : public CameraSource {
   // (Scenario::camera_for); attaches itself to `hal` (hal.on_camera reaches this camera).
   // @pre hal, bus and ex outlive the camera; the bus dispatches on ex's driver, as for RemoteHal.
   // @throws std::invalid_argument when the scenario's camera for the MAV is not enabled.
-  RemoteCamera(RemoteHal& hal, Bus& bus, SimClockExecutor& ex, const Scenario& scenario,
+  RemoteCamera(hal::RemoteHal& hal, Bus& bus, SimClockExecutor& ex, const Scenario& scenario,
                std::string truth_channel = "AERIE_SIM_TRUTH");
   ~RemoteCamera() override;
   RemoteCamera(const RemoteCamera&) = delete;
@@ -72,7 +72,7 @@ class RemoteCamera final : public CameraSource {
   void frame_due();
   void render(Time t);
 
-  RemoteHal& hal_;
+  hal::RemoteHal& hal_;
   SimClockExecutor& ex_;
   Scenario scenario_;
   CameraParams params_;

@@ -18,4 +18,7 @@ add_subdirectory(semaphore)
 add_subdirectory(cli)
 add_subdirectory(groundstation)
 add_subdirectory(sim)
+add_subdirectory(sil)
 add_subdirectory(agent)
+# The HAL's backends, its own executable beside agent/'s tests.
+add_subdirectory(agent/hal)

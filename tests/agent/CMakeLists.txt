@@ -18,5 +18,5 @@ aerie_test(agent_sil_test
     agent_node_test.cpp
     fleet_flight_test.cpp
     rtcm_udp_link_test.cpp
-  LIBS aerie_sim_mission
+  LIBS aerie_sil
   PROPERTIES TIMEOUT 600)

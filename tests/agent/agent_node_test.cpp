@@ -15,7 +15,7 @@
 #include "coverage/arena.hpp"
 #include "groundstation/fleet_config.hpp"
 #include "protocol/channels.hpp"
-#include "sim/mission/lockstep_mission.hpp"
+#include "sil/lockstep_mission.hpp"
 
 namespace aerie {
 namespace {
@@ -24,7 +24,7 @@ using namespace std::chrono_literals;
 using aerie_msgs::command_kind_t;
 using aerie_msgs::mission_state_t;
 constexpr std::int32_t kGroundStation = aerie_msgs::header_t::GROUND_STATION;
-using sim::simulation_key;
+using sil::simulation_key;
 
 sim::Scenario one_mav() {
   sim::Scenario s = sim::Scenario::load(AERIE_SOURCE_DIR "/deploy/scenarios/ch3.yaml");
@@ -88,7 +88,7 @@ struct Operator {
 };
 
 TEST(AgentNode, AcceptsRefusesAndAcknowledgesWithReasons) {
-  sim::LockstepMission fleet(one_mav());
+  sil::LockstepMission fleet(one_mav());
   Operator op(fleet.bus(), fleet.executor(), 1);
   fleet.executor().run_for(1s);
   constexpr auto kMission = aerie_msgs::ack_t::SUBJECT_MISSION;
@@ -152,7 +152,7 @@ TEST(AgentNode, AcceptsRefusesAndAcknowledgesWithReasons) {
 }
 
 TEST(AgentNode, ReportsOdometryAt5HzAndStatusAt1Hz) {
-  sim::LockstepMission fleet(one_mav());
+  sil::LockstepMission fleet(one_mav());
   std::map<std::string, int> count;
   std::vector<aerie_msgs::agent_status_t> statuses;
   Subscription odo =
@@ -181,7 +181,7 @@ TEST(AgentNode, ReportsOdometryAt5HzAndStatusAt1Hz) {
 }
 
 TEST(AgentNode, PassesEachCorrectionOnceFromTwoLinksAndGetsAFix) {
-  sim::LockstepMission fleet(one_mav());
+  sil::LockstepMission fleet(one_mav());
   coverage::Arena arena = coverage::load_arena(AERIE_SOURCE_DIR "/deploy/arenas/mbzirc_ch3.yaml");
   FleetConfig cfg = load_fleet(AERIE_SOURCE_DIR "/deploy/fleets/mbzirc3.yaml");
   cfg.agents.resize(1);
@@ -199,7 +199,7 @@ TEST(AgentNode, PassesEachCorrectionOnceFromTwoLinksAndGetsAFix) {
 }
 
 TEST(AgentNode, FallsBackThreeSecondsAfterTheGroundStationGoesSilent) {
-  sim::LockstepMission fleet(one_mav());
+  sil::LockstepMission fleet(one_mav());
   coverage::Arena arena = coverage::load_arena(AERIE_SOURCE_DIR "/deploy/arenas/mbzirc_ch3.yaml");
   FleetConfig cfg = load_fleet(AERIE_SOURCE_DIR "/deploy/fleets/mbzirc3.yaml");
   cfg.agents.resize(1);

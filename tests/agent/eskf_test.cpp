@@ -14,7 +14,7 @@
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "sim/lockstep_rig.hpp"
-#include "tests/sim/pilot.hpp"
+#include "sim/pilot.hpp"
 
 namespace aerie::estimation {
 namespace {
@@ -150,7 +150,7 @@ Flight fly(const FlightOptions& opt) {
   ex.run_for(19s);  // corrections flow: FIXED after a few seconds; biases settle on the ground
   f.preflight_at_takeoff = node.preflight();
   flying = true;
-  sim::testing::Pilot pilot(tee, lawnmower(rig.world().mav(1)->position), false, 2.0);
+  sim::Pilot pilot(tee, lawnmower(rig.world().mav(1)->position), false, 2.0);
   auto one_hz = ex.every(1s, [&] {
     if (node.latest()) f.estimates.push_back(node.latest()->position);
   });

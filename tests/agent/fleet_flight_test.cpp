@@ -9,7 +9,7 @@
 #include "coverage/arena.hpp"
 #include "coverage/flight_time.hpp"
 #include "groundstation/fleet_config.hpp"
-#include "sim/mission/lockstep_mission.hpp"
+#include "sil/lockstep_mission.hpp"
 
 namespace aerie {
 namespace {
@@ -27,7 +27,7 @@ sim::Scenario scenario(int mavs) {
 }
 
 // Lands within `tolerance` [m] (horizontal, true position) of its launch point; returns the miss.
-double expect_landed_at_launch(sim::LockstepMission& fleet, int id, double tolerance) {
+double expect_landed_at_launch(sil::LockstepMission& fleet, int id, double tolerance) {
   const sim::MavState* m = fleet.world().mav(id);
   const auto& mission = fleet.agent(id).mission();
   if (m == nullptr || !mission) {
@@ -44,7 +44,7 @@ double expect_landed_at_launch(sim::LockstepMission& fleet, int id, double toler
 }
 
 TEST(FleetFlight, OneMavFliesTheWholeMbzircArena) {
-  sim::LockstepMission fleet(scenario(1));
+  sil::LockstepMission fleet(scenario(1));
   FleetConfig cfg = load_fleet(kFleet);
   cfg.agents.resize(1);
   cfg.agents[0].altitude_m = 5;
@@ -65,7 +65,7 @@ TEST(FleetFlight, OneMavFliesTheWholeMbzircArena) {
   ASSERT_TRUE(a.explore_started() && a.explore_finished());
   const double flown = to_seconds(*a.explore_finished() - *a.explore_started());
   const coverage::AgentPlan& plan = fleet.plan()->agents.at(0);
-  const sim::MissionScore score = fleet.score();
+  const sil::MissionScore score = fleet.score();
   std::printf(
       "one MAV, MBZIRC arena at 5 m, 2 m/s, 4 m/s^2: exploration %.1f s (paper: under 300 s); "
       "planner: path %.1f s (sweeps %.1f s); position RMSE %.3f m; tracking RMSE %.3f m; "
@@ -80,7 +80,7 @@ TEST(FleetFlight, OneMavFliesTheWholeMbzircArena) {
 }
 
 TEST(FleetFlight, ThreeMavsFinishTheirRegionsWhenTheGroundStationDies) {
-  sim::LockstepMission fleet(scenario(3));
+  sil::LockstepMission fleet(scenario(3));
   fleet.start_ground_station(coverage::load_arena(kArena), load_fleet(kFleet));
   while (!fleet.started_at() && fleet.executor().now() < Time{} + 5min)
     fleet.executor().run_for(1s);
@@ -90,7 +90,7 @@ TEST(FleetFlight, ThreeMavsFinishTheirRegionsWhenTheGroundStationDies) {
     EXPECT_EQ(fleet.agent(id).state(), mission_state_t::EXPLORE) << "agent " << id;
   fleet.kill_ground_station();
   ASSERT_TRUE(fleet.run_until_landed(15min));
-  const sim::MissionScore score = fleet.score();
+  const sil::MissionScore score = fleet.score();
   // Corrections die with the ground station (it relays them): the fix falls to float, then
   // single, and the agents fly on visual-inertial odometry with degraded GNSS; they still land
   // within a metre of their launch points (RTK keeps the one-MAV case above within 0.3 m).
@@ -125,14 +125,14 @@ using aerie_msgs::command_kind_t;
 using aerie_msgs::mission_state_t;
 
 // Runs until `id` is in `state` (true) or `limit` passes.
-bool run_until_state(sim::LockstepMission& m, int id, std::int8_t state, Duration limit) {
+bool run_until_state(sil::LockstepMission& m, int id, std::int8_t state, Duration limit) {
   const Time end = m.executor().now() + limit;
   while (m.executor().now() < end && m.agent(id).state() != state) m.executor().run_for(100ms);
   return m.agent(id).state() == state;
 }
 
 TEST(FleetFlight, OperatorCommandsPauseResumeReturnAbortAndLand) {
-  sim::LockstepMission fleet(scenario(2));
+  sil::LockstepMission fleet(scenario(2));
   FleetConfig cfg = load_fleet(kFleet);
   cfg.agents.resize(2);
   fleet.start_ground_station(coverage::load_arena(kArena), cfg);
@@ -187,7 +187,7 @@ TEST(FleetFlight, OperatorCommandsPauseResumeReturnAbortAndLand) {
 TEST(FleetFlight, LowBatteryReturnsHomeAndLands) {
   sim::Scenario s = scenario(1);
   s.battery.initial_charge = 0.18;  // a few minutes of flight above the 15 % threshold
-  sim::LockstepMission fleet(s);
+  sil::LockstepMission fleet(s);
   FleetConfig cfg = load_fleet(kFleet);
   cfg.agents.resize(1);
   fleet.start_ground_station(coverage::load_arena(kArena), cfg);

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "protocol/udpm_sandbox.hpp"
 #include "tests/protocol/udpm_env.hpp"
 
 namespace aerie {
@@ -21,9 +22,9 @@ TEST(DemoMultiProcess, ThreeAgentsFinishAndLandAfterTheGroundStationIsKilled) {
   const std::filesystem::path out =
       std::filesystem::temp_directory_path() / ("aerie_demo_udpm_" + std::to_string(::getpid()));
   std::filesystem::remove_all(out);
-  test::Child demo({AERIE_BIN_DIR "/aerie", "demo", "--rate", "5", "--agents", "3",
-                    "--kill-gs-at", "60", "--duration", "400", "--bus", test::udpm_url(7771),
-                    "--out", out.string()});
+  test::Child demo({AERIE_BIN_DIR "/aerie", "demo", "--rate", "5", "--agents", "3", "--kill-gs-at",
+                    "60", "--duration", "400", "--bus", test::udpm_url(7771), "--out",
+                    out.string()});
   const std::optional<int> rc = demo.wait(240s);
   ASSERT_TRUE(rc.has_value()) << "aerie demo did not finish in 240 s";
   EXPECT_EQ(*rc, 0);
@@ -46,11 +47,12 @@ TEST(DemoMultiProcess, ThreeAgentsFinishAndLandAfterTheGroundStationIsKilled) {
     EXPECT_LT(a["position_rmse_m"].get<double>(), 0.5) << a.dump();
   }
   const double ratio = s["sim_time_s"].get<double>() / s["wall_time_s"].get<double>();
-  std::printf("multi-process demo: %.1f s simulated in %.1f s wall (%.1fx), coverage %.4f, "
-              "min separation %.2f m, makespan %.1f s\n",
-              s["sim_time_s"].get<double>(), s["wall_time_s"].get<double>(), ratio,
-              s["coverage_ratio"].get<double>(), s["min_separation_m"].get<double>(),
-              s["exploration_makespan_s"].get<double>());
+  std::printf(
+      "multi-process demo: %.1f s simulated in %.1f s wall (%.1fx), coverage %.4f, "
+      "min separation %.2f m, makespan %.1f s\n",
+      s["sim_time_s"].get<double>(), s["wall_time_s"].get<double>(), ratio,
+      s["coverage_ratio"].get<double>(), s["min_separation_m"].get<double>(),
+      s["exploration_makespan_s"].get<double>());
   for (const char* log : {"aerie-sim.log", "aerie-gs.log", "aerie-agent-1.log", "events.log"})
     EXPECT_TRUE(std::filesystem::exists(out / log)) << log;
   std::filesystem::remove_all(out);

@@ -32,7 +32,7 @@ add_dependencies(recorder_test aerie-test-recorder-writer)
 add_executable(recorder_udpm_test recorder_udpm_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_main.cpp
   ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp)
-target_link_libraries(recorder_udpm_test PRIVATE aerie_groundstation GTest::gtest aerie_warnings)
+target_link_libraries(recorder_udpm_test PRIVATE aerie_groundstation aerie_udpm_sandbox GTest::gtest aerie_warnings)
 target_include_directories(recorder_udpm_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(recorder_udpm_test PRIVATE
   AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" LCM_LOGPLAYER="${LCM_LOGPLAYER}")
@@ -50,7 +50,7 @@ set_tests_properties(recorder.log_cli PROPERTIES PASS_REGULAR_EXPRESSION "PASS" 
 add_executable(command_udpm_test command_udpm_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_main.cpp
   ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp)
-target_link_libraries(command_udpm_test PRIVATE aerie_groundstation GTest::gtest aerie_warnings)
+target_link_libraries(command_udpm_test PRIVATE aerie_groundstation aerie_udpm_sandbox GTest::gtest aerie_warnings)
 target_include_directories(command_udpm_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(command_udpm_test PRIVATE
   AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

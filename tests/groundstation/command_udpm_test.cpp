@@ -20,6 +20,7 @@
 #include "protocol/message_io.hpp"
 #include "protocol/realtime_executor.hpp"
 #include "protocol/signing.hpp"
+#include "protocol/udpm_sandbox.hpp"
 #include "tests/protocol/udpm_env.hpp"
 
 namespace aerie {

@@ -22,7 +22,7 @@ add_executable(aerie-test-bus-peer bus_peer.cpp)
 target_link_libraries(aerie-test-bus-peer PRIVATE aerie_protocol CLI11::CLI11 aerie_warnings)
 
 add_executable(lcm_udpm_test lcm_bus_test.cpp lcm_interop_test.cpp udpm_main.cpp udpm_env.cpp)
-target_link_libraries(lcm_udpm_test PRIVATE aerie_protocol GTest::gtest aerie_warnings)
+target_link_libraries(lcm_udpm_test PRIVATE aerie_protocol aerie_udpm_sandbox GTest::gtest aerie_warnings)
 target_include_directories(lcm_udpm_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(lcm_udpm_test PRIVATE
   AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"

@@ -9,6 +9,7 @@
 #include "aerie_msgs/odometry_t.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/realtime_executor.hpp"
+#include "protocol/udpm_sandbox.hpp"
 #include "tests/protocol/sample_messages.hpp"
 #include "tests/protocol/udpm_env.hpp"
 

@@ -11,6 +11,7 @@
 
 #include "protocol/codec.hpp"
 #include "protocol/lcm_bus.hpp"
+#include "protocol/udpm_sandbox.hpp"
 #include "tests/protocol/sample_messages.hpp"
 #include "tests/protocol/udpm_env.hpp"
 

@@ -4,7 +4,7 @@
 
 #include <cstring>
 
-#include "tests/protocol/udpm_env.hpp"
+#include "protocol/udpm_sandbox.hpp"
 
 int main(int argc, char** argv) {
   bool listing = false;

@@ -2,7 +2,6 @@ aerie_test(sim_test
   SOURCES
     camera_test.cpp
     remote_camera_test.cpp
-    remote_hal_test.cpp
     rtcm_base_test.cpp
     scenario_test.cpp
     sim_hal_test.cpp
@@ -18,26 +17,15 @@ add_test(NAME aerie_sim_realtime_smoke
 set_tests_properties(aerie_sim_realtime_smoke PROPERTIES TIMEOUT 30
                      PASS_REGULAR_EXPRESSION "simulated (9|10)\\.[0-9]+ s")
 
-# Mission scoring from synthetic bus messages with known answers.
-aerie_test(mission_score_test
-  SOURCES mission_score_test.cpp
-  LIBS aerie_sim_score)
-
 # The real-time multi-process mode: the aerie-sim binary on LCM over UDP multicast in the test's
 # private network namespace (see tests/protocol/udpm_main.cpp), this process as the agent. Links
-# only aerie_sim_link and aerie_sim_camera_link (no world), as an agent process with a camera does.
+# only aerie_hal_sim and aerie_sim_camera_link (no world), as an agent process with a camera does.
 add_executable(sim_udpm_test multiprocess_test.cpp ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_main.cpp
                              ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp)
-target_link_libraries(sim_udpm_test PRIVATE aerie_sim_link aerie_sim_camera_link GTest::gtest
+target_link_libraries(sim_udpm_test PRIVATE aerie_hal_sim aerie_sim_camera_link aerie_udpm_sandbox GTest::gtest
                       aerie_warnings)
 target_include_directories(sim_udpm_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(sim_udpm_test PRIVATE
   AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(sim_udpm_test aerie-sim)
 gtest_discover_tests(sim_udpm_test DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)
-
-# A whole mission in lockstep with the relay and the drop-box semaphore in the loop.
-aerie_test(lockstep_mission_test
-  SOURCES lockstep_mission_test.cpp
-  LIBS aerie_sim_mission
-  PROPERTIES TIMEOUT 300)

@@ -2,7 +2,7 @@
 // over UDP multicast (inside this test's private network namespace, see udpm_main.cpp), and this
 // process as the agent: a SimClockExecutor following the simulated clock, a RemoteHal, the test
 // Pilot, and an RTCM relay from the simulator's TCP base stream to the HAL. Links only
-// aerie_sim_link and, for the cameras rendered here from the published world state,
+// aerie_hal_sim and, for the cameras rendered here from the published world state,
 // aerie_sim_camera_link (no world), as an agent process would.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -17,18 +17,21 @@
 #include <vector>
 
 #include "aerie_msgs/sim_ground_truth_t.hpp"
+#include "agent/hal/sim/remote_hal.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/lcm_bus.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/realtime_executor.hpp"
 #include "protocol/sim_clock_executor.hpp"
+#include "protocol/udpm_sandbox.hpp"
+#include "sim/pilot.hpp"
 #include "sim/remote_camera.hpp"
-#include "sim/remote_hal.hpp"
 #include "tests/protocol/udpm_env.hpp"
-#include "tests/sim/pilot.hpp"
 
 namespace aerie::sim {
 namespace {
+
+using hal::RemoteHal;
 
 using namespace std::chrono_literals;
 using Stream = RemoteHal::Stream;
@@ -126,7 +129,7 @@ TEST(MultiProcessSim, FliesAMavToAWaypointAndBackOverLcmAtRate5) {
 
   // Once the simulated clock runs: the pilot (waypoints in the odom frame, which starts at the
   // true position), then measurement from 1 s of simulated time on.
-  std::unique_ptr<testing::Pilot> pilot;
+  std::unique_ptr<Pilot> pilot;
   Eigen::Vector3d start = Eigen::Vector3d::Zero();
   const Eigen::Vector3d offset(10, 0, 4);
   std::optional<Snapshot> first, last;
@@ -134,7 +137,7 @@ TEST(MultiProcessSim, FliesAMavToAWaypointAndBackOverLcmAtRate5) {
     ASSERT_TRUE(vio.has_value());
     start = *vio;
     first = snap(ex, hal);
-    pilot = std::make_unique<testing::Pilot>(
+    pilot = std::make_unique<Pilot>(
         hal,
         std::vector<Eigen::Vector3d>{start + Eigen::Vector3d(0, 0, 4), start + offset,
                                      start + Eigen::Vector3d(0, 0, 4)},
@@ -184,12 +187,12 @@ TEST(MultiProcessSim, FliesAMavToAWaypointAndBackOverLcmAtRate5) {
     lost += st.lost;
     dropped += st.dropped;
     if (s != Stream::kAutopilot) {  // the autopilot also reports after every arm request
-      EXPECT_NEAR(got, hz, hz * 0.02 + 1.0 / sim_s) << RemoteHal::stream_name(s);
+      EXPECT_NEAR(got, hz, hz * 0.02 + 1.0 / sim_s) << name_of(s);
     }
     std::printf(
         "  %-9s %7.2f Hz in simulated time (%.0f Hz of wall time), %llu lost, %llu "
         "dropped\n",
-        RemoteHal::stream_name(s), got, got * sim_s / wall_s,
+        std::string(name_of(s)).c_str(), got, got * sim_s / wall_s,
         static_cast<unsigned long long>(st.lost), static_cast<unsigned long long>(st.dropped));
   }
   std::printf(

@@ -14,12 +14,14 @@
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/sim_clock_executor.hpp"
+#include "sim/pilot.hpp"
 #include "sim/sim_hal.hpp"
 #include "sim/world.hpp"
-#include "tests/sim/pilot.hpp"
 
 namespace aerie::sim {
 namespace {
+
+using hal::RemoteHal;
 
 using namespace std::chrono_literals;
 using B = aerie_msgs::body_state_t;
@@ -74,8 +76,8 @@ struct Twin {
     follower = std::make_unique<SimClockExecutor>(ex, bus);
     remote = std::make_unique<RemoteHal>(bus, *follower, 1);
     camera = std::make_unique<RemoteCamera>(*remote, bus, *follower, scenario);
-    pilot = std::make_unique<testing::Pilot>(
-        *direct, std::vector<Eigen::Vector3d>{{0, 0, 5}, {0.5, 0.3, 6}}, false, 1.0);
+    pilot = std::make_unique<Pilot>(*direct, std::vector<Eigen::Vector3d>{{0, 0, 5}, {0.5, 0.3, 6}},
+                                    false, 1.0);
     direct->on_camera([this](const hal::CameraFrame& f) { direct_frames[f.stamp] = f; });
     remote->on_camera([this](const hal::CameraFrame& f) {
       max_delay = std::max(max_delay, follower->now() - f.stamp);
@@ -91,7 +93,7 @@ struct Twin {
   std::unique_ptr<SimClockExecutor> follower;
   std::unique_ptr<RemoteHal> remote;
   std::unique_ptr<RemoteCamera> camera;
-  std::unique_ptr<testing::Pilot> pilot;
+  std::unique_ptr<Pilot> pilot;
   std::map<Time, hal::CameraFrame> direct_frames, remote_frames;
   Duration max_delay{};  // simulated time between a remote frame's stamp and its delivery
 };

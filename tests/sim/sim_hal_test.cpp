@@ -14,8 +14,8 @@
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/message_io.hpp"
 #include "sim/lockstep_rig.hpp"
+#include "sim/pilot.hpp"
 #include "sim/rtcm_base.hpp"
-#include "tests/sim/pilot.hpp"
 
 namespace aerie::sim {
 namespace {
@@ -303,7 +303,7 @@ std::string mission_log(std::uint64_t seed) {
   world.start(ex);
   RtcmBase base(s.base.position, s.base.station_id, 5, 1, derive_seed(seed, 50));
   std::vector<std::unique_ptr<SimHal>> hals;
-  std::vector<std::unique_ptr<testing::Pilot>> pilots;
+  std::vector<std::unique_ptr<Pilot>> pilots;
   for (const MavStart& m : s.mavs) hals.push_back(std::make_unique<SimHal>(world, ex, m.id));
   base.on_frame([&](std::span<const std::uint8_t> f) {
     for (auto& h : hals) h->send_rtcm(f);
@@ -312,12 +312,12 @@ std::string mission_log(std::uint64_t seed) {
   for (std::size_t i = 0; i < hals.size(); ++i) {
     const Eigen::Vector3d p = s.mavs[i].position;
     const double alt = 4 + static_cast<double>(i);
-    pilots.push_back(std::make_unique<testing::Pilot>(
-        *hals[i],
-        std::vector<Eigen::Vector3d>{p + Eigen::Vector3d(0, 0, alt),
-                                     {-p.x() * 0.2, 10, alt},
-                                     p + Eigen::Vector3d(0, 0, alt)},
-        true, 3.0));
+    pilots.push_back(
+        std::make_unique<Pilot>(*hals[i],
+                                std::vector<Eigen::Vector3d>{p + Eigen::Vector3d(0, 0, alt),
+                                                             {-p.x() * 0.2, 10, alt},
+                                                             p + Eigen::Vector3d(0, 0, alt)},
+                                true, 3.0));
   }
   ex.run_for(std::chrono::seconds(120));
   std::ostringstream out;
@@ -351,9 +351,9 @@ TEST(SimLockstepRig, ThreeMavsGetFixesAndTruthOnTheBus) {
   auto sub = subscribe<aerie_msgs::sim_ground_truth_t>(
       bus, std::string(channels::kSimGroundTruth),
       [&](const aerie_msgs::sim_ground_truth_t&, std::string_view) { ++truths; });
-  std::vector<std::unique_ptr<testing::Pilot>> pilots;
+  std::vector<std::unique_ptr<Pilot>> pilots;
   for (int id : {1, 2, 3})
-    pilots.push_back(std::make_unique<testing::Pilot>(
+    pilots.push_back(std::make_unique<Pilot>(
         rig.hal(id), std::vector<Eigen::Vector3d>{rig.world().mav(id)->position +
                                                   Eigen::Vector3d(0, 0, 3.0 + id)}));
   ex.run_for(std::chrono::seconds(20));

@@ -5,7 +5,7 @@
 // What `aerie demo --lockstep` runs and what the SIL mission tests use.
 //
 // Every agent talks to the ground station through the bus only, as in the field. The scorer
-// (MissionScorer) listens on the bus like any other node; only it and the scoring read ground
+// (BusScorer) listens on the bus like any other node; only it and the scoring read ground
 // truth.
 #pragma once
 
@@ -31,10 +31,10 @@
 #include "protocol/message_io.hpp"
 #include "protocol/signing.hpp"
 #include "semaphore/lease_server.hpp"
+#include "sil/bus_scorer.hpp"
 #include "sim/lockstep_rig.hpp"
-#include "sim/score/mission_score.hpp"
 
-namespace aerie::sim {
+namespace aerie::sil {
 
 // Deterministic pre-shared keys for simulated runs (never for flying): the ground station's
 // (header_t::GROUND_STATION) and one per agent id.
@@ -52,7 +52,7 @@ class LockstepMission {
  public:
   // One agent per MAV of `scenario`. The ground station is not running until
   // start_ground_station(). @throws as Scenario, World and AgentNode.
-  explicit LockstepMission(Scenario scenario, LockstepMissionOptions options = {});
+  explicit LockstepMission(sim::Scenario scenario, LockstepMissionOptions options = {});
   ~LockstepMission();
   LockstepMission(const LockstepMission&) = delete;
   LockstepMission& operator=(const LockstepMission&) = delete;
@@ -70,8 +70,8 @@ class LockstepMission {
 
   LockstepExecutor& executor() { return ex_; }
   InProcessBus& bus() { return bus_; }
-  LockstepRig& rig() { return rig_; }
-  World& world() { return rig_.world(); }
+  sim::LockstepRig& rig() { return rig_; }
+  sim::World& world() { return rig_.world(); }
   AgentNode& agent(int id) { return *agents_.at(id).node; }
   std::vector<int> agent_ids() const;
   MissionManager* manager();
@@ -102,14 +102,13 @@ class LockstepMission {
   LockstepMissionOptions options_;
   LockstepExecutor ex_;
   InProcessBus bus_;
-  LockstepRig rig_;
+  sim::LockstepRig rig_;
   std::vector<SigningKey> keys_;
   std::map<int, Agent> agents_;
   std::unique_ptr<GroundStation> gs_;
   std::optional<coverage::Plan> plan_;
   std::optional<Time> started_at_;
-  std::unique_ptr<MissionScorer> scorer_;
-  Subscription truth_sub_, status_sub_, odometry_sub_;
+  std::unique_ptr<BusScorer> scorer_;
 };
 
-}  // namespace aerie::sim
+}  // namespace aerie::sil

@@ -5,7 +5,7 @@
 // and releases it. The test checks that nobody ever holds the box together with another, that
 // every request is served, that the relay carried every correction on both links, and that the
 // mission still completes.
-#include "sim/mission/lockstep_mission.hpp"
+#include "sil/lockstep_mission.hpp"
 
 #include <gtest/gtest.h>
 
@@ -17,7 +17,7 @@
 #include "groundstation/fleet_config.hpp"
 #include "semaphore/lease_client.hpp"
 
-namespace aerie::sim {
+namespace aerie::sil {
 namespace {
 
 using namespace std::chrono_literals;
@@ -71,7 +71,7 @@ TEST(LockstepMission, ThreeAgentsExploreLandAndTakeTurnsAtTheBox) {
   std::filesystem::remove(db);
   LockstepMissionOptions o;
   o.semaphore_db = db;
-  LockstepMission mission(Scenario::load(AERIE_SOURCE_DIR "/deploy/scenarios/ch3.yaml"), o);
+  LockstepMission mission(sim::Scenario::load(AERIE_SOURCE_DIR "/deploy/scenarios/ch3.yaml"), o);
   mission.start_ground_station(
       coverage::load_arena(AERIE_SOURCE_DIR "/deploy/arenas/mbzirc_ch3.yaml"),
       load_fleet(AERIE_SOURCE_DIR "/deploy/fleets/mbzirc3.yaml"));
@@ -134,4 +134,4 @@ TEST(LockstepMission, ThreeAgentsExploreLandAndTakeTurnsAtTheBox) {
 }
 
 }  // namespace
-}  // namespace aerie::sim
+}  // namespace aerie::sil

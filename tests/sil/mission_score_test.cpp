@@ -1,5 +1,5 @@
 // The mission scorer on synthetic message streams whose answers are known by construction.
-#include "sim/score/mission_score.hpp"
+#include "sil/mission_score.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include "aerie_msgs/rtk_fix_t.hpp"
 #include "coverage/arena.hpp"
 
-namespace aerie::sim {
+namespace aerie::sil {
 namespace {
 
 using S = aerie_msgs::mission_state_t;
@@ -108,4 +108,4 @@ TEST(MissionScorer, OnlyExploringFlightCountsForCoverage) {
 }
 
 }  // namespace
-}  // namespace aerie::sim
+}  // namespace aerie::sil

@@ -1,6 +1,6 @@
-#include "sim/sim_link.hpp"
+#include "agent/hal/sim/sim_link.hpp"
 
-namespace aerie::sim::link {
+namespace aerie::hal::sim_link {
 namespace {
 
 aerie_msgs::vec3_t vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -150,4 +150,4 @@ aerie_msgs::sim_actuator_t rtcm_msg(std::span<const std::uint8_t> bytes, std::in
   return m;
 }
 
-}  // namespace aerie::sim::link
+}  // namespace aerie::hal::sim_link

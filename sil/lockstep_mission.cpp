@@ -1,18 +1,14 @@
-#include "sim/mission/lockstep_mission.hpp"
+#include "sil/lockstep_mission.hpp"
 
-#include "aerie_msgs/agent_status_t.hpp"
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/mission_state_t.hpp"
-#include "aerie_msgs/odometry_t.hpp"
 #include "aerie_msgs/rtcm_t.hpp"
-#include "aerie_msgs/sim_ground_truth_t.hpp"
-#include "coverage/free_area.hpp"
 #include "groundstation/fleet_view.hpp"
 #include "groundstation/rtcm_relay_core.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/codec.hpp"
 
-namespace aerie::sim {
+namespace aerie::sil {
 
 namespace {
 constexpr std::int32_t kGroundStation = aerie_msgs::header_t::GROUND_STATION;
@@ -67,13 +63,13 @@ struct LockstepMission::GroundStation {
   std::optional<FleetView> view;
 };
 
-LockstepMission::LockstepMission(Scenario scenario, LockstepMissionOptions options)
+LockstepMission::LockstepMission(sim::Scenario scenario, LockstepMissionOptions options)
     : options_(std::move(options)),
       bus_(ex_),
       rig_(std::move(scenario), ex_, bus_, /*direct_rtcm=*/false) {
   keys_.push_back(simulation_key(kGroundStation));
-  for (const MavStart& m : rig_.world().scenario().mavs) keys_.push_back(simulation_key(m.id));
-  for (const MavStart& m : rig_.world().scenario().mavs) {
+  for (const sim::MavStart& m : rig_.world().scenario().mavs) keys_.push_back(simulation_key(m.id));
+  for (const sim::MavStart& m : rig_.world().scenario().mavs) {
     AgentConfig c = options_.agent;
     c.id = m.id;
     Agent& a = agents_[m.id];
@@ -88,22 +84,7 @@ LockstepMission::LockstepMission(Scenario scenario, LockstepMissionOptions optio
 LockstepMission::~LockstepMission() = default;
 
 void LockstepMission::start_ground_station(coverage::Arena arena, FleetConfig fleet) {
-  const double fov = fleet.params.fov_deg, aspect = fleet.params.aspect;
-  if (!scorer_) {
-    ScoreOptions so;
-    so.fov_deg = fov;
-    so.aspect = aspect;
-    scorer_ = std::make_unique<MissionScorer>(coverage::compute_free_area(arena), so);
-    truth_sub_ = subscribe<aerie_msgs::sim_ground_truth_t>(
-        bus_, std::string(channels::kSimGroundTruth),
-        [this](const aerie_msgs::sim_ground_truth_t& m, std::string_view) { scorer_->truth(m); });
-    status_sub_ = subscribe<aerie_msgs::agent_status_t>(
-        bus_, std::string(channels::kAgentStatus),
-        [this](const aerie_msgs::agent_status_t& m, std::string_view) { scorer_->status(m); });
-    odometry_sub_ = subscribe<aerie_msgs::odometry_t>(
-        bus_, std::string(channels::kOdometry),
-        [this](const aerie_msgs::odometry_t& m, std::string_view) { scorer_->odometry(m); });
-  }
+  if (!scorer_) scorer_ = std::make_unique<BusScorer>(bus_, arena, fleet.params);
   // The relay's second link (UDP broadcast in the field) hands each datagram to every agent's
   // second-link input, as RtcmUdpLink does on board.
   RtcmDatagramSink second_link = [this](std::span<const std::uint8_t> datagram) {
@@ -161,9 +142,9 @@ void LockstepMission::relay(std::span<const std::uint8_t> frame) {
 MissionScore LockstepMission::score() const { return scorer_ ? scorer_->score() : MissionScore{}; }
 
 int LockstepMission::count_events(const std::string& kind) {
-  const std::vector<Event>& ev = rig_.world().events();
+  const std::vector<sim::Event>& ev = rig_.world().events();
   return static_cast<int>(
-      std::count_if(ev.begin(), ev.end(), [&](const Event& e) { return e.kind == kind; }));
+      std::count_if(ev.begin(), ev.end(), [&](const sim::Event& e) { return e.kind == kind; }));
 }
 
-}  // namespace aerie::sim
+}  // namespace aerie::sil

@@ -33,7 +33,7 @@
 #include "coverage/coverage_check.hpp"
 #include "coverage/free_area.hpp"
 
-namespace aerie::sim {
+namespace aerie::sil {
 
 struct ScoreOptions {
   double fov_deg = 90;             // [deg] camera lateral field of view
@@ -97,4 +97,4 @@ class MissionScorer {
   std::optional<std::int64_t> explore_first_, explore_last_;
 };
 
-}  // namespace aerie::sim
+}  // namespace aerie::sil

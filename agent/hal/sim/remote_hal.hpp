@@ -32,9 +32,10 @@
 #include "aerie_msgs/sim_actuator_t.hpp"
 #include "agent/hal/hal.hpp"
 #include "protocol/bus.hpp"
+#include "protocol/enum_names.hpp"
 #include "protocol/sim_clock_executor.hpp"
 
-namespace aerie::sim {
+namespace aerie::hal {
 
 // Something that delivers a HAL's camera frames (kept out of this library: it needs OpenCV).
 class CameraSource {
@@ -46,9 +47,9 @@ class CameraSource {
 
 class RemoteHal final : public hal::Hal {
  public:
-  enum class Stream : std::uint8_t { kImu, kVio, kGnss, kRange, kBattery, kGripper, kAutopilot };
-  static constexpr std::size_t kStreams = 7;
-  static const char* stream_name(Stream s);
+  AERIE_NESTED_ENUM(Stream, std::uint8_t, kImu, kVio, kGnss, kRange, kBattery, kGripper,
+                    kAutopilot);
+  static constexpr std::size_t kStreams = static_cast<std::size_t>(Stream::kAutopilot) + 1;
 
   struct StreamStats {
     std::uint64_t messages = 0;  // received and decoded
@@ -123,4 +124,4 @@ class RemoteHal final : public hal::Hal {
   CameraSource* camera_ = nullptr;
 };
 
-}  // namespace aerie::sim
+}  // namespace aerie::hal

@@ -1,6 +1,7 @@
-// A minimal waypoint pilot for simulator tests and benchmarks: it flies through the HAL only
-// (VIO odometry in, attitude/thrust commands out), a PD position loop at the odometry rate. It
-// stands in for the agent's flight core (issue 5), which is not part of the simulator.
+// A minimal waypoint pilot: flies one simulated MAV through its HAL alone (VIO odometry in,
+// attitude/thrust commands out), a PD position loop at the odometry rate, without the autonomy
+// stack. It exercises the world and the HAL's backends in simulator tests and benchmarks; it is
+// not the agent's controller (agent/control/) and flies nothing real.
 #pragma once
 
 #include <Eigen/Core>
@@ -10,7 +11,7 @@
 
 #include "agent/hal/hal.hpp"
 
-namespace aerie::sim::testing {
+namespace aerie::sim {
 
 class Pilot {
  public:
@@ -67,4 +68,4 @@ class Pilot {
   int slow_ = 0;
 };
 
-}  // namespace aerie::sim::testing
+}  // namespace aerie::sim

@@ -1,4 +1,4 @@
-#include "sim/remote_hal.hpp"
+#include "agent/hal/sim/remote_hal.hpp"
 
 #include <fmt/format.h>
 
@@ -6,11 +6,11 @@
 
 #include "aerie_msgs/sim_autopilot_t.hpp"
 #include "aerie_msgs/sim_imu_t.hpp"
+#include "agent/hal/sim/sim_link.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/message_io.hpp"
-#include "sim/sim_link.hpp"
 
-namespace aerie::sim {
+namespace aerie::hal {
 
 struct RemoteHal::Impl {
   Impl(Bus& b, SimClockExecutor& ex, int id)
@@ -21,12 +21,6 @@ struct RemoteHal::Impl {
   std::vector<Subscription> subs;
   DropCounter drops;
 };
-
-const char* RemoteHal::stream_name(Stream s) {
-  static constexpr const char* names[kStreams] = {"imu",     "vio",     "gnss",     "range",
-                                                  "battery", "gripper", "autopilot"};
-  return names[static_cast<std::size_t>(s)];
-}
 
 namespace {
 
@@ -86,7 +80,7 @@ RemoteHal::RemoteHal(Bus& bus, SimClockExecutor& ex, int mav_id)
         subscribe<Msg>(bus, std::move(channel),
                        stream<Msg>(st, last[idx(s)], ex_,
                                    [this, &st, advance, handler_member](const Msg& m) {
-                                     const auto sample = link::from_msg(m);
+                                     const auto sample = sim_link::from_msg(m);
                                      advance(st, sample.stamp);
                                      ++st.samples;
                                      st.last_stamp = sample.stamp;
@@ -106,7 +100,7 @@ RemoteHal::RemoteHal(Bus& bus, SimClockExecutor& ex, int mav_id)
       stream<aerie_msgs::sim_imu_t>(imu, last[idx(Stream::kImu)], ex_,
                                     [this, &imu, advance](const aerie_msgs::sim_imu_t& m) {
                                       for (const auto& s : m.samples) {
-                                        const hal::ImuSample sample = link::from_msg(s);
+                                        const hal::ImuSample sample = sim_link::from_msg(s);
                                         advance(imu, sample.stamp);
                                         ++imu.samples;
                                         imu.last_stamp = sample.stamp;
@@ -162,14 +156,14 @@ bool RemoteHal::send(aerie_msgs::sim_actuator_t& m) {
 void RemoteHal::send_rtcm(std::span<const std::uint8_t> bytes) {
   while (!bytes.empty()) {
     const std::size_t n = std::min(bytes.size(), kRtcmChunk);
-    auto m = link::rtcm_msg(bytes.first(n), id_);
+    auto m = sim_link::rtcm_msg(bytes.first(n), id_);
     send(m);
     bytes = bytes.subspan(n);
   }
 }
 
 void RemoteHal::command(const hal::AttitudeThrustCommand& cmd) {
-  auto m = link::attitude_msg(cmd, id_);
+  auto m = sim_link::attitude_msg(cmd, id_);
   send(m);
 }
 
@@ -182,7 +176,7 @@ bool RemoteHal::arm(bool armed) {
 }
 
 void RemoteHal::send_arm(bool armed) {
-  auto m = link::switch_msg(aerie_msgs::sim_actuator_t::KIND_ARM, armed, id_);
+  auto m = sim_link::switch_msg(aerie_msgs::sim_actuator_t::KIND_ARM, armed, id_);
   send(m);
   requested_armed_ = armed;
   pending_seq_ = impl_->actuator.last_seq();
@@ -192,7 +186,7 @@ void RemoteHal::send_arm(bool armed) {
 bool RemoteHal::armed() const { return pending_seq_ > 0 ? requested_armed_ : sim_armed_; }
 
 void RemoteHal::set_magnet(bool on) {
-  auto m = link::switch_msg(aerie_msgs::sim_actuator_t::KIND_MAGNET, on, id_);
+  auto m = sim_link::switch_msg(aerie_msgs::sim_actuator_t::KIND_MAGNET, on, id_);
   send(m);
 }
 
@@ -201,10 +195,10 @@ std::string RemoteHal::stats_line() const {
   for (std::size_t i = 0; i < kStreams; ++i) {
     const StreamStats& s = stats_[i];
     out += fmt::format("{}{} {} msgs {} samples {} lost {} dropped {} late", i ? "; " : "",
-                       stream_name(static_cast<Stream>(i)), s.messages, s.samples, s.lost,
-                       s.dropped, s.late);
+                       name_of(static_cast<Stream>(i)), s.messages, s.samples, s.lost, s.dropped,
+                       s.late);
   }
   return out;
 }
 
-}  // namespace aerie::sim
+}  // namespace aerie::hal

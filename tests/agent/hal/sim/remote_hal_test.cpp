@@ -1,7 +1,7 @@
 // The simulated HAL across a bus (HalServer in the simulator, RemoteHal in the agent), in one
 // process on the lockstep executor: the agent sees exactly what a SimHal would deliver, commands
 // reach the world, arming follows the simulated autopilot, and lost messages are counted.
-#include "sim/remote_hal.hpp"
+#include "agent/hal/sim/remote_hal.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,13 +13,15 @@
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/sim_clock_executor.hpp"
 #include "sim/hal_server.hpp"
+#include "sim/pilot.hpp"
 #include "sim/rtcm_base.hpp"
 #include "sim/sim_hal.hpp"
 #include "sim/world.hpp"
-#include "tests/sim/pilot.hpp"
 
 namespace aerie::sim {
 namespace {
+
+using hal::RemoteHal;
 
 using namespace std::chrono_literals;
 
@@ -155,8 +157,8 @@ TEST(RemoteHal, FliesAsSimHalFlies) {
   // next physics step either way, so both MAVs fly the same path.
   Rig r;
   const std::vector<Eigen::Vector3d> wps{{0, 0, 4}, {8, 3, 4}, {0, 0, 4}};
-  testing::Pilot remote_pilot(*r.remote, wps, true, 3.0);
-  testing::Pilot direct_pilot(*r.direct, wps, true, 3.0);
+  Pilot remote_pilot(*r.remote, wps, true, 3.0);
+  Pilot direct_pilot(*r.direct, wps, true, 3.0);
   EXPECT_TRUE(r.remote->armed());  // at once, as SimHal
   double closest = 1e9;
   auto probe = r.ex.every(10ms, [&] {

@@ -18,7 +18,7 @@
 #include "aerie_msgs/sim_vio_t.hpp"
 #include "agent/hal/hal.hpp"
 
-namespace aerie::sim::link {
+namespace aerie::hal::sim_link {
 
 // Sensors. to_msg leaves header to the Publisher, which stamps header.utime with the publishing
 // executor's clock: the simulator publishes in the sampling reaction, so header.utime is the
@@ -43,4 +43,4 @@ aerie_msgs::sim_actuator_t switch_msg(std::int8_t kind, bool on, std::int32_t ma
 // @pre bytes.size() <= INT32_MAX.
 aerie_msgs::sim_actuator_t rtcm_msg(std::span<const std::uint8_t> bytes, std::int32_t mav_id);
 
-}  // namespace aerie::sim::link
+}  // namespace aerie::hal::sim_link

@@ -1,4 +1,4 @@
-#include "sim/score/mission_score.hpp"
+#include "sil/mission_score.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "aerie_msgs/rtk_fix_t.hpp"
 #include "protocol/enum_names.hpp"
 
-namespace aerie::sim {
+namespace aerie::sil {
 
 namespace {
 // Truth kept per MAV for odometry that arrives after the truth of its instant [us].
@@ -133,4 +133,4 @@ MissionScore MissionScorer::score() const {
   return s;
 }
 
-}  // namespace aerie::sim
+}  // namespace aerie::sil

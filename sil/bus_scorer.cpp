@@ -1,0 +1,38 @@
+#include "sil/bus_scorer.hpp"
+
+#include <string>
+#include <string_view>
+
+#include "aerie_msgs/agent_status_t.hpp"
+#include "aerie_msgs/odometry_t.hpp"
+#include "aerie_msgs/sim_ground_truth_t.hpp"
+#include "coverage/free_area.hpp"
+#include "protocol/channels.hpp"
+#include "protocol/message_io.hpp"
+
+namespace aerie::sil {
+namespace {
+
+ScoreOptions footprint_of(const coverage::PlanParams& params) {
+  ScoreOptions o;
+  o.fov_deg = params.fov_deg;
+  o.aspect = params.aspect;
+  return o;
+}
+
+}  // namespace
+
+BusScorer::BusScorer(Bus& bus, const coverage::Arena& arena, const coverage::PlanParams& params)
+    : scorer_(coverage::compute_free_area(arena), footprint_of(params)) {
+  truth_ = subscribe<aerie_msgs::sim_ground_truth_t>(
+      bus, std::string(channels::kSimGroundTruth),
+      [this](const aerie_msgs::sim_ground_truth_t& m, std::string_view) { scorer_.truth(m); });
+  status_ = subscribe<aerie_msgs::agent_status_t>(
+      bus, std::string(channels::kAgentStatus),
+      [this](const aerie_msgs::agent_status_t& m, std::string_view) { scorer_.status(m); });
+  odometry_ = subscribe<aerie_msgs::odometry_t>(
+      bus, std::string(channels::kOdometry),
+      [this](const aerie_msgs::odometry_t& m, std::string_view) { scorer_.odometry(m); });
+}
+
+}  // namespace aerie::sil

@@ -1,0 +1,31 @@
+// A MissionScorer (sil/mission_score.hpp) listening on a bus: it subscribes to the simulator's
+// ground truth (channels::kSimGroundTruth), the agents' status (kAgentStatus) and odometry
+// (kOdometry) and publishes nothing, so it scores a lockstep mission on an InProcessBus and
+// a multi-process one on an LcmBus alike. Handlers run on the thread that dispatches the bus.
+#pragma once
+
+#include "coverage/arena.hpp"
+#include "coverage/planner.hpp"
+#include "protocol/bus.hpp"
+#include "sil/mission_score.hpp"
+
+namespace aerie::sil {
+
+class BusScorer {
+ public:
+  // Scores the free area of `arena` (coverage::compute_free_area) with the camera footprint of
+  // `params` (fov_deg, aspect); subscribes at once, in the order truth, status, odometry.
+  // @pre bus outlives the scorer. @throws as coverage::compute_free_area.
+  BusScorer(Bus& bus, const coverage::Arena& arena, const coverage::PlanParams& params);
+  BusScorer(const BusScorer&) = delete;
+  BusScorer& operator=(const BusScorer&) = delete;
+
+  // The figures so far (see MissionScorer::score).
+  MissionScore score() const { return scorer_.score(); }
+
+ private:
+  MissionScorer scorer_;
+  Subscription truth_, status_, odometry_;
+};
+
+}  // namespace aerie::sil

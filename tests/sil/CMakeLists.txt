@@ -1,0 +1,12 @@
+# Mission scoring from synthetic bus messages with known answers, fed by hand and over a bus.
+aerie_test(mission_score_test
+  SOURCES
+    bus_scorer_test.cpp
+    mission_score_test.cpp
+  LIBS aerie_sil_score)
+
+# A whole mission in lockstep with the relay and the drop-box semaphore in the loop.
+aerie_test(lockstep_mission_test
+  SOURCES lockstep_mission_test.cpp
+  LIBS aerie_sil
+  PROPERTIES TIMEOUT 300)
