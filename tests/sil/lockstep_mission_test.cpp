@@ -77,7 +77,7 @@ TEST(LockstepMission, ThreeAgentsExploreLandAndTakeTurnsAtTheBox) {
       load_fleet(AERIE_SOURCE_DIR "/deploy/fleets/mbzirc3.yaml"));
   std::map<int, std::unique_ptr<BoxPlayer>> players;
   for (int id : mission.agent_ids())
-    players[id] = std::make_unique<BoxPlayer>(mission, id, derive_seed(1, 900, id));
+    players[id] = std::make_unique<BoxPlayer>(mission, id, sim::derive_seed(1, 900, id));
   int max_holders = 0;
   long holding_samples = 0;
   TimerHandle watch = mission.executor().every(10ms, [&] {

@@ -21,7 +21,7 @@ template <class Msg>
 Msg over_the_wire(Msg m, Time stamp = Time{}) {
   m.header.utime = to_utime(stamp);
   auto back = decode<Msg>(encode(m));
-  EXPECT_TRUE(back.has_value());
+  EXPECT_TRUE(back.ok());
   return back ? *back : Msg{};
 }
 
