@@ -52,3 +52,8 @@ find_package(SQLite3 REQUIRED)
 add_library(aerie_sqlite sqlite.cpp)
 target_include_directories(aerie_sqlite PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerie_sqlite PRIVATE SQLite::SQLite3 aerie_warnings)
+
+# LCM udpm kept on this host (a private network namespace with multicast on lo) for tests and
+# benchmarks; no daemon links it.
+add_library(aerie_udpm_sandbox udpm_sandbox.cpp)
+target_link_libraries(aerie_udpm_sandbox PUBLIC aerie_protocol PRIVATE aerie_warnings)

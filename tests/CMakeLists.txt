@@ -18,5 +18,8 @@ add_subdirectory(semaphore)
 add_subdirectory(cli)
 add_subdirectory(groundstation)
 add_subdirectory(sim)
+add_subdirectory(sil)
 add_subdirectory(agent)
 add_subdirectory(layout)
+# The HAL's backends, its own executable beside agent/'s tests.
+add_subdirectory(agent/hal)

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "protocol/child_process.hpp"
-#include "tests/protocol/udpm_env.hpp"
+#include "protocol/udpm_sandbox.hpp"
 
 namespace aerie {
 namespace {

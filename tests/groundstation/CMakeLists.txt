@@ -12,7 +12,6 @@ aerie_test(groundstation_test
     rtcm_tcp_transport_test.cpp
     rtcm_udp_transport_test.cpp
     netns.cpp
-    ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp
   LIBS aerie_groundstation)
 target_compile_definitions(groundstation_test PRIVATE STR2STR="${STR2STR}")
 
@@ -39,7 +38,6 @@ target_link_libraries(aerie-test-recorder-writer PRIVATE aerie_groundstation aer
 aerie_test(recorder_test
   SOURCES
     recorder_test.cpp
-    ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp
   LIBS aerie_groundstation SQLite::SQLite3)
 add_dependencies(recorder_test aerie-test-recorder-writer)
 
@@ -47,8 +45,8 @@ add_dependencies(recorder_test aerie-test-recorder-writer)
 # record, export for the stock lcm-logplayer, and `aerie log replay`.
 add_executable(recorder_udpm_test recorder_udpm_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_main.cpp
-  ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp)
-target_link_libraries(recorder_udpm_test PRIVATE aerie_groundstation GTest::gtest aerie_warnings)
+ )
+target_link_libraries(recorder_udpm_test PRIVATE aerie_groundstation aerie_udpm_sandbox GTest::gtest aerie_warnings)
 target_include_directories(recorder_udpm_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(recorder_udpm_test PRIVATE
   AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" LCM_LOGPLAYER="${LCM_LOGPLAYER}")
@@ -65,8 +63,8 @@ set_tests_properties(recorder.log_cli PROPERTIES PASS_REGULAR_EXPRESSION "PASS" 
 # as the recorder's udpm test); the same aerie-gs publishes the RTK relay's health on the bus.
 add_executable(command_udpm_test command_udpm_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_main.cpp
-  ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_env.cpp)
-target_link_libraries(command_udpm_test PRIVATE aerie_groundstation GTest::gtest aerie_warnings)
+ )
+target_link_libraries(command_udpm_test PRIVATE aerie_groundstation aerie_udpm_sandbox GTest::gtest aerie_warnings)
 target_include_directories(command_udpm_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(command_udpm_test PRIVATE
   AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

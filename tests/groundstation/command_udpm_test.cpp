@@ -21,7 +21,7 @@
 #include "protocol/message_io.hpp"
 #include "protocol/realtime_executor.hpp"
 #include "protocol/signing.hpp"
-#include "tests/protocol/udpm_env.hpp"
+#include "protocol/udpm_sandbox.hpp"
 
 namespace aerie {
 namespace {

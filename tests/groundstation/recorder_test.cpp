@@ -24,7 +24,6 @@
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/message_io.hpp"
-#include "tests/protocol/udpm_env.hpp"
 
 namespace aerie {
 namespace {

@@ -10,8 +10,8 @@
 #include "protocol/child_process.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/realtime_executor.hpp"
+#include "protocol/udpm_sandbox.hpp"
 #include "tests/protocol/sample_messages.hpp"
-#include "tests/protocol/udpm_env.hpp"
 
 namespace aerie {
 namespace {

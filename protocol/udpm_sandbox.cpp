@@ -1,11 +1,11 @@
-#include "tests/protocol/udpm_env.hpp"
+#include "protocol/udpm_sandbox.hpp"
 
 #include <sched.h>
 #include <unistd.h>
 
 #include <array>
 #include <cstdio>
-#include <cstdlib>
+#include <stdexcept>
 
 #include "protocol/lcm_bus.hpp"
 
