@@ -18,6 +18,7 @@
 #include "agent/agent_node.hpp"
 #include "agent/fleet/rtcm_udp_link.hpp"
 #include "protocol/config.hpp"
+#include "protocol/constants.hpp"
 #include "protocol/geodesy.hpp"
 #include "protocol/node_process.hpp"
 #include "protocol/signing.hpp"
@@ -51,7 +52,7 @@ int main(int argc, char** argv) {
   std::filesystem::path key_file, arena_file;
   std::vector<double> origin;
   std::string udp_address = "0.0.0.0";
-  int udp_port = 7702;
+  int udp_port = aerie::kRtcmUdpPort;
   double fallback_s = aerie::to_seconds(config.link.fallback_after);
   app.add_option("--id", config.id, "agent id")
       ->required()

@@ -19,6 +19,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <string>
+
+#include "protocol/constants.hpp"
 
 namespace aerie::cli {
 
@@ -34,7 +37,7 @@ struct DemoOptions {
   bool lockstep = false;
   std::optional<double> kill_gs_at_s;  // [s] simulated, after the start
   std::filesystem::path out = "build/demo";
-  std::string bus_url = "udpm://239.255.76.67:7667?ttl=0";  // multi-process mode
+  std::string bus_url = kDefaultBusUrl;  // multi-process mode
 };
 
 // Runs the demo, printing progress on stdout. Returns the exit code: 0 when every agent landed

@@ -23,6 +23,7 @@
 #include "groundstation/event_log.hpp"
 #include "groundstation/rtcm_relay_core.hpp"
 #include "protocol/bus.hpp"
+#include "protocol/constants.hpp"
 #include "protocol/executor.hpp"
 #include "protocol/message_io.hpp"
 
@@ -33,8 +34,8 @@ class LeaseServer;
 
 struct FleetViewOptions {
   Duration snapshot_period = std::chrono::milliseconds(200);
-  Duration lost_after = std::chrono::seconds(3);  // used when there is no MissionManager
-  std::size_t event_capacity = 200;               // events copied into each snapshot
+  Duration lost_after = kLinkLossTimeout;  // used when there is no MissionManager
+  std::size_t event_capacity = 200;        // events copied into each snapshot
 };
 
 struct MavView {

@@ -39,6 +39,7 @@
 #include "groundstation/event_log.hpp"
 #include "groundstation/fleet_config.hpp"
 #include "protocol/bus.hpp"
+#include "protocol/constants.hpp"
 #include "protocol/executor.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/signing.hpp"
@@ -47,7 +48,7 @@ namespace aerie {
 
 struct MissionManagerOptions {
   Duration resend_period = std::chrono::seconds(1);        // missions and commands not yet acked
-  Duration lost_after = std::chrono::seconds(3);           // silence that makes a MAV lost
+  Duration lost_after = kLinkLossTimeout;                  // silence that makes a MAV lost
   Duration check_period = std::chrono::milliseconds(100);  // lost-agent check
   int command_max_sends = 10;  // a command is given up (logged) after this many sends
   bool replan = true;          // re-plan a lost MAV's remainder among the others

@@ -45,6 +45,7 @@
 #include "aerie_msgs/rtcm_t.hpp"
 #include "groundstation/rtcm_relay_core.hpp"
 #include "protocol/bus.hpp"
+#include "protocol/constants.hpp"
 #include "protocol/executor.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/realtime_executor.hpp"
@@ -80,7 +81,7 @@ struct RtcmRelayOptions {
   // IPv4 address the UDP link sends to: the subnet's broadcast address (192.168.1.255) or
   // 255.255.255.255; a unicast address works too.
   std::string udp_address = "255.255.255.255";
-  std::uint16_t udp_port = 7702;
+  std::uint16_t udp_port = kRtcmUdpPort;
   bool udp_enabled = true;
   Duration stall_timeout = std::chrono::seconds(10);  // no bytes for this long: reconnect
   Duration backoff_initial = std::chrono::milliseconds(500);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "protocol/bus.hpp"
+#include "protocol/constants.hpp"
 #include "protocol/time.hpp"
 
 struct _lcm_t;
@@ -21,7 +22,7 @@ class RealtimeExecutor;
 
 class LcmBus final : public Bus {
  public:
-  static constexpr const char* kDefaultUrl = "udpm://239.255.76.67:7667?ttl=0";
+  static constexpr const char* kDefaultUrl = kDefaultBusUrl;
   // Messages a subscription buffers before LCM drops the oldest (LCM's default of 30 loses bursts).
   static constexpr int kDefaultQueueCapacity = 10000;
 

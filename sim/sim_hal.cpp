@@ -8,12 +8,11 @@
 #include "aerie_msgs/sim_clock_t.hpp"
 #include "aerie_msgs/sim_ground_truth_t.hpp"
 #include "protocol/channels.hpp"
+#include "protocol/constants.hpp"
 #include "protocol/message_io.hpp"
 
 namespace aerie::sim {
 namespace {
-
-constexpr double kG = 9.80665;
 
 // Sensor component numbers for derive_seed (world components use 1..3).
 enum : std::uint64_t { kImu = 10, kVio, kGnss, kLidar, kBattery, kGripper };

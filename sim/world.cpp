@@ -8,11 +8,11 @@
 
 #include "aerie_msgs/body_state_t.hpp"
 #include "aerie_msgs/object_color_t.hpp"
+#include "protocol/constants.hpp"
 
 namespace aerie::sim {
 namespace {
 
-constexpr double kG = 9.80665;
 constexpr double kPi = std::numbers::pi;
 constexpr double kSmallTop = 0.05;  // [m] height of a small disc's top face
 constexpr double kLargeTop = 0.15;  // [m] height of a large object's top face

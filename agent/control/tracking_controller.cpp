@@ -7,10 +7,10 @@
 #include <stdexcept>
 #include <vector>
 
+#include "protocol/constants.hpp"
+
 namespace aerie::control {
 namespace {
-
-constexpr double kG = 9.80665;
 
 // exp(M) by scaling and squaring with a Taylor series (M small and dense here).
 Eigen::MatrixXd expm(const Eigen::MatrixXd& M) {

@@ -4,10 +4,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "protocol/constants.hpp"
+
 namespace aerie::estimation {
 namespace {
 
-constexpr double kG = 9.80665;
 // Error-state blocks.
 constexpr int P_ = 0, V_ = 3, TH = 6, BA = 9, BG = 12, T_ = 15, PSI = 18;
 

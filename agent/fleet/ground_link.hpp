@@ -23,6 +23,7 @@
 #include "aerie_msgs/rtcm_t.hpp"
 #include "agent/hal/hal.hpp"
 #include "protocol/bus.hpp"
+#include "protocol/constants.hpp"
 #include "protocol/executor.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/rtcm_dedup.hpp"
@@ -31,7 +32,7 @@
 namespace aerie::fleet {
 
 struct GroundLinkOptions {
-  Duration fallback_after = std::chrono::seconds(3);       // ground-station silence [s]
+  Duration fallback_after = kLinkLossTimeout;              // ground-station silence [s]
   Duration check_period = std::chrono::milliseconds(100);  // heartbeat-age check
 };
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "agent/hal/hal.hpp"
+#include "protocol/constants.hpp"
 
 namespace aerie::sim::testing {
 
@@ -27,7 +28,7 @@ class Pilot {
 
  private:
   void react(const hal::VioOdometry& o) {
-    constexpr double g = 9.80665;
+    constexpr double g = kG;
     if (!hal_.armed()) return;
     Eigen::Vector3d target = waypoints_.empty() ? o.position : waypoints_.back();
     if (index_ < waypoints_.size()) {

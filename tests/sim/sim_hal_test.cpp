@@ -10,6 +10,7 @@
 #include "aerie_msgs/sim_clock_t.hpp"
 #include "aerie_msgs/sim_ground_truth_t.hpp"
 #include "protocol/channels.hpp"
+#include "protocol/constants.hpp"
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/message_io.hpp"
@@ -19,8 +20,6 @@
 
 namespace aerie::sim {
 namespace {
-
-constexpr double kG = 9.80665;
 
 Scenario resting(std::uint64_t seed = 1) {
   Scenario s;

@@ -8,11 +8,10 @@
 #include <sstream>
 
 #include "aerie_msgs/body_state_t.hpp"
+#include "protocol/constants.hpp"
 
 namespace aerie::sim {
 namespace {
-
-constexpr double kG = 9.80665;
 
 Scenario bare(Eigen::Vector3d start = {0, 0, 10}) {
   Scenario s;

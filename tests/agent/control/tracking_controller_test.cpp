@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "protocol/constants.hpp"
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "sim/lockstep_rig.hpp"
@@ -113,7 +114,7 @@ TEST(TrackingController, SignConventionsAndFrames) {
   EXPECT_LT(cmd.roll_rad, -0.05);
   ASSERT_TRUE(cmd.yaw_rad.has_value());
   EXPECT_NEAR(*cmd.yaw_rad, M_PI / 2 + 0.3, 1e-12);
-  EXPECT_GE(cmd.thrust_mps2, 9.80665);
+  EXPECT_GE(cmd.thrust_mps2, kG);
   EXPECT_LE(std::abs(cmd.pitch_rad), ctl.config().tilt_limit_rad + 1e-12);
   EXPECT_LE(std::abs(cmd.roll_rad), ctl.config().tilt_limit_rad + 1e-12);
 }
@@ -292,11 +293,11 @@ TEST(TrackingController, HoverWithPayloadHasNoSteadyError) {
       "(%.4f, %.4f, %.4f) m, max %.4f m; disturbance estimate (%.2f, %.2f, %.2f) m/s^2 "
       "(expected z %.2f)\n",
       worst_transient, mean.x(), mean.y(), mean.z(), max_late, d.x(), d.y(), d.z(),
-      9.80665 * (1 - 5.5 / 3.5));
+      kG * (1 - 5.5 / 3.5));
   RecordProperty("payload_steady_mean_error_m", std::to_string(mean.norm()));
   EXPECT_LT(mean.norm(), 0.03);
   EXPECT_LT(max_late, 0.10);
-  EXPECT_NEAR(d.z(), 9.80665 * (1 - 5.5 / 3.5), 0.3);
+  EXPECT_NEAR(d.z(), kG * (1 - 5.5 / 3.5), 0.3);
   for (const sim::Event& ev : rig.world().events()) EXPECT_NE(ev.kind, "crash");
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "protocol/codec.hpp"
+#include "protocol/constants.hpp"
 #include "protocol/realtime_executor.hpp"
 
 namespace aerie::fleet {
@@ -49,7 +50,7 @@ TEST(RtcmUdpLink, PassesDecodedDatagramsAndCountsGarbage) {
 TEST(RtcmUdpLink, RefusesABadAddressWithItsName) {
   RealtimeExecutor ex;
   try {
-    RtcmUdpLink link(ex.io_context(), "broadcast.local", 7702, {});
+    RtcmUdpLink link(ex.io_context(), "broadcast.local", kRtcmUdpPort, {});
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("'broadcast.local' is not an IPv4 address"),
