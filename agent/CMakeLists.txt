@@ -10,7 +10,7 @@ add_library(aerie_agent
   mission/mission_machine.cpp
   navigation/navigator.cpp)
 target_include_directories(aerie_agent PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(aerie_agent PUBLIC aerie_protocol aerie_semaphore Eigen3::Eigen
+target_link_libraries(aerie_agent PUBLIC aerie_protocol Eigen3::Eigen
                       PRIVATE aerie_warnings)
 
 add_executable(aerie-agent main.cpp)
