@@ -26,6 +26,7 @@ target_link_libraries(aerie_msgs INTERFACE PkgConfig::LCM)
 
 add_library(aerie_protocol
   config.cpp
+  params.cpp
   geodesy.cpp
   heartbeat.cpp
   inprocess_bus.cpp

@@ -125,15 +125,17 @@ void Config::check_unknown(const YAML::Node& node, const std::string& path) cons
       const std::string k = kv.first.as<std::string>();
       const std::string p = path.empty() ? k : path + "." + k;
       if (!doc_->read.contains(p)) {
-        std::string known;
-        for (const auto& other : node) {
-          const std::string o = other.first.as<std::string>();
-          const std::string op = path.empty() ? o : path + "." + o;
-          if (doc_->read.contains(op)) known += (known.empty() ? "" : ", ") + o;
+        const std::string prefix = path.empty() ? "" : path + ".";
+        std::string valid;
+        for (const std::string& r : doc_->read) {
+          if (!r.starts_with(prefix)) continue;
+          const std::string_view rest = std::string_view(r).substr(prefix.size());
+          if (rest.empty() || rest.find_first_of(".[") != std::string_view::npos) continue;
+          valid += (valid.empty() ? "" : ", ") + std::string(rest);
         }
         throw error_at(
             kv.first, p,
-            "unknown key" + (known.empty() ? std::string() : " (known here: " + known + ")"));
+            "unknown key" + (valid.empty() ? std::string() : " (valid here: " + valid + ")"));
       }
       if (doc_->structured.contains(p)) check_unknown(kv.second, p);
     }

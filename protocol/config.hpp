@@ -1,6 +1,7 @@
 // YAML configuration with errors a user can act on: every error names the file, the line and
 // column, and the key (as a dotted path, "fleet.agents[2].altitude_m"); keys nobody asked for are
-// refused, so a typo never silently falls back to a default.
+// refused, so a typo never silently falls back to a default. protocol/params.hpp declares
+// parameters on top of it (type, unit, range, description) and binds them to plain structs.
 //
 //   aerie::Config cfg = aerie::Config::load("fleet.yaml");
 //   double fov = cfg.get_or<double>("fov_deg", 90.0);
@@ -69,7 +70,8 @@ class Config {
   std::vector<Config> children(std::string_view key) const;
 
   // @throws ConfigError naming the first key, in this map and the maps read through child() and
-  // children(), that nothing asked for.
+  // children(), that nothing asked for; the message lists the valid keys of its map: every key
+  // asked for there (through has(), get(), child(), ...), whether the file gives it or not.
   void reject_unknown() const;
 
   // A ConfigError at `key` (or at this map if `key` is empty), for the caller's own checks of

@@ -48,14 +48,14 @@ TEST(Config, UnknownKeyNamesFileLineColumnAndKey) {
   c.get<int>("a");
   c.child("camera").get<int>("height");
   const std::string e = error_of([&] { c.reject_unknown(); });
-  EXPECT_EQ(e, "x.yaml:3:3: key 'camera.widht': unknown key (known here: height)");
+  EXPECT_EQ(e, "x.yaml:3:3: key 'camera.widht': unknown key (valid here: height)");
 }
 
 TEST(Config, UnknownKeyInsideAListItem) {
   const Config c = Config::parse("agents:\n  - id: 1\n  - id: 2\n    altitud: 5\n", "f.yaml");
   for (const auto& a : c.children("agents")) a.get<int>("id");
   EXPECT_EQ(error_of([&] { c.reject_unknown(); }),
-            "f.yaml:4:5: key 'agents[1].altitud': unknown key (known here: id)");
+            "f.yaml:4:5: key 'agents[1].altitud': unknown key (valid here: id)");
 }
 
 TEST(Config, MissingKeyAndWrongTypeAreClear) {
