@@ -1,6 +1,7 @@
 # On-board autonomy stack. The agent never links ground-station libraries.
 add_library(aerie_agent
   agent_node.cpp
+  agent_params.cpp
   control/collision_avoidance.cpp
   control/tracking_controller.cpp
   estimation/eskf.cpp

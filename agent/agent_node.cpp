@@ -20,22 +20,6 @@ namespace {
 using S = aerie_msgs::mission_state_t;
 using mission::Event;
 
-// Reference samples handed to the predictive controller: now and every 0.1 s over 2 s.
-constexpr int kHorizonSamples = 21;
-constexpr Duration kHorizonStep = std::chrono::milliseconds(100);
-// Landing descends towards kLandBelow under the standing height at take-off, so the reference
-// keeps pressing down whatever the vertical estimate's error; touchdown is the descent stalling:
-// the reference at least kTouchdownPush below the estimate while the MAV moves slower than
-// kTouchdownSpeed for kTouchdownFor. (An estimated height alone is not trusted: without RTK the
-// vertical error can exceed the height of the last hover.)
-constexpr double kLandBelow = 0.5;       // [m]
-constexpr double kTouchdownPush = 0.3;   // [m]
-constexpr double kTouchdownSpeed = 0.1;  // [m/s]
-constexpr Duration kTouchdownFor = std::chrono::milliseconds(1500);
-// Mission arena origin agreement with the agent's frame.
-constexpr double kOriginDegTolerance = 1e-7;     // [deg] ~1 cm
-constexpr double kOriginHeightTolerance = 0.01;  // [m]
-
 bool airborne(mission::State s) { return s != S::IDLE && s != S::LANDED; }
 
 bool finite(const aerie_msgs::vec3_t& v) {
@@ -111,9 +95,9 @@ AgentNode::~AgentNode() {
 
 std::string AgentNode::accept_mission(const aerie_msgs::mission_t& m) {
   const Geodetic& o = frame_.origin();
-  if (std::abs(m.arena.origin_latitude - o.latitude_deg) > kOriginDegTolerance ||
-      std::abs(m.arena.origin_longitude - o.longitude_deg) > kOriginDegTolerance ||
-      std::abs(m.arena.origin_height - o.height_m) > kOriginHeightTolerance)
+  if (std::abs(m.arena.origin_latitude - o.latitude_deg) > config_.origin_tolerance_deg ||
+      std::abs(m.arena.origin_longitude - o.longitude_deg) > config_.origin_tolerance_deg ||
+      std::abs(m.arena.origin_height - o.height_m) > config_.origin_height_tolerance_m)
     return fmt::format(
         "arena origin ({:.7f}, {:.7f}, {:.2f}) is not the agent's frame origin ({:.7f}, {:.7f}, "
         "{:.2f})",
@@ -228,7 +212,7 @@ void AgentNode::enter(mission::State from, mission::State to, Event e) {
     case S::LAND: {
       land_here_ = e == Event::kLand;
       const Eigen::Vector3d home = vec(mission_->launch);
-      const double z = takeoff_z_ - kLandBelow;
+      const double z = takeoff_z_ - config_.landing.below_takeoff_m;
       const Eigen::Vector3d at =
           land_here_ ? Eigen::Vector3d(p.x(), p.y(), z) : Eigen::Vector3d(home.x(), home.y(), z);
       navigator_.land(now, p, at);
@@ -273,8 +257,9 @@ void AgentNode::control_step() {
   navigator_.update(now, est->position, est->velocity);
   check_progress(*est);
   if (!airborne(state()) || !hal_.armed()) return;
-  const std::vector<navigation::Setpoint> planned =
-      navigator_.horizon(now, kHorizonStep, kHorizonSamples);
+  // The reference at now and at every step of the controller's horizon.
+  const std::vector<navigation::Setpoint> planned = navigator_.horizon(
+      now, from_seconds(config_.control.horizon_step_s), controller_.steps() + 1);
   const std::vector<navigation::Setpoint> reference =
       avoidance_.adjust(now, est->position, est->velocity, planned);
   last_setpoint_ = reference.front();
@@ -309,15 +294,17 @@ void AgentNode::check_progress(const estimation::Estimate& e) {
         navigator_.hold(now, e.position);
       break;
     case S::LAND: {
-      const bool slow = e.velocity.norm() < kTouchdownSpeed &&
-                        navigator_.setpoint(now).position.z() < e.position.z() - kTouchdownPush &&
-                        (navigator_.phase() == navigation::Phase::kLand ||
-                         navigator_.phase() == navigation::Phase::kLanded);
+      const LandingConfig& l = config_.landing;
+      const bool slow =
+          e.velocity.norm() < l.touchdown_speed_mps &&
+          navigator_.setpoint(now).position.z() < e.position.z() - l.touchdown_push_m &&
+          (navigator_.phase() == navigation::Phase::kLand ||
+           navigator_.phase() == navigation::Phase::kLanded);
       if (!slow)
         slow_since_.reset();
       else if (!slow_since_)
         slow_since_ = now;
-      if (slow_since_ && now - *slow_since_ >= kTouchdownFor) fire(Event::kLanded);
+      if (slow_since_ && now - *slow_since_ >= l.touchdown_for) fire(Event::kLanded);
       break;
     }
     default:

@@ -50,12 +50,30 @@
 
 namespace aerie {
 
+// Landing presses the reference `below_takeoff_m` under the standing height at take-off, so it
+// keeps pushing down whatever the vertical estimate's error; touchdown is the descent stalling:
+// the reference at least `touchdown_push_m` below the estimate while the MAV moves slower than
+// `touchdown_speed_mps` for `touchdown_for`. (An estimated height alone is not trusted: without
+// RTK the vertical error can exceed the height of the last hover.) Then level at idle thrust,
+// and disarmed when touchdown is confirmed.
+struct LandingConfig {
+  double below_takeoff_m = 0.5;      // [m]
+  double touchdown_push_m = 0.3;     // [m]
+  double touchdown_speed_mps = 0.1;  // [m/s]
+  Duration touchdown_for = std::chrono::milliseconds(1500);
+};
+
+// Every field is a parameter of aerie-agent (agent/agent_params.hpp declares them: name, unit,
+// range, description); the initialisers are the defaults.
 struct AgentConfig {
   std::int32_t id = 1;  // 1..header_t::MAX_AGENT
   Duration control_period = std::chrono::milliseconds(10);
   Duration odometry_period = std::chrono::milliseconds(200);
   Duration status_period = std::chrono::seconds(1);
   double safe_altitude_m = 10.0;  // [m] [enu z] ABORT climbs at least this high
+  // A mission's arena origin must agree with the agent's frame origin to within these.
+  double origin_tolerance_deg = 1e-7;       // [deg] latitude and longitude, ~1 cm
+  double origin_height_tolerance_m = 0.01;  // [m]
   // Battery: state of charge from the open-circuit voltage (loaded voltage + current x internal
   // resistance), linear between empty and full.
   int battery_cells = 4;
@@ -69,6 +87,7 @@ struct AgentConfig {
   navigation::NavigatorConfig navigation;
   control::ControllerConfig control;
   control::AvoidanceConfig avoidance;
+  LandingConfig landing;
   fleet::GroundLinkOptions link;
 };
 

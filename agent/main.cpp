@@ -3,11 +3,13 @@
 // Today's backend is the simulator's: `--hal sim` flies the MAV that aerie-sim serves over the
 // bus (sim::RemoteHal), following the simulator's clock. The enu frame is the site's: the origin
 // of the arena file (--arena) or --origin, and missions whose arena has another origin are
-// refused.
+// refused. The tuning constants come from a parameter file (--params FILE; agent/agent_params.hpp,
+// every one listed by --print-params); the command-line options below override it.
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <iostream>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -16,6 +18,7 @@
 
 #include "aerie_msgs/header_t.hpp"
 #include "agent/agent_node.hpp"
+#include "agent/agent_params.hpp"
 #include "agent/fleet/rtcm_udp_link.hpp"
 #include "protocol/config.hpp"
 #include "protocol/constants.hpp"
@@ -49,11 +52,36 @@ int main(int argc, char** argv) {
   aerie::NodeProcessOptions options;
   aerie::AgentConfig config;
   std::string hal = "sim";
-  std::filesystem::path key_file, arena_file;
+  std::filesystem::path key_file, arena_file, params_file;
   std::vector<double> origin;
   std::string udp_address = "0.0.0.0";
   int udp_port = aerie::kRtcmUdpPort;
   double fallback_s = aerie::to_seconds(config.link.fallback_after);
+  app.add_flag_callback(
+         "--print-params",
+         [] {
+           const std::vector<aerie::params::Spec> specs = aerie::agent_params().specs();
+           aerie::params::print_table(std::cout, specs);
+           throw CLI::Success();
+         },
+         "print every parameter of --params (name, type, unit, default, range, description) "
+         "and exit")
+      ->trigger_on_parse();
+  app.add_flag_callback(
+         "--print-params-yaml",
+         [] {
+           std::cout << "# aerie-agent parameters, every one at its default (written by "
+                        "aerie-agent --print-params-yaml).\n# A file for --params may give any "
+                        "subset; aerie-agent --print-params documents each key.\n"
+                     << aerie::agent_params().yaml();
+           throw CLI::Success();
+         },
+         "print a parameter file with every parameter at its default and exit")
+      ->trigger_on_parse();
+  app.add_option("--params", params_file,
+                 "parameter file (YAML; --print-params lists the keys); the options below "
+                 "override it")
+      ->check(CLI::ExistingFile);
   app.add_option("--id", config.id, "agent id")
       ->required()
       ->check(CLI::Range(1, static_cast<int>(aerie_msgs::header_t::MAX_AGENT)));
@@ -79,18 +107,24 @@ int main(int argc, char** argv) {
   app.add_option("--rtcm-udp-port", udp_port, "UDP port of the RTK second link; 0: off")
       ->check(CLI::Range(0, 65535))
       ->capture_default_str();
-  app.add_option("--fallback-after", fallback_s,
-                 "fly on alone after this long without the ground station's heartbeat [s]")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_flag(
-      "--no-preflight", [&config](std::int64_t) { config.require_preflight = false; },
-      "take off without the estimator's pre-flight check (bench tests only)");
+  auto* fallback_opt =
+      app.add_option("--fallback-after", fallback_s,
+                     "fly on alone after this long without the ground station's heartbeat [s]")
+          ->check(CLI::PositiveNumber)
+          ->capture_default_str();
+  bool no_preflight = false;
+  app.add_flag("--no-preflight", no_preflight,
+               "take off without the estimator's pre-flight check (bench tests only)");
   CLI11_PARSE(app, argc, argv);
-  config.link.fallback_after = aerie::from_seconds(fallback_s);
 
   aerie::Geodetic frame_origin;
   try {
+    if (!params_file.empty()) config = aerie::load_agent_params(params_file, config);
+    if (fallback_opt->count() > 0) config.link.fallback_after = aerie::from_seconds(fallback_s);
+    if (no_preflight) config.require_preflight = false;
+    spdlog::info("aerie-agent {}: parameters from {}; fallback after {:.1f} s", config.id,
+                 params_file.empty() ? "the defaults" : params_file.string(),
+                 aerie::to_seconds(config.link.fallback_after));
     if (!arena_file.empty())
       frame_origin = origin_of(arena_file);
     else if (origin.size() == 3)

@@ -228,7 +228,7 @@ hal::AttitudeThrustCommand TrackingController::update(
       const navigation::Setpoint& b = sp(k);
       ur(k) = b.acceleration.z() + cfg_.drag * b.velocity.z() - d_hat_.z();
     }
-    const double lb = cfg_.thrust_min - kG + 0.2;
+    const double lb = cfg_.thrust_min - kG + cfg_.thrust_floor_margin;
     const double ub = cfg_.thrust_max * std::cos(std::max(tilt_x, tilt_y)) - kG;
     const Eigen::Vector2d x0(est.position.z(), v.z());
     fz = kG + z_.solve(x0, d_hat_.z(), xr, ur, lb, ub)(0);

@@ -58,9 +58,10 @@ struct ControllerConfig {
   double q_position_z = 30.0;
   double q_velocity_z = 6.0;
   double r_input_z = 1.0;
-  double input_margin = 0.95;       // [-] of the achievable tilt used by the MPC
-  double observer_bandwidth = 2.0;  // [rad/s]
-  double disturbance_limit = 8.0;   // [m/s^2] per axis, the estimate is clamped to it
+  double input_margin = 0.95;        // [-] of the achievable tilt used by the MPC
+  double thrust_floor_margin = 0.2;  // [m/s^2] the MPC's vertical input stays this above thrust_min
+  double observer_bandwidth = 2.0;   // [rad/s]
+  double disturbance_limit = 8.0;    // [m/s^2] per axis, the estimate is clamped to it
 };
 
 // Solves min 0.5 u'Hu + g'u subject to lb <= u <= ub for a symmetric positive definite H
@@ -115,6 +116,8 @@ class TrackingController {
   // [m/s^2] [enu] the estimated external acceleration (wind, extra mass), for status and tests.
   Eigen::Vector3d disturbance() const { return d_hat_; }
   const ControllerConfig& config() const { return cfg_; }
+  // Steps of the horizon: round(horizon_s / horizon_step_s).
+  int steps() const { return steps_; }
 
  private:
   ControllerConfig cfg_;

@@ -284,7 +284,8 @@ void Eskf::add_rtk(Time stamp, const Eigen::Vector3d& enu, hal::FixType fix) {
     if (fix == hal::FixType::kFixed) {
       ++fixed_fused_in_a_row_;
       recent_rtk_residuals_.push_back(*residual);
-      while (recent_rtk_residuals_.size() > 20) recent_rtk_residuals_.pop_front();
+      while (recent_rtk_residuals_.size() > static_cast<std::size_t>(cfg_.residual_window))
+        recent_rtk_residuals_.pop_front();
     }
   } else {
     ++stats_.rtk_rejected;

@@ -66,6 +66,8 @@ struct EskfConfig {
   double vio_rotation_var_min = 1e-5;
   double vio_velocity_var_min = 4e-4;
   double buffer_s = 1.0;  // [s] of IMU history kept for delayed measurements
+  // FIXED fixes whose residuals the pre-flight check's RTK/VIO agreement averages.
+  int residual_window = 20;
 };
 
 // One output of the filter (at every IMU sample).

@@ -20,3 +20,10 @@ aerie_test(agent_sil_test
     fleet/rtcm_udp_link_test.cpp
   LIBS aerie_sim_mission
   PROPERTIES TIMEOUT 600)
+
+# aerie-agent's parameter file through the real binary: --print-params, the example file in
+# deploy/agent/, and refusals with file:line:col.
+add_test(NAME agent.aerie-agent.params
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/agent/agent_params_cli.sh $<TARGET_FILE:aerie-agent>
+          $<TARGET_FILE:aerie> ${PROJECT_SOURCE_DIR}/deploy/agent/params.yaml)
+set_tests_properties(agent.aerie-agent.params PROPERTIES PASS_REGULAR_EXPRESSION "PASS" TIMEOUT 60)

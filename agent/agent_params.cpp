@@ -1,0 +1,306 @@
+#include "agent/agent_params.hpp"
+
+#include <Eigen/Core>
+
+namespace aerie {
+namespace params {
+
+// An Eigen 3-vector is a list of three numbers.
+template <>
+struct Value<Eigen::Vector3d> {
+  static std::string type() { return "real[3]"; }
+  static Eigen::Vector3d read(const Config& c, std::string_view key) {
+    const auto v = c.get<std::vector<double>>(key);
+    if (v.size() != 3) throw c.error(key, "expected 3 numbers [x, y, z]");
+    return {v[0], v[1], v[2]};
+  }
+  static std::vector<double> numbers(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+  static std::string show(const Eigen::Vector3d& v) {
+    return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) +
+           "]";
+  }
+};
+
+}  // namespace params
+
+namespace {
+
+using params::Range;
+using A = AgentConfig;
+using E = estimation::EskfConfig;
+using P = estimation::PreflightConfig;
+using C = control::ControllerConfig;
+using V = control::AvoidanceConfig;
+using N = navigation::NavigatorConfig;
+using L = LandingConfig;
+using G = fleet::GroundLinkOptions;
+
+params::Table<AgentConfig> build() {
+  params::Table<AgentConfig> t;
+  const Range pos = Range::positive();
+  const Range nonneg = Range::at_least(0);
+  const Range fraction = Range::between(0, 1);
+
+  // Timing and telemetry.
+  t.add("timing.control_period_s", "s", Range::between(0.001, 0.1),
+        "Period of the control step: navigator, collision avoidance, MPC, command to the HAL.",
+        &A::control_period);
+  t.add("telemetry.odometry_period_s", "s", Range::between(0.01, 10),
+        "Period of the odometry_t the agent publishes for the others' collision avoidance.",
+        &A::odometry_period);
+  t.add("telemetry.status_period_s", "s", Range::between(0.05, 60),
+        "Period of the agent_status_t the agent publishes.", &A::status_period);
+
+  // Mission.
+  t.add("mission.safe_altitude_m", "m", Range::between(0, 500),
+        "Height in enu that ABORT climbs to at least.", &A::safe_altitude_m);
+  t.add("mission.origin_tolerance_deg", "deg", Range::between(0, 1),
+        "A mission's arena origin latitude and longitude must be this close to the agent's frame.",
+        &A::origin_tolerance_deg);
+  t.add("mission.origin_height_tolerance_m", "m", Range::between(0, 100),
+        "A mission's arena origin height must be this close to the agent's frame.",
+        &A::origin_height_tolerance_m);
+
+  // Battery.
+  t.add("battery.cells", "-", Range::between(1, 24), "Cells in series in the pack.",
+        &A::battery_cells);
+  t.add("battery.internal_resistance_ohm", "ohm", Range::between(0, 1),
+        "Pack internal resistance, for the open-circuit voltage under load.",
+        &A::battery_resistance_ohm);
+  t.add("battery.cell_full_v", "V", Range::between(2, 5),
+        "Open-circuit cell voltage of a full pack (100 %).", &A::cell_full_v);
+  t.add("battery.cell_empty_v", "V", Range::between(2, 5),
+        "Open-circuit cell voltage of an empty pack (0 %).", &A::cell_empty_v);
+  t.add("battery.low_remaining", "-", fraction,
+        "State of charge below which the battery is low (RETURN in flight, no take-off).",
+        &A::low_battery_remaining);
+  t.add("battery.low_for_s", "s", Range::between(0, 600),
+        "How long the charge must stay low before the agent returns.", &A::low_battery_for);
+
+  // Pre-flight check.
+  t.add("preflight.required", "-", Range::any(),
+        "START is refused until the estimator's pre-flight check passes.", &A::require_preflight);
+  t.add("preflight.max_fix_age_s", "s", pos, "The last RTK fix must be FIXED and this fresh.",
+        &A::preflight, &P::max_fix_age_s);
+  t.add("preflight.max_accel_bias_std_mps2", "m/s^2", pos,
+        "Largest accelerometer bias standard deviation (every axis) allowed for take-off.",
+        &A::preflight, &P::max_accel_bias_std);
+  t.add("preflight.max_gyro_bias_std_radps", "rad/s", pos,
+        "Largest gyro bias standard deviation (every axis) allowed for take-off.", &A::preflight,
+        &P::max_gyro_bias_std);
+  t.add("preflight.max_position_std_m", "m", pos,
+        "Largest horizontal position standard deviation allowed for take-off.", &A::preflight,
+        &P::max_position_std);
+  t.add("preflight.max_rtk_vio_disagreement_m", "m", pos,
+        "Largest mean |RTK - estimate| over the recent FIXED fixes allowed for take-off.",
+        &A::preflight, &P::max_rtk_vio_disagreement);
+  t.add("preflight.min_fixed_fixes", "-", Range::between(1, 10000),
+        "FIXED fixes fused in a row, none rejected, needed for take-off.", &A::preflight,
+        &P::min_fixed_fixes);
+
+  // Estimator.
+  t.add("estimation.imu.accel_noise_std_mps2", "m/s^2", pos,
+        "Accelerometer white noise per sample.", &A::estimator, &E::accel_noise_std);
+  t.add("estimation.imu.gyro_noise_std_radps", "rad/s", pos, "Gyro white noise per sample.",
+        &A::estimator, &E::gyro_noise_std);
+  t.add("estimation.imu.accel_bias_walk", "m/s^2/sqrt(s)", pos,
+        "Random walk of the accelerometer bias.", &A::estimator, &E::accel_bias_walk);
+  t.add("estimation.imu.gyro_bias_walk", "rad/s/sqrt(s)", pos, "Random walk of the gyro bias.",
+        &A::estimator, &E::gyro_bias_walk);
+  t.add("estimation.vio.position_walk", "m/sqrt(s)", pos,
+        "Random walk of the VIO frame's origin (its position drift).", &A::estimator,
+        &E::odom_position_walk);
+  t.add("estimation.vio.yaw_walk", "rad/sqrt(s)", pos,
+        "Random walk of the VIO frame's heading (its yaw drift).", &A::estimator,
+        &E::odom_yaw_walk);
+  t.add("estimation.vio.position_var_min", "m^2", pos, "Floor on the variance of a VIO position.",
+        &A::estimator, &E::vio_position_var_min);
+  t.add("estimation.vio.rotation_var_min", "rad^2", pos, "Floor on the variance of a VIO attitude.",
+        &A::estimator, &E::vio_rotation_var_min);
+  t.add("estimation.vio.velocity_var_min", "m^2/s^2", pos,
+        "Floor on the variance of a VIO velocity.", &A::estimator, &E::vio_velocity_var_min);
+  t.add("estimation.initial.position_std_m", "m", pos,
+        "Position uncertainty until the first GNSS fix.", &A::estimator, &E::initial_position_std);
+  t.add("estimation.initial.velocity_std_mps", "m/s", pos, "Initial velocity uncertainty.",
+        &A::estimator, &E::initial_velocity_std);
+  t.add("estimation.initial.tilt_std_rad", "rad", pos, "Initial roll and pitch uncertainty.",
+        &A::estimator, &E::initial_tilt_std);
+  t.add("estimation.initial.odom_yaw_std_rad", "rad", pos,
+        "Initial uncertainty of the VIO frame's heading against enu.", &A::estimator,
+        &E::initial_odom_yaw_std);
+  t.add("estimation.initial.accel_bias_std_mps2", "m/s^2", pos,
+        "Initial accelerometer bias uncertainty.", &A::estimator, &E::initial_accel_bias_std);
+  t.add("estimation.initial.gyro_bias_std_radps", "rad/s", pos, "Initial gyro bias uncertainty.",
+        &A::estimator, &E::initial_gyro_bias_std);
+  t.add("estimation.rtk.fixed_var_m2", "m^2", pos, "RTK FIXED position variance, east, north, up.",
+        &A::estimator, &E::fixed_var);
+  t.add("estimation.rtk.float_var_m2", "m^2", pos,
+        "RTK FLOAT and SINGLE position variance, east, north, up.", &A::estimator, &E::float_var);
+  t.add("estimation.rtk.nonfixed_period_s", "s", nonneg,
+        "FLOAT and SINGLE fixes (correlated for tens of seconds) are fused at most once a period.",
+        &A::estimator, &E::nonfixed_period_s);
+  t.add("estimation.rtk.fix_return_scale", "-", Range::at_least(1),
+        "After a return to FIXED the RTK variance starts this many times nominal.", &A::estimator,
+        &E::fix_return_scale);
+  t.add("estimation.rtk.fix_return_ramp_s", "s", pos,
+        "Time over which that variance falls back to nominal.", &A::estimator,
+        &E::fix_return_ramp_s);
+  t.add("estimation.rtk.residual_window", "-", Range::between(1, 10000),
+        "Recent FIXED residuals the pre-flight RTK/VIO agreement averages.", &A::estimator,
+        &E::residual_window);
+  t.add("estimation.gates.rtk", "-", pos,
+        "Chi-square gate on an RTK position's Mahalanobis distance (3 dof; 16.27 is 99.9 %).",
+        &A::estimator, &E::gate_rtk);
+  t.add("estimation.gates.vio", "-", pos,
+        "Chi-square gate on a VIO update's Mahalanobis distance (9 dof; 27.88 is 99.9 %).",
+        &A::estimator, &E::gate_vio);
+  t.add("estimation.gates.force_after_rejections", "-", Range::between(1, 100000),
+        "After this many rejections in a row a measurement is fused, inflated onto the gate.",
+        &A::estimator, &E::force_after_rejections);
+  t.add("estimation.buffer_s", "s", Range::between(0.05, 10),
+        "IMU history kept for delayed measurements.", &A::estimator, &E::buffer_s);
+
+  // Tracking controller: the autopilot model, the MPC, the disturbance observer.
+  t.add("control.model.roll_time_constant_s", "s", pos,
+        "First-order time constant of the autopilot's roll response.", &A::control,
+        &C::roll_time_constant);
+  t.add("control.model.pitch_time_constant_s", "s", pos,
+        "First-order time constant of the autopilot's pitch response.", &A::control,
+        &C::pitch_time_constant);
+  t.add("control.model.roll_gain", "-", pos, "Achieved over commanded roll angle.", &A::control,
+        &C::roll_gain);
+  t.add("control.model.pitch_gain", "-", pos, "Achieved over commanded pitch angle.", &A::control,
+        &C::pitch_gain);
+  t.add("control.model.drag_per_s", "1/s", nonneg, "Linear drag coefficient per unit mass.",
+        &A::control, &C::drag);
+  t.add("control.model.tilt_limit_rad", "rad", Range::between(0.05, 1.5),
+        "Roll and pitch reference limit of the autopilot; commands never exceed it.", &A::control,
+        &C::tilt_limit_rad);
+  t.add("control.model.thrust_min_mps2", "m/s^2", nonneg,
+        "Smallest mass-normalised thrust commanded in flight.", &A::control, &C::thrust_min);
+  t.add("control.model.thrust_max_mps2", "m/s^2", pos, "Largest mass-normalised thrust commanded.",
+        &A::control, &C::thrust_max);
+  t.add("control.mpc.horizon_s", "s", Range::between(0.1, 10), "Prediction horizon.", &A::control,
+        &C::horizon_s);
+  t.add("control.mpc.step_s", "s", Range::between(0.01, 1),
+        "Step of the prediction (the horizon has round(horizon_s / step_s) steps).", &A::control,
+        &C::horizon_step_s);
+  t.add("control.mpc.q_position", "1/m^2", nonneg, "Weight of the horizontal position error.",
+        &A::control, &C::q_position);
+  t.add("control.mpc.q_velocity", "s^2/m^2", nonneg, "Weight of the horizontal velocity error.",
+        &A::control, &C::q_velocity);
+  t.add("control.mpc.q_acceleration", "s^4/m^2", nonneg,
+        "Weight of the error of the acceleration the current tilt produces.", &A::control,
+        &C::q_acceleration);
+  t.add("control.mpc.r_input", "s^4/m^2", pos, "Weight of the horizontal input error.", &A::control,
+        &C::r_input);
+  t.add("control.mpc.q_position_z", "1/m^2", nonneg, "Weight of the vertical position error.",
+        &A::control, &C::q_position_z);
+  t.add("control.mpc.q_velocity_z", "s^2/m^2", nonneg, "Weight of the vertical velocity error.",
+        &A::control, &C::q_velocity_z);
+  t.add("control.mpc.r_input_z", "s^4/m^2", pos, "Weight of the vertical input error.", &A::control,
+        &C::r_input_z);
+  t.add("control.mpc.input_margin", "-", Range::between(0.1, 1),
+        "Share of the achievable tilt the MPC may ask for.", &A::control, &C::input_margin);
+  t.add("control.mpc.thrust_floor_margin_mps2", "m/s^2", nonneg,
+        "The MPC's vertical input stays this far above the smallest thrust.", &A::control,
+        &C::thrust_floor_margin);
+  t.add("control.observer.bandwidth_radps", "rad/s", pos,
+        "Both poles of the velocity disturbance observer (wind, payload, gain errors).",
+        &A::control, &C::observer_bandwidth);
+  t.add("control.observer.limit_mps2", "m/s^2", pos,
+        "The disturbance estimate is clamped to this per axis.", &A::control,
+        &C::disturbance_limit);
+
+  // Collision avoidance.
+  t.add("avoidance.min_distance_m", "m", pos,
+        "Centre-to-centre distance to another MAV never to be violated.", &A::avoidance,
+        &V::min_distance);
+  t.add("avoidance.margin_m", "m", nonneg, "Planned clearance beyond the minimum distance.",
+        &A::avoidance, &V::margin);
+  t.add("avoidance.obstacle_timeout_s", "s", pos,
+        "Another MAV whose odometry is this old is forgotten.", &A::avoidance,
+        &V::obstacle_timeout_s);
+  t.add("avoidance.lookahead_s", "s", pos, "Conflicts further ahead than this are ignored.",
+        &A::avoidance, &V::lookahead_s);
+  t.add("avoidance.min_time_s", "s", pos, "A conflict is resolved over at least this long.",
+        &A::avoidance, &V::min_time_s);
+  t.add("avoidance.right_bias_m", "m", nonneg,
+        "Right-hand tie break of the passing side (hysteresis of the side chosen).", &A::avoidance,
+        &V::right_bias);
+  t.add("avoidance.responsibility", "-", fraction,
+        "Share of the needed change of relative velocity this MAV takes.", &A::avoidance,
+        &V::responsibility);
+  t.add("avoidance.repulsion_gain_mps", "m/s", nonneg,
+        "Scale of the push away from a MAV inside the safe distance.", &A::avoidance,
+        &V::repulsion_gain);
+  t.add("avoidance.return_gain_per_s", "1/s", nonneg,
+        "Pull of the reference offset back to the path.", &A::avoidance, &V::return_gain);
+  t.add("avoidance.max_speed_mps", "m/s", pos, "Cap on the rate of the reference offset.",
+        &A::avoidance, &V::max_speed);
+  t.add("avoidance.max_accel_mps2", "m/s^2", pos,
+        "Cap on the acceleration of the reference offset.", &A::avoidance, &V::max_accel);
+  t.add("avoidance.rate_time_constant_s", "s", pos,
+        "Time constant of the offset rate towards its target.", &A::avoidance,
+        &V::rate_time_constant_s);
+  t.add("avoidance.brake_accel_mps2", "m/s^2", pos,
+        "Braking the closing-speed limit assumes: sqrt(2 brake_accel room).", &A::avoidance,
+        &V::brake_accel);
+  t.add("avoidance.brake_buffer_m", "m", nonneg,
+        "Room left beyond the minimum distance when braking ends.", &A::avoidance,
+        &V::brake_buffer);
+
+  // Navigator.
+  t.add("navigation.speed_mps", "m/s", pos, "Default cruise speed (a waypoint may ask for less).",
+        &A::navigation, &N::speed);
+  t.add("navigation.acceleration_mps2", "m/s^2", pos, "Ramp limit of every rest-to-rest leg.",
+        &A::navigation, &N::acceleration);
+  t.add("navigation.climb_speed_mps", "m/s", pos, "Speed of the take-off climb.", &A::navigation,
+        &N::climb_speed);
+  t.add("navigation.descent_speed_mps", "m/s", pos, "Speed of the landing descent.", &A::navigation,
+        &N::descent_speed);
+  t.add("navigation.arrival_radius_m", "m", pos,
+        "A final waypoint or hold point is reached within this distance ...", &A::navigation,
+        &N::arrival_radius);
+  t.add("navigation.arrival_speed_mps", "m/s", pos, "... and slower than this.", &A::navigation,
+        &N::arrival_speed);
+  t.add("navigation.pass_radius_m", "m", pos,
+        "An intermediate waypoint is passed within this distance.", &A::navigation,
+        &N::pass_radius);
+  t.add("navigation.touchdown_height_m", "m", pos,
+        "The navigator's landing ends below this height over the landing point, slow.",
+        &A::navigation, &N::touchdown_height);
+
+  // Landing.
+  t.add("landing.below_takeoff_m", "m", nonneg,
+        "The landing reference presses this far under the standing height at take-off.",
+        &A::landing, &L::below_takeoff_m);
+  t.add("landing.touchdown_push_m", "m", pos,
+        "Touchdown: the reference at least this far below the estimate ...", &A::landing,
+        &L::touchdown_push_m);
+  t.add("landing.touchdown_speed_mps", "m/s", pos, "... while slower than this ...", &A::landing,
+        &L::touchdown_speed_mps);
+  t.add("landing.touchdown_for_s", "s", nonneg, "... for this long; then disarmed.", &A::landing,
+        &L::touchdown_for);
+
+  // Ground link.
+  t.add("link.fallback_after_s", "s", pos,
+        "Without the ground station's heartbeat for this long the agent flies on alone.", &A::link,
+        &G::fallback_after);
+  t.add("link.check_period_s", "s", Range::between(0.001, 10), "Period of the heartbeat-age check.",
+        &A::link, &G::check_period);
+  return t;
+}
+
+}  // namespace
+
+const params::Table<AgentConfig>& agent_params() {
+  static const params::Table<AgentConfig> table = build();
+  return table;
+}
+
+AgentConfig load_agent_params(const std::filesystem::path& file, AgentConfig base) {
+  return agent_params().load(file, std::move(base));
+}
+
+}  // namespace aerie

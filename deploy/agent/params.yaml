@@ -1,0 +1,207 @@
+# aerie-agent parameters, every one at its default (written by aerie-agent --print-params-yaml).
+# A file for --params may give any subset; aerie-agent --print-params documents each key.
+timing:
+  # Period of the control step: navigator, collision avoidance, MPC, command to the HAL. [s] (0.001 .. 0.1)
+  control_period_s: 0.01
+telemetry:
+  # Period of the odometry_t the agent publishes for the others' collision avoidance. [s] (0.01 .. 10)
+  odometry_period_s: 0.2
+  # Period of the agent_status_t the agent publishes. [s] (0.05 .. 60)
+  status_period_s: 1
+mission:
+  # Height in enu that ABORT climbs to at least. [m] (0 .. 500)
+  safe_altitude_m: 10
+  # A mission's arena origin latitude and longitude must be this close to the agent's frame. [deg] (0 .. 1)
+  origin_tolerance_deg: 1e-07
+  # A mission's arena origin height must be this close to the agent's frame. [m] (0 .. 100)
+  origin_height_tolerance_m: 0.01
+battery:
+  # Cells in series in the pack. (1 .. 24)
+  cells: 4
+  # Pack internal resistance, for the open-circuit voltage under load. [ohm] (0 .. 1)
+  internal_resistance_ohm: 0.015
+  # Open-circuit cell voltage of a full pack (100 %). [V] (2 .. 5)
+  cell_full_v: 4.2
+  # Open-circuit cell voltage of an empty pack (0 %). [V] (2 .. 5)
+  cell_empty_v: 3.3
+  # State of charge below which the battery is low (RETURN in flight, no take-off). (0 .. 1)
+  low_remaining: 0.15
+  # How long the charge must stay low before the agent returns. [s] (0 .. 600)
+  low_for_s: 5
+preflight:
+  # START is refused until the estimator's pre-flight check passes.
+  required: true
+  # The last RTK fix must be FIXED and this fresh. [s] (> 0)
+  max_fix_age_s: 0.5
+  # Largest accelerometer bias standard deviation (every axis) allowed for take-off. [m/s^2] (> 0)
+  max_accel_bias_std_mps2: 0.03
+  # Largest gyro bias standard deviation (every axis) allowed for take-off. [rad/s] (> 0)
+  max_gyro_bias_std_radps: 0.002
+  # Largest horizontal position standard deviation allowed for take-off. [m] (> 0)
+  max_position_std_m: 0.1
+  # Largest mean |RTK - estimate| over the recent FIXED fixes allowed for take-off. [m] (> 0)
+  max_rtk_vio_disagreement_m: 0.25
+  # FIXED fixes fused in a row, none rejected, needed for take-off. (1 .. 10000)
+  min_fixed_fixes: 20
+estimation:
+  imu:
+    # Accelerometer white noise per sample. [m/s^2] (> 0)
+    accel_noise_std_mps2: 0.03
+    # Gyro white noise per sample. [rad/s] (> 0)
+    gyro_noise_std_radps: 0.003
+    # Random walk of the accelerometer bias. [m/s^2/sqrt(s)] (> 0)
+    accel_bias_walk: 0.002
+    # Random walk of the gyro bias. [rad/s/sqrt(s)] (> 0)
+    gyro_bias_walk: 2e-04
+  vio:
+    # Random walk of the VIO frame's origin (its position drift). [m/sqrt(s)] (> 0)
+    position_walk: 0.015
+    # Random walk of the VIO frame's heading (its yaw drift). [rad/sqrt(s)] (> 0)
+    yaw_walk: 0.001
+    # Floor on the variance of a VIO position. [m^2] (> 0)
+    position_var_min: 1e-04
+    # Floor on the variance of a VIO attitude. [rad^2] (> 0)
+    rotation_var_min: 1e-05
+    # Floor on the variance of a VIO velocity. [m^2/s^2] (> 0)
+    velocity_var_min: 4e-04
+  initial:
+    # Position uncertainty until the first GNSS fix. [m] (> 0)
+    position_std_m: 10
+    # Initial velocity uncertainty. [m/s] (> 0)
+    velocity_std_mps: 0.5
+    # Initial roll and pitch uncertainty. [rad] (> 0)
+    tilt_std_rad: 0.05
+    # Initial uncertainty of the VIO frame's heading against enu. [rad] (> 0)
+    odom_yaw_std_rad: 0.05
+    # Initial accelerometer bias uncertainty. [m/s^2] (> 0)
+    accel_bias_std_mps2: 0.1
+    # Initial gyro bias uncertainty. [rad/s] (> 0)
+    gyro_bias_std_radps: 0.01
+  rtk:
+    # RTK FIXED position variance, east, north, up. [m^2] (> 0)
+    fixed_var_m2: [0.0049, 0.0049, 0.01]
+    # RTK FLOAT and SINGLE position variance, east, north, up. [m^2] (> 0)
+    float_var_m2: [25, 25, 64]
+    # FLOAT and SINGLE fixes (correlated for tens of seconds) are fused at most once a period. [s] (>= 0)
+    nonfixed_period_s: 1
+    # After a return to FIXED the RTK variance starts this many times nominal. (>= 1)
+    fix_return_scale: 30
+    # Time over which that variance falls back to nominal. [s] (> 0)
+    fix_return_ramp_s: 5
+    # Recent FIXED residuals the pre-flight RTK/VIO agreement averages. (1 .. 10000)
+    residual_window: 20
+  gates:
+    # Chi-square gate on an RTK position's Mahalanobis distance (3 dof; 16.27 is 99.9 %). (> 0)
+    rtk: 16.27
+    # Chi-square gate on a VIO update's Mahalanobis distance (9 dof; 27.88 is 99.9 %). (> 0)
+    vio: 27.88
+    # After this many rejections in a row a measurement is fused, inflated onto the gate. (1 .. 1e+05)
+    force_after_rejections: 10
+  # IMU history kept for delayed measurements. [s] (0.05 .. 10)
+  buffer_s: 1
+control:
+  model:
+    # First-order time constant of the autopilot's roll response. [s] (> 0)
+    roll_time_constant_s: 0.257
+    # First-order time constant of the autopilot's pitch response. [s] (> 0)
+    pitch_time_constant_s: 0.259
+    # Achieved over commanded roll angle. (> 0)
+    roll_gain: 0.75
+    # Achieved over commanded pitch angle. (> 0)
+    pitch_gain: 0.78
+    # Linear drag coefficient per unit mass. [1/s] (>= 0)
+    drag_per_s: 0.01
+    # Roll and pitch reference limit of the autopilot; commands never exceed it. [rad] (0.05 .. 1.5)
+    tilt_limit_rad: 0.436
+    # Smallest mass-normalised thrust commanded in flight. [m/s^2] (>= 0)
+    thrust_min_mps2: 5
+    # Largest mass-normalised thrust commanded. [m/s^2] (> 0)
+    thrust_max_mps2: 20
+  mpc:
+    # Prediction horizon. [s] (0.1 .. 10)
+    horizon_s: 2
+    # Step of the prediction (the horizon has round(horizon_s / step_s) steps). [s] (0.01 .. 1)
+    step_s: 0.1
+    # Weight of the horizontal position error. [1/m^2] (>= 0)
+    q_position: 30
+    # Weight of the horizontal velocity error. [s^2/m^2] (>= 0)
+    q_velocity: 4
+    # Weight of the error of the acceleration the current tilt produces. [s^4/m^2] (>= 0)
+    q_acceleration: 0
+    # Weight of the horizontal input error. [s^4/m^2] (> 0)
+    r_input: 1
+    # Weight of the vertical position error. [1/m^2] (>= 0)
+    q_position_z: 30
+    # Weight of the vertical velocity error. [s^2/m^2] (>= 0)
+    q_velocity_z: 6
+    # Weight of the vertical input error. [s^4/m^2] (> 0)
+    r_input_z: 1
+    # Share of the achievable tilt the MPC may ask for. (0.1 .. 1)
+    input_margin: 0.95
+    # The MPC's vertical input stays this far above the smallest thrust. [m/s^2] (>= 0)
+    thrust_floor_margin_mps2: 0.2
+  observer:
+    # Both poles of the velocity disturbance observer (wind, payload, gain errors). [rad/s] (> 0)
+    bandwidth_radps: 2
+    # The disturbance estimate is clamped to this per axis. [m/s^2] (> 0)
+    limit_mps2: 8
+avoidance:
+  # Centre-to-centre distance to another MAV never to be violated. [m] (> 0)
+  min_distance_m: 2
+  # Planned clearance beyond the minimum distance. [m] (>= 0)
+  margin_m: 1
+  # Another MAV whose odometry is this old is forgotten. [s] (> 0)
+  obstacle_timeout_s: 1
+  # Conflicts further ahead than this are ignored. [s] (> 0)
+  lookahead_s: 4
+  # A conflict is resolved over at least this long. [s] (> 0)
+  min_time_s: 0.6
+  # Right-hand tie break of the passing side (hysteresis of the side chosen). [m] (>= 0)
+  right_bias_m: 1
+  # Share of the needed change of relative velocity this MAV takes. (0 .. 1)
+  responsibility: 0.8
+  # Scale of the push away from a MAV inside the safe distance. [m/s] (>= 0)
+  repulsion_gain_mps: 1
+  # Pull of the reference offset back to the path. [1/s] (>= 0)
+  return_gain_per_s: 0.4
+  # Cap on the rate of the reference offset. [m/s] (> 0)
+  max_speed_mps: 5
+  # Cap on the acceleration of the reference offset. [m/s^2] (> 0)
+  max_accel_mps2: 3.5
+  # Time constant of the offset rate towards its target. [s] (> 0)
+  rate_time_constant_s: 0.25
+  # Braking the closing-speed limit assumes: sqrt(2 brake_accel room). [m/s^2] (> 0)
+  brake_accel_mps2: 2
+  # Room left beyond the minimum distance when braking ends. [m] (>= 0)
+  brake_buffer_m: 0.5
+navigation:
+  # Default cruise speed (a waypoint may ask for less). [m/s] (> 0)
+  speed_mps: 2
+  # Ramp limit of every rest-to-rest leg. [m/s^2] (> 0)
+  acceleration_mps2: 4
+  # Speed of the take-off climb. [m/s] (> 0)
+  climb_speed_mps: 1
+  # Speed of the landing descent. [m/s] (> 0)
+  descent_speed_mps: 0.5
+  # A final waypoint or hold point is reached within this distance ... [m] (> 0)
+  arrival_radius_m: 0.3
+  # ... and slower than this. [m/s] (> 0)
+  arrival_speed_mps: 0.3
+  # An intermediate waypoint is passed within this distance. [m] (> 0)
+  pass_radius_m: 0.5
+  # The navigator's landing ends below this height over the landing point, slow. [m] (> 0)
+  touchdown_height_m: 0.15
+landing:
+  # The landing reference presses this far under the standing height at take-off. [m] (>= 0)
+  below_takeoff_m: 0.5
+  # Touchdown: the reference at least this far below the estimate ... [m] (> 0)
+  touchdown_push_m: 0.3
+  # ... while slower than this ... [m/s] (> 0)
+  touchdown_speed_mps: 0.1
+  # ... for this long; then disarmed. [s] (>= 0)
+  touchdown_for_s: 1.5
+link:
+  # Without the ground station's heartbeat for this long the agent flies on alone. [s] (> 0)
+  fallback_after_s: 3
+  # Period of the heartbeat-age check. [s] (0.001 .. 10)
+  check_period_s: 0.1
