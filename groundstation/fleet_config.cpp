@@ -76,6 +76,36 @@ FleetConfig from_config(const Config& cfg) {
 
 }  // namespace
 
+std::vector<params::Spec> fleet_keys() {
+  const coverage::PlanParams d;
+  const auto n = params::format_number;
+  return {
+      {"camera.fov_deg", "real", "deg", n(d.fov_deg), "(0, 180)",
+       "Lateral field of view of the nadir camera."},
+      {"camera.aspect", "real", "-", n(d.aspect), "(0, 1]",
+       "Footprint length along track over its width across track."},
+      {"camera.overlap", "real", "-", n(d.overlap), "[0, 1)",
+       "View overlap between neighbouring sweeps."},
+      {"speed_mps", "real", "m/s", n(d.kinematics.speed), "> 0", "Cruise speed of every MAV."},
+      {"acceleration_mps2", "real", "m/s^2", n(d.kinematics.acceleration), "> 0",
+       "Acceleration limit of every MAV."},
+      {"altitude_m", "real", "m", n(d.altitude_m), "> 0",
+       "Altitude of the first agent that gives none."},
+      {"altitude_step_m", "real", "m", n(d.altitude_step_m), ">= 0",
+       "Added per agent in the list to the default altitude, so agents fly at distinct heights."},
+      {"agents", "list", "-", "", "at least one", "The MAVs of the fleet."},
+      {"agents[].id", "integer", "-", "", "1 .. 999, unique", "Agent id (required)."},
+      {"agents[].altitude_m", "real", "m", "", "> 0", "Its altitude above the enu origin."},
+      {"agents[].launch.east", "real", "m", "", "any",
+       "Launch point east in enu (with north; else the arena's launch point of the id)."},
+      {"agents[].launch.north", "real", "m", "", "any", "Launch point north in enu."},
+      {"agents[].launch.latitude", "real", "deg", "", "-90 .. 90",
+       "Launch point latitude, WGS84 (with longitude, instead of east and north)."},
+      {"agents[].launch.longitude", "real", "deg", "", "-180 .. 180",
+       "Launch point longitude, WGS84."},
+  };
+}
+
 FleetConfig load_fleet(const std::filesystem::path& file) {
   return from_config(Config::load(file));
 }

@@ -24,6 +24,7 @@
 #include "coverage/arena.hpp"
 #include "coverage/planner.hpp"
 #include "protocol/geodesy.hpp"
+#include "protocol/params.hpp"
 
 namespace aerie {
 
@@ -44,6 +45,10 @@ struct FleetConfig {
 //         out of range, an empty agent list or a duplicate id.
 FleetConfig load_fleet(const std::filesystem::path& file);
 FleetConfig parse_fleet(const std::string& text, const std::string& source);
+
+// Every key of the fleet file with type, unit, default, range and description (`aerie-gs
+// --print-fleet-keys`); "agents[]." stands for each item of the agent list.
+std::vector<params::Spec> fleet_keys();
 
 // The planner's agent specs: launch from the fleet file (WGS84 converted into the arena's enu),
 // else from the arena's launch point of that id, else the shared default of default_agents();

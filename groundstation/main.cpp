@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -85,6 +86,14 @@ int main(int argc, char** argv) {
   app.add_option("--arena", arena_file,
                  "arena (GeoJSON or YAML) to plan and distribute (needs --fleet)");
   app.add_option("--fleet", fleet_file, "fleet YAML: MAV ids, launch points, altitudes, camera");
+  app.add_flag_callback(
+         "--print-fleet-keys",
+         [] {
+           aerie::params::print_table(std::cout, aerie::fleet_keys());
+           throw CLI::Success();
+         },
+         "print every key of the --fleet file (type, unit, default, range) and exit")
+      ->trigger_on_parse();
   app.add_flag("--no-replan", no_replan, "do not re-plan the remainder of a lost MAV");
   app.add_flag("--auto-start", auto_start,
                "send START to the fleet once every agent acknowledged its mission and reports a "

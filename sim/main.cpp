@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <optional>
@@ -21,6 +22,7 @@
 #include "protocol/paced_lockstep.hpp"
 #include "sim/hal_server.hpp"
 #include "sim/rtcm_base.hpp"
+#include "sim/scenario.hpp"
 #include "sim/sim_hal.hpp"
 #include "sim/world.hpp"
 
@@ -138,6 +140,14 @@ int main(int argc, char** argv) {
   app.add_option("--duration", options.duration_s, "stop after this much wall time [s]");
   app.add_option("--sim-duration", o.sim_duration_s, "stop after this much simulated time [s]")
       ->check(CLI::PositiveNumber);
+  app.add_flag_callback(
+         "--print-scenario-keys",
+         [] {
+           aerie::params::print_table(std::cout, aerie::sim::scenario_keys());
+           throw CLI::Success();
+         },
+         "print every key of the --scenario file (type, unit, default, range) and exit")
+      ->trigger_on_parse();
   app.add_option("--scenario", scenario_file, "scenario YAML (deploy/scenarios/ch3.yaml)")
       ->check(CLI::ExistingFile);
   app.add_option("--seed", seed, "override the scenario's seed");

@@ -13,7 +13,7 @@ target_compile_definitions(groundstation_test PRIVATE STR2STR="${STR2STR}")
 
 # Mission distribution and fleet view, on the lockstep executor with test agents.
 aerie_test(mission_manager_test
-  SOURCES mission_manager_test.cpp
+  SOURCES mission_manager_test.cpp fleet_config_test.cpp
   LIBS aerie_groundstation)
 # The telemetry recorder: real SQLite files in a temp dir, the in-process bus on the lockstep
 # executor, and a writer process killed with SIGKILL mid-write (aerie-test-recorder-writer).

@@ -2,6 +2,11 @@
 #include "sim/scenario.hpp"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <set>
+#include <string>
 
 namespace aerie::sim {
 namespace {
@@ -34,6 +39,50 @@ TEST(SimScenario, UnknownAndBadKeysAreRefused) {
                ConfigError);
   EXPECT_THROW(Scenario::from_config(Config::parse("mavs: [{id: 1}, {id: 1}]\n", "x.yaml")),
                ConfigError);
+}
+
+// Every key path of a YAML tree, "[]" for the items of a list.
+void keys_of(const YAML::Node& n, const std::string& path, std::set<std::string>& out) {
+  if (n.IsMap()) {
+    for (const auto& kv : n) {
+      const std::string p = (path.empty() ? "" : path + ".") + kv.first.as<std::string>();
+      out.insert(p);
+      keys_of(kv.second, p, out);
+    }
+  } else if (n.IsSequence()) {
+    for (const auto& item : n)
+      if (item.IsMap()) keys_of(item, path + "[]", out);
+  }
+}
+
+TEST(SimScenario, TheKeyTableDocumentsEveryKeyOfTheShippedScenarios) {
+  std::set<std::string> documented;
+  for (const params::Spec& k : scenario_keys()) {
+    EXPECT_TRUE(documented.insert(k.name).second) << k.name << " documented twice";
+    EXPECT_FALSE(k.type.empty() || k.unit.empty() || k.range.empty() || k.description.empty())
+        << k.name;
+  }
+  for (const char* file : {"/deploy/scenarios/ch3.yaml", "/deploy/scenarios/ch1.yaml"}) {
+    std::set<std::string> keys;
+    keys_of(YAML::LoadFile(std::string(AERIE_SOURCE_DIR) + file), "", keys);
+    for (const std::string& k : keys) {
+      const bool section = std::any_of(documented.begin(), documented.end(), [&](const auto& d) {
+        return d.starts_with(k + ".") || d.starts_with(k + "[].");
+      });
+      EXPECT_TRUE(documented.contains(k) || section) << file << ": " << k << " is not documented";
+    }
+  }
+}
+
+TEST(SimScenario, AnUnknownKeyListsTheValidKeysOfItsMap) {
+  try {
+    Scenario::from_config(Config::parse("sensors:\n  lidar: {rate: 5}\n", "x.yaml"));
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "x.yaml:2:11: key 'sensors.lidar.rate': unknown key (valid here: dropout_prob, "
+              "max_range_m, noise_std, outages, rate_hz)");
+  }
 }
 
 TEST(SimScenario, ShippedCamerasAreTheIssuesDefaults) {
