@@ -1,6 +1,7 @@
 #include "agent/agent_params.hpp"
 
 #include <Eigen/Core>
+#include <array>
 
 namespace aerie {
 namespace params {
@@ -16,8 +17,8 @@ struct Value<Eigen::Vector3d> {
   }
   static std::vector<double> numbers(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
   static std::string show(const Eigen::Vector3d& v) {
-    return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) +
-           "]";
+    const std::array<double, 3> xyz{v.x(), v.y(), v.z()};
+    return format_list(xyz);
   }
 };
 

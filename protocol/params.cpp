@@ -17,6 +17,16 @@ std::string format_number(double v) {
   return std::string(buf.data(), end);
 }
 
+std::string format_list(std::span<const double> v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i > 0) s += ", ";
+    s += format_number(v[i]);
+  }
+  s += ']';
+  return s;
+}
+
 bool Range::contains(double v) const {
   if (std::isnan(v)) return false;
   if (min_open ? !(v > min) : !(v >= min)) return false;

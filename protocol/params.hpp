@@ -48,6 +48,8 @@ void print_table(std::ostream& out, std::span<const Spec> specs);
 
 // Shortest text that reads back to the same double ("0.1", "1e-07", "30").
 std::string format_number(double v);
+// A YAML flow list of such numbers: "[0.0049, 0.0049, 0.01]".
+std::string format_list(std::span<const double> v);
 
 // The closed or open interval a numeric parameter (every element of a vector one) must lie in.
 struct Range {
@@ -137,8 +139,13 @@ class Table {
     e.read = [range, path...](const Config& section, std::string_view key, T& values) {
       const V v = Value<V>::read(section, key);
       for (double x : Value<V>::numbers(v)) {
-        if (!range.contains(x))
-          throw section.error(key, Value<V>::show(v) + " is out of range (" + range.text() + ")");
+        if (!range.contains(x)) {
+          std::string what = Value<V>::show(v);
+          what += " is out of range (";
+          what += range.text();
+          what += ')';
+          throw section.error(key, what);
+        }
       }
       detail::follow(values, path...) = v;
     };
@@ -153,18 +160,7 @@ class Table {
   // @throws ConfigError for a key no parameter has (listing the valid keys of its map), a value
   //         of the wrong type or out of range, a section that is not a map.
   void apply(const Config& file, T& values) const {
-    for (const Entry& e : entries_) {
-      std::optional<Config> section(file);
-      std::string_view name = e.spec.name;
-      for (std::size_t dot; section && (dot = name.find('.')) != std::string_view::npos;) {
-        // Never assign a Config: YAML::Node's assignment writes into the tree it refers to.
-        std::optional<Config> inner = section->child_if(name.substr(0, dot));
-        section.reset();
-        if (inner) section.emplace(*inner);
-        name.remove_prefix(dot + 1);
-      }
-      if (section && section->has(name)) e.read(*section, name, values);
-    }
+    for (const Entry& e : entries_) read_at(file, e.spec.name, e, values);
     file.reject_unknown();
   }
 
@@ -201,6 +197,15 @@ class Table {
     std::function<std::string(const T&)> show;
   };
   void declare(Entry e);
+  // Reads `e` at the rest of its dotted `name` below `section`, if the file gives it.
+  static void read_at(const Config& section, std::string_view name, const Entry& e, T& values) {
+    const std::size_t dot = name.find('.');
+    if (dot == std::string_view::npos) {
+      if (section.has(name)) e.read(section, name, values);
+    } else if (const std::optional<Config> inner = section.child_if(name.substr(0, dot))) {
+      read_at(*inner, name.substr(dot + 1), e, values);
+    }
+  }
 
   std::vector<Entry> entries_;
 };

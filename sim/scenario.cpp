@@ -1,5 +1,6 @@
 #include "sim/scenario.hpp"
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -200,10 +201,16 @@ std::vector<params::Spec> scenario_keys() {
   const auto n = params::format_number;
   const auto i = [](int v) { return std::to_string(v); };
   const auto b = [](bool v) { return std::string(v ? "true" : "false"); };
-  const auto v2 = [&](const Eigen::Vector2d& v) { return "[" + n(v.x()) + ", " + n(v.y()) + "]"; };
-  const auto v3 = [&](const Eigen::Vector3d& v) {
-    return "[" + n(v.x()) + ", " + n(v.y()) + ", " + n(v.z()) + "]";
+  const auto v2 = [](const Eigen::Vector2d& v) {
+    const std::array<double, 2> xy{v.x(), v.y()};
+    return params::format_list(xy);
   };
+  const auto v3 = [](const Eigen::Vector3d& v) {
+    const std::array<double, 3> xyz{v.x(), v.y(), v.z()};
+    return params::format_list(xyz);
+  };
+  const std::array<double, 2> resolution{static_cast<double>(cam.intrinsics.width),
+                                         static_cast<double>(cam.intrinsics.height)};
   std::vector<params::Spec> k = {
       {"name", "string", "-", s.name, "any", "Name of the scenario, for logs."},
       {"seed", "integer", "-", std::to_string(s.seed), ">= 0",
@@ -316,8 +323,7 @@ std::vector<params::Spec> scenario_keys() {
        "Camera preset the other camera keys override."},
       {"camera.model", "string", "-", "pinhole_radial", "pinhole_radial | equidistant",
        "Projection model."},
-      {"camera.resolution", "integer[2]", "px",
-       "[" + i(cam.intrinsics.width) + ", " + i(cam.intrinsics.height) + "]", "2 .. 16384 each",
+      {"camera.resolution", "integer[2]", "px", params::format_list(resolution), "2 .. 16384 each",
        "Width and height; keeps the field of view."},
       {"camera.rate_hz", "real", "Hz", n(cam.rate_hz), "> 0", "Frames per simulated second."},
       {"camera.fov_deg", "real", "deg", "", "(0, 180); equidistant (0, 360)",
@@ -439,7 +445,9 @@ std::vector<params::Spec> scenario_keys() {
   };
   // Every sensor's outage windows.
   for (const char* sensor : {"imu", "vio", "gnss", "lidar"}) {
-    const std::string p = std::string("sensors.") + sensor + ".outages";
+    std::string p = "sensors.";
+    p += sensor;
+    p += ".outages";
     k.push_back({p, "list", "-", "[]", "any", "Windows in which the sensor delivers nothing."});
     k.push_back({p + "[].start_s", "real", "s", "", "any", "Start of the window."});
     k.push_back({p + "[].duration_s", "real", "s", "", ">= 0", "Length of the window."});
