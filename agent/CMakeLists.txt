@@ -3,6 +3,7 @@ add_subdirectory(hal)
 
 add_library(aerie_agent
   agent_node.cpp
+  agent_params.cpp
   control/collision_avoidance.cpp
   control/tracking_controller.cpp
   estimation/eskf.cpp
@@ -12,7 +13,7 @@ add_library(aerie_agent
   mission/mission_machine.cpp
   navigation/navigator.cpp)
 target_include_directories(aerie_agent PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(aerie_agent PUBLIC aerie_protocol aerie_hal aerie_semaphore Eigen3::Eigen
+target_link_libraries(aerie_agent PUBLIC aerie_protocol aerie_hal Eigen3::Eigen
                       PRIVATE aerie_warnings)
 
 add_executable(aerie-agent main.cpp)

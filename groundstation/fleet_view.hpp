@@ -24,6 +24,7 @@
 #include "groundstation/fleet_registry.hpp"
 #include "groundstation/rtcm_relay_core.hpp"
 #include "protocol/bus.hpp"
+#include "protocol/constants.hpp"
 #include "protocol/executor.hpp"
 #include "protocol/message_io.hpp"
 
@@ -34,8 +35,8 @@ class LeaseServer;
 
 struct FleetViewOptions {
   Duration snapshot_period = std::chrono::milliseconds(200);
-  Duration lost_after = std::chrono::seconds(3);  // of its own registry (no MissionManager)
-  std::size_t event_capacity = 200;               // events copied into each snapshot
+  Duration lost_after = kLinkLossTimeout;  // of its own registry (no MissionManager)
+  std::size_t event_capacity = 200;        // events copied into each snapshot
 };
 
 struct MavView {

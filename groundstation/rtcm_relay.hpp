@@ -38,6 +38,7 @@
 #include "groundstation/rtcm_source.hpp"
 #include "groundstation/rtcm_transport.hpp"
 #include "protocol/bus.hpp"
+#include "protocol/constants.hpp"
 #include "protocol/executor.hpp"
 #include "protocol/realtime_executor.hpp"
 
@@ -48,7 +49,7 @@ struct RtcmRelayOptions {
   // IPv4 address the UDP link sends to: the subnet's broadcast address (192.168.1.255) or
   // 255.255.255.255; a unicast address works too.
   std::string udp_address = "255.255.255.255";
-  std::uint16_t udp_port = 7702;
+  std::uint16_t udp_port = kRtcmUdpPort;
   bool udp_enabled = true;
   Duration stall_timeout = std::chrono::seconds(10);  // no bytes for this long: reconnect
   Duration backoff_initial = std::chrono::milliseconds(500);

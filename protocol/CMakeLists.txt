@@ -28,6 +28,7 @@ add_library(aerie_protocol
   atomic_file.cpp
   child_process.cpp
   config.cpp
+  params.cpp
   geodesy.cpp
   heartbeat.cpp
   inprocess_bus.cpp

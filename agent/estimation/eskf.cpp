@@ -4,10 +4,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "protocol/constants.hpp"
+
 namespace aerie::estimation {
 namespace {
 
-constexpr double kG = 9.80665;
 // Error-state blocks.
 constexpr int P_ = 0, V_ = 3, TH = 6, BA = 9, BG = 12, T_ = 15, PSI = 18;
 
@@ -283,7 +284,8 @@ void Eskf::add_rtk(Time stamp, const Eigen::Vector3d& enu, hal::FixType fix) {
     if (fix == hal::FixType::kFixed) {
       ++fixed_fused_in_a_row_;
       recent_rtk_residuals_.push_back(*residual);
-      while (recent_rtk_residuals_.size() > 20) recent_rtk_residuals_.pop_front();
+      while (recent_rtk_residuals_.size() > static_cast<std::size_t>(cfg_.residual_window))
+        recent_rtk_residuals_.pop_front();
     }
   } else {
     ++stats_.rtk_rejected;
