@@ -1,6 +1,6 @@
 // Planning time of the coverage planner (google benchmark, medians via `make bench`): the task
-// arena with 3 MAVs, and a 40-vertex arena with 8 holes and 8 MAVs. Coverage measurement is a
-// separate benchmark: it is verification, not planning.
+// arena with 3 MAVs (and 1), and a 40-vertex arena with 8 holes and 8 MAVs (and 64, the most).
+// Coverage measurement is a separate benchmark: it is verification, not planning.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -62,6 +62,14 @@ void BM_Plan40Vertices8Holes8(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(plan_coverage(arena, agents, params));
 }
 BENCHMARK(BM_Plan40Vertices8Holes8)->Unit(benchmark::kMillisecond);
+
+void BM_Plan40Vertices8Holes64(benchmark::State& state) {
+  const Arena arena = holes_arena();
+  const PlanParams params;
+  const auto agents = default_agents(arena, 64, params);
+  for (auto _ : state) benchmark::DoNotOptimize(plan_coverage(arena, agents, params));
+}
+BENCHMARK(BM_Plan40Vertices8Holes64)->Unit(benchmark::kMillisecond);
 
 void BM_CoverageCheckTaskArena3(benchmark::State& state) {
   const Arena arena = task_arena();

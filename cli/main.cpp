@@ -327,7 +327,8 @@ int main(int argc, char** argv) {
   auto* plan_cmd = app.add_subcommand("plan", "plan the coverage of an arena by N MAVs");
   plan_cmd->add_option("ARENA", po.arena, "arena file (GeoJSON, or YAML: see README)")->required();
   plan_cmd->add_option("--agents,-n", po.agents,
-                       "number of MAVs 1..16 (default: one per launch point)");
+                       "number of MAVs 1.." + std::to_string(aerie::coverage::kMaxAgents) +
+                           " (default: one per launch point)");
   plan_cmd->add_option("--altitude", po.altitudes,
                        "altitude [m]: one value (then + --altitude-step per MAV) or one per MAV");
   plan_cmd->add_option("--altitude-step", po.params.altitude_step_m, "altitude added per MAV [m]")

@@ -1,14 +1,11 @@
 #include "coverage/flight_time.hpp"
 
-#include <cmath>
+#include "protocol/ramp_profile.hpp"
 
 namespace aerie::coverage {
 
 double segment_time(double d, const Kinematics& k) {
-  if (d <= 0) return 0;
-  const double t_acc = k.speed / k.acceleration;
-  const double d_acc = k.speed * t_acc / 2;
-  return d < 2 * d_acc ? 2 * std::sqrt(d / k.acceleration) : 2 * t_acc + (d - 2 * d_acc) / k.speed;
+  return ramp_profile(d, k.speed, k.acceleration).duration;
 }
 
 double path_time(const std::vector<Eigen::Vector2d>& path, const Kinematics& k) {

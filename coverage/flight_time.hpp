@@ -1,5 +1,5 @@
-// The flight-time model of the waypoint navigator: straight segments flown with a velocity ramp,
-// stopping at every waypoint (../shared/data/MBZIRC.md, "Control").
+// The flight-time model of the waypoint navigator: straight segments flown with the velocity ramp
+// of protocol/ramp_profile.hpp (the navigator's own), stopping at every waypoint.
 #pragma once
 
 #include <Eigen/Core>
@@ -12,9 +12,8 @@ struct Kinematics {
   double acceleration = 4.0;  // [m/s^2] acceleration limit, > 0
 };
 
-// [s] to fly `distance` [m] from rest to rest: accelerate, cruise, decelerate; a triangle profile
-// when too short to reach cruise speed.
-//   t_acc = v/a; d_acc = v t_acc / 2; t = d < 2 d_acc ? 2 sqrt(d/a) : 2 t_acc + (d - 2 d_acc)/v
+// [s] to fly `distance` [m] from rest to rest: the duration of protocol/ramp_profile.hpp's
+// velocity ramp (0 for a distance <= 0).
 double segment_time(double distance, const Kinematics& k);
 
 // [s] along a polyline, stopping at every vertex.

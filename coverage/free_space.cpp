@@ -45,11 +45,19 @@ bool touch_params(const Point& a, const Point& b, const Point& c, const Point& d
   return true;
 }
 
+std::vector<Box> edge_boxes(const Ring& r) {
+  std::vector<Box> out;
+  for (std::size_t i = 0, n = r.size(); i < n; ++i) out.push_back(box_of({r[i], r[(i + 1) % n]}));
+  return out;
+}
+
 }  // namespace
 
 FreeSpace::FreeSpace(Ring boundary, std::vector<Ring> obstacles)
     : boundary_(std::move(boundary)), obstacles_(std::move(obstacles)) {
   for (const Ring& o : obstacles_) boxes_.push_back(box_of(o));
+  boundary_edge_boxes_ = edge_boxes(boundary_);
+  for (const Ring& o : obstacles_) obstacle_edge_boxes_.push_back(edge_boxes(o));
   for (const Point& p : boundary_) nodes_.push_back(p);
   for (const Ring& o : obstacles_) {
     for (const Point& p : o) {
@@ -86,17 +94,19 @@ bool FreeSpace::contains(const Point& p, const Ignore& ignore, double tol) const
 bool FreeSpace::meeting_params(const Point& a, const Point& b, const Ignore& ignore, double tol,
                                std::vector<double>& ts, double* cross) const {
   bool ok = true;
-  auto scan = [&](const Ring& r) {
+  auto scan = [&](const Ring& r, const std::vector<Box>& edge_boxes) {
     for (std::size_t i = 0, n = r.size(); i < n; ++i) {
+      if (!edge_boxes[i].meets(a, b, 2 * tol)) continue;  // margin for rounding
       if (!touch_params(a, b, r[i], r[(i + 1) % n], tol, ts, cross)) {
         ok = false;
         if (cross == nullptr) return;
       }
     }
   };
-  scan(boundary_);
+  scan(boundary_, boundary_edge_boxes_);
   for (std::size_t i = 0; i < obstacles_.size() && (ok || cross != nullptr); ++i) {
-    if (boxes_[i].meets(a, b, tol) && !ignore.contains(i)) scan(obstacles_[i]);
+    if (boxes_[i].meets(a, b, tol) && !ignore.contains(i))
+      scan(obstacles_[i], obstacle_edge_boxes_[i]);
   }
   return ok;
 }

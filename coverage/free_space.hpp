@@ -59,7 +59,11 @@ class FreeSpace {
 
   Ring boundary_;
   std::vector<Ring> obstacles_;
-  std::vector<Box> boxes_;    // of the obstacles
+  std::vector<Box> boxes_;  // of the obstacles
+  // Of each edge i (from vertex i to i + 1) of the boundary and of each obstacle: a segment
+  // whose box does not meet an edge's box grown by the tolerance neither meets nor touches it.
+  std::vector<Box> boundary_edge_boxes_;
+  std::vector<std::vector<Box>> obstacle_edge_boxes_;
   std::vector<Point> nodes_;  // candidate corners of shortest paths
   mutable std::map<Ignore, Graph> graphs_;
 };

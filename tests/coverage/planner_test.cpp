@@ -152,9 +152,9 @@ Arena square_arena(std::vector<Keepout> keepouts = {}) {
 TEST(Planner, BadInputIsAClearError) {
   const PlanParams ok;
   EXPECT_EQ(plan_error([&] { default_agents(square_arena(), 0, ok); }),
-            "number of agents must be 1..16, got 0");
-  EXPECT_EQ(plan_error([&] { default_agents(square_arena(), 17, ok); }),
-            "number of agents must be 1..16, got 17");
+            "number of agents must be 1..64, got 0");
+  EXPECT_EQ(plan_error([&] { default_agents(square_arena(), 65, ok); }),
+            "number of agents must be 1..64, got 65");
   PlanParams fov = ok;
   fov.fov_deg = 180;
   EXPECT_NE(plan_error([&] { default_agents(square_arena(), 1, fov); }).find("field of view"),
