@@ -33,6 +33,7 @@ add_library(aerie_protocol
   node_process.cpp
   lockstep_executor.cpp
   paced_lockstep.cpp
+  ramp_profile.cpp
   realtime_executor.cpp
   rtcm3.cpp
   rtcm_dedup.cpp

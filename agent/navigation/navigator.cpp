@@ -51,23 +51,7 @@ Navigator::Leg Navigator::make_leg(const Eigen::Vector3d& from, const Eigen::Vec
   leg.to = to;
   leg.yaw = yaw;
   leg.arrival = arrival;
-  leg.length = (to - from).norm();
-  leg.acceleration = config_.acceleration;
-  const double a = leg.acceleration;
-  // MBZIRC.md: t_acc = v/a; d_acc = v t_acc / 2; triangle when d < 2 d_acc.
-  const double t_acc = speed / a;
-  const double d_acc = speed * t_acc / 2;
-  if (leg.length <= 0) {
-    leg.length = 0;
-  } else if (leg.length < 2 * d_acc) {
-    leg.ramp_time = std::sqrt(leg.length / a);
-    leg.peak_speed = a * leg.ramp_time;
-    leg.duration = 2 * leg.ramp_time;
-  } else {
-    leg.ramp_time = t_acc;
-    leg.peak_speed = speed;
-    leg.duration = 2 * t_acc + (leg.length - 2 * d_acc) / speed;
-  }
+  leg.ramp = ramp_profile((to - from).norm(), speed, config_.acceleration);
   return leg;
 }
 
@@ -75,7 +59,7 @@ Setpoint Navigator::sample(const Leg& leg, Time stamp, double tau) {
   Setpoint sp;
   sp.stamp = stamp;
   sp.yaw = leg.yaw;
-  if (leg.length <= 0 || tau >= leg.duration) {
+  if (leg.ramp.length <= 0 || tau >= leg.ramp.duration) {
     sp.position = leg.to;
     return sp;
   }
@@ -83,25 +67,11 @@ Setpoint Navigator::sample(const Leg& leg, Time stamp, double tau) {
     sp.position = leg.from;
     return sp;
   }
-  const double a = leg.acceleration, T = leg.duration, ta = leg.ramp_time, v = leg.peak_speed;
-  double s = 0, ds = 0, dds = 0;  // along the leg
-  if (tau < ta) {
-    s = a * tau * tau / 2;
-    ds = a * tau;
-    dds = a;
-  } else if (tau <= T - ta) {
-    s = v * ta / 2 + v * (tau - ta);
-    ds = v;
-  } else {
-    const double r = T - tau;
-    s = leg.length - a * r * r / 2;
-    ds = a * r;
-    dds = -a;
-  }
-  const Eigen::Vector3d u = (leg.to - leg.from) / leg.length;
-  sp.position = leg.from + std::clamp(s, 0.0, leg.length) * u;
-  sp.velocity = ds * u;
-  sp.acceleration = dds * u;
+  const RampState r = ramp_state(leg.ramp, tau);
+  const Eigen::Vector3d u = (leg.to - leg.from) / leg.ramp.length;
+  sp.position = leg.from + std::clamp(r.distance, 0.0, leg.ramp.length) * u;
+  sp.velocity = r.speed * u;
+  sp.acceleration = r.acceleration * u;
   return sp;
 }
 
@@ -228,7 +198,7 @@ void Navigator::update(Time now, const Eigen::Vector3d& position, const Eigen::V
       }
     }
     if (!arrived_) return;
-    const Time end = std::max(active_start_ + from_seconds(leg.duration), arrived_at_);
+    const Time end = std::max(active_start_ + from_seconds(leg.ramp.duration), arrived_at_);
     if (end > now) return;
     if (active_ + 1 == legs_.size()) {
       complete_ = true;
@@ -243,7 +213,7 @@ void Navigator::update(Time now, const Eigen::Vector3d& position, const Eigen::V
 }
 
 Time Navigator::next_start() const {
-  const Time end = active_start_ + from_seconds(legs_[active_].duration);
+  const Time end = active_start_ + from_seconds(legs_[active_].ramp.duration);
   return std::max(end, arrived_ ? arrived_at_ : last_update_);
 }
 
@@ -267,8 +237,8 @@ Setpoint Navigator::setpoint(Time t) const {
       leg_start = start;
     }
     const double tau = to_seconds(t - leg_start);
-    if (tau < leg.duration || k + 1 == legs_.size()) return sample(leg, t, tau);
-    leg_start += from_seconds(leg.duration);
+    if (tau < leg.ramp.duration || k + 1 == legs_.size()) return sample(leg, t, tau);
+    leg_start += from_seconds(leg.ramp.duration);
   }
   return sample(legs_.back(), t, std::numeric_limits<double>::infinity());
 }

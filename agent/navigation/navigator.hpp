@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "agent/navigation/setpoint.hpp"
+#include "protocol/ramp_profile.hpp"
 #include "protocol/time.hpp"
 
 namespace aerie::navigation {
@@ -111,11 +112,7 @@ class Navigator {
     Eigen::Vector3d from = Eigen::Vector3d::Zero();  // [m] [enu]
     Eigen::Vector3d to = Eigen::Vector3d::Zero();    // [m] [enu]
     double yaw = 0;                                  // [rad]
-    double length = 0;                               // [m]
-    double acceleration = 0;                         // [m/s^2]
-    double peak_speed = 0;                           // [m/s] cruise speed, or the triangle's top
-    double ramp_time = 0;                            // [s] accelerating (= braking)
-    double duration = 0;                             // [s]
+    RampProfile ramp;                                // length, speeds and times
     Arrival arrival = Arrival::kStop;
     std::size_t waypoint = 0;  // index into path_ (kPath legs)
   };

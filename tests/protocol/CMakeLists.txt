@@ -8,6 +8,7 @@ aerie_test(protocol_test
     lockstep_executor_test.cpp
     message_io_test.cpp
     messages_test.cpp
+    ramp_profile_test.cpp
     realtime_executor_test.cpp
     rtcm3_test.cpp
     rtcm_dedup_test.cpp
