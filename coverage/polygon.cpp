@@ -99,8 +99,10 @@ Ring convex_hull(std::vector<Point> pts) {
   return hull;
 }
 
-Ring remove_collinear(const Ring& ring, double tolerance) {
-  Ring out = ring;
+namespace {
+
+// remove_collinear() in place.
+void drop_collinear(Ring& out, double tolerance) {
   bool changed = true;
   while (changed && out.size() > 3) {
     changed = false;
@@ -115,12 +117,20 @@ Ring remove_collinear(const Ring& ring, double tolerance) {
       }
     }
   }
+}
+
+}  // namespace
+
+Ring remove_collinear(const Ring& ring, double tolerance) {
+  Ring out = ring;
+  drop_collinear(out, tolerance);
   return out;
 }
 
 Ring clip_left(const Ring& convex, const Point& p, const Point& d) {
   Ring out;
   const std::size_t n = convex.size();
+  out.reserve(n + 1);  // a half-plane adds at most one vertex to a convex ring
   auto side = [&](const Point& q) { return d.x() * (q.y() - p.y()) - d.y() * (q.x() - p.x()); };
   for (std::size_t i = 0; i < n; ++i) {
     const Point& a = convex[i];
@@ -132,7 +142,7 @@ Ring clip_left(const Ring& convex, const Point& p, const Point& d) {
       out.push_back(a + t * (b - a));
     }
   }
-  out = remove_collinear(out, 1e-12);
+  drop_collinear(out, 1e-12);
   if (out.size() < 3 || std::abs(signed_area(out)) < 1e-12) return {};
   return out;
 }
