@@ -11,6 +11,7 @@ aerie_test(protocol_test
     message_io_test.cpp
     messages_test.cpp
     params_test.cpp
+    ramp_profile_test.cpp
     realtime_executor_test.cpp
     rtcm3_test.cpp
     rtcm_dedup_test.cpp
