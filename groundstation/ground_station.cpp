@@ -41,7 +41,11 @@ GroundStation::GroundStation(Bus& bus, Executor& executor, RealtimeExecutor* io,
     signer_.emplace(own != options_.keys.end() ? *own : options_.keys.front());
     verifier_.emplace(options_.keys);
   }
-  events_.on_event = options_.on_event;
+  // Every event reaches the flight log when there is one, and the caller's hook.
+  events_.on_event = [this](const Event& e) {
+    if (recorder_) recorder_->record_event(e.at, e.agent, name_of(e.level), e.text);
+    if (options_.on_event) options_.on_event(e);
+  };
   if (options_.arena) {
     missions_ = std::make_unique<MissionManager>(
         bus, executor, *signer_, *verifier_, std::move(*options_.arena), std::move(*options_.fleet),

@@ -3,7 +3,8 @@
 // object on its simulated executor with an in-process RTCM feed.
 //
 // What runs, in construction order (the order matters for a deterministic lockstep run):
-//   1. Recorder          when options.record.database is set;
+//   1. Recorder          when options.record.database is set; every ground-station event is
+//                        recorded into it as well;
 //   2. MissionManager    when options.arena is set (with options.fleet; needs keys): its
 //                        FleetRegistry, missions, commands, operator gateway, re-planning;
 //   3. HeartbeatNode     always (sender GROUND_STATION, ROLE_GROUND_STATION, 1 Hz);

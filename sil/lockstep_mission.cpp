@@ -3,8 +3,6 @@
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/mission_state_t.hpp"
 #include "aerie_msgs/rtcm_t.hpp"
-#include "groundstation/fleet_view.hpp"
-#include "groundstation/rtcm_relay_core.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/codec.hpp"
 
@@ -20,48 +18,6 @@ SigningKey simulation_key(std::int32_t id) {
   for (int i = 0; i < 32; ++i) k.secret.push_back(static_cast<std::uint8_t>(id * 31 + i * 7 + 1));
   return k;
 }
-
-struct LockstepMission::GroundStation {
-  GroundStation(Bus& bus, LockstepExecutor& ex, const std::vector<SigningKey>& keys,
-                coverage::Arena arena, FleetConfig fleet, const LockstepMissionOptions& o,
-                RtcmDatagramSink second_link)
-      : signer(simulation_key(kGroundStation)),
-        verifier(keys),
-        log(with_hook(o.on_gs_event)),
-        manager(bus, ex, signer, verifier, std::move(arena), std::move(fleet), log,
-                with_auto_start(o.manager)),
-        heartbeat(bus, ex, kGroundStation, aerie_msgs::heartbeat_t::ROLE_GROUND_STATION),
-        relay(bus, ex, RtcmRelayCoreOptions{"sim-base", std::chrono::seconds(5), kGroundStation},
-              std::move(second_link)),
-        relay_health(bus, ex, [this] { return relay.health(); }) {
-    if (!o.semaphore_db.empty()) {
-      LeaseServerOptions lo;
-      lo.database = o.semaphore_db;
-      lease.emplace(bus, ex, signer, verifier, lo);
-    }
-    view.emplace(bus, ex, log, &manager, lease ? &*lease : nullptr,
-                 [this] { return relay.health(); });
-  }
-  static EventLog with_hook(std::function<void(const aerie::Event&)> hook) {
-    EventLog l;
-    l.on_event = std::move(hook);
-    return l;
-  }
-  static MissionManagerOptions with_auto_start(MissionManagerOptions m) {
-    m.auto_start = true;
-    return m;
-  }
-
-  Signer signer;
-  Verifier verifier;
-  EventLog log;
-  MissionManager manager;
-  HeartbeatNode heartbeat;
-  RtcmRelayCore relay;
-  RtcmHealthPublisher relay_health;
-  std::optional<LeaseServer> lease;
-  std::optional<FleetView> view;
-};
 
 LockstepMission::LockstepMission(sim::Scenario scenario, LockstepMissionOptions options)
     : options_(std::move(options)),
@@ -93,10 +49,26 @@ void LockstepMission::start_ground_station(coverage::Arena arena, FleetConfig fl
     for (auto& [id, a] : agents_) a.node->link().rtcm(*msg);
     return true;
   };
-  gs_ = std::make_unique<GroundStation>(bus_, ex_, keys_, std::move(arena), std::move(fleet),
-                                        options_, std::move(second_link));
-  gs_->manager.start();
-  if (!plan_) plan_ = gs_->manager.initial_plan();
+  // The ground station as aerie-gs composes it, on the simulated clock, with the simulated
+  // base's stream fed in-process and no status log.
+  GroundStationOptions o;
+  o.keys = keys_;
+  o.arena = std::move(arena);
+  o.fleet = std::move(fleet);
+  o.missions = options_.manager;
+  o.missions.auto_start = true;
+  if (!options_.semaphore_db.empty()) {
+    LeaseServerOptions lease;
+    lease.database = options_.semaphore_db;
+    o.semaphore = lease;
+  }
+  o.rtcm_feed =
+      RtcmFeedOptions{RtcmRelayCoreOptions{"sim-base", std::chrono::seconds(5), kGroundStation},
+                      std::move(second_link)};
+  o.status_period = Duration::zero();
+  o.on_event = options_.on_gs_event;
+  gs_ = std::make_unique<aerie::GroundStation>(bus_, ex_, nullptr, std::move(o));
+  if (!plan_) plan_ = gs_->missions()->initial_plan();
 }
 
 void LockstepMission::kill_ground_station() {
@@ -105,15 +77,15 @@ void LockstepMission::kill_ground_station() {
 }
 
 std::optional<Time> LockstepMission::started_at() const {
-  if (gs_ && gs_->manager.auto_started_at()) return gs_->manager.auto_started_at();
+  if (gs_ && gs_->missions()->auto_started_at()) return gs_->missions()->auto_started_at();
   return started_at_;
 }
 
-MissionManager* LockstepMission::manager() { return gs_ ? &gs_->manager : nullptr; }
-LeaseServer* LockstepMission::lease_server() { return gs_ && gs_->lease ? &*gs_->lease : nullptr; }
-EventLog* LockstepMission::event_log() { return gs_ ? &gs_->log : nullptr; }
-RtcmRelayCore* LockstepMission::relay() { return gs_ ? &gs_->relay : nullptr; }
-FleetView* LockstepMission::fleet_view() { return gs_ && gs_->view ? &*gs_->view : nullptr; }
+MissionManager* LockstepMission::manager() { return gs_ ? gs_->missions() : nullptr; }
+LeaseServer* LockstepMission::lease_server() { return gs_ ? gs_->lease_server() : nullptr; }
+EventLog* LockstepMission::event_log() { return gs_ ? &gs_->events() : nullptr; }
+RtcmRelayCore* LockstepMission::relay() { return gs_ ? gs_->rtcm_core() : nullptr; }
+FleetView* LockstepMission::fleet_view() { return gs_ ? &gs_->view() : nullptr; }
 
 std::vector<int> LockstepMission::agent_ids() const {
   std::vector<int> ids;
@@ -136,7 +108,7 @@ bool LockstepMission::run_until_landed(Duration limit) {
 void LockstepMission::relay(std::span<const std::uint8_t> frame) {
   // The base receiver's stream goes to the ground station's relay (over TCP in the field);
   // corrections reach the agents through it only.
-  if (gs_) gs_->relay.feed(frame);
+  if (gs_) gs_->feed_rtcm(frame);
 }
 
 MissionScore LockstepMission::score() const { return scorer_ ? scorer_->score() : MissionScore{}; }

@@ -23,9 +23,9 @@
 #include "groundstation/event_log.hpp"
 #include "groundstation/fleet_config.hpp"
 #include "groundstation/fleet_view.hpp"
+#include "groundstation/ground_station.hpp"
 #include "groundstation/mission_manager.hpp"
 #include "groundstation/rtcm_relay_core.hpp"
-#include "protocol/heartbeat.hpp"
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/message_io.hpp"
@@ -88,7 +88,7 @@ class LockstepMission {
   // Scoring from the bus (truth, status, odometry) and the world's event log.
   MissionScore score() const;
   // Events of `kind` (a sim_event_kind_t constant) the world has logged so far.
-  int count_events(EventKind kind);
+  int count_events(sim::EventKind kind);
 
  private:
   struct Agent {
@@ -96,8 +96,6 @@ class LockstepMission {
     std::unique_ptr<Verifier> verifier;
     std::unique_ptr<AgentNode> node;
   };
-  struct GroundStation;
-
   void relay(std::span<const std::uint8_t> frame);
 
   LockstepMissionOptions options_;
@@ -106,7 +104,7 @@ class LockstepMission {
   sim::LockstepRig rig_;
   std::vector<SigningKey> keys_;
   std::map<int, Agent> agents_;
-  std::unique_ptr<GroundStation> gs_;
+  std::unique_ptr<aerie::GroundStation> gs_;
   std::optional<coverage::Plan> plan_;
   std::optional<Time> started_at_;
   std::unique_ptr<BusScorer> scorer_;

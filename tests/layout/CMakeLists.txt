@@ -8,3 +8,6 @@ aerie_test(include_rule_test SOURCES include_rule_test.cpp LIBS aerie_include_ru
 add_executable(aerie-check-includes check_includes_main.cpp)
 target_link_libraries(aerie-check-includes PRIVATE aerie_include_rule aerie_warnings)
 target_compile_definitions(aerie-check-includes PRIVATE AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The tree itself obeys the layout table of README.md.
+add_test(NAME layout.includes COMMAND aerie-check-includes ${PROJECT_SOURCE_DIR})
