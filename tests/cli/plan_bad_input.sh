@@ -38,7 +38,7 @@ cat >"$tmp/covered.geojson" <<'JSON'
 JSON
 printf '{"type":"FeatureCollection","features":[' >"$tmp/truncated.geojson"
 
-expect_refusal "zero agents" "number of agents must be 1..16, got 0" "$data/mbzirc_ch3.geojson" --agents 0
+expect_refusal "zero agents" "number of agents must be 1..64, got 0" "$data/mbzirc_ch3.geojson" --agents 0
 expect_refusal "fov out of range" "field of view" "$data/mbzirc_ch3.geojson" --fov 200
 expect_refusal "overlap out of range" "overlap must be in" "$data/mbzirc_ch3.geojson" --overlap 1.5
 expect_refusal "self-intersecting ring" "the ring intersects itself" "$tmp/bowtie.geojson"

@@ -53,7 +53,9 @@ TEST(Lanes, SharesAreWholePairsAndOneCutPairPartitioningTheArea) {
   }
   // The outer groups own the parts of the cut pairs nearer the launch point (west).
   for (const LaneSection& s : shares[0].sections) {
-    if (s.hi < 1e299) EXPECT_LE(s.lo, -1e299);
+    if (s.hi < 1e299) {
+      EXPECT_LE(s.lo, -1e299);
+    }
   }
   for (const LaneSection& s : shares[1].sections) EXPECT_GT(s.lo, -45);
 }
