@@ -1,6 +1,7 @@
 #include "coverage/lawnmower.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -89,6 +90,21 @@ Sweeps best_sweeps(const Ring& convex, double d_max, const FreeSpace* space, con
     }
   }
   return best;
+}
+
+const Sweeps& SweepCache::best(const Ring& convex, double d_max, double reach) {
+  std::vector<std::uint64_t> key;
+  key.reserve(2 * convex.size() + 2);
+  for (const Point& p : convex) {
+    key.push_back(std::bit_cast<std::uint64_t>(p.x()));
+    key.push_back(std::bit_cast<std::uint64_t>(p.y()));
+  }
+  key.push_back(std::bit_cast<std::uint64_t>(d_max));
+  key.push_back(std::bit_cast<std::uint64_t>(reach));
+  auto it = memo_.find(key);
+  if (it == memo_.end())
+    it = memo_.emplace(std::move(key), best_sweeps(convex, d_max, space_, k_, reach)).first;
+  return it->second;
 }
 
 }  // namespace aerie::coverage

@@ -5,6 +5,8 @@
 // edge directions (one of them gives the minimum width) to minimise flight time.
 #pragma once
 
+#include <cstdint>
+#include <map>
 #include <vector>
 
 #include "coverage/flight_time.hpp"
@@ -40,5 +42,20 @@ std::vector<Point> lawnmower_path(const Sweeps& sweeps, int variant);
 // for the path alone, and those sweeps.
 Sweeps best_sweeps(const Ring& convex, double d_max, const FreeSpace* space, const Kinematics& k,
                    double reach = 0);
+
+// best_sweeps() over one free space and kinematics, each result kept: planning asks for the same
+// region at the same spacing again and again (every balancing round). A region is the same when
+// its vertices are bit for bit. Not thread-safe; the space must outlive the cache.
+class SweepCache {
+ public:
+  SweepCache(const FreeSpace* space, const Kinematics& k) : space_(space), k_(k) {}
+  // best_sweeps(convex, d_max, space, k, reach); the reference stays valid while the cache lives.
+  const Sweeps& best(const Ring& convex, double d_max, double reach = 0);
+
+ private:
+  const FreeSpace* space_;
+  Kinematics k_;
+  std::map<std::vector<std::uint64_t>, Sweeps> memo_;
+};
 
 }  // namespace aerie::coverage

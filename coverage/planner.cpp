@@ -25,13 +25,13 @@ std::vector<Piece> decompose(const FreeArea& to_cover, const FreeSpace& space,
                              std::string& methods) {
   const double d_ref = reference_spacing(agents, params);
   const Kinematics& k = params.kinematics;
+  SweepCache sweeps(&space, k);
   std::vector<Piece> pieces;
   for (const PolygonWithHoles& c : to_cover.components) {
     const Decomposition dec = convex_decomposition(c, [&](const std::vector<Ring>& parts) {
       double t = 0;
       for (const Ring& r : parts) {
-        t += path_time(lawnmower_path(best_sweeps(r, d_ref, &space, k), 0), k) +
-             segment_time(2 * d_ref, k);
+        t += path_time(lawnmower_path(sweeps.best(r, d_ref), 0), k) + segment_time(2 * d_ref, k);
       }
       return t;
     });

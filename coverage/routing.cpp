@@ -78,7 +78,7 @@ void finish(AgentPlan& out, const AgentSpec& agent, std::vector<Point> path,
 }  // namespace
 
 AgentPlan route_regions(const AgentSpec& agent, std::vector<Ring> regions, const FreeSpace& space,
-                        const PlanParams& params) {
+                        const PlanParams& params, SweepCache& cache) {
   AgentPlan out = start_plan(agent, params);
   const double reach = out.footprint_length_m / 2;
   const Kinematics& k = params.kinematics;
@@ -96,7 +96,7 @@ AgentPlan route_regions(const AgentSpec& agent, std::vector<Ring> regions, const
   std::size_t first_sweep = SIZE_MAX, last_sweep = 0;
   std::vector<char> done(regions.size(), 0);
   std::vector<Sweeps> sweeps;
-  for (const Ring& r : regions) sweeps.push_back(best_sweeps(r, out.spacing_m, &space, k, reach));
+  for (const Ring& r : regions) sweeps.push_back(cache.best(r, out.spacing_m, reach));
   for (std::size_t n = 0; n < regions.size(); ++n) {
     // Next: the region and variant whose first waypoint is nearest.
     std::size_t bi = 0;

@@ -10,15 +10,16 @@
 
 #include "coverage/free_space.hpp"
 #include "coverage/lanes.hpp"
+#include "coverage/lawnmower.hpp"
 #include "coverage/plan.hpp"
 
 namespace aerie::coverage {
 
 // Routes over its convex `regions`: neighbouring regions whose union is convex are merged first;
 // then, nearest first, each region's lawnmower (best_sweeps(), in the variant whose first
-// waypoint is nearest).
+// waypoint is nearest), taken from `sweeps`, which must be over `space` and params.kinematics.
 AgentPlan route_regions(const AgentSpec& agent, std::vector<Ring> regions, const FreeSpace& space,
-                        const PlanParams& params);
+                        const PlanParams& params, SweepCache& sweeps);
 
 // What the lanes of one grid share among agents need to route a share: the grid and pieces the
 // lanes were placed on, lane_interval() of every whole lane and the `reach` [m] (the smallest

@@ -34,14 +34,19 @@ std::vector<Share> shares_of(std::vector<std::vector<Ring>> groups) {
   return out;
 }
 
-// Shares flown as lawnmowers over their regions.
+// Shares flown as lawnmowers over their regions, in `space` with kinematics `k` (those route() is
+// called with).
 class RegionStrategy : public SharingStrategy {
  public:
-  using SharingStrategy::SharingStrategy;
+  RegionStrategy(std::string name, const FreeSpace& space, const Kinematics& k)
+      : SharingStrategy(std::move(name)), sweeps_(&space, k) {}
   AgentPlan route(const AgentSpec& agent, const Share& share, const FreeSpace& space,
                   const PlanParams& params) const override {
-    return route_regions(agent, share.regions, space, params);
+    return route_regions(agent, share.regions, space, params, sweeps_);
   }
+
+ private:
+  mutable SweepCache sweeps_;
 };
 
 class VisitingOrderStrategy final : public RegionStrategy {
@@ -50,29 +55,28 @@ class VisitingOrderStrategy final : public RegionStrategy {
   // spacing `d_ref` in `space`.
   VisitingOrderStrategy(std::vector<Piece> ordered, const FreeSpace& space, double d_ref,
                         const Kinematics& k)
-      : RegionStrategy("visiting order"),
+      : RegionStrategy("visiting order", space, k),
         ordered_(std::move(ordered)),
-        space_(space),
         d_ref_(d_ref),
-        k_(k) {}
+        directions_(&space, k) {}
   std::vector<Share> share(const std::vector<double>& fractions,
                            const std::vector<Point>& starts) const override {
     return shares_of(share_in_order(ordered_, fractions, starts, [&](const Ring& r) {
-      return best_sweeps(r, d_ref_, &space_, k_).along;
+      return directions_.best(r, d_ref_).along;
     }));
   }
 
  private:
   std::vector<Piece> ordered_;
-  const FreeSpace& space_;
   double d_ref_;
-  Kinematics k_;
+  mutable SweepCache directions_;
 };
 
 class BandStrategy final : public RegionStrategy {
  public:
-  BandStrategy(std::vector<Piece> pieces, const Point& along)
-      : RegionStrategy("bands"), pieces_(std::move(pieces)), along_(along) {}
+  BandStrategy(std::vector<Piece> pieces, const Point& along, const FreeSpace& space,
+               const Kinematics& k)
+      : RegionStrategy("bands", space, k), pieces_(std::move(pieces)), along_(along) {}
   std::vector<Share> share(const std::vector<double>& fractions,
                            const std::vector<Point>&) const override {
     return shares_of(share_in_bands(pieces_, along_, fractions));
@@ -144,7 +148,7 @@ std::vector<std::unique_ptr<SharingStrategy>> sharing_strategies(
   const Point across(-longest.y(), longest.x());
   if (agents.size() > 1) {
     for (const Point& d : {longest, across})
-      out.push_back(std::make_unique<BandStrategy>(pieces, d));
+      out.push_back(std::make_unique<BandStrategy>(pieces, d, space, params.kinematics));
   }
   std::vector<Ring> rings;
   for (const Piece& pc : pieces) rings.push_back(pc.ring);
