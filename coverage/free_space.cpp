@@ -1,6 +1,7 @@
 #include "coverage/free_space.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -163,6 +164,16 @@ const FreeSpace::Graph& FreeSpace::graph(const Ignore& ignore) const {
 
 std::vector<Point> FreeSpace::shortest_path(const Point& a, const Point& b,
                                             const Ignore& ignore) const {
+  PathKey key{{std::bit_cast<std::uint64_t>(a.x()), std::bit_cast<std::uint64_t>(a.y()),
+               std::bit_cast<std::uint64_t>(b.x()), std::bit_cast<std::uint64_t>(b.y())},
+              ignore};
+  auto it = paths_.find(key);
+  if (it == paths_.end()) it = paths_.emplace(std::move(key), search_path(a, b, ignore)).first;
+  return it->second;
+}
+
+std::vector<Point> FreeSpace::search_path(const Point& a, const Point& b,
+                                          const Ignore& ignore) const {
   if (segment_free(a, b, ignore)) return {a, b};
   if (!contains(a, ignore) || !contains(b, ignore)) return {};
   const Graph& g = graph(ignore);

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <set>
@@ -41,6 +43,7 @@ class FreeSpace {
 
   // Shortest polyline from a to b through free space, both ends included; a straight segment
   // when that is free. Empty when no path exists (an end outside free space, or enclosed).
+  // Each answer is kept: planning asks for the same transits again and again (not thread-safe).
   std::vector<Point> shortest_path(const Point& a, const Point& b, const Ignore& ignore = {}) const;
 
   const Ring& boundary() const { return boundary_; }
@@ -51,6 +54,7 @@ class FreeSpace {
     std::vector<std::vector<std::pair<std::size_t, double>>> adjacency;
   };
   const Graph& graph(const Ignore& ignore) const;
+  std::vector<Point> search_path(const Point& a, const Point& b, const Ignore& ignore) const;
   bool strictly_inside(const Ring& ring, const Point& p, double tol) const;
   // Parameters along ab where it meets the boundary or an obstacle's edge; false when it crosses
   // one properly (then `cross` holds the smallest such parameter).
@@ -66,6 +70,9 @@ class FreeSpace {
   std::vector<std::vector<Box>> obstacle_edge_boxes_;
   std::vector<Point> nodes_;  // candidate corners of shortest paths
   mutable std::map<Ignore, Graph> graphs_;
+  // shortest_path() answers by the bits of a and b, and the obstacles ignored.
+  using PathKey = std::pair<std::array<std::uint64_t, 4>, Ignore>;
+  mutable std::map<PathKey, std::vector<Point>> paths_;
 };
 
 }  // namespace aerie::coverage
