@@ -115,6 +115,11 @@ bool FreeSpace::meeting_params(const Point& a, const Point& b, const Ignore& ign
 bool FreeSpace::segment_free(const Point& a, const Point& b, const Ignore& ignore,
                              double tol) const {
   if (!contains(a, ignore, tol) || !contains(b, ignore, tol)) return false;
+  return between_free(a, b, ignore, tol);
+}
+
+bool FreeSpace::between_free(const Point& a, const Point& b, const Ignore& ignore,
+                             double tol) const {
   std::vector<double> ts{0.0, 1.0};
   if (!meeting_params(a, b, ignore, tol, ts, nullptr)) return false;
   // Between two consecutive meeting points the segment is entirely on one side: test the middle.
@@ -150,9 +155,10 @@ const FreeSpace::Graph& FreeSpace::graph(const Ignore& ignore) const {
   if (it != graphs_.end()) return it->second;
   Graph g;
   g.adjacency.resize(nodes_.size());
+  for (const Point& p : nodes_) g.free.push_back(contains(p, ignore) ? 1 : 0);
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     for (std::size_t j = i + 1; j < nodes_.size(); ++j) {
-      if (segment_free(nodes_[i], nodes_[j], ignore)) {
+      if (g.free[i] && g.free[j] && between_free(nodes_[i], nodes_[j], ignore, 1e-6)) {
         const double d = (nodes_[i] - nodes_[j]).norm();
         g.adjacency[i].emplace_back(j, d);
         g.adjacency[j].emplace_back(i, d);
@@ -193,8 +199,9 @@ std::vector<Point> FreeSpace::search_path(const Point& a, const Point& b,
     std::vector<char> a_sees(n, 0), b_sees(n, 0);
     for (std::size_t i = 0; i < n; ++i) {
       if (!use[i]) continue;
-      a_sees[i] = segment_free(a, nodes_[i], ignore);
-      b_sees[i] = segment_free(nodes_[i], b, ignore);
+      // a and b are in free space (checked above), node i as the graph holds.
+      a_sees[i] = g.free[i] && between_free(a, nodes_[i], ignore, 1e-6);
+      b_sees[i] = g.free[i] && between_free(nodes_[i], b, ignore, 1e-6);
     }
     using Item = std::pair<double, std::size_t>;
     std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;

@@ -52,10 +52,13 @@ class FreeSpace {
  private:
   struct Graph {
     std::vector<std::vector<std::pair<std::size_t, double>>> adjacency;
+    std::vector<char> free;  // node i is in free space (`contains`)
   };
   const Graph& graph(const Ignore& ignore) const;
   std::vector<Point> search_path(const Point& a, const Point& b, const Ignore& ignore) const;
   bool strictly_inside(const Ring& ring, const Point& p, double tol) const;
+  // segment_free(a, b, ignore, tol) for ends already known to be in free space.
+  bool between_free(const Point& a, const Point& b, const Ignore& ignore, double tol) const;
   // Parameters along ab where it meets the boundary or an obstacle's edge; false when it crosses
   // one properly (then `cross` holds the smallest such parameter).
   bool meeting_params(const Point& a, const Point& b, const Ignore& ignore, double tol,
