@@ -8,7 +8,8 @@ find_package(OpenCV REQUIRED core imgproc)
 add_library(aerie_sim_camera_link
   camera.cpp
   remote_camera.cpp
-  scenario.cpp)
+  scenario.cpp
+  scenario_keys.cpp)
 target_link_libraries(aerie_sim_camera_link PUBLIC aerie_hal_sim aerie_protocol ${OpenCV_LIBS}
                       PRIVATE aerie_warnings)
 target_include_directories(aerie_sim_camera_link SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -23,6 +23,7 @@
 #include "sim/hal_server.hpp"
 #include "sim/rtcm_base.hpp"
 #include "sim/scenario.hpp"
+#include "sim/scenario_keys.hpp"
 #include "sim/sim_hal.hpp"
 #include "sim/world.hpp"
 

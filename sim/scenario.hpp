@@ -17,10 +17,6 @@
 
 namespace aerie::sim {
 
-// Every key of the scenario file with type, unit, default, range and description (`aerie-sim
-// --print-scenario-keys`); "[]." stands for each item of a list.
-std::vector<params::Spec> scenario_keys();
-
 // A seed for component `component` (and `index`) derived from the scenario seed (splitmix64).
 std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t component, std::uint64_t index = 0);
 

@@ -1,5 +1,6 @@
 // Scenario files: the shipped ones load; bad keys are refused with file, line and column.
 #include "sim/scenario.hpp"
+#include "sim/scenario_keys.hpp"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
