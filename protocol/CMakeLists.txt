@@ -35,6 +35,7 @@ add_library(aerie_protocol
   lcm_bus.cpp
   node_process.cpp
   lockstep_executor.cpp
+  message_checks.cpp
   paced_lockstep.cpp
   ramp_profile.cpp
   realtime_executor.cpp

@@ -1,17 +1,21 @@
 // Typed publishing and subscribing on a Bus: headers stamped, control messages signed, bytes
-// decoded and checked before a node sees them.
+// decoded, their content checked (message_checks.hpp) and signatures verified before a node sees
+// them.
 #pragma once
 
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <utility>
 
 #include "protocol/bus.hpp"
 #include "protocol/codec.hpp"
 #include "protocol/executor.hpp"
+#include "protocol/message_checks.hpp"
 #include "protocol/signing.hpp"
 
 namespace aerie {
@@ -64,21 +68,61 @@ class Publisher {
 // Counts what a typed subscription refused, so nothing is dropped unseen.
 struct DropCounter {
   std::uint64_t undecodable = 0;
+  std::uint64_t invalid = 0;  // decoded, but refused by check_message()
   std::uint64_t unauthenticated = 0;
 };
 
+// Warns about dropped messages of one subscription, at most once per `kInterval` of the wall clock
+// (an attacker's flood must not flood the log), saying how many were dropped in between.
+class DropWarnings {
+ public:
+  static constexpr std::chrono::seconds kInterval{1};
+
+  void warn(std::string_view channel, std::string_view what, const std::string& reason) {
+    const auto now = std::chrono::steady_clock::now();
+    if (logged_ && now - last_ < kInterval) {
+      ++suppressed_;
+      return;
+    }
+    if (suppressed_ > 0) {
+      spdlog::warn(
+          "dropped {} on {}: {} ({} more dropped on this subscription since the last "
+          "warning)",
+          what, channel, reason, suppressed_);
+    } else {
+      spdlog::warn("dropped {} on {}: {}", what, channel, reason);
+    }
+    logged_ = true;
+    last_ = now;
+    suppressed_ = 0;
+  }
+
+ private:
+  bool logged_ = false;
+  std::chrono::steady_clock::time_point last_{};
+  std::uint64_t suppressed_ = 0;
+};
+
 // Subscribes `handler(const T&, std::string_view channel)` to `pattern`. Bytes that do not decode
-// as T are logged (with the channel and the reason) and counted in `drops` if given.
+// as T, and messages whose content check_message() refuses (a NaN, an id or a count out of range:
+// message_checks.hpp), never reach the handler: they are counted in `drops` if given and logged
+// with the channel and the reason (rate-limited, DropWarnings).
 // @pre drops, if given, outlives the subscription.
 template <LcmMessage T, class Fn>
 [[nodiscard]] Subscription subscribe(Bus& bus, std::string pattern, Fn handler,
                                      DropCounter* drops = nullptr) {
   return bus.subscribe(
-      std::move(pattern), [handler = std::move(handler), drops](const BusMessage& m) mutable {
+      std::move(pattern), [handler = std::move(handler), drops,
+                           warnings = DropWarnings()](const BusMessage& m) mutable {
         auto msg = decode<T>(m.data);
         if (!msg) {
           if (drops != nullptr) ++drops->undecodable;
-          spdlog::warn("dropped a message on {}: {}", m.channel, msg.error().message);
+          warnings.warn(m.channel, "a message", msg.error().message);
+          return;
+        }
+        if (std::string problem = check_message(*msg); !problem.empty()) {
+          if (drops != nullptr) ++drops->invalid;
+          warnings.warn(m.channel, std::string("an invalid ") + T::getTypeName(), problem);
           return;
         }
         handler(*msg, m.channel);

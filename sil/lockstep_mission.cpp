@@ -5,6 +5,7 @@
 #include "aerie_msgs/rtcm_t.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/codec.hpp"
+#include "protocol/message_checks.hpp"
 
 namespace aerie::sil {
 
@@ -45,7 +46,7 @@ void LockstepMission::start_ground_station(coverage::Arena arena, FleetConfig fl
   // second-link input, as RtcmUdpLink does on board.
   RtcmDatagramSink second_link = [this](std::span<const std::uint8_t> datagram) {
     auto msg = decode<aerie_msgs::rtcm_t>(datagram);
-    if (!msg) return false;
+    if (!msg || !check_message(*msg).empty()) return false;
     for (auto& [id, a] : agents_) a.node->link().rtcm(*msg);
     return true;
   };

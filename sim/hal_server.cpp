@@ -9,6 +9,7 @@
 #include "aerie_msgs/sim_imu_t.hpp"
 #include "agent/hal/sim/sim_link.hpp"
 #include "protocol/channels.hpp"
+#include "protocol/message_checks.hpp"
 #include "protocol/message_io.hpp"
 
 namespace aerie::sim {
@@ -71,6 +72,11 @@ struct HalServer::Impl {
       if (!msg) {
         ++stats.actuator_undecodable;
         spdlog::warn("dropped a message on {}: {}", m.channel, msg.error().message);
+        return;
+      }
+      if (std::string problem = check_message(*msg); !problem.empty()) {
+        ++stats.actuator_invalid;
+        warnings.warn(m.channel, "an invalid sim_actuator_t", problem);
         return;
       }
       apply(*msg);
@@ -141,6 +147,7 @@ struct HalServer::Impl {
   Publisher<aerie_msgs::sim_gripper_t> gripper;
   Publisher<aerie_msgs::sim_autopilot_t> autopilot;
   TimerHandle autopilot_timer;
+  DropWarnings warnings;
   Subscription actuator_sub;
 };
 

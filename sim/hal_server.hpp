@@ -42,7 +42,8 @@ class HalServer {
     std::uint64_t actuator_lost = 0;           // header.seq gaps
     std::uint64_t actuator_stale = 0;          // dropped: not newer than the last applied
     std::uint64_t actuator_undecodable = 0;
-    std::uint64_t rtcm_bytes = 0;  // passed to the receiver
+    std::uint64_t actuator_invalid = 0;  // decoded, refused by check_message()
+    std::uint64_t rtcm_bytes = 0;        // passed to the receiver
   };
 
   // @pre world, ex and bus outlive the server; bus messages are dispatched on the thread that

@@ -41,7 +41,7 @@ struct GroundLinkStats {
   std::uint64_t duplicates = 0;  // re-sent missions/commands acknowledged again
   std::uint64_t not_for_us = 0;  // commands for other agents
   std::uint64_t rtcm_forwarded = 0;
-  DropCounter drops;  // undecodable or unauthenticated messages
+  DropCounter drops;  // undecodable, invalid (message_checks.hpp) or unauthenticated messages
 };
 
 class GroundLink {

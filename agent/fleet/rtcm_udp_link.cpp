@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "protocol/codec.hpp"
+#include "protocol/message_checks.hpp"
 
 namespace aerie::fleet {
 
@@ -44,6 +45,10 @@ void RtcmUdpLink::receive() {
             if (stats_.undecodable++ % 1000 == 0)
               spdlog::warn("RTCM UDP link: dropped a datagram from {} ({} so far): {}",
                            from_.address().to_string(), stats_.undecodable, msg.error().message);
+          } else if (std::string problem = check_message(*msg); !problem.empty()) {
+            if (stats_.invalid++ % 1000 == 0)
+              spdlog::warn("RTCM UDP link: dropped an invalid rtcm_t from {} ({} so far): {}",
+                           from_.address().to_string(), stats_.invalid, problem);
           } else {
             ++stats_.passed;
             if (handler_) handler_(*msg);

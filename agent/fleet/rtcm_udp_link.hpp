@@ -1,7 +1,8 @@
 // The second RTK correction link on board: UDP datagrams from the ground station's relay (subnet
 // broadcast on the WiFi, or a radio bridged to UDP), each the LCM encoding of one rtcm_t with
-// link = LINK_UDP_BROADCAST. Decoded datagrams go to `handler` (the agent's GroundLink::rtcm,
-// which drops the copies the LCM link already brought). A datagram that does not decode is
+// link = LINK_UDP_BROADCAST. Decoded datagrams whose content passes check_message()
+// (protocol/message_checks.hpp) go to `handler` (the agent's GroundLink::rtcm, which drops the
+// copies the LCM link already brought). A datagram that does not decode or does not pass is
 // counted and logged (rate-limited), never passed on.
 //
 // Real time only: it reads a socket on the io_context of the agent's real-time executor, and
@@ -23,6 +24,7 @@ struct RtcmUdpLinkStats {
   std::uint64_t datagrams = 0;    // received
   std::uint64_t passed = 0;       // decoded and handed on
   std::uint64_t undecodable = 0;  // not an rtcm_t
+  std::uint64_t invalid = 0;      // an rtcm_t that check_message() refuses
 };
 
 class RtcmUdpLink {

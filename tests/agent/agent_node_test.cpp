@@ -112,10 +112,11 @@ TEST(AgentNode, AcceptsRefusesAndAcknowledgesWithReasons) {
   fleet.executor().run_for(100ms);
   ASSERT_NE(op.ack_for(kMission, 10), nullptr);
   EXPECT_NE(op.ack_for(kMission, 10)->reason.find("arena origin"), std::string::npos);
-  ASSERT_NE(op.ack_for(kMission, 11), nullptr);
-  EXPECT_EQ(op.ack_for(kMission, 11)->reason, "waypoint 1 is not finite (or has a negative speed)");
-  ASSERT_NE(op.ack_for(kMission, 12), nullptr);
-  EXPECT_EQ(op.ack_for(kMission, 12)->reason, "start_index 5 outside 0..2");
+  // Missions whose content is invalid never reach the agent (message_checks.hpp): dropped at
+  // reception, counted, not acknowledged.
+  EXPECT_EQ(op.ack_for(kMission, 11), nullptr);
+  EXPECT_EQ(op.ack_for(kMission, 12), nullptr);
+  EXPECT_EQ(fleet.agent(1).link().stats().drops.invalid, 2u);
   EXPECT_FALSE(fleet.agent(1).mission().has_value());
 
   m = op.mission(fleet.world().frame(), 20);

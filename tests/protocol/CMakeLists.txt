@@ -8,6 +8,7 @@ aerie_test(protocol_test
     heartbeat_test.cpp
     inprocess_bus_test.cpp
     lockstep_executor_test.cpp
+    message_checks_test.cpp
     message_io_test.cpp
     messages_test.cpp
     params_test.cpp

@@ -27,6 +27,7 @@ TEST(MessageIo, PublisherStampsHeaderAndSubscriberDecodes) {
   aerie_msgs::odometry_t m{};
   m.agent_id = 3;
   m.position.x = 1.5;
+  m.orientation[0] = 1;
   auto t = ex.every(
       200ms, [&] { pub.publish(m); }, 0ms);
   ex.run_for(1s);
@@ -74,6 +75,7 @@ TEST(MessageIo, SignedSubscriptionPassesOnlyAuthenticCommands) {
       [&](const aerie_msgs::command_t& c, std::string_view) { ids.push_back(c.command_id); },
       &drops);
   aerie_msgs::command_t c{};
+  c.target = 2;
   c.command_id = 1;
   signed_pub.publish(c);
   c.command_id = 2;

@@ -60,6 +60,7 @@ aerie_msgs::odometry_t odometry(std::int64_t utime, double x) {
   o.position.x = x + 0.2;
   o.position.y = 5;
   o.position.z = 4;
+  o.orientation[0] = 1;
   return o;
 }
 
