@@ -115,6 +115,52 @@ TEST(RtcmDedup, RefusesInvalidSequenceAndWindow) {
   EXPECT_FALSE(d.accept(frame(0, 10, kLcm)));
   EXPECT_EQ(d.stats().invalid, 1u);
   EXPECT_THROW(RtcmDedup(0), std::invalid_argument);
+  EXPECT_THROW(RtcmDedup(16, 0), std::invalid_argument);
+}
+
+TEST(RtcmDedup, AHugeSequenceNumberDoesNotSilenceTheGenuineStream) {
+  constexpr std::int32_t kRelay = 1000;
+  RtcmDedup d;
+  for (int i = 1; i <= 10; ++i) EXPECT_TRUE(d.accept(frame(i, 1'000 * i, kLcm, kRelay)));
+  // One forged frame: relay_seq near the top, utime far in the future.
+  EXPECT_TRUE(d.accept(frame(INT64_MAX / 2, INT64_MAX / 2, kLcm, kRelay)));
+  int lost = 0, passed = 0;
+  for (int i = 11; i <= 100; ++i) {
+    const bool lcm = d.accept(frame(i, 1'000 * i, kLcm, kRelay));
+    const bool udp = d.accept(frame(i, 1'000 * i, kUdp, kRelay));
+    EXPECT_FALSE(lcm && udp) << i;  // never twice
+    (lcm || udp ? passed : lost) += 1;
+  }
+  EXPECT_EQ(lost, RtcmDedup::kResyncAfter - 1);
+  EXPECT_EQ(passed, 90 - lost);
+  EXPECT_EQ(d.stats().resyncs, 1u);
+}
+
+TEST(RtcmDedup, LateCopiesAloneDoNotResync) {
+  RtcmDedup d(8);
+  for (int i = 1; i <= 40; ++i) EXPECT_TRUE(d.accept(frame(i, 10 * i, kLcm)));
+  // Late copies, never a long rising run: 1, 2, 3, 1, 2, 3, ...
+  for (int k = 0; k < 20; ++k) EXPECT_FALSE(d.accept(frame(1 + (k * 7) % 3, 10, kUdp)));
+  EXPECT_EQ(d.stats().resyncs, 0u);
+  EXPECT_TRUE(d.accept(frame(41, 410, kLcm)));
+}
+
+TEST(RtcmDedup, SenderStateIsBoundedAndTheLeastRecentIsForgotten) {
+  RtcmDedup d(1024, 4);
+  constexpr std::int32_t kRelay = 1000;
+  EXPECT_TRUE(d.accept(frame(1, 10, kLcm, kRelay)));
+  // 20 000 forged sender ids, the genuine relay heard in between.
+  for (std::int32_t id = 1; id <= 20'000; ++id) {
+    d.accept(frame(1, 10, kLcm, -id));
+    EXPECT_LE(d.senders(), 4u);
+    if (id % 2 == 0) {
+      const std::int64_t seq = 1 + id / 2;
+      EXPECT_TRUE(d.accept(frame(seq, 10 * seq, kLcm, kRelay))) << id;
+      EXPECT_FALSE(d.accept(frame(seq, 10 * seq, kUdp, kRelay))) << id;
+    }
+  }
+  EXPECT_EQ(d.senders(), 4u);
+  EXPECT_GT(d.stats().evicted, 19'000u);
 }
 
 }  // namespace
