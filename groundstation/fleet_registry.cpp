@@ -29,7 +29,7 @@ FleetRegistry::FleetRegistry(Bus& bus, Executor& executor, EventLog& log, std::v
         ++messages_;
         if (hb.role != aerie_msgs::heartbeat_t::ROLE_AGENT || !valid_agent(hb.header.sender))
           return;
-        heard(track(hb.header.sender), executor_.now());
+        if (TrackedMav* m = track(hb.header.sender)) heard(*m, executor_.now());
       },
       &drops_);
   status_sub_ = subscribe<aerie_msgs::agent_status_t>(
@@ -40,10 +40,11 @@ FleetRegistry::FleetRegistry(Bus& bus, Executor& executor, EventLog& log, std::v
       [this](const aerie_msgs::odometry_t& o, std::string_view) {
         ++messages_;
         if (!valid_agent(o.agent_id)) return;
-        TrackedMav& m = track(o.agent_id);
-        m.position = {o.position.x, o.position.y, o.position.z};
-        m.velocity = {o.velocity.x, o.velocity.y, o.velocity.z};
-        m.odometry_at = m.last_message = executor_.now();
+        TrackedMav* m = track(o.agent_id);
+        if (m == nullptr) return;
+        m->position = {o.position.x, o.position.y, o.position.z};
+        m->velocity = {o.velocity.x, o.velocity.y, o.velocity.z};
+        m->odometry_at = m->last_message = executor_.now();
       },
       &drops_);
   check_timer_ = executor.every(options_.check_period, [this] { check(); });
@@ -63,15 +64,27 @@ void FleetRegistry::on_link_change(LinkListener listener) {
   listeners_.push_back(std::move(listener));
 }
 
-TrackedMav& FleetRegistry::track(int id) {
+TrackedMav* FleetRegistry::track(int id) {
   auto it = mavs_.find(id);
-  if (it != mavs_.end()) return it->second;
-  const bool have_fleet = !fleet_.empty();
-  log_.add(executor_.now(), have_fleet ? EventLevel::kWarning : EventLevel::kInfo, id,
-           fmt::format("agent {} appeared{}", id, have_fleet ? " (not in the fleet file)" : ""));
+  if (it != mavs_.end()) return &it->second;
+  const Time now = executor_.now();
+  if (!fleet_.empty()) {
+    ++ignored_;
+    ++ignored_unlogged_;
+    if (!ignored_logged_at_ || now - *ignored_logged_at_ >= std::chrono::seconds(1)) {
+      log_.add(now, EventLevel::kWarning, id,
+               fmt::format("agent {} is not in the fleet file: ignored ({} message{} of agents "
+                           "outside the fleet ignored since the last warning)",
+                           id, ignored_unlogged_, ignored_unlogged_ == 1 ? "" : "s"));
+      ignored_logged_at_ = now;
+      ignored_unlogged_ = 0;
+    }
+    return nullptr;
+  }
+  log_.add(now, EventLevel::kInfo, id, fmt::format("agent {} appeared", id));
   TrackedMav& m = mavs_[id];
   m.id = id;
-  return m;
+  return &m;
 }
 
 void FleetRegistry::heard(TrackedMav& m, Time now) {
@@ -86,7 +99,9 @@ void FleetRegistry::heard(TrackedMav& m, Time now) {
 void FleetRegistry::on_status(const aerie_msgs::agent_status_t& s) {
   ++messages_;
   if (!valid_agent(s.agent_id)) return;
-  TrackedMav& m = track(s.agent_id);
+  TrackedMav* tracked = track(s.agent_id);
+  if (tracked == nullptr) return;
+  TrackedMav& m = *tracked;
   const Time now = executor_.now();
   const int id = s.agent_id;
   heard(m, now);

@@ -8,8 +8,12 @@
 //   - an UP MAV with no heartbeat or status for `lost_after` becomes LOST, decided on a timer
 //     every `check_period` (so up to one period late); odometry alone does not keep it UP;
 //   - a LOST MAV heard again is UP again.
-// Link changes, agents outside the fleet, mission-state changes, estimator changes, faults and
-// autonomous fallbacks are logged to the EventLog.
+// Link changes, mission-state changes, estimator changes, faults and autonomous fallbacks are
+// logged to the EventLog. With a fleet, messages of agent ids outside it are ignored (counted,
+// and logged at most once a second): no MAV appears that the fleet file does not name. Without a
+// fleet every id 1..MAX_AGENT is tracked, so the registry never holds more than MAX_AGENT MAVs.
+// Messages reach the registry only after their content was checked (message_checks.hpp): no
+// NaN or absurd position is ever kept.
 #pragma once
 
 #include <Eigen/Core>
@@ -59,8 +63,8 @@ class FleetRegistry {
   // publish and log; it must not add listeners.
   using LinkListener = std::function<void(int id, LinkState from, LinkState to)>;
 
-  // `fleet`: the MAV ids expected (tracked as NEVER_HEARD from the start); others that appear are
-  // tracked too and logged as outside the fleet. Empty: no fleet file, every MAV is welcome.
+  // `fleet`: the MAV ids expected (tracked as NEVER_HEARD from the start); messages of other ids
+  // are ignored. Empty: no fleet file, every MAV is welcome.
   // @pre bus, executor and log outlive the registry.
   FleetRegistry(Bus& bus, Executor& executor, EventLog& log, std::vector<int> fleet = {},
                 FleetRegistryOptions options = {});
@@ -81,11 +85,14 @@ class FleetRegistry {
 
   // Heartbeat, status and odometry messages received and decoded.
   std::uint64_t messages() const { return messages_; }
-  // Of those, the ones that did not decode.
+  // Of those, the ones that did not decode or did not pass their content check.
   const DropCounter& drops() const { return drops_; }
+  // Messages of agent ids outside the fleet, ignored.
+  std::uint64_t ignored() const { return ignored_; }
 
  private:
-  TrackedMav& track(int id);
+  // The MAV `id`, tracked from now on when welcome; nullptr when its messages are ignored.
+  TrackedMav* track(int id);
   void heard(TrackedMav& m, Time now);
   void on_status(const aerie_msgs::agent_status_t& s);
   void check();
@@ -99,6 +106,9 @@ class FleetRegistry {
   std::vector<LinkListener> listeners_;
   DropCounter drops_;
   std::uint64_t messages_ = 0;
+  std::uint64_t ignored_ = 0;
+  std::uint64_t ignored_unlogged_ = 0;  // since the last warning about ignored ids
+  std::optional<Time> ignored_logged_at_;
   Subscription heartbeat_sub_, status_sub_, odometry_sub_;
   TimerHandle check_timer_;
 };

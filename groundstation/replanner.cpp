@@ -45,6 +45,18 @@ void Replanner::on_lost(int id) {
   }
 }
 
+std::string Replanner::unusable_start(const coverage::Point& p) const {
+  if (!p.allFinite()) return fmt::format("({}, {}) is not finite", p.x(), p.y());
+  const coverage::Ring& outer = missions_.arena().boundary.outer;
+  if (outer.empty()) return "the arena has no outer ring";
+  const coverage::Box box = coverage::box_of(outer);
+  if (!box.near(p, kStartMargin)) {
+    return fmt::format("({:.1f}, {:.1f}) m lies more than {:.0f} m outside the arena", p.x(), p.y(),
+                       kStartMargin);
+  }
+  return "";
+}
+
 void Replanner::replan_after_loss(int lost_id) {
   const std::vector<coverage::Swath> flown = missions_.flown_swaths();
   std::vector<coverage::AgentSpec> alive;
@@ -53,9 +65,16 @@ void Replanner::replan_after_loss(int lost_id) {
     if (m == nullptr || m->link != LinkState::kUp) continue;
     coverage::AgentSpec s = t.spec;
     if (m->odometry_at) {
-      s.start = coverage::Point(m->position.x(), m->position.y());
-    } else if (auto reached = missions_.reached_waypoint(id)) {
-      s.start = *reached;
+      const coverage::Point at(m->position.x(), m->position.y());
+      if (const std::string why = unusable_start(at); why.empty()) {
+        s.start = at;
+      } else {
+        log(EventLevel::kWarning, id,
+            fmt::format("agent {}'s odometry is not used as its re-plan start: {}", id, why));
+      }
+    }
+    if (!s.start) {
+      if (auto reached = missions_.reached_waypoint(id)) s.start = *reached;
     }
     alive.push_back(s);
   }

@@ -71,6 +71,18 @@ target_compile_definitions(command_udpm_test PRIVATE
 add_dependencies(command_udpm_test aerie aerie-gs)
 gtest_discover_tests(command_udpm_test DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)
 
+# A real aerie-gs fed NaN, absurd and out-of-fleet odometry while it re-plans a lost MAV (real LCM
+# udpm in a private network namespace, as the command test).
+add_executable(hostile_odometry_udpm_test hostile_odometry_udpm_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_main.cpp
+ )
+target_link_libraries(hostile_odometry_udpm_test PRIVATE aerie_groundstation aerie_udpm_sandbox GTest::gtest aerie_warnings)
+target_include_directories(hostile_odometry_udpm_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(hostile_odometry_udpm_test PRIVATE
+  AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(hostile_odometry_udpm_test aerie-gs)
+gtest_discover_tests(hostile_odometry_udpm_test DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)
+
 # The relay core in the loop of a lockstep SIL run: the simulator's base receiver -> relay ->
 # both links -> agents' dedup -> simulated GNSS receivers.
 aerie_test(relay_sim_test

@@ -1,11 +1,12 @@
 // The fleet registry: link states decided once (NEVER_HEARD -> UP -> LOST -> UP) with the 3 s
 // loss time-out, listeners told of every change, newest status and odometry kept, agents outside
-// the fleet tracked and logged, undecodable messages counted.
+// the fleet ignored and logged, undecodable and invalid messages counted.
 #include "groundstation/fleet_registry.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -103,31 +104,60 @@ TEST(FleetRegistry, LossIsDecidedWithinOneCheckPeriodAfterTheTimeOut) {
   EXPECT_EQ(rig.registry.link(2), LinkState::kLost);
 }
 
-TEST(FleetRegistry, KeepsStatusOdometryAndAgentsOutsideTheFleet) {
+TEST(FleetRegistry, KeepsStatusAndOdometry) {
   RegistryRig rig;
-  rig.status(7, aerie_msgs::mission_state_t::TAKEOFF);
-  rig.odometry(7, 4.5);
+  rig.status(2, aerie_msgs::mission_state_t::TAKEOFF);
+  rig.odometry(2, 4.5);
   rig.heartbeat(1, aerie_msgs::heartbeat_t::ROLE_GROUND_STATION);  // not an agent
   rig.ex.run_for(10ms);
-  EXPECT_TRUE(rig.logged("agent 7 appeared (not in the fleet file)"));
-  EXPECT_TRUE(rig.logged("agent 7 state (none) -> TAKEOFF"));
-  const TrackedMav* m = rig.registry.find(7);
+  EXPECT_TRUE(rig.logged("agent 2 state (none) -> TAKEOFF"));
+  const TrackedMav* m = rig.registry.find(2);
   ASSERT_NE(m, nullptr);
-  EXPECT_FALSE(m->in_fleet);
+  EXPECT_TRUE(m->in_fleet);
   EXPECT_EQ(m->link, LinkState::kUp);
   ASSERT_TRUE(m->status.has_value());
   EXPECT_EQ(m->status->mission_state.value, aerie_msgs::mission_state_t::TAKEOFF);
   EXPECT_DOUBLE_EQ(m->position.x(), 4.5);
   EXPECT_TRUE(m->odometry_at.has_value());
   EXPECT_EQ(rig.registry.link(1), LinkState::kNeverHeard);
-  EXPECT_TRUE(rig.registry.find(1)->in_fleet);
-  rig.status(7, aerie_msgs::mission_state_t::EXPLORE);
+  rig.status(2, aerie_msgs::mission_state_t::EXPLORE);
   const std::vector<std::uint8_t> garbage = {1, 2, 3};
   rig.bus.publish(channels::kOdometry, garbage);
   rig.ex.run_for(10ms);
-  EXPECT_TRUE(rig.logged("agent 7 state TAKEOFF -> EXPLORE"));
+  EXPECT_TRUE(rig.logged("agent 2 state TAKEOFF -> EXPLORE"));
   EXPECT_EQ(rig.registry.drops().undecodable, 1u);
   EXPECT_EQ(rig.registry.messages(), 4u);  // the garbage did not decode
+}
+
+TEST(FleetRegistry, IgnoresAgentsOutsideTheFleet) {
+  RegistryRig rig;
+  rig.status(7, aerie_msgs::mission_state_t::EXPLORE);
+  rig.odometry(7, 4.5);
+  rig.heartbeat(7);
+  rig.ex.run_for(10ms);
+  EXPECT_EQ(rig.registry.find(7), nullptr);
+  EXPECT_EQ(rig.registry.mavs().size(), 2u);
+  EXPECT_EQ(rig.registry.ignored(), 3u);
+  EXPECT_TRUE(rig.logged("agent 7 is not in the fleet file: ignored"));
+  EXPECT_TRUE(rig.changes.empty());
+  // A flood of ids is one warning a second, and no state.
+  for (int id = 3; id <= 999; ++id) rig.heartbeat(id);
+  rig.ex.run_for(10ms);
+  EXPECT_EQ(rig.registry.mavs().size(), 2u);
+  EXPECT_EQ(rig.log.events().size(), 1u);
+}
+
+TEST(FleetRegistry, InvalidOdometryNeverReachesTheRegistry) {
+  RegistryRig rig;
+  rig.odometry(1, std::numeric_limits<double>::quiet_NaN());
+  rig.odometry(2, 1e12);
+  rig.ex.run_for(10ms);
+  EXPECT_EQ(rig.registry.drops().invalid, 2u);
+  EXPECT_FALSE(rig.registry.find(1)->odometry_at.has_value());
+  EXPECT_FALSE(rig.registry.find(2)->odometry_at.has_value());
+  rig.odometry(2, 12);
+  rig.ex.run_for(10ms);
+  EXPECT_DOUBLE_EQ(rig.registry.find(2)->position.x(), 12);
 }
 
 TEST(FleetRegistry, WithoutAFleetEveryAgentIsWelcome) {

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -126,11 +127,13 @@ struct TestAgent {
     o.agent_id = id;
     const auto i = static_cast<std::size_t>(std::max(0, waypoint_index - 1));
     o.position = mission.waypoints[std::min(i, mission.waypoints.size() - 1)].position;
+    if (position_override) o.position = *position_override;
     o.orientation[0] = 1;
     odom_pub.publish(o);
   }
 
   int id;
+  std::optional<aerie_msgs::vec3_t> position_override;  // odometry reports this position if set
   LockstepExecutor& ex;
   Signer signer;
   Verifier verifier;

@@ -3,6 +3,7 @@
 // was not exploring.
 #include "groundstation/replanner.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 #include "coverage/coverage_check.hpp"
@@ -67,6 +68,21 @@ TEST(MissionManager, SilentAgentIsLostAfter3sAndItsRemainderReplanned) {
   EXPECT_EQ(snap->mav(2)->link, LinkState::kLost);
   EXPECT_EQ(snap->totals.lost, 1);
   EXPECT_EQ(snap->totals.replans, 1);
+}
+
+TEST(MissionManager, AStartFarOutsideTheArenaIsRefusedAndSaidSo) {
+  Rig rig;
+  rig.agent(3).position_override = aerie_msgs::vec3_t{5000, 0, 5};
+  fly_and_lose_agent_2(rig);
+  rig.ex.run_for(4s);
+  EXPECT_EQ(rig.manager.replans(), 1);
+  EXPECT_TRUE(
+      rig.logged("agent 3's odometry is not used as its re-plan start: (5000.0, 0.0) m "
+                 "lies more than 50 m outside the arena"));
+  // Agent 3 starts from its reported progress: its new path begins inside the arena.
+  const coverage::AgentPlan& p = *rig.manager.missions().at(3).plan;
+  ASSERT_FALSE(p.path.empty());
+  EXPECT_LT(std::abs(p.path.front().x()), 100.0);
 }
 
 TEST(MissionManager, ReplanningOffSendsNoNewMissions) {
