@@ -22,6 +22,7 @@
 #include "agent/agent_params.hpp"
 #include "agent/fleet/rtcm_udp_link.hpp"
 #include "agent/hal/hal_factory.hpp"
+#include "protocol/command_line.hpp"
 #include "protocol/config.hpp"
 #include "protocol/constants.hpp"
 #include "protocol/geodesy.hpp"
@@ -86,7 +87,8 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::Range(1, static_cast<int>(aerie_msgs::header_t::MAX_AGENT)));
   app.add_option("--bus", options.bus_url, "LCM URL of the fleet bus")->capture_default_str();
-  app.add_option("--duration", options.duration_s, "stop after this many wall seconds [s]");
+  app.add_option("--duration", options.duration_s, "stop after this many wall seconds [s]")
+      ->check(aerie::kFinitePositive);
   app.add_option("--hal", hal, aerie::hal::backends_help())
       ->check(CLI::IsMember(aerie::hal::backend_names()))
       ->capture_default_str();
@@ -110,12 +112,12 @@ int main(int argc, char** argv) {
   auto* fallback_opt =
       app.add_option("--fallback-after", fallback_s,
                      "fly on alone after this long without the ground station's heartbeat [s]")
-          ->check(CLI::PositiveNumber)
+          ->check(aerie::kFinitePositive)
           ->capture_default_str();
   bool no_preflight = false;
   app.add_flag("--no-preflight", no_preflight,
                "take off without the estimator's pre-flight check (bench tests only)");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = aerie::parse_command_line(app, argc, argv)) return *code;
 
   aerie::Geodetic frame_origin;
   try {
@@ -130,10 +132,10 @@ int main(int argc, char** argv) {
     else if (origin.size() == 3)
       frame_origin = {origin[0], origin[1], origin[2]};
     else
-      throw std::runtime_error("the enu frame is needed: give --arena or --origin");
+      throw aerie::InputError("the enu frame is needed: give --arena or --origin");
   } catch (const std::exception& e) {
     spdlog::error("aerie-agent: {}", e.what());
-    return 2;
+    return aerie::exit_code_of(e);
   }
 
   return aerie::hal::run_on_hal(
@@ -144,8 +146,8 @@ int main(int argc, char** argv) {
         auto own = std::find_if(keys.begin(), keys.end(),
                                 [&](const aerie::SigningKey& k) { return k.id == config.id; });
         if (own == keys.end())
-          throw std::runtime_error(key_file.string() + " has no key with id " +
-                                   std::to_string(config.id) + " (the agent's own)");
+          throw aerie::InputError(key_file.string() + " has no key with id " +
+                                  std::to_string(config.id) + " (the agent's own)");
         a->signer = std::make_unique<aerie::Signer>(*own);
         a->verifier = std::make_unique<aerie::Verifier>(std::move(keys));
         a->node = std::make_unique<aerie::AgentNode>(h, bus, ex, aerie::LocalFrame(frame_origin),

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -24,6 +25,7 @@
 #include "protocol/channels.hpp"
 #include "protocol/child_process.hpp"
 #include "protocol/config.hpp"
+#include "protocol/exit_codes.hpp"
 #include "protocol/lcm_bus.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/realtime_executor.hpp"
@@ -390,8 +392,13 @@ int run_demo(const DemoOptions& o) {
                o.agents, have);
     return 2;
   }
-  if (!(o.duration_s > 0) || (o.kill_gs_at_s && !(*o.kill_gs_at_s >= 0)) || !(o.rate > 0)) {
-    fmt::print(stderr, "aerie demo: --duration and --rate must be positive, --kill-gs-at >= 0\n");
+  if (!std::isfinite(o.duration_s) || !(o.duration_s > 0) ||
+      (o.kill_gs_at_s && !(std::isfinite(*o.kill_gs_at_s) && *o.kill_gs_at_s >= 0)) ||
+      !std::isfinite(o.rate) || !(o.rate > 0)) {
+    fmt::print(
+        stderr,
+        "aerie demo: --duration and --rate must be finite and positive, --kill-gs-at finite and "
+        ">= 0\n");
     return 2;
   }
   scenario.mavs.resize(static_cast<std::size_t>(o.agents));
@@ -409,7 +416,7 @@ int run_demo(const DemoOptions& o) {
                          fleet);
   } catch (const std::exception& e) {
     fmt::print(stderr, "aerie demo: {}\n", e.what());
-    return 2;
+    return exit_code_of(e);
   }
 }
 

@@ -28,6 +28,7 @@
 #include "groundstation/flight_log.hpp"
 #include "groundstation/operator_client.hpp"
 #include "protocol/channels.hpp"
+#include "protocol/command_line.hpp"
 #include "protocol/config.hpp"
 #include "protocol/lcm_bus.hpp"
 #include "protocol/message_io.hpp"
@@ -309,8 +310,10 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--overlap", po.params.overlap, "view overlap between sweeps, 0..1")
       ->capture_default_str();
   plan_cmd->add_option("--speed", po.params.kinematics.speed, "speed limit [m/s]")
+      ->check(aerie::kFinitePositive)
       ->capture_default_str();
   plan_cmd->add_option("--accel", po.params.kinematics.acceleration, "acceleration limit [m/s^2]")
+      ->check(aerie::kFinitePositive)
       ->capture_default_str();
   plan_cmd->add_option("--out,-o", po.out,
                        "directory for plan.json, plan.geojson, plan.svg, *.plan");
@@ -322,8 +325,10 @@ int main(int argc, char** argv) {
   demo_cmd->add_option("--agents,-n", demo.agents, "number of MAVs")->capture_default_str();
   demo_cmd->add_option("--seed", demo.seed, "scenario seed (default: the scenario's)");
   demo_cmd->add_option("--rate", demo.rate, "simulated / wall time (multi-process mode)")
+      ->check(aerie::kFinitePositive)
       ->capture_default_str();
   demo_cmd->add_option("--duration", demo.duration_s, "simulated seconds at most")
+      ->check(aerie::kFinitePositive)
       ->capture_default_str();
   demo_cmd->add_flag("--lockstep", demo.lockstep,
                      "everything in this process on the simulated clock (deterministic)");
@@ -356,7 +361,7 @@ int main(int argc, char** argv) {
   log_replay_cmd->add_option("--flight", lo.flight, "flight id")->required();
   log_replay_cmd->add_option("--bus", lo.bus, "LCM URL to publish on")->capture_default_str();
   log_replay_cmd->add_option("--speed", lo.speed, "time scale: 2 plays twice as fast")
-      ->check(CLI::PositiveNumber)
+      ->check(aerie::kFinitePositive)
       ->capture_default_str();
 
   CommandOptions co;
@@ -379,10 +384,10 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::IsMember({"start", "pause", "resume", "abort", "land", "return"}));
   command_cmd->add_option("--timeout", co.timeout_s, "give up without an answer after [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(aerie::kFinitePositive)
       ->capture_default_str();
   command_cmd->add_option("--resend", co.resend_s, "re-send period until answered [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(aerie::kFinitePositive)
       ->capture_default_str();
 
   try {

@@ -1,5 +1,6 @@
 #include "coverage/arena.hpp"
 
+#include "protocol/bounded_read.hpp"
 #include "protocol/config.hpp"
 
 #include <algorithm>
@@ -170,6 +171,10 @@ Arena parse_arena_geojson(const std::string& text, const std::string& source) {
   // Degenerate rings are found in longitude/latitude, where collinear input stays exactly
   // collinear (in enu the earth's curvature gives it a sliver of area).
   auto check_ring = [&](const std::vector<Geodetic>& pts, const std::string& where) {
+    if (pts.size() > kMaxArenaVertices) {
+      rd.fail(where, "the ring has " + std::to_string(pts.size()) + " vertices; at most " +
+                         std::to_string(kMaxArenaVertices) + " are taken");
+    }
     Ring deg;
     double extent = 0;
     for (const Geodetic& g : pts) {
@@ -219,11 +224,13 @@ Arena snapped(const Arena& arena, double grid) {
 }
 
 Arena load_arena_geojson(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ArenaError(file.string() + ": cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_arena_geojson(text.str(), file.string());
+  std::string text;
+  try {
+    text = read_file_at_most(file, kMaxArenaFileBytes);
+  } catch (const FileReadError& e) {
+    throw ArenaError(e.what());
+  }
+  return parse_arena_geojson(text, file.string());
 }
 
 namespace {
@@ -244,6 +251,10 @@ YamlPoints yaml_points(const Config& cfg, bool ring) {
   std::vector<std::vector<double>> pts;
   if (ring) {
     pts = cfg.get<std::vector<std::vector<double>>>(key);
+    if (pts.size() > kMaxArenaVertices) {
+      throw cfg.error(key, "the ring has " + std::to_string(pts.size()) + " vertices; at most " +
+                               std::to_string(kMaxArenaVertices) + " are taken");
+    }
   } else {
     pts.push_back(cfg.get<std::vector<double>>(key));
   }

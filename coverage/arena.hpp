@@ -13,15 +13,20 @@
 
 #include "coverage/polygon.hpp"
 #include "protocol/geodesy.hpp"
+#include "protocol/input_error.hpp"
 
 namespace aerie::coverage {
 
 // Thrown for any arena file that cannot be used; the message names the file, the feature
 // (index and role/name) and what is wrong.
-class ArenaError : public std::runtime_error {
+class ArenaError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
+
+// The most vertices of an arena, its outer ring, holes and keep-outs together (and so of any one
+// ring): the readers refuse a larger ring, the planner a larger arena (coverage/planner.hpp).
+inline constexpr std::size_t kMaxArenaVertices = 2'000;
 
 struct Keepout {
   std::string name;

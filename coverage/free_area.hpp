@@ -13,9 +13,9 @@
 namespace aerie::coverage {
 
 // An arena or plan request that cannot be planned; the message names the part and the problem.
-class PlanError : public std::runtime_error {
+class PlanError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 struct FreeArea {

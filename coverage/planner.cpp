@@ -46,8 +46,9 @@ std::vector<Piece> decompose(const FreeArea& to_cover, const FreeSpace& space,
 std::vector<std::size_t> assign(const std::vector<AgentSpec>& agents,
                                 const std::vector<Point>& group_centers) {
   const std::size_t n = agents.size();
-  std::vector<std::size_t> perm(n), best;
+  std::vector<std::size_t> perm(n);
   std::iota(perm.begin(), perm.end(), 0);
+  std::vector<std::size_t> best = perm;
   auto cost = [&](const std::vector<std::size_t>& p) {
     double c = 0;
     for (std::size_t g = 0; g < n; ++g) {
@@ -188,6 +189,63 @@ void check_params(const PlanParams& p, int agents) {
   if (!(p.altitude_step_m >= 0)) throw PlanError("altitude step must not be negative");
 }
 
+void check_arena(const Arena& arena) {
+  std::size_t vertices = arena.boundary.outer.size();
+  for (const Ring& h : arena.boundary.holes) vertices += h.size();
+  for (const Keepout& k : arena.keepouts) vertices += k.ring.size();
+  if (vertices > kMaxArenaVertices) {
+    throw PlanError("the arena has " + std::to_string(vertices) +
+                    " vertices (outer ring, holes and keep-outs); the planner takes at most " +
+                    std::to_string(kMaxArenaVertices));
+  }
+  auto finite_ring = [](const Ring& r, const std::string& what) {
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      if (!r[i].allFinite())
+        throw PlanError(what + ", vertex " + std::to_string(i) + ": a coordinate is not finite");
+    }
+  };
+  finite_ring(arena.boundary.outer, "the arena's outer ring");
+  for (std::size_t i = 0; i < arena.boundary.holes.size(); ++i)
+    finite_ring(arena.boundary.holes[i], "hole " + std::to_string(i));
+  for (const Keepout& k : arena.keepouts) finite_ring(k.ring, "keep-out '" + k.name + "'");
+  if (arena.boundary.outer.empty()) throw PlanError("the arena has no outer ring");
+  const Box box = box_of(arena.boundary.outer);
+  const double east = box.x1 - box.x0, north = box.y1 - box.y0;
+  if (east > kMaxArenaExtent || north > kMaxArenaExtent) {
+    throw PlanError("the arena is " + std::to_string(static_cast<long long>(std::ceil(east))) +
+                    " m east by " + std::to_string(static_cast<long long>(std::ceil(north))) +
+                    " m north; the planner takes at most " +
+                    std::to_string(static_cast<long long>(kMaxArenaExtent)) + " m across");
+  }
+}
+
+void check_agents(const std::vector<AgentSpec>& agents, const Point& lo, const Point& hi) {
+  std::vector<int> ids;
+  for (const AgentSpec& a : agents) {
+    const std::string who = "agent " + std::to_string(a.id);
+    if (a.id < 1 || a.id > 999)
+      throw PlanError("agent id " + std::to_string(a.id) + " is not 1..999");
+    if (std::find(ids.begin(), ids.end(), a.id) != ids.end())
+      throw PlanError(who + " is listed twice");
+    ids.push_back(a.id);
+    if (!std::isfinite(a.altitude_m) || !(a.altitude_m > 0))
+      throw PlanError(who + ": altitude " + std::to_string(a.altitude_m) + " m is not positive");
+    auto near = [&](const Point& p, const char* what) {
+      if (!p.allFinite())
+        throw PlanError(who + ": " + what + " (" + std::to_string(p.x()) + ", " +
+                        std::to_string(p.y()) + ") is not finite");
+      const double out = std::max({lo.x() - p.x(), p.x() - hi.x(), lo.y() - p.y(), p.y() - hi.y()});
+      if (out > kMaxAgentOffset)
+        throw PlanError(who + ": " + what + " (" + std::to_string(p.x()) + ", " +
+                        std::to_string(p.y()) + ") is " + std::to_string(out) +
+                        " m outside the arena; at most " +
+                        std::to_string(static_cast<long long>(kMaxAgentOffset)) + " m is allowed");
+    };
+    near(a.launch, "launch point");
+    if (a.start) near(*a.start, "start");
+  }
+}
+
 std::vector<AgentSpec> default_agents(const Arena& arena, int n, const PlanParams& params,
                                       const std::vector<double>& altitudes) {
   check_params(params, n);
@@ -226,6 +284,8 @@ Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
                const std::vector<AgentSpec>& agents, const PlanParams& params) {
   const auto t0 = std::chrono::steady_clock::now();
   check_params(params, static_cast<int>(agents.size()));
+  const Box bounds = box_of(space.boundary());
+  check_agents(agents, Point(bounds.x0, bounds.y0), Point(bounds.x1, bounds.y1));
   Plan plan;
   plan.area = to_cover;
   const std::vector<Piece> pieces = decompose(to_cover, space, agents, params, plan.decomposition);
@@ -252,6 +312,7 @@ Plan plan_coverage(const Arena& input, const std::vector<AgentSpec>& agents,
                    const PlanParams& params) {
   const auto t0 = std::chrono::steady_clock::now();
   check_params(params, static_cast<int>(agents.size()));
+  check_arena(input);
   const Arena arena = snapped(input);
   std::vector<std::string> warnings;
   const FreeArea free = compute_free_area(arena, &warnings);
@@ -281,9 +342,16 @@ std::vector<Swath> plan_swaths(const Plan& plan) {
 
 Plan replan_remaining(const Arena& input, const std::vector<Swath>& flown,
                       const std::vector<AgentSpec>& alive, const PlanParams& params) {
+  check_params(params, static_cast<int>(alive.size()));
+  check_arena(input);
   const Arena arena = snapped(input);
+  if (arena.boundary.outer.empty()) throw PlanError("the arena has no outer ring");
+  const Box bounds = box_of(arena.boundary.outer);
+  check_agents(alive, Point(bounds.x0, bounds.y0), Point(bounds.x1, bounds.y1));
   std::vector<Ring> covered;
   for (const Swath& s : flown) {
+    if (!s.a.allFinite() || !s.b.allFinite() || !std::isfinite(s.width))
+      throw PlanError("a flown swath has a non-finite end or width");
     if ((s.b - s.a).norm() > 1e-9) covered.push_back(swath_polygon(s));
   }
   const FreeArea free = compute_free_area(arena);

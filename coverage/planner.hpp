@@ -12,6 +12,7 @@
 //   Plan plan = plan_coverage(arena, default_agents(arena, 3, params), params);
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -22,14 +23,31 @@
 #include "coverage/free_space.hpp"
 #include "coverage/plan.hpp"
 #include "coverage/polygon.hpp"
+#include "protocol/constants.hpp"
 
 namespace aerie::coverage {
 
 // The most agents a plan is made for.
 inline constexpr int kMaxAgents = 64;
+// [m] the largest east or north extent of an arena's outer ring the planner takes (planning time
+// grows with the number of sweeps: a 20 km arena would plan for minutes).
+inline constexpr double kMaxArenaExtent = aerie::kMaxArenaExtent;
+// [m] how far outside the arena's bounding box an agent's launch point or start may lie.
+inline constexpr double kMaxAgentOffset = 2'000;
 
 // Checks the parameters. @throws PlanError naming the bad one.
 void check_params(const PlanParams& params, int agents);
+
+// Checks that `arena` is one the planner takes: every coordinate finite, its outer ring at most
+// kMaxArenaExtent across in east and in north, at most kMaxArenaVertices vertices.
+// @throws PlanError saying which bound is exceeded and by how much.
+void check_arena(const Arena& arena);
+
+// Checks the agents against the arena `bounds` [m] [enu] (min, max corner of the area flown):
+// ids 1..999 and unique, altitudes finite and positive, launch points and starts finite and within
+// kMaxAgentOffset of the bounds. @throws PlanError naming the agent and the bad value.
+void check_agents(const std::vector<AgentSpec>& agents, const Point& bounds_min,
+                  const Point& bounds_max);
 
 // N agents with ids 1..N, altitudes altitude_m + i * altitude_step_m (or `altitudes` when given:
 // one value for all, or one per agent), launch points from the arena (or a shared default at
@@ -41,16 +59,19 @@ std::vector<AgentSpec> default_agents(const Arena& arena, int n, const PlanParam
 // Where MAVs may fly over `arena`: inside its outer ring, outside its holes and keep-outs.
 FreeSpace flyable_space(const Arena& arena);
 
-// Plans the whole free area of `arena`. @throws PlanError for bad input.
+// Plans the whole free area of `arena`. @throws PlanError for bad input (check_params,
+// check_arena, check_agents).
 Plan plan_coverage(const Arena& arena, const std::vector<AgentSpec>& agents,
                    const PlanParams& params);
 
 // Plans `to_cover` (e.g. what is left after a MAV was lost) among `agents` (those alive, with
-// `start` set to where they are), flying in `space`.
+// `start` set to where they are), flying in `space`. @throws PlanError for bad parameters or
+// agents (check_params, check_agents against the bounding box of `space`).
 Plan plan_area(const FreeArea& to_cover, const FreeSpace& space,
                const std::vector<AgentSpec>& agents, const PlanParams& params);
 
 // Re-allocation: the free area minus the swaths already flown, among the agents still alive.
+// @throws PlanError as plan_coverage, and for a swath with a non-finite end.
 Plan replan_remaining(const Arena& arena, const std::vector<Swath>& flown,
                       const std::vector<AgentSpec>& alive, const PlanParams& params);
 

@@ -11,6 +11,8 @@
 #include "groundstation/ground_station.hpp"
 #include "groundstation/recorder.hpp"
 #include "groundstation/rtcm_relay.hpp"
+#include "protocol/command_line.hpp"
+#include "protocol/input_error.hpp"
 #include "protocol/node_process.hpp"
 #include "protocol/signing.hpp"
 #include "semaphore/lease_server.hpp"
@@ -20,7 +22,8 @@ int main(int argc, char** argv) {
       "aerie-gs: the ground station daemon (missions, fleet status, semaphore, RTK relay)"};
   aerie::NodeProcessOptions options;
   app.add_option("--bus", options.bus_url, "LCM URL of the fleet bus")->capture_default_str();
-  app.add_option("--duration", options.duration_s, "stop after this many seconds [s]");
+  app.add_option("--duration", options.duration_s, "stop after this many seconds [s]")
+      ->check(aerie::kFinitePositive);
 
   std::filesystem::path key_file;
   aerie::LeaseServerOptions semaphore;
@@ -31,7 +34,7 @@ int main(int argc, char** argv) {
   app.add_option("--semaphore-db", semaphore.database,
                  "SQLite file of the drop-box semaphore; runs the semaphore server (needs --keys)");
   app.add_option("--lease", lease_s, "drop-box lease lifetime [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(aerie::kFinitePositive)
       ->capture_default_str();
 
   std::string rtcm_source;
@@ -48,6 +51,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--rtcm-no-udp", no_udp, "send RTCM on LCM only");
   app.add_option("--rtcm-stall", stall_s, "reconnect a source silent for this long [s]")
+      ->check(aerie::kFinitePositive)
       ->capture_default_str();
   std::filesystem::path arena_file, fleet_file;
   bool no_replan = false;
@@ -70,7 +74,7 @@ int main(int argc, char** argv) {
                "healthy estimator (needs --arena); without it the operator starts the mission "
                "(aerie command --fleet start)");
   app.add_option("--status-period", status_period_s, "period of the one-line fleet status log [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(aerie::kFinitePositive)
       ->capture_default_str();
   bool sim_clock = false;
   app.add_flag("--sim-clock", sim_clock,
@@ -80,18 +84,18 @@ int main(int argc, char** argv) {
   app.add_option("--record", record.database,
                  "record every AERIE_* message and ground-station event into this SQLite file "
                  "(see aerie log)");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = aerie::parse_command_line(app, argc, argv)) return *code;
   semaphore.lease = aerie::from_seconds(lease_s);
 
   // `ex` runs every node; `io` (the same executor unless --sim-clock) the relay's sockets.
   const auto setup = [&](aerie::Bus& bus, aerie::Executor& ex,
                          aerie::RealtimeExecutor& io) -> std::shared_ptr<void> {
     if (arena_file.empty() != fleet_file.empty())
-      throw std::runtime_error("--arena and --fleet go together");
-    if (auto_start && arena_file.empty()) throw std::runtime_error("--auto-start needs --arena");
+      throw aerie::InputError("--arena and --fleet go together");
+    if (auto_start && arena_file.empty()) throw aerie::InputError("--auto-start needs --arena");
     if (!semaphore.database.empty() && key_file.empty())
-      throw std::runtime_error("--semaphore-db needs --keys");
-    if (!arena_file.empty() && key_file.empty()) throw std::runtime_error("--arena needs --keys");
+      throw aerie::InputError("--semaphore-db needs --keys");
+    if (!arena_file.empty() && key_file.empty()) throw aerie::InputError("--arena needs --keys");
     aerie::GroundStationOptions o;
     if (!record.database.empty()) {
       o.record = record;

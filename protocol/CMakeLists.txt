@@ -26,6 +26,7 @@ target_link_libraries(aerie_msgs INTERFACE PkgConfig::LCM)
 
 add_library(aerie_protocol
   atomic_file.cpp
+  bounded_read.cpp
   child_process.cpp
   config.cpp
   params.cpp

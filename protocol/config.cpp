@@ -1,5 +1,7 @@
 #include "protocol/config.hpp"
 
+#include "protocol/bounded_read.hpp"
+
 #include <cstdint>
 #include <fstream>
 #include <sstream>
@@ -22,7 +24,7 @@ std::string format(const std::string& source, int line, int column, const std::s
 
 ConfigError::ConfigError(std::string source, int line, int column, std::string key,
                          std::string what)
-    : std::runtime_error(format(source, line, column, key, what)),
+    : InputError(format(source, line, column, key, what)),
       source_(std::move(source)),
       line_(line),
       column_(column),
@@ -49,12 +51,17 @@ Config Config::parse(const std::string& text, const std::string& source) {
 }
 
 Config Config::load(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ConfigError(file.string(), 0, 0, "", "cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ConfigError(file.string(), 0, 0, "", "cannot read file");
-  return parse(text.str(), file.string());
+  std::string text;
+  try {
+    text = read_file_at_most(file, kMaxConfigFileBytes);
+  } catch (const FileReadError& e) {
+    // The error names the file already; ConfigError puts it first again.
+    const std::string what = e.what();
+    const std::string prefix = file.string() + ": ";
+    throw ConfigError(file.string(), 0, 0, "",
+                      what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what);
+  }
+  return parse(text, file.string());
 }
 
 std::string Config::full(std::string_view key) const {

@@ -21,9 +21,11 @@
 #include <string_view>
 #include <vector>
 
+#include "protocol/input_error.hpp"
+
 namespace aerie {
 
-class ConfigError : public std::runtime_error {
+class ConfigError : public InputError {
  public:
   ConfigError(std::string source, int line, int column, std::string key, std::string what);
   const std::string& source() const { return source_; }

@@ -23,4 +23,9 @@ inline constexpr std::uint16_t kRtcmUdpPort = 7702;
 // station's heartbeat, the ground station marks a MAV lost without its heartbeat and status.
 inline constexpr Duration kLinkLossTimeout = std::chrono::seconds(3);
 
+// [m] the largest east or north extent of an arena anything in Aerie takes: the coverage planner
+// refuses a larger arena (its planning time grows with the number of sweeps), the simulator a
+// larger world.
+inline constexpr double kMaxArenaExtent = 2'000;
+
 }  // namespace aerie

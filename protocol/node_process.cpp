@@ -6,6 +6,8 @@
 #include <csignal>
 #include <exception>
 
+#include "protocol/exit_codes.hpp"
+
 namespace aerie {
 
 int run_node_process(const NodeProcessOptions& options, const NodeSetup& setup) {
@@ -24,10 +26,10 @@ int run_node_process(const NodeProcessOptions& options, const NodeSetup& setup) 
     } else {
       executor.run();
     }
-    return 0;
+    return kExitOk;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return 1;
+    return exit_code_of(e);
   }
 }
 

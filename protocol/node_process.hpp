@@ -22,8 +22,9 @@ struct NodeProcessOptions {
 using NodeSetup = std::function<std::shared_ptr<void>(Bus&, RealtimeExecutor&)>;
 
 // Opens the bus, lets `setup` create the process's nodes on it (they live until run returns),
-// runs the executor, and returns the exit code: 0 after a signal or the duration, 1 when the bus
-// cannot be opened or setup throws (the reason is logged).
+// runs the executor, and returns the exit code (protocol/exit_codes.hpp): 0 after a signal or the
+// duration; when the bus cannot be opened or setup throws, the reason is logged and the code is
+// exit_code_of() the exception (2 for bad input, 1 otherwise).
 int run_node_process(const NodeProcessOptions& options, const NodeSetup& setup);
 
 // Creates the nodes of a process that follows a simulator's clock; what it returns owns them.

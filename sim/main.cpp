@@ -16,6 +16,7 @@
 
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/heartbeat_t.hpp"
+#include "protocol/command_line.hpp"
 #include "protocol/heartbeat.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/node_process.hpp"
@@ -138,9 +139,10 @@ int main(int argc, char** argv) {
   std::string scenario_file;
   std::optional<std::int64_t> seed;
   app.add_option("--bus", options.bus_url, "LCM URL of the fleet bus")->capture_default_str();
-  app.add_option("--duration", options.duration_s, "stop after this much wall time [s]");
+  app.add_option("--duration", options.duration_s, "stop after this much wall time [s]")
+      ->check(aerie::kFinitePositive);
   app.add_option("--sim-duration", o.sim_duration_s, "stop after this much simulated time [s]")
-      ->check(CLI::PositiveNumber);
+      ->check(aerie::kFinitePositive);
   app.add_flag_callback(
          "--print-scenario-keys",
          [] {
@@ -155,11 +157,11 @@ int main(int argc, char** argv) {
   app.add_option("--rate", o.rate,
                  "speed factor: simulated seconds per wall second (0: as fast as possible)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(aerie::kFiniteNonNegative);
   app.add_option("--clock-rate", o.clock_rate_hz,
                  "sim_clock_t per simulated second [Hz], overriding the scenario's")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(aerie::kFinitePositive);
   app.add_option("--imu-batch", o.hal.imu_batch, "IMU samples per sim_imu_t message")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
@@ -170,7 +172,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(-1, 65535));
   app.add_option("--event-log", o.event_log, "write the event log (crashes, pickups, ...) here");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = aerie::parse_command_line(app, argc, argv)) return *code;
   return aerie::run_node_process(options, [&](aerie::Bus& bus, aerie::RealtimeExecutor& ex) {
     aerie::sim::Scenario s =
         scenario_file.empty() ? aerie::sim::Scenario{} : aerie::sim::Scenario::load(scenario_file);

@@ -1,9 +1,12 @@
 #include "sim/scenario.hpp"
 
+#include "protocol/constants.hpp"
+
 #include <array>
 #include <cmath>
 #include <numbers>
 #include <optional>
+#include <string>
 
 namespace aerie::sim {
 namespace {
@@ -200,7 +203,16 @@ Scenario Scenario::from_config(const Config& cfg) {
   s.name = cfg.get_or<std::string>("name", s.name);
   s.seed = static_cast<std::uint64_t>(cfg.get_or<std::int64_t>("seed", 1));
   if (auto o = cfg.child_if("origin")) s.origin = geodetic(*o, s.origin);
-  if (auto a = cfg.child_if("arena")) s.arena_size_m = vec2(*a, "size_m", s.arena_size_m);
+  if (auto a = cfg.child_if("arena")) {
+    s.arena_size_m = vec2(*a, "size_m", s.arena_size_m);
+    for (double v : {s.arena_size_m.x(), s.arena_size_m.y()}) {
+      if (!std::isfinite(v) || !(v > 0) || v > kMaxArenaExtent) {
+        throw a->error("size_m", "each side must be positive and at most " +
+                                     std::to_string(static_cast<int>(kMaxArenaExtent)) +
+                                     " m, got " + std::to_string(v));
+      }
+    }
+  }
   if (auto p = cfg.child_if("physics")) {
     read(*p, "rate_hz", s.physics_rate_hz);
     positive(*p, "rate_hz", s.physics_rate_hz);

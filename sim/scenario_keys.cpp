@@ -36,7 +36,7 @@ std::vector<params::Spec> scenario_keys() {
       {"origin.longitude_deg", "real", "deg", n(s.origin.longitude_deg), "-180 .. 180",
        "Longitude of the enu origin."},
       {"origin.height_m", "real", "m", n(s.origin.height_m), "any", "Height of the enu origin."},
-      {"arena.size_m", "real[2]", "m", v2(s.arena_size_m), "any",
+      {"arena.size_m", "real[2]", "m", v2(s.arena_size_m), "> 0, <= 2000",
        "Arena extent east x north, centred on the origin."},
       {"physics.rate_hz", "real", "Hz", n(s.physics_rate_hz), "> 0", "Physics step rate."},
       {"physics.truth_rate_hz", "real", "Hz", n(s.truth_rate_hz), "> 0",

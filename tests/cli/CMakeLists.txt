@@ -31,6 +31,13 @@ add_test(NAME cli.aerie-gs.semaphore_bad_db
 set_tests_properties(cli.aerie-gs.semaphore_bad_db PROPERTIES
   PASS_REGULAR_EXPRESSION "/no/such/dir/semaphore.db")
 
+# One exit-code scheme for every program (README, "Exit codes"): 0, 1 runtime failure, 2 bad
+# usage or input (NaN options, endless files, a negative arena, an unknown key with the valid ones).
+add_test(NAME cli.exit_codes
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/exit_codes.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.exit_codes PROPERTIES PASS_REGULAR_EXPRESSION "PASS" TIMEOUT 300)
+
 # A whole lockstep mission from the deploy/ configs (the real agents, ground-station services and
 # simulator in one process): summary.json, determinism, fault injection, bad options.
 add_test(NAME cli.aerie.demo_lockstep

@@ -46,4 +46,22 @@ expect_refusal "keep-outs cover the arena" "cover the whole arena" "$tmp/covered
 expect_refusal "malformed GeoJSON" "not valid JSON" "$tmp/truncated.geojson"
 expect_refusal "missing file" "cannot open file" "$tmp/none.geojson"
 expect_refusal "not a number" "agents" "$data/mbzirc_ch3.geojson" --agents three
+
+# Inputs with bounds: a file that never ends, an arena too large or with too many vertices, a
+# speed that is not a number.
+expect_refusal "endless GeoJSON" "larger than 16777216 bytes" /dev/zero
+cat >"$tmp/huge.yaml" <<'YAML'
+origin: {latitude: 24.4672, longitude: 54.6031, height: 0}
+arena: {enu: [[-10000, -10000], [10000, -10000], [10000, 10000], [-10000, 10000]]}
+YAML
+expect_refusal "20 km arena" "the arena is 20000 m east by 20000 m north; the planner takes at most 2000 m across" "$tmp/huge.yaml"
+{
+  echo "origin: {latitude: 24.4672, longitude: 54.6031, height: 0}"
+  printf 'arena: {enu: ['
+  awk 'BEGIN { n = 20000; for (i = 0; i < n; ++i) { a = 2 * 3.14159265358979 * i / n;
+       printf "%s[%.6f, %.6f]", (i ? ", " : ""), 40 * cos(a), 40 * sin(a) } }'
+  echo ']}'
+} >"$tmp/vertices.yaml"
+expect_refusal "20 000 vertices" "the ring has 20000 vertices; at most 2000 are taken" "$tmp/vertices.yaml"
+expect_refusal "speed not a number" "speed" "$data/mbzirc_ch3.geojson" --speed nan
 exit $fail

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "coverage/coverage_check.hpp"
@@ -139,6 +141,53 @@ std::string plan_error(const std::function<void()>& f) {
     return e.what();
   }
   return "(no error)";
+}
+
+// Re-planning from starts that no MAV can be at: a clear PlanError, never a crash or a plan
+// towards 1e12 m.
+TEST(Planner, ReplanRefusesNonFiniteAndFarStarts) {
+  const Arena arena = load_arena_geojson(kData + "mbzirc_ch3.geojson");
+  const PlanParams params;
+  std::vector<AgentSpec> alive = default_agents(arena, 2, params);
+  alive[0].start = Point(std::numeric_limits<double>::quiet_NaN(), 0);
+  EXPECT_EQ(plan_error([&] { replan_remaining(arena, {}, alive, params); }).substr(0, 23),
+            "agent 1: start (nan, 0.");
+  alive[0].start = Point(1e12, 0);
+  EXPECT_NE(
+      plan_error([&] { replan_remaining(arena, {}, alive, params); }).find("m outside the arena"),
+      std::string::npos);
+  alive[0].start.reset();
+  alive[1].launch = Point(0, -std::numeric_limits<double>::infinity());
+  EXPECT_NE(plan_error([&] { plan_coverage(arena, alive, params); }).find("launch point"),
+            std::string::npos);
+  alive[1] = alive[0];
+  EXPECT_EQ(plan_error([&] { plan_coverage(arena, alive, params); }), "agent 1 is listed twice");
+  alive[1].id = 2;
+  alive[1].altitude_m = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(plan_error([&] { plan_coverage(arena, alive, params); }).find("altitude"),
+            std::string::npos);
+  const std::vector<Swath> bad{Swath{Point(0, 0), Point(std::nan(""), 0), 8, 6}};
+  EXPECT_EQ(
+      plan_error([&] { replan_remaining(arena, bad, default_agents(arena, 2, params), params); }),
+      "a flown swath has a non-finite end or width");
+}
+
+TEST(Planner, ArenasBeyondThePlannersBoundsAreRefused) {
+  Arena big;
+  big.boundary.outer = {Point(-10'000, -10'000), Point(10'000, -10'000), Point(10'000, 10'000),
+                        Point(-10'000, 10'000)};
+  const PlanParams params;
+  AgentSpec a;
+  EXPECT_EQ(plan_error([&] { plan_coverage(big, {a}, params); }),
+            "the arena is 20000 m east by 20000 m north; the planner takes at most 2000 m across");
+  Arena many;
+  for (int i = 0; i < 20'000; ++i) {
+    const double t = 2 * 3.141592653589793 * i / 20'000;
+    many.boundary.outer.emplace_back(40 * std::cos(t), 40 * std::sin(t));
+  }
+  EXPECT_EQ(plan_error([&] { plan_coverage(many, {a}, params); }),
+            "the arena has 20000 vertices (outer ring, holes and keep-outs); the planner takes at "
+            "most 2000");
 }
 
 Arena square_arena(std::vector<Keepout> keepouts = {}) {

@@ -1,6 +1,7 @@
 aerie_test(protocol_test
   SOURCES
     atomic_file_test.cpp
+    bounded_read_test.cpp
     child_process_test.cpp
     config_test.cpp
     enum_names_test.cpp

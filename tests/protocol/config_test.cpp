@@ -74,7 +74,7 @@ TEST(Config, SyntaxErrorsAndBadDocuments) {
   EXPECT_EQ(error_of([] { Config::parse("- 1\n- 2\n", "l.yaml"); }),
             "l.yaml:1:1: the document must be a map of keys");
   EXPECT_EQ(error_of([] { Config::load("/nonexistent/aerie.yaml"); }),
-            "/nonexistent/aerie.yaml: cannot open file");
+            "/nonexistent/aerie.yaml: cannot open file (No such file or directory)");
 }
 
 TEST(Config, CallerChecksUseTheSameFormat) {
