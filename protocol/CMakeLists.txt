@@ -26,6 +26,7 @@ target_link_libraries(aerie_msgs INTERFACE PkgConfig::LCM)
 
 add_library(aerie_protocol
   atomic_file.cpp
+  bounded_read.cpp
   child_process.cpp
   config.cpp
   params.cpp
@@ -35,6 +36,7 @@ add_library(aerie_protocol
   lcm_bus.cpp
   node_process.cpp
   lockstep_executor.cpp
+  message_checks.cpp
   paced_lockstep.cpp
   ramp_profile.cpp
   realtime_executor.cpp

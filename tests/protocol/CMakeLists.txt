@@ -1,6 +1,7 @@
 aerie_test(protocol_test
   SOURCES
     atomic_file_test.cpp
+    bounded_read_test.cpp
     child_process_test.cpp
     config_test.cpp
     enum_names_test.cpp
@@ -8,6 +9,7 @@ aerie_test(protocol_test
     heartbeat_test.cpp
     inprocess_bus_test.cpp
     lockstep_executor_test.cpp
+    message_checks_test.cpp
     message_io_test.cpp
     messages_test.cpp
     params_test.cpp
