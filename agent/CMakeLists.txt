@@ -16,6 +16,25 @@ target_include_directories(aerie_agent PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerie_agent PUBLIC aerie_protocol aerie_hal Eigen3::Eigen
                       PRIVATE aerie_warnings)
 
+# Challenge 1 perception and tracking (agent/landing/README.md): OpenCV core, imgproc and the
+# contrib module ximgproc (EDLines), Eigen; nothing of the simulator.
+find_package(OpenCV REQUIRED core imgproc ximgproc)
+add_library(aerie_landing
+  landing/camera_model.cpp
+  landing/cross_detector.cpp
+  landing/deck_plane.cpp
+  landing/deck_segments.cpp
+  landing/line_segments.cpp
+  landing/outlier_rejection.cpp
+  landing/platform_detector.cpp
+  landing/platform_filter.cpp
+  landing/quad_detector.cpp
+  landing/track.cpp)
+target_include_directories(aerie_landing PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(aerie_landing SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(aerie_landing PUBLIC aerie_protocol aerie_hal Eigen3::Eigen ${OpenCV_LIBS}
+                      PRIVATE aerie_warnings)
+
 add_executable(aerie-agent main.cpp)
 # The HAL's backends (agent/hal/): protocol + Eigen, no world, no OpenCV.
 target_link_libraries(aerie-agent PRIVATE aerie_agent aerie_hal_backends CLI11::CLI11

@@ -27,3 +27,12 @@ add_test(NAME agent.aerie-agent.params
   COMMAND ${PROJECT_SOURCE_DIR}/tests/agent/agent_params_cli.sh $<TARGET_FILE:aerie-agent>
           $<TARGET_FILE:aerie> ${PROJECT_SOURCE_DIR}/deploy/agent/params.yaml)
 set_tests_properties(agent.aerie-agent.params PROPERTIES PASS_REGULAR_EXPRESSION "PASS" TIMEOUT 60)
+
+# Challenge 1 perception and tracking (agent/landing/) on frames of the simulator's renderer.
+aerie_test(landing_test
+  SOURCES
+    landing/platform_detector_test.cpp
+    landing/platform_filter_test.cpp
+    landing/track_test.cpp
+  LIBS aerie_landing aerie_sim
+  PROPERTIES TIMEOUT 300)
