@@ -39,6 +39,7 @@
 #include "agent/estimation/estimator_node.hpp"
 #include "agent/fleet/ground_link.hpp"
 #include "agent/hal/hal.hpp"
+#include "agent/landing/platform_config.hpp"
 #include "agent/mission/mission_machine.hpp"
 #include "agent/navigation/navigator.hpp"
 #include "protocol/bus.hpp"
@@ -89,6 +90,7 @@ struct AgentConfig {
   control::AvoidanceConfig avoidance;
   LandingConfig landing;
   fleet::GroundLinkOptions link;
+  ::aerie::landing::PlatformConfig platform;  // Challenge 1: track, detectors, tracker
 };
 
 class AgentNode {

@@ -22,6 +22,22 @@ struct Value<Eigen::Vector3d> {
   }
 };
 
+// An Eigen 2-vector is a list of two numbers.
+template <>
+struct Value<Eigen::Vector2d> {
+  static std::string type() { return "real[2]"; }
+  static Eigen::Vector2d read(const Config& c, std::string_view key) {
+    const auto v = c.get<std::vector<double>>(key);
+    if (v.size() != 2) throw c.error(key, "expected 2 numbers [x, y]");
+    return {v[0], v[1]};
+  }
+  static std::vector<double> numbers(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
+  static std::string show(const Eigen::Vector2d& v) {
+    const std::array<double, 2> xy{v.x(), v.y()};
+    return format_list(xy);
+  }
+};
+
 }  // namespace params
 
 namespace {
@@ -35,6 +51,10 @@ using V = control::AvoidanceConfig;
 using N = navigation::NavigatorConfig;
 using L = LandingConfig;
 using G = fleet::GroundLinkOptions;
+using PC = landing::PlatformConfig;
+using TS = landing::TrackShape;
+using DC = landing::DetectorConfig;
+using FC = landing::FilterConfig;
 
 params::Table<AgentConfig> build() {
   params::Table<AgentConfig> t;
@@ -283,6 +303,111 @@ params::Table<AgentConfig> build() {
         &L::touchdown_speed_mps);
   t.add("landing.touchdown_for_s", "s", nonneg, "... for this long; then disarmed.", &A::landing,
         &L::touchdown_for);
+
+  // Challenge 1: the track (the scenario's, through the mission's parameters), the detectors
+  // (agent/landing/detector_config.hpp) and the tracker (agent/landing/platform_filter.hpp).
+  t.add("platform.track.centre_m", "m", Range::any(),
+        "Crossing point of the figure eight in enu [x, y].", &A::platform, &PC::track,
+        &TS::centre_m);
+  t.add("platform.track.heading_deg", "deg", Range::between(-360, 360),
+        "Direction of the line through both circle centres, from east.", &A::platform, &PC::track,
+        &TS::heading_deg);
+  t.add("platform.track.radius_m", "m", pos, "Radius of each circle of the figure eight.",
+        &A::platform, &PC::track, &TS::radius_m);
+  t.add("platform.track.centre_distance_m", "m", pos,
+        "Distance between the circle centres (more than twice the radius).", &A::platform,
+        &PC::track, &TS::centre_distance_m);
+  t.add("platform.track.half_width_m", "m", pos, "Half the road's width.", &A::platform, &PC::track,
+        &TS::half_width_m);
+  t.add("platform.deck_height_m", "m", nonneg, "Height of the deck plane in enu.", &A::platform,
+        &PC::deck_height_m);
+  auto det = [&](const char* name, const char* unit, Range r, const char* what, auto member) {
+    t.add(std::string("platform.detector.") + name, unit, r, what, &A::platform, &PC::detector,
+          member);
+  };
+  det("deck_size_m", "m", pos, "Side of the square deck.", &DC::deck_size_m);
+  det("bar_width_m", "m", pos, "Width of a cross bar.", &DC::bar_width_m);
+  det("bar_length_m", "m", pos, "Visible length of a cross bar (the ring's inner diameter).",
+      &DC::bar_length_m);
+  det("gradient_threshold", "-", Range::between(1, 255),
+      "EDLines: gradient magnitude of an edge pixel [grey levels].", &DC::gradient_threshold);
+  det("anchor_threshold", "-", Range::between(0, 255),
+      "EDLines: an anchor's gradient exceeds its neighbours' by this [grey levels].",
+      &DC::anchor_threshold);
+  det("blur_sigma_px", "px", pos, "EDLines: Gaussian smoothing.", &DC::blur_sigma_px);
+  det("line_fit_error_px", "px", pos, "EDLines: largest fitting error of a segment.",
+      &DC::line_fit_error_px);
+  det("min_line_length_px", "px", Range::between(2, 1000), "EDLines: shortest segment.",
+      &DC::min_line_length_px);
+  det("pyramid_min_deck_px", "px", pos,
+      "The image is halved while the deck would still span this many pixels ...",
+      &DC::pyramid_min_deck_px);
+  det("max_pyramid_level", "-", Range::between(0, 4), "... at most this many times.",
+      &DC::max_pyramid_level);
+  det("roi_margin_m", "m", nonneg,
+      "Region of interest: the prediction's uncertainty radius plus this margin.",
+      &DC::roi_margin_m);
+  det("merge_angle_deg", "deg", pos, "Pieces of one edge: directions this close ...",
+      &DC::merge_angle_deg);
+  det("merge_offset_m", "m", nonneg, "... ends this close to the line (plus a pixel) ...",
+      &DC::merge_offset_m);
+  det("merge_gap_m", "m", nonneg, "... and a gap this small (plus two pixels) are merged.",
+      &DC::merge_gap_m);
+  det("quad_min_side_m", "m", pos, "Quad: shortest side.", &DC::quad_min_side_m);
+  det("quad_corner_gap_m", "m", pos, "Quad: a segment end this close to a corner meets it.",
+      &DC::quad_corner_gap_m);
+  det("quad_min_corner_angle_deg", "deg", Range::between(1, 90),
+      "Quad: sides meet at least this steeply.", &DC::quad_min_corner_angle_deg);
+  det("cross_min_segment_m", "m", pos, "Cross: shortest segment.", &DC::cross_min_segment_m);
+  det("cross_line_angle_deg", "deg", pos, "Cross: two segments on one line differ in direction ...",
+      &DC::cross_line_angle_deg);
+  det("cross_line_offset_m", "m", pos, "... and offset (plus a pixel) by at most this.",
+      &DC::cross_line_offset_m);
+  det("cross_gap_min_m", "m", nonneg, "Cross: gap between the arms at least ...",
+      &DC::cross_gap_min_m);
+  det("cross_gap_max_m", "m", pos, "... and at most this.", &DC::cross_gap_max_m);
+  det("cross_parallel_angle_deg", "deg", pos,
+      "Cross: a bar's two edges differ in direction by at most this.",
+      &DC::cross_parallel_angle_deg);
+  det("cross_width_min_m", "m", nonneg, "Cross: a bar's width at least ...",
+      &DC::cross_width_min_m);
+  det("cross_width_max_m", "m", pos, "... and at most this.", &DC::cross_width_max_m);
+  det("sigma_ratio", "-", pos, "Outliers: sigma of a quad's diagonal and side ratios (nominal 1).",
+      &DC::sigma_ratio);
+  det("sigma_scale", "-", pos, "Outliers: sigma of a quad's relative scale (nominal 1).",
+      &DC::sigma_scale);
+  det("sigma_width_m", "m", pos, "Outliers: sigma of a bar's widths.", &DC::sigma_width_m);
+  det("sigma_diag_m", "m", pos, "Outliers: sigma of the crossing square's diagonals.",
+      &DC::sigma_diag_m);
+  det("min_score", "-", fraction, "Outliers: a detection's likelihood product must reach this.",
+      &DC::min_score);
+  det("duplicate_radius_m", "m", nonneg, "Detections of one detector closer than this are one.",
+      &DC::duplicate_radius_m);
+  auto trk = [&](const char* name, const char* unit, Range r, const char* what, auto member) {
+    t.add(std::string("platform.tracker.") + name, unit, r, what, &A::platform, &PC::tracker,
+          member);
+  };
+  trk("particles", "-", Range::between(1, 1000000), "Particles of the filter.", &FC::particles);
+  trk("speed_mps", "m/s", nonneg, "Nominal platform speed (the prior's mean).", &FC::speed_mps);
+  trk("speed_sigma_mps", "m/s", nonneg, "Prior speed spread (sigma).", &FC::speed_sigma_mps);
+  trk("speed_noise_mps", "m/s", nonneg, "Speed random walk per step (sigma).",
+      &FC::speed_noise_mps);
+  trk("steering_noise_rad", "rad", nonneg, "Steering noise per step (sigma).",
+      &FC::steering_noise_rad);
+  trk("across_sigma_m", "m", pos, "Prior lateral offset (sigma).", &FC::across_sigma_m);
+  trk("across_limit_m", "m", pos, "Lateral offsets are truncated here.", &FC::across_limit_m);
+  trk("measurement_sigma_m", "m", pos, "Detection error (sigma).", &FC::measurement_sigma_m);
+  trk("resample_below", "-", fraction,
+      "Resample when the effective sample size falls below this share of the particles.",
+      &FC::resample_below);
+  trk("convergence_radius_m", "m", pos, "Converged when enough weight lies this close ...",
+      &FC::convergence_radius_m);
+  trk("convergence_mass", "-", fraction, "... to the mean: this share.", &FC::convergence_mass);
+  trk("reseed_gate_sigma", "-", pos,
+      "A detection farther than this many sigmas from every particle reseeds ...",
+      &FC::reseed_gate_sigma);
+  trk("reseed_fraction", "-", fraction, "... this share of the particles at it.",
+      &FC::reseed_fraction);
 
   // Ground link.
   t.add("link.fallback_after_s", "s", pos,

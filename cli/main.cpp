@@ -20,6 +20,7 @@
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/operator_reply_t.hpp"
 #include "cli/demo.hpp"
+#include "cli/detect_ch1.hpp"
 #include "coverage/arena.hpp"
 #include "coverage/coverage_check.hpp"
 #include "coverage/plan_io.hpp"
@@ -337,6 +338,11 @@ int main(int argc, char** argv) {
   demo_cmd->add_option("--arena", demo.arena, "arena file (default: deploy/)");
   demo_cmd->add_option("--fleet", demo.fleet, "fleet file (default: deploy/)");
 
+  aerie::cli::DetectCh1Options detect;
+  auto* detect_cmd =
+      app.add_subcommand("detect", "run the on-board detectors on saved camera frames");
+  aerie::cli::add_detect_ch1_options(*detect_cmd, detect);
+
   LogOptions lo;
   auto* log_cmd = app.add_subcommand("log", "inspect, export and replay a telemetry database");
   log_cmd->require_subcommand(1);
@@ -435,6 +441,13 @@ int main(int argc, char** argv) {
       }
     }
     if (demo_cmd->parsed()) return aerie::cli::run_demo(demo);
+    if (detect_cmd->parsed()) {
+      if (!detect.ch1) {
+        fmt::print(stderr, "aerie detect: choose the detectors: --ch1 (see --help)\n");
+        return 2;
+      }
+      return aerie::cli::detect_ch1(detect);
+    }
     if (arena->parsed()) return show_arena(arena_file);
     if (keygen->parsed()) {
       if (std::filesystem::exists(key_file) && !force) {

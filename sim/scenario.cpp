@@ -162,6 +162,10 @@ std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t component, std::uint
   return z ^ (z >> 31);
 }
 
+CameraParams CameraParams::from_config(const Config& c, const CameraParams& base) {
+  return read_camera(c, base);
+}
+
 CameraParams CameraParams::ch3() {
   CameraParams c;
   c.rate_hz = 5;

@@ -87,6 +87,10 @@ struct CameraParams {
 
   static CameraParams ch3();
   static CameraParams ch1();
+  // The keys of a scenario's `camera` map (`c`) over `base` (a `preset` key replaces `base`
+  // first). Keys are marked read; the caller rejects unknown ones.
+  // @throws ConfigError naming file, line, column and key for a bad value.
+  static CameraParams from_config(const Config& c, const CameraParams& base);
 };
 
 struct MavStart {

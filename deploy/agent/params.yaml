@@ -200,6 +200,110 @@ landing:
   touchdown_speed_mps: 0.1
   # ... for this long; then disarmed. [s] (>= 0)
   touchdown_for_s: 1.5
+platform:
+  track:
+    # Crossing point of the figure eight in enu [x, y]. [m]
+    centre_m: [0, 0]
+    # Direction of the line through both circle centres, from east. [deg] (-360 .. 360)
+    heading_deg: 0
+    # Radius of each circle of the figure eight. [m] (> 0)
+    radius_m: 20
+    # Distance between the circle centres (more than twice the radius). [m] (> 0)
+    centre_distance_m: 55
+    # Half the road's width. [m] (> 0)
+    half_width_m: 1.5
+  # Height of the deck plane in enu. [m] (>= 0)
+  deck_height_m: 1.5
+  detector:
+    # Side of the square deck. [m] (> 0)
+    deck_size_m: 1.5
+    # Width of a cross bar. [m] (> 0)
+    bar_width_m: 0.15
+    # Visible length of a cross bar (the ring's inner diameter). [m] (> 0)
+    bar_length_m: 1
+    # EDLines: gradient magnitude of an edge pixel [grey levels]. (1 .. 255)
+    gradient_threshold: 10
+    # EDLines: an anchor's gradient exceeds its neighbours' by this [grey levels]. (0 .. 255)
+    anchor_threshold: 2
+    # EDLines: Gaussian smoothing. [px] (> 0)
+    blur_sigma_px: 1
+    # EDLines: largest fitting error of a segment. [px] (> 0)
+    line_fit_error_px: 1
+    # EDLines: shortest segment. [px] (2 .. 1000)
+    min_line_length_px: 8
+    # The image is halved while the deck would still span this many pixels ... [px] (> 0)
+    pyramid_min_deck_px: 70
+    # ... at most this many times. (0 .. 4)
+    max_pyramid_level: 2
+    # Region of interest: the prediction's uncertainty radius plus this margin. [m] (>= 0)
+    roi_margin_m: 1.5
+    # Pieces of one edge: directions this close ... [deg] (> 0)
+    merge_angle_deg: 4
+    # ... ends this close to the line (plus a pixel) ... [m] (>= 0)
+    merge_offset_m: 0.03
+    # ... and a gap this small (plus two pixels) are merged. [m] (>= 0)
+    merge_gap_m: 0.05
+    # Quad: shortest side. [m] (> 0)
+    quad_min_side_m: 0.35
+    # Quad: a segment end this close to a corner meets it. [m] (> 0)
+    quad_corner_gap_m: 0.35
+    # Quad: sides meet at least this steeply. [deg] (1 .. 90)
+    quad_min_corner_angle_deg: 50
+    # Cross: shortest segment. [m] (> 0)
+    cross_min_segment_m: 0.08
+    # Cross: two segments on one line differ in direction ... [deg] (> 0)
+    cross_line_angle_deg: 6
+    # ... and offset (plus a pixel) by at most this. [m] (> 0)
+    cross_line_offset_m: 0.04
+    # Cross: gap between the arms at least ... [m] (>= 0)
+    cross_gap_min_m: 0.04
+    # ... and at most this. [m] (> 0)
+    cross_gap_max_m: 0.4
+    # Cross: a bar's two edges differ in direction by at most this. [deg] (> 0)
+    cross_parallel_angle_deg: 8
+    # Cross: a bar's width at least ... [m] (>= 0)
+    cross_width_min_m: 0.05
+    # ... and at most this. [m] (> 0)
+    cross_width_max_m: 0.4
+    # Outliers: sigma of a quad's diagonal and side ratios (nominal 1). (> 0)
+    sigma_ratio: 0.08
+    # Outliers: sigma of a quad's relative scale (nominal 1). (> 0)
+    sigma_scale: 0.08
+    # Outliers: sigma of a bar's widths. [m] (> 0)
+    sigma_width_m: 0.03
+    # Outliers: sigma of the crossing square's diagonals. [m] (> 0)
+    sigma_diag_m: 0.04
+    # Outliers: a detection's likelihood product must reach this. (0 .. 1)
+    min_score: 0.2
+    # Detections of one detector closer than this are one. [m] (>= 0)
+    duplicate_radius_m: 0.4
+  tracker:
+    # Particles of the filter. (1 .. 1e+06)
+    particles: 2500
+    # Nominal platform speed (the prior's mean). [m/s] (>= 0)
+    speed_mps: 4.166666666666667
+    # Prior speed spread (sigma). [m/s] (>= 0)
+    speed_sigma_mps: 1.5
+    # Speed random walk per step (sigma). [m/s] (>= 0)
+    speed_noise_mps: 0.05
+    # Steering noise per step (sigma). [rad] (>= 0)
+    steering_noise_rad: 0.08
+    # Prior lateral offset (sigma). [m] (> 0)
+    across_sigma_m: 0.75
+    # Lateral offsets are truncated here. [m] (> 0)
+    across_limit_m: 2
+    # Detection error (sigma). [m] (> 0)
+    measurement_sigma_m: 0.3
+    # Resample when the effective sample size falls below this share of the particles. (0 .. 1)
+    resample_below: 0.5
+    # Converged when enough weight lies this close ... [m] (> 0)
+    convergence_radius_m: 1
+    # ... to the mean: this share. (0 .. 1)
+    convergence_mass: 0.75
+    # A detection farther than this many sigmas from every particle reseeds ... (> 0)
+    reseed_gate_sigma: 6
+    # ... this share of the particles at it. (0 .. 1)
+    reseed_fraction: 0.3
 link:
   # Without the ground station's heartbeat for this long the agent flies on alone. [s] (> 0)
   fallback_after_s: 3

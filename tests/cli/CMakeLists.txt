@@ -60,3 +60,8 @@ add_test(NAME cli.aerie-agent.links_no_ground_station_libraries
           sh $<TARGET_FILE:aerie-agent>)
 set_tests_properties(cli.aerie-agent.links_no_ground_station_libraries PROPERTIES
   PASS_REGULAR_EXPRESSION "CLEAN")
+
+# aerie detect --ch1 on saved frames of the simulator's renderer (tests/cli/detect_ch1_test.cpp).
+aerie_test(detect_ch1_test SOURCES detect_ch1_test.cpp
+  LIBS aerie_sim opencv_imgcodecs nlohmann_json::nlohmann_json)
+add_dependencies(detect_ch1_test aerie)
