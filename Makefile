@@ -39,6 +39,7 @@ bench: build
 	$(BUILD)/bin/sim_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 	$(BUILD)/bin/camera_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 	$(BUILD)/bin/recorder_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+	taskset -c 1 $(BUILD)/bin/landing_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

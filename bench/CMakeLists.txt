@@ -45,3 +45,9 @@ add_dependencies(recorder_bench aerie-gs)
 add_executable(camera_bench camera_bench.cpp)
 target_link_libraries(camera_bench PRIVATE aerie_sim benchmark::benchmark aerie_warnings)
 target_include_directories(camera_bench PRIVATE ${PROJECT_SOURCE_DIR})
+# Challenge 1: platform detectors on one fisheye frame against EDLines over the whole frame; a
+# particle filter step against the KD-tree process model; grid against KD-tree nearest point.
+add_executable(landing_bench landing_bench.cpp)
+target_link_libraries(landing_bench PRIVATE aerie_landing aerie_sim benchmark::benchmark
+                      aerie_warnings)
+target_include_directories(landing_bench PRIVATE ${PROJECT_SOURCE_DIR})
