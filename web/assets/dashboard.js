@@ -1,0 +1,411 @@
+// The Aerie dashboard page: the plan and fleet state from /api/state and the /ws WebSocket,
+// drawn on a map in arena (enu) coordinates, a fleet table, the RTK relay's health and the event
+// log; mission commands POSTed to /api/command with the control token (web/README.md).
+'use strict';
+
+const COMMANDS = ['start', 'pause', 'resume', 'abort', 'land', 'return'];
+const DANGER = new Set(['abort', 'land', 'return']);
+const COLOURS = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#17becf', '#8c564b',
+                 '#e377c2', '#7f7f7f', '#bcbd22'];
+const TRAIL = 300;          // positions kept per MAV
+const STALE_AFTER_S = 2;    // a link age above this greys the row
+const CORRECTION_OLD_S = 10;
+const MAX_EVENTS = 500;
+
+const view = {
+  plan: null,
+  planVersion: 0,
+  state: null,
+  states: 0,                 // state documents received
+  trails: new Map(),         // id -> [[east, north], ...]
+  events: new Map(),         // seq -> event
+  socket: null,
+};
+window.aerieDashboard = view;
+
+const $ = (sel) => document.querySelector(sel);
+const colour = (id) => COLOURS[(id - 1) % COLOURS.length];
+const fmt = (x, digits = 1) => (x === null || x === undefined || Number.isNaN(x)) ? '–' : Number(x).toFixed(digits);
+
+function el(tag, attrs = {}, text) {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) {
+    if (k === 'class') e.className = v; else e.setAttribute(k, v);
+  }
+  if (text !== undefined) e.textContent = text;
+  return e;
+}
+
+// --- data in ------------------------------------------------------------------------------------
+
+function takePlan(plan, version) {
+  view.plan = plan;
+  view.planVersion = version;
+  renderPlan();
+}
+
+function takeState(state) {
+  view.state = state;
+  view.states += 1;
+  for (const m of state.mavs) {
+    if (!m.has_odometry) continue;
+    let trail = view.trails.get(m.id);
+    if (!trail) view.trails.set(m.id, trail = []);
+    const p = [m.position[0], m.position[1]];
+    const last = trail[trail.length - 1];
+    if (!last || Math.hypot(last[0] - p[0], last[1] - p[1]) > 0.2) trail.push(p);
+    if (trail.length > TRAIL) trail.shift();
+  }
+  for (const e of state.events) view.events.set(e.seq, e);
+  while (view.events.size > MAX_EVENTS) view.events.delete(view.events.keys().next().value);
+  render();
+}
+
+async function loadState() {
+  const res = await fetch('/api/state', { cache: 'no-store' });
+  const doc = await res.json();
+  takePlan(doc.plan, doc.plan_version);
+  takeState(doc);
+}
+
+function connect() {
+  const ws = new WebSocket(`${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`);
+  view.socket = ws;
+  ws.onopen = () => setLink('live', '');
+  ws.onmessage = (msg) => {
+    const doc = JSON.parse(msg.data);
+    if (doc.type === 'plan') takePlan(doc.plan, doc.plan_version);
+    else if (doc.type === 'state') takeState(doc);
+  };
+  ws.onclose = () => {
+    setLink('disconnected: retrying', 'fault');
+    setTimeout(connect, 1000);
+  };
+}
+
+function setLink(text, cls) {
+  const l = $('#link');
+  l.textContent = text;
+  l.className = cls;
+}
+
+// --- commands -----------------------------------------------------------------------------------
+
+async function sendCommand(target, command, replyEl) {
+  replyEl.className = 'reply';
+  replyEl.textContent = `${command}: sending…`;
+  const token = $('#token').value.trim();
+  const headers = { 'Content-Type': 'application/json' };
+  if (token) headers.Authorization = `Bearer ${token}`;
+  let text, cls;
+  try {
+    const res = await fetch('/api/command', {
+      method: 'POST', headers, body: JSON.stringify({ target, command }),
+    });
+    const body = await res.json();
+    if (res.ok && body.accepted) {
+      text = `${command}: accepted (command ${body.command_id})`;
+      cls = 'accepted';
+    } else if (body.accepted === false) {
+      text = `${command}: refused: ${body.reason}`;
+      cls = 'refused';
+    } else {
+      text = `${command}: ${res.status} ${body.error || res.statusText}`;
+      cls = 'refused';
+    }
+  } catch (err) {
+    text = `${command}: no answer (${err.message})`;
+    cls = 'refused';
+  }
+  replyEl.className = `reply ${cls}`;
+  replyEl.textContent = text;
+}
+
+function commandButtons(target, replyEl, confirm) {
+  const box = document.createDocumentFragment();
+  for (const c of COMMANDS) {
+    const b = el('button', { class: DANGER.has(c) ? 'danger' : '', 'data-command': c }, c);
+    b.addEventListener('click', () => {
+      if (confirm) confirm(c); else sendCommand(target, c, replyEl);
+    });
+    box.appendChild(b);
+  }
+  return box;
+}
+
+// Fleet-wide commands ask first.
+function setupFleetControls() {
+  const panel = $('#fleet-controls');
+  const ask = panel.querySelector('.confirm');
+  const reply = $('#fleet-reply');
+  let pending = null;
+  panel.querySelector('.buttons').appendChild(commandButtons('fleet', reply, (c) => {
+    pending = c;
+    ask.querySelector('.question').textContent = `Send ${c.toUpperCase()} to the whole fleet?`;
+    ask.hidden = false;
+  }));
+  ask.querySelector('.yes').addEventListener('click', () => {
+    ask.hidden = true;
+    if (pending) sendCommand('fleet', pending, reply);
+    pending = null;
+  });
+  ask.querySelector('.no').addEventListener('click', () => {
+    ask.hidden = true;
+    pending = null;
+  });
+}
+
+// --- rendering ----------------------------------------------------------------------------------
+
+function render() {
+  const s = view.state;
+  $('#clock').textContent = `t = ${new Date(s.t * 1000).toISOString().substring(11, 21)}`;
+  const t = s.totals;
+  $('#totals').textContent = `${t.mavs} MAVs · ${t.up} up · ${t.lost} lost · ` +
+    `waypoints ${t.waypoints_done}/${t.waypoints_total} · objects ${t.objects_carried} carried, ` +
+    `${t.objects_delivered} delivered · drop box ${s.semaphore_holder ?? 'free'}`;
+  renderTable(s);
+  renderRtk(s.rtk);
+  renderEvents();
+  drawMap();
+}
+
+function cell(text, cls = '') {
+  return el('td', { class: cls }, text);
+}
+
+function renderTable(s) {
+  const body = $('#fleet tbody');
+  const seen = new Set();
+  for (const m of s.mavs) {
+    seen.add(String(m.id));
+    let row = body.querySelector(`tr[data-id="${m.id}"]`);
+    if (!row) {
+      row = el('tr', { 'data-id': m.id });
+      for (let i = 0; i < 11; ++i) row.appendChild(el('td'));
+      const actions = el('td', { class: 'actions' });
+      const reply = el('span', { class: 'reply' });
+      actions.appendChild(commandButtons(m.id, reply, null));
+      actions.appendChild(reply);
+      row.appendChild(actions);
+      body.appendChild(row);
+    }
+    const stale = m.link !== 'UP' || (m.link_age_s ?? Infinity) > STALE_AFTER_S;
+    const cells = [
+      [m.id, ''],
+      [m.link, m.link === 'LOST' ? 'fault' : ''],
+      [fmt(m.link_age_s, 1), 'num'],
+      [m.mission_state || '–', m.autonomous_fallback ? 'fault' : ''],
+      [m.battery_voltage > 0 ? `${fmt(100 * m.battery_remaining, 0)} % ${fmt(m.battery_voltage, 1)} V` : '–',
+       m.battery_voltage > 0 && m.battery_remaining < 0.2 ? 'fault' : 'num'],
+      [m.rtk_fix ? `${m.rtk_fix} (${m.rtk_satellites})` : '–',
+       m.rtk_fix && m.rtk_fix !== 'FIXED' ? 'warn' : ''],
+      [fmt(m.rtk_correction_age_s, 1),
+       m.rtk_correction_age_s !== null && m.rtk_correction_age_s > CORRECTION_OLD_S ? 'fault' : 'num'],
+      [m.estimator_health || '–', m.estimator_health && m.estimator_health !== 'OK' ? 'fault' : ''],
+      [`${m.waypoint_index}/${m.waypoint_count}`, 'num'],
+      [`${m.objects_carried} / ${m.objects_delivered}`, 'num'],
+      [m.semaphore_holder ? 'holder' : '', m.semaphore_holder ? 'good' : ''],
+    ];
+    cells.forEach(([text, cls], i) => {
+      const td = row.children[i];
+      td.textContent = String(text);
+      td.className = cls;
+    });
+    row.className = stale ? 'stale' : '';
+    row.children[0].style.color = colour(m.id);
+  }
+  for (const row of [...body.children]) if (!seen.has(row.dataset.id)) row.remove();
+}
+
+function dl(pairs) {
+  const d = el('dl', { class: 'kv' });
+  for (const [k, v, cls] of pairs) {
+    d.appendChild(el('dt', {}, k));
+    d.appendChild(el('dd', { class: cls || '' }, v));
+  }
+  return d;
+}
+
+function renderRtk(rtk) {
+  const box = $('#rtk-body');
+  box.replaceChildren();
+  if (!rtk) {
+    box.textContent = 'no relay on this ground station';
+    return;
+  }
+  const s = rtk.source;
+  box.appendChild(el('h3', {}, `source ${s.url}`));
+  box.appendChild(dl([
+    ['state', s.state, s.state === 'CONNECTED' ? 'good' : 'fault'],
+    ['rate', `${fmt(s.bytes_per_s, 0)} B/s · ${fmt(s.frames_per_s, 1)} frames/s`],
+    ['newest frame', s.last_frame_age_s === null ? 'none yet' : `${fmt(s.last_frame_age_s, 1)} s ago`,
+     s.last_frame_age_s === null || s.last_frame_age_s > CORRECTION_OLD_S ? 'fault' : ''],
+    ['frames', `${s.frames} (${s.crc_errors} CRC errors, ${s.skipped_bytes} bytes skipped)`,
+     s.crc_errors > 0 ? 'warn' : ''],
+    ['reconnects', String(s.reconnects)],
+    ...(s.last_error ? [['last error', s.last_error, 'fault']] : []),
+  ]));
+  for (const [name, l] of Object.entries(rtk.links)) {
+    box.appendChild(el('h3', {}, `link ${name}`));
+    box.appendChild(dl(l.enabled ? [
+      ['rate', `${fmt(l.bytes_per_s, 0)} B/s · ${fmt(l.frames_per_s, 1)} frames/s`],
+      ['newest frame', l.last_frame_age_s === null ? 'none yet' : `${fmt(l.last_frame_age_s, 1)} s ago`],
+      ['sent', `${l.frames} frames, ${l.bytes} bytes`],
+      ['send failures', String(l.send_failures), l.send_failures > 0 ? 'fault' : ''],
+    ] : [['state', 'disabled', 'stale']]));
+  }
+}
+
+function renderPlan() {
+  const box = $('#plan-body');
+  box.replaceChildren();
+  const p = view.plan;
+  if (!p) {
+    box.textContent = 'no missions on this ground station';
+    drawMap();
+    return;
+  }
+  const f = p.figures || {};
+  box.appendChild(dl([
+    ['missions', String(p.missions.length)],
+    ['makespan', `${fmt(f.makespan_s, 0)} s`],
+    ['imbalance', fmt(f.imbalance, 3)],
+    ['path length', `${fmt(f.total_length_m, 0)} m`],
+    ['re-plans', String(p.replans)],
+  ]));
+  drawMap();
+}
+
+function renderEvents() {
+  const list = $('#events');
+  const text = $('#event-filter').value.trim().toLowerCase();
+  const level = $('#event-level').value;
+  const levels = level === 'WARNING' ? new Set(['WARNING', 'ERROR']) : level ? new Set([level]) : null;
+  const rows = [...view.events.values()].sort((a, b) => b.seq - a.seq).filter((e) =>
+    (!levels || levels.has(e.level)) &&
+    (!text || e.text.toLowerCase().includes(text) || String(e.agent) === text));
+  list.replaceChildren(...rows.slice(0, 200).map((e) => el('li', { class: e.level },
+    `${new Date(e.t * 1000).toISOString().substring(11, 21)} ${e.agent ? `MAV ${e.agent}` : 'GS   '} ${e.text}`)));
+}
+
+// --- map ----------------------------------------------------------------------------------------
+
+function bounds() {
+  const pts = [];
+  if (view.plan) pts.push(...view.plan.arena.boundary);
+  if (view.state) for (const m of view.state.mavs) if (m.has_odometry) pts.push(m.position);
+  if (!pts.length) return null;
+  let [x0, y0, x1, y1] = [Infinity, Infinity, -Infinity, -Infinity];
+  for (const p of pts) {
+    x0 = Math.min(x0, p[0]); x1 = Math.max(x1, p[0]);
+    y0 = Math.min(y0, p[1]); y1 = Math.max(y1, p[1]);
+  }
+  const pad = Math.max(5, 0.05 * Math.max(x1 - x0, y1 - y0));
+  return [x0 - pad, y0 - pad, x1 + pad, y1 + pad];
+}
+
+function drawMap() {
+  const canvas = $('#map');
+  const g = canvas.getContext('2d');
+  g.clearRect(0, 0, canvas.width, canvas.height);
+  const b = bounds();
+  if (!b) return;
+  const scale = Math.min(canvas.width / (b[2] - b[0]), canvas.height / (b[3] - b[1]));
+  const ox = (canvas.width - scale * (b[2] - b[0])) / 2;
+  const oy = (canvas.height - scale * (b[3] - b[1])) / 2;
+  const px = (p) => [ox + scale * (p[0] - b[0]), canvas.height - oy - scale * (p[1] - b[1])];
+  const ring = (pts) => {
+    g.beginPath();
+    pts.forEach((p, i) => { const [x, y] = px(p); if (i) g.lineTo(x, y); else g.moveTo(x, y); });
+    g.closePath();
+  };
+  const line = (pts) => {
+    g.beginPath();
+    pts.forEach((p, i) => { const [x, y] = px(p); if (i) g.lineTo(x, y); else g.moveTo(x, y); });
+  };
+
+  const p = view.plan;
+  if (p) {
+    ring(p.arena.boundary);
+    g.fillStyle = '#fbfcf8'; g.fill();
+    g.strokeStyle = '#333'; g.lineWidth = 2; g.stroke();
+    for (const m of p.missions) {
+      for (const r of m.regions || []) {
+        ring(r);
+        g.fillStyle = colour(m.id) + '22'; g.fill();
+        g.strokeStyle = colour(m.id) + '88'; g.lineWidth = 1; g.stroke();
+      }
+    }
+    for (const k of [...p.arena.keepouts.map((k) => k.ring), ...p.arena.holes]) {
+      ring(k);
+      g.fillStyle = '#c6282840'; g.fill();
+      g.strokeStyle = '#c62828'; g.lineWidth = 1.5; g.stroke();
+    }
+    for (const m of p.missions) {
+      if (!m.path || m.path.length < 2) continue;
+      const row = view.state && view.state.mavs.find((v) => v.id === m.id);
+      const done = row && row.mission_id === m.mission_id ? Math.min(row.waypoint_index, m.path.length - 1) : 0;
+      line(m.path);
+      g.strokeStyle = colour(m.id) + '77'; g.lineWidth = 1; g.setLineDash([4, 3]); g.stroke();
+      g.setLineDash([]);
+      if (done > 0) {
+        line(m.path.slice(0, done + 1));
+        g.strokeStyle = colour(m.id); g.lineWidth = 2.5; g.stroke();
+      }
+    }
+    if (p.arena.dropbox) {
+      const [x, y] = px(p.arena.dropbox);
+      g.fillStyle = '#6d4c41'; g.fillRect(x - 6, y - 6, 12, 12);
+      g.fillStyle = '#000'; g.font = '11px sans-serif'; g.fillText('drop box', x + 8, y + 4);
+    }
+    for (const [id, l] of Object.entries(p.arena.launches)) {
+      const [x, y] = px(l);
+      g.strokeStyle = colour(Number(id)); g.lineWidth = 1.5;
+      g.beginPath(); g.arc(x, y, 5, 0, 2 * Math.PI); g.stroke();
+    }
+  }
+
+  const drawn = [];
+  if (view.state) {
+    for (const m of view.state.mavs) {
+      if (!m.has_odometry) continue;
+      const trail = view.trails.get(m.id) || [];
+      if (trail.length > 1) {
+        line(trail);
+        g.strokeStyle = colour(m.id) + 'bb'; g.lineWidth = 1.5; g.stroke();
+      }
+      const [x, y] = px(m.position);
+      const speed = Math.hypot(m.velocity[0], m.velocity[1]);
+      const heading = speed > 0.1 ? Math.atan2(m.velocity[1], m.velocity[0]) : Math.PI / 2;
+      g.save();
+      g.translate(x, y);
+      g.rotate(-heading);
+      g.beginPath(); g.moveTo(11, 0); g.lineTo(-7, 6); g.lineTo(-4, 0); g.lineTo(-7, -6); g.closePath();
+      g.fillStyle = m.link === 'UP' ? colour(m.id) : '#9aa1ad'; g.fill();
+      g.strokeStyle = '#000'; g.lineWidth = 1; g.stroke();
+      g.restore();
+      g.fillStyle = '#000'; g.font = 'bold 12px sans-serif';
+      g.fillText(`${m.id}`, x + 9, y - 8);
+      drawn.push({ id: m.id, x: Math.round(x * 10) / 10, y: Math.round(y * 10) / 10 });
+    }
+  }
+  // What the map shows, for scripts and tests: the MAVs drawn and where (canvas pixels).
+  canvas.dataset.mavs = JSON.stringify(drawn);
+  $('#map-legend').replaceChildren(...drawn.map((d) => {
+    const m = view.state.mavs.find((v) => v.id === d.id);
+    const s = el('span', { 'data-id': d.id });
+    const i = el('i'); i.style.background = colour(d.id);
+    s.append(i, `MAV ${d.id} (${fmt(m.position[0], 1)}, ${fmt(m.position[1], 1)}) m, ${fmt(m.position[2], 1)} m up`);
+    return s;
+  }));
+}
+
+// --- start --------------------------------------------------------------------------------------
+
+$('#token').value = sessionStorage.getItem('aerie-token') || '';
+$('#token').addEventListener('change', () => sessionStorage.setItem('aerie-token', $('#token').value.trim()));
+$('#event-filter').addEventListener('input', renderEvents);
+$('#event-level').addEventListener('change', renderEvents);
+setupFleetControls();
+loadState().catch(() => setLink('no state', 'fault')).finally(connect);

@@ -1,0 +1,245 @@
+#include "web/dashboard.hpp"
+
+#include <boost/beast/http/field.hpp>
+#include <boost/beast/http/status.hpp>
+#include <charconv>
+#include <stdexcept>
+#include <string_view>
+
+#include "aerie_msgs/command_t.hpp"
+#include "web/access_token.hpp"
+#include "web/embedded_assets.hpp"
+#include "web/fleet_json.hpp"
+
+namespace aerie::web {
+
+namespace {
+
+namespace http = boost::beast::http;
+using nlohmann::json;
+
+constexpr int kPlanTopic = 0;  // sent before the state when both wait
+constexpr int kStateTopic = 1;
+
+std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
+
+Response json_response(http::status status, const json& body) {
+  Response res{status, 11};
+  res.set(http::field::content_type, "application/json");
+  res.set(http::field::cache_control, "no-store");
+  res.body() = dump(body);
+  return res;
+}
+
+Response error(http::status status, std::string text) {
+  return json_response(status, json{{"error", std::move(text)}});
+}
+
+// A path the dashboard may look up: absolute, printable ASCII, no "..", no "//", no
+// backslash and no percent-escapes (nothing is decoded, so nothing can be smuggled past this).
+bool clean_path(std::string_view path) {
+  if (path.empty() || path.front() != '/') return false;
+  for (const char c : path)
+    if (c <= ' ' || c > '~' || c == '\\' || c == '%') return false;
+  return path.find("..") == std::string_view::npos && path.find("//") == std::string_view::npos;
+}
+
+// The value of `key` in a query string "a=1&b=2"; nullopt when absent.
+std::optional<std::string_view> query_value(std::string_view query, std::string_view key) {
+  while (!query.empty()) {
+    const auto amp = query.find('&');
+    const std::string_view pair = query.substr(0, amp);
+    const auto eq = pair.find('=');
+    if (pair.substr(0, eq) == key)
+      return eq == std::string_view::npos ? std::string_view{} : pair.substr(eq + 1);
+    if (amp == std::string_view::npos) break;
+    query.remove_prefix(amp + 1);
+  }
+  return std::nullopt;
+}
+
+Response file_response(const EmbeddedFile& file) {
+  Response res{http::status::ok, 11};
+  res.set(http::field::content_type, std::string(content_type_of(file.name)));
+  res.set(http::field::cache_control, "no-cache");
+  res.set("X-Content-Type-Options", "nosniff");
+  res.body() = std::string(file.bytes);
+  return res;
+}
+
+}  // namespace
+
+Dashboard::Dashboard(GroundStation& gs, Bus& bus, Executor& executor, RealtimeExecutor& io,
+                     const std::vector<SigningKey>& keys, DashboardOptions options)
+    : gs_(gs),
+      io_(io),
+      options_(std::move(options)),
+      server_(
+          io.io_context(), options_.listen, "/ws",
+          [this](const Request& request, HttpServer::Reply reply) {
+            handle(request, std::move(reply));
+          },
+          options_.limits) {
+  if (options_.token.empty()) throw std::invalid_argument("the dashboard needs a token");
+  if (!keys.empty() && gs_.missions() != nullptr) {
+    signer_.emplace(operator_key(keys));
+    verifier_.emplace(keys);
+    client_ = std::make_unique<OperatorClient>(bus, executor, *signer_, *verifier_);
+  }
+  gs_.view().rebuild();  // the first page load sees the fleet, not an empty snapshot
+  refresh();
+  server_.broadcast(kPlanTopic, plan_message_);
+  server_.broadcast(kStateTopic, state_message_);
+  push_timer_ = io_.every(options_.push_period, [this] { push(); });
+}
+
+bool Dashboard::refresh() {
+  bool plan_changed = false;
+  const std::uint64_t signature = plan_signature(gs_.missions());
+  if (!plan_message_ || signature != plan_signature_) {
+    plan_signature_ = signature;
+    plan_ = plan_json(gs_.missions());
+    ++plan_version_;
+    plan_message_ = std::make_shared<const std::string>(
+        dump(json{{"type", "plan"}, {"plan_version", plan_version_}, {"plan", plan_}}));
+    plan_changed = true;
+  }
+  const auto snapshot = gs_.view().snapshot();
+  if (!state_message_ || snapshot->version != state_version_ || plan_changed) {
+    state_version_ = snapshot->version;
+    state_ = fleet_state_json(*snapshot, options_.events_in_state);
+    state_["type"] = "state";
+    state_["plan_version"] = plan_version_;
+    state_message_ = std::make_shared<const std::string>(dump(state_));
+  }
+  return plan_changed;
+}
+
+void Dashboard::push() {
+  if (refresh()) server_.broadcast(kPlanTopic, plan_message_);
+  server_.broadcast(kStateTopic, state_message_);
+}
+
+void Dashboard::handle(const Request& request, HttpServer::Reply reply) {
+  const std::string_view target(request.target().data(), request.target().size());
+  const auto q = target.find('?');
+  const std::string_view path = target.substr(0, q);
+  const std::string_view query = q == std::string_view::npos ? "" : target.substr(q + 1);
+  if (!clean_path(path)) return reply(error(http::status::bad_request, "bad path"));
+
+  if (path == "/api/command") {
+    if (request.method() != http::verb::post) {
+      Response res = error(http::status::method_not_allowed, "use POST");
+      res.set(http::field::allow, "POST");
+      return reply(std::move(res));
+    }
+    return command(request, std::move(reply));
+  }
+
+  const bool get = request.method() == http::verb::get;
+  const auto not_get = [&] {
+    Response res = error(http::status::method_not_allowed, "use GET");
+    res.set(http::field::allow, "GET");
+    return res;
+  };
+  if (path == "/" || path == "/index.html" || path.starts_with("/assets/")) {
+    if (!get) return reply(not_get());
+    const std::string_view name = path.starts_with("/assets/") ? path.substr(8) : "index.html";
+    const EmbeddedFile* file = find_embedded_file(name);
+    if (file == nullptr) return reply(error(http::status::not_found, "no such file"));
+    return reply(file_response(*file));
+  }
+  if (path == "/api/state") {
+    if (!get) return reply(not_get());
+    refresh();
+    json doc = state_;
+    doc["plan"] = plan_;
+    return reply(json_response(http::status::ok, doc));
+  }
+  if (path == "/api/events") {
+    if (!get) return reply(not_get());
+    std::uint64_t since = 0;
+    if (const auto text = query_value(query, "since")) {
+      const auto [end, err] = std::from_chars(text->data(), text->data() + text->size(), since);
+      if (text->empty() || err != std::errc{} || end != text->data() + text->size())
+        return reply(error(http::status::bad_request, "since must be a sequence number >= 0"));
+    }
+    return reply(json_response(http::status::ok, events_since_json(*gs_.view().snapshot(), since)));
+  }
+  return reply(error(http::status::not_found, "no such route"));
+}
+
+void Dashboard::command(const Request& request, HttpServer::Reply reply) {
+  const auto auth = request.find(http::field::authorization);
+  if (auth == request.end() ||
+      !bearer_matches(std::string_view(auth->value().data(), auth->value().size()),
+                      options_.token)) {
+    ++unauthorized_;
+    Response res = error(http::status::unauthorized, "missing or wrong token");
+    res.set(http::field::www_authenticate, "Bearer");
+    return reply(std::move(res));
+  }
+  const json body = json::parse(request.body(), nullptr, false);
+  if (body.is_discarded() || !body.is_object())
+    return reply(error(http::status::bad_request, "the body must be a JSON object"));
+  const auto target_it = body.find("target");
+  const auto command_it = body.find("command");
+  if (target_it == body.end() || command_it == body.end() || !command_it->is_string())
+    return reply(error(http::status::bad_request,
+                       "needs \"target\" (\"fleet\" or a MAV id) and \"command\" (a string)"));
+  std::int32_t target = 0;
+  if (target_it->is_string() && *target_it == "fleet") {
+    target = aerie_msgs::command_t::FLEET;
+  } else if (target_it->is_number_integer() && *target_it >= 1 && *target_it <= 999) {
+    target = target_it->get<std::int32_t>();
+  } else {
+    return reply(
+        error(http::status::bad_request, "\"target\" must be \"fleet\" or a MAV id 1..999"));
+  }
+  const std::string word = command_it->get<std::string>();
+  std::int8_t kind = 0;
+  try {
+    kind = operator_command_kind(word);
+  } catch (const std::invalid_argument& e) {
+    return reply(error(http::status::bad_request,
+                       std::string(e.what()) + " (start, pause, resume, abort, land or return)"));
+  }
+  if (!client_)
+    return reply(error(http::status::service_unavailable,
+                       "this ground station runs no missions (no --arena or no --keys)"));
+
+  // Answered once: by the gateway's reply, or by the time-out.
+  struct Pending {
+    HttpServer::Reply reply;
+    TimerHandle timeout;
+    bool done = false;
+  };
+  auto pending = std::make_shared<Pending>();
+  pending->reply = std::move(reply);
+  const json target_json = target == aerie_msgs::command_t::FLEET ? json("fleet") : json(target);
+  const std::int64_t request_id = client_->request(
+      target, kind, [pending, target_json, word](const aerie_msgs::operator_reply_t& r) {
+        if (pending->done) return;
+        pending->done = true;
+        pending->timeout.reset();
+        const bool accepted = r.accepted != 0;
+        pending->reply(json_response(accepted ? http::status::ok : http::status::conflict,
+                                     json{{"accepted", accepted},
+                                          {"reason", r.reason},
+                                          {"request_id", r.request_id},
+                                          {"command_id", r.command_id},
+                                          {"target", target_json},
+                                          {"command", word}}));
+      });
+  std::weak_ptr<Pending> weak = pending;
+  pending->timeout = io_.after(options_.answer_timeout, [weak, request_id] {
+    const auto p = weak.lock();
+    if (!p || p->done) return;
+    p->done = true;
+    p->reply(error(http::status::gateway_timeout,
+                   "no answer from the ground station's operator gateway to request " +
+                       std::to_string(request_id)));
+  });
+}
+
+}  // namespace aerie::web

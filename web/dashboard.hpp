@@ -1,0 +1,94 @@
+// The ground station's web dashboard: the page, the JSON API and the live WebSocket, served by
+// an HttpServer on the ground station's real-time io_context (web/README.md documents routes,
+// documents and limits).
+//
+//   GET  /                      the page (embedded, web/assets/)
+//   GET  /assets/NAME           its other files
+//   GET  /api/state             plan + fleet state (FleetView snapshot)
+//   GET  /api/events?since=SEQ  events after SEQ
+//   POST /api/command           {"target": "fleet" | id, "command": "start" | ... | "return"}
+//   GET  /ws                    WebSocket: {"type": "plan"} when the plan changes, then
+//                               {"type": "state"} every push_period
+//
+// Reading is open; POST needs `Authorization: Bearer <token>` (401 otherwise, and nothing is
+// sent). A command goes through an OperatorClient, signed like `aerie command`, to the ground
+// station's operator gateway on the bus; the HTTP answer is the gateway's reply.
+//
+// Threads: the server, its timer and the operator client run on the thread of `io` and
+// `executor` (one thread in aerie-gs, where the ground station's executor is `io` itself or a
+// SimClockExecutor driven by it). The state is read from FleetView snapshots and, for the plan,
+// from the mission manager on that same thread.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "groundstation/ground_station.hpp"
+#include "groundstation/operator_client.hpp"
+#include "protocol/bus.hpp"
+#include "protocol/executor.hpp"
+#include "protocol/realtime_executor.hpp"
+#include "protocol/signing.hpp"
+#include "web/http_server.hpp"
+
+namespace aerie::web {
+
+struct DashboardOptions {
+  Listen listen;      // default 127.0.0.1:8080
+  std::string token;  // the control token (make_access_token()); must not be empty
+  HttpLimits limits;
+  Duration push_period = std::chrono::milliseconds(100);  // WebSocket state, wall clock
+  Duration answer_timeout = std::chrono::seconds(10);     // command without a reply: 504
+  std::size_t events_in_state = 50;                       // newest events in each state
+};
+
+class Dashboard {
+ public:
+  // `keys`: the ground station's keys; commands are signed with operator_key(keys) and the
+  // replies verified with all of them. No keys or no mission manager: POST /api/command is 503.
+  // @throws std::invalid_argument for an empty token; what HttpServer throws (the address).
+  // @pre gs, bus, executor and io outlive the dashboard; executor is the ground station's.
+  Dashboard(GroundStation& gs, Bus& bus, Executor& executor, RealtimeExecutor& io,
+            const std::vector<SigningKey>& keys, DashboardOptions options);
+  Dashboard(const Dashboard&) = delete;
+  Dashboard& operator=(const Dashboard&) = delete;
+
+  // Where it listens.
+  boost::asio::ip::tcp::endpoint local_endpoint() const { return server_.local_endpoint(); }
+  const HttpServer& server() const { return server_; }
+  // POST requests refused for a missing or wrong token.
+  std::uint64_t unauthorized() const { return unauthorized_; }
+
+ private:
+  void handle(const Request& request, HttpServer::Reply reply);
+  void command(const Request& request, HttpServer::Reply reply);
+  // Brings the cached plan and state documents up to date; true when the plan changed.
+  bool refresh();
+  void push();
+
+  GroundStation& gs_;
+  RealtimeExecutor& io_;
+  DashboardOptions options_;
+  std::optional<Signer> signer_;
+  std::optional<Verifier> verifier_;
+  std::unique_ptr<OperatorClient> client_;
+  std::uint64_t unauthorized_ = 0;
+
+  std::uint64_t plan_signature_ = 0;
+  std::uint64_t plan_version_ = 0;
+  nlohmann::json plan_;
+  std::shared_ptr<const std::string> plan_message_;
+  std::uint64_t state_version_ = 0;
+  nlohmann::json state_;
+  std::shared_ptr<const std::string> state_message_;
+
+  HttpServer server_;
+  TimerHandle push_timer_;
+};
+
+}  // namespace aerie::web

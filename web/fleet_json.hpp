@@ -1,0 +1,36 @@
+// The dashboard's JSON documents, built from the ground station's one fleet model: the fleet
+// state (a FleetSnapshot), the plan (the mission manager's arena and each MAV's current mission)
+// and events. Field names and units are documented in web/README.md; positions are [m] in the
+// arena's enu frame, times [s] on the ground station's executor clock (simulated time in a
+// simulation), ages [s].
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+
+#include "groundstation/event_log.hpp"
+#include "groundstation/fleet_view.hpp"
+#include "groundstation/mission_manager.hpp"
+
+namespace aerie::web {
+
+// {"seq", "t", "level", "agent", "text"}.
+nlohmann::json event_json(const Event& event);
+
+// The fleet state: time, snapshot version, per-MAV rows, totals, semaphore, RTK relay health,
+// and the newest `max_events` events of the snapshot (newest last).
+nlohmann::json fleet_state_json(const FleetSnapshot& snapshot, std::size_t max_events);
+
+// The plan: arena boundary, keep-outs, drop box, launch points and per MAV its current mission
+// (id, altitude, regions, path). `manager` null (a ground station without missions): null.
+nlohmann::json plan_json(const MissionManager* manager);
+
+// Changes whenever plan_json() would: the missions' ids (0 without a manager).
+std::uint64_t plan_signature(const MissionManager* manager);
+
+// {"events": [...seq > since, oldest first], "total", "oldest"}: the snapshot keeps only the
+// newest events, so "oldest" (the smallest seq still held, 0 when none) tells a caller whether
+// it missed some.
+nlohmann::json events_since_json(const FleetSnapshot& snapshot, std::uint64_t since);
+
+}  // namespace aerie::web
