@@ -25,10 +25,13 @@ build: configure
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
-# A whole mission as separate processes over LCM (see README, Demo); the plan alone is
-# `aerie plan`, the deterministic one-process run `aerie demo --lockstep`.
+# A whole mission as separate processes over LCM (see README, Demo), watched on the dashboard at
+# $(HTTP) (the control token in $(BUILD)/demo/http-token); the demo keeps its multicast in a
+# private network namespace itself when it must. The plan alone is `aerie plan`, the
+# deterministic one-process run `aerie demo --lockstep`.
+HTTP ?= 127.0.0.1:8080
 demo: build
-	deploy/with-loopback-multicast.sh $(BUILD)/bin/aerie demo --out $(BUILD)/demo
+	$(BUILD)/bin/aerie demo --out $(BUILD)/demo --http $(HTTP)
 
 bench: build
 	$(BUILD)/bin/protocol_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true

@@ -1,5 +1,6 @@
 #include "cli/demo.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <netinet/in.h>
 #include <spdlog/spdlog.h>
@@ -7,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstring>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -16,6 +18,7 @@
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/mission_state_t.hpp"
 #include "aerie_msgs/sim_event_t.hpp"
+#include "cli/loopback_multicast.hpp"
 #include "coverage/arena.hpp"
 #include "coverage/planner.hpp"
 #include "groundstation/fleet_config.hpp"
@@ -31,6 +34,7 @@
 #include "protocol/sim_clock_executor.hpp"
 #include "sil/lockstep_mission.hpp"
 #include "sim/scenario.hpp"
+#include "web/http_server.hpp"
 
 namespace aerie::cli {
 
@@ -215,6 +219,39 @@ int free_tcp_port() {
   return port;
 }
 
+// A listening TCP socket on `address` ("ADDR:PORT"), close-on-exec until it is handed to the
+// ground station. @throws std::runtime_error naming the address.
+int listen_on(const std::string& address) {
+  boost::asio::ip::tcp::endpoint at;
+  try {
+    at = web::parse_endpoint(address);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("--http: ") + e.what());
+  }
+  const bool v6 = at.address().is_v6();
+  const int fd = ::socket(v6 ? AF_INET6 : AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  const int on = 1;
+  if (fd < 0 || ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &on, sizeof on) != 0 ||
+      ::bind(fd, at.data(), static_cast<socklen_t>(at.size())) != 0 || ::listen(fd, 128) != 0) {
+    const std::string why = std::strerror(errno);
+    if (fd >= 0) ::close(fd);
+    throw std::runtime_error("--http " + address + ": " + why);
+  }
+  return fd;
+}
+
+// The address a listening socket is bound to, as a URL.
+std::string url_of(int fd) {
+  sockaddr_storage a{};
+  socklen_t len = sizeof a;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+  boost::asio::ip::tcp::endpoint at;
+  std::memcpy(at.data(), &a, std::min<std::size_t>(len, sizeof a));
+  const std::string host =
+      at.address().is_v6() ? "[" + at.address().to_string() + "]" : at.address().to_string();
+  return fmt::format("http://{}:{}/", host, at.port());
+}
+
 // The fleet file for the first `agents` of `fleet`, written for aerie-gs (launch points come
 // from the arena as in the original file).
 void write_fleet(const std::filesystem::path& file, const FleetConfig& fleet, int agents) {
@@ -241,6 +278,16 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
                   const std::filesystem::path& arena_file, const std::filesystem::path& fleet_file,
                   coverage::Arena arena, const FleetConfig& fleet) {
   std::filesystem::create_directories(o.out);
+  // The dashboard's socket first, in this host's network namespace; then LCM's namespace.
+  int http_fd = -1;
+  if (o.http) http_fd = listen_on(*o.http);
+  if (o.bus_url.starts_with("udpm://")) {
+    const std::string why = keep_multicast_on_loopback();
+    if (!why.empty()) {
+      if (http_fd >= 0) ::close(http_fd);
+      throw std::runtime_error(why);
+    }
+  }
   const std::filesystem::path fleet_used = o.out / "fleet.yaml";
   write_fleet(fleet_used, fleet, o.agents);
   (void)fleet_file;
@@ -287,13 +334,39 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
                                "--rtcm-port", std::to_string(rtcm_port), "--imu-batch", "4",
                                "--event-log", (o.out / "events.log").string()},
       o.out / "aerie-sim.log");
-  auto gs_proc = launch(
-      std::vector<std::string>{(bin / "aerie-gs").string(), "--bus", o.bus_url, "--sim-clock",
-                               "--arena", arena_file.string(), "--fleet", fleet_used.string(),
-                               "--keys", key_file.string(), "--auto-start", "--rtcm-source",
-                               fmt::format("tcp://127.0.0.1:{}", rtcm_port), "--rtcm-no-udp",
-                               "--record", flight_db.string()},
-      o.out / "aerie-gs.log");
+  std::vector<std::string> gs_argv = {(bin / "aerie-gs").string(),
+                                      "--bus",
+                                      o.bus_url,
+                                      "--sim-clock",
+                                      "--arena",
+                                      arena_file.string(),
+                                      "--fleet",
+                                      fleet_used.string(),
+                                      "--keys",
+                                      key_file.string(),
+                                      "--rtcm-source",
+                                      fmt::format("tcp://127.0.0.1:{}", rtcm_port),
+                                      "--rtcm-no-udp",
+                                      "--record",
+                                      flight_db.string()};
+  if (o.auto_start) gs_argv.push_back("--auto-start");
+  const std::filesystem::path token_file = o.out / "http-token";
+  std::filesystem::remove(token_file);
+  if (http_fd >= 0) {
+    // Only the ground station inherits the listener.
+    ::fcntl(http_fd, F_SETFD, 0);
+    for (const std::string& a : {std::string("--http-fd"), std::to_string(http_fd),
+                                 std::string("--http-token-file"), token_file.string()})
+      gs_argv.push_back(a);
+  } else {
+    gs_argv.insert(gs_argv.end(), {"--http", "off"});
+  }
+  auto gs_proc = launch(std::move(gs_argv), o.out / "aerie-gs.log");
+  if (http_fd >= 0) {
+    fmt::print("dashboard: {} (control token in {})\n", url_of(http_fd), token_file.string());
+    std::fflush(stdout);
+    ::close(http_fd);
+  }
   for (int id = 1; id <= o.agents; ++id) {
     agents.push_back(
         launch(std::vector<std::string>{(bin / "aerie-agent").string(), "--id", std::to_string(id),

@@ -6,6 +6,10 @@
 //   default      the same as separate processes over LCM (aerie-sim, aerie-gs, N x aerie-agent),
 //                following the simulator's clock at --rate.
 //
+// Multi-process mode keeps LCM's multicast on this host: as is when the multicast route goes
+// through loopback, else (as root) in a private network namespace it enters itself
+// (loopback_multicast.hpp); --http ADDR:PORT serves the ground station's dashboard there.
+//
 // DIR receives summary.json (keys below), events.log (the simulator's world events, one line
 // each: byte-identical for identical lockstep runs), flight.db (the telemetry recorder's SQLite
 // database: `aerie log list DIR/flight.db`).
@@ -38,6 +42,13 @@ struct DemoOptions {
   std::optional<double> kill_gs_at_s;  // [s] simulated, after the start
   std::filesystem::path out = "build/demo";
   std::string bus_url = kDefaultBusUrl;  // multi-process mode
+  // Multi-process mode: the ground station's web dashboard on ADDR:PORT, bound before the demo
+  // moves into its private network namespace so this host's browser reaches it; the control
+  // token goes to OUT/http-token. Unset: no dashboard.
+  std::optional<std::string> http;
+  // Multi-process mode: the ground station starts the mission once every MAV is ready; off, the
+  // operator starts it (the dashboard's START, or `aerie command --fleet start`).
+  bool auto_start = true;
 };
 
 // Runs the demo, printing progress on stdout. Returns the exit code: 0 when every agent landed

@@ -336,6 +336,12 @@ int main(int argc, char** argv) {
   demo_cmd->add_option("--scenario", demo.scenario, "simulator scenario (default: deploy/)");
   demo_cmd->add_option("--arena", demo.arena, "arena file (default: deploy/)");
   demo_cmd->add_option("--fleet", demo.fleet, "fleet file (default: deploy/)");
+  demo_cmd->add_option("--http", demo.http,
+                       "serve the ground station's web dashboard on ADDR:PORT (multi-process "
+                       "mode; the control token goes to OUT/http-token)");
+  demo_cmd->add_flag("!--no-auto-start", demo.auto_start,
+                     "do not start the mission automatically: the operator starts it (dashboard "
+                     "or aerie command --fleet start; multi-process mode)");
 
   LogOptions lo;
   auto* log_cmd = app.add_subcommand("log", "inspect, export and replay a telemetry database");

@@ -26,5 +26,5 @@ target_link_libraries(aerie_groundstation
   PUBLIC aerie_protocol aerie_coverage aerie_semaphore aerie_semaphore_server aerie_sqlite
   PRIVATE aerie_warnings)
 
-add_executable(aerie-gs main.cpp)
-target_link_libraries(aerie-gs PRIVATE aerie_groundstation CLI11::CLI11 aerie_warnings)
+add_executable(aerie-gs daemon/main.cpp)
+target_link_libraries(aerie-gs PRIVATE aerie_groundstation aerie_web CLI11::CLI11 aerie_warnings)

@@ -1,10 +1,12 @@
-// aerie-gs: the ground station daemon: its options, then the GroundStation composition.
+// aerie-gs: the ground station daemon: its options, then the GroundStation composition and its
+// web dashboard.
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "aerie_msgs/header_t.hpp"
 #include "groundstation/fleet_config.hpp"
@@ -14,6 +16,8 @@
 #include "protocol/node_process.hpp"
 #include "protocol/signing.hpp"
 #include "semaphore/lease_server.hpp"
+#include "web/access_token.hpp"
+#include "web/dashboard.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -80,6 +84,17 @@ int main(int argc, char** argv) {
   app.add_option("--record", record.database,
                  "record every AERIE_* message and ground-station event into this SQLite file "
                  "(see aerie log)");
+  std::string http = "127.0.0.1:8080";
+  int http_fd = -1;
+  std::filesystem::path token_file;
+  app.add_option("--http", http, "serve the web dashboard on ADDR:PORT (numeric; [IPv6]), or 'off'")
+      ->capture_default_str();
+  app.add_option("--http-fd", http_fd,
+                 "serve the dashboard on this inherited listening TCP socket instead of binding "
+                 "--http (aerie demo binds it outside its network namespace)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--http-token-file", token_file,
+                 "write the dashboard's control token (random per start) to this file, mode 0600");
   CLI11_PARSE(app, argc, argv);
   semaphore.lease = aerie::from_seconds(lease_s);
 
@@ -98,6 +113,7 @@ int main(int argc, char** argv) {
       o.record.flight_name = "aerie-gs";
     }
     if (!key_file.empty()) o.keys = aerie::load_keys(key_file);
+    const std::vector<aerie::SigningKey> keys = o.keys;
     if (!semaphore.database.empty()) o.semaphore = semaphore;
     if (!rtcm_source.empty()) {
       rtcm.source = aerie::RtcmSource::parse(rtcm_source);
@@ -112,12 +128,40 @@ int main(int argc, char** argv) {
       o.missions.auto_start = auto_start;
     }
     o.status_period = aerie::from_seconds(status_period_s);
-    auto gs = std::make_shared<aerie::GroundStation>(bus, ex, &io, std::move(o));
-    if (gs->recorder() != nullptr) {
-      gs->recorder()->record_event(ex.now(), aerie_msgs::header_t::GROUND_STATION, "gs_started",
-                                   "aerie-gs started on " + options.bus_url);
+    struct Held {
+      std::unique_ptr<aerie::GroundStation> gs;
+      std::unique_ptr<aerie::web::Dashboard> dashboard;  // destroyed first
+      ~Held() { dashboard.reset(); }
+    };
+    auto held = std::make_shared<Held>();
+    held->gs = std::make_unique<aerie::GroundStation>(bus, ex, &io, std::move(o));
+    aerie::GroundStation& gs = *held->gs;
+    if (gs.recorder() != nullptr) {
+      gs.recorder()->record_event(ex.now(), aerie_msgs::header_t::GROUND_STATION, "gs_started",
+                                  "aerie-gs started on " + options.bus_url);
     }
-    return gs;
+    if (http != "off" || http_fd >= 0) {
+      aerie::web::DashboardOptions d;
+      d.token = aerie::web::make_access_token();
+      if (http_fd >= 0) {
+        d.listen.inherited_fd = http_fd;
+      } else {
+        try {
+          d.listen.endpoint = aerie::web::parse_endpoint(http);
+        } catch (const std::invalid_argument& e) {
+          throw std::runtime_error(std::string("--http: ") + e.what());
+        }
+      }
+      if (!token_file.empty()) aerie::web::write_access_token(token_file, d.token);
+      held->dashboard = std::make_unique<aerie::web::Dashboard>(gs, bus, ex, io, keys, d);
+      const auto at = held->dashboard->local_endpoint();
+      const std::string host =
+          at.address().is_v6() ? "[" + at.address().to_string() + "]" : at.address().to_string();
+      std::cout << "aerie-gs: dashboard on http://" << host << ":" << at.port()
+                << "/  control token " << d.token
+                << (token_file.empty() ? "" : " (in " + token_file.string() + ")") << std::endl;
+    }
+    return held;
   };
   if (sim_clock) {
     return aerie::run_sim_node_process(
