@@ -22,7 +22,11 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev libopencv-dev libnanoflann-dev libimgui-dev libstb-dev
   # multicast route set-up for the udpm tests
   iproute2
+  # the dashboard's browser test: Debian's Chromium, driven by playwright-core from npm
+  chromium
 )
+# npm (with Debian's nodejs) unless a node installation already brings its own npm.
+if ! command -v npm >/dev/null 2>&1; then packages+=(npm); fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -6,3 +6,23 @@ aerie_test(web_test
     http_server_test.cpp
     raw_http.cpp
   LIBS aerie_web)
+
+# The dashboard in Debian's Chromium (headless, through playwright-core from npm; no browser
+# download) over a real-time multi-process mission: see dashboard_browser.sh. The fixture
+# installs playwright-core into build/web-test; screenshots stay in build/web-test/artefacts.
+find_program(CHROMIUM chromium PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(NPM npm)
+find_program(NODE node)
+set(aerie_web_node_dir ${CMAKE_BINARY_DIR}/web-test)
+add_test(NAME web.browser.setup
+  COMMAND ${NPM} install --no-audit --no-fund --prefix ${aerie_web_node_dir} playwright-core)
+set_tests_properties(web.browser.setup PROPERTIES FIXTURES_SETUP web_browser TIMEOUT 300)
+add_test(NAME web.browser.dashboard
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dashboard_browser.sh $<TARGET_FILE:aerie>
+          ${aerie_web_node_dir} ${aerie_web_node_dir}/artefacts)
+set_tests_properties(web.browser.dashboard PROPERTIES
+  FIXTURES_REQUIRED web_browser SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
+if(NOT CHROMIUM OR NOT NPM OR NOT NODE)
+  message(WARNING "chromium, npm or node missing (deploy/install-deps.sh installs them): "
+                  "web.browser.* will fail")
+endif()
