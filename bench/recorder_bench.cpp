@@ -179,8 +179,9 @@ void end_to_end(int rate, double seconds, bool with_logger) {
   const fs::path log = dir / ("e2e_" + std::to_string(rate) + ".lcmlog");
   fs::remove(db);
   fs::remove(log);
-  auto gs = std::make_unique<aerie::ChildProcess>(std::vector<std::string>{
-      std::string(AERIE_BIN_DIR) + "/aerie-gs", "--bus", url, "--record", db.string()});
+  auto gs = std::make_unique<aerie::ChildProcess>(
+      std::vector<std::string>{std::string(AERIE_BIN_DIR) + "/aerie-gs", "--http", "off", "--bus",
+                               url, "--record", db.string()});
   std::unique_ptr<aerie::ChildProcess> logger;
   if (with_logger) {
     logger = std::make_unique<aerie::ChildProcess>(

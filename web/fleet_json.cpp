@@ -166,11 +166,12 @@ json plan_json(const MissionManager* manager) {
 
 std::uint64_t plan_signature(const MissionManager* manager) {
   if (manager == nullptr) return 0;
-  // Mission ids are unique and increasing (IdClock), so their sum changes with any new mission.
-  std::uint64_t sum = 1;
+  // Mission ids are unique per mission (IdClock): any new mission, or a plan dropped, changes
+  // this hash of them.
+  std::uint64_t hash = 1;
   for (const auto& [id, track] : manager->missions())
-    sum = sum * 1000003u + static_cast<std::uint64_t>(track.mission_id) + (track.plan ? 1u : 0u);
-  return sum;
+    hash = hash * 1000003u + static_cast<std::uint64_t>(track.mission_id) + (track.plan ? 1u : 0u);
+  return hash;
 }
 
 json events_since_json(const FleetSnapshot& s, std::uint64_t since) {

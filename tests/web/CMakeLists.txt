@@ -26,3 +26,9 @@ if(NOT CHROMIUM OR NOT NPM OR NOT NODE)
   message(WARNING "chromium, npm or node missing (deploy/install-deps.sh installs them): "
                   "web.browser.* will fail")
 endif()
+
+# aerie-gs --http / --http-token-file / --http off, and its errors (aerie_gs_http.sh).
+add_test(NAME web.aerie-gs.http
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/aerie_gs_http.sh $<TARGET_FILE:aerie-gs>
+          ${CMAKE_CURRENT_BINARY_DIR}/aerie_gs_http)
+set_tests_properties(web.aerie-gs.http PROPERTIES PASS_REGULAR_EXPRESSION "PASS" TIMEOUT 60)

@@ -244,7 +244,7 @@ function renderRtk(rtk) {
     ['frames', `${s.frames} (${s.crc_errors} CRC errors, ${s.skipped_bytes} bytes skipped)`,
      s.crc_errors > 0 ? 'warn' : ''],
     ['reconnects', String(s.reconnects)],
-    ...(s.last_error ? [['last error', s.last_error, 'fault']] : []),
+    ...(s.last_error ? [['last error', s.last_error, s.state === 'CONNECTED' ? 'warn' : 'fault']] : []),
   ]));
   for (const [name, l] of Object.entries(rtk.links)) {
     box.appendChild(el('h3', {}, `link ${name}`));
