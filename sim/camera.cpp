@@ -254,8 +254,8 @@ void CameraRenderer::draw_polygon(cv::Mat& out, const std::vector<Eigen::Vector3
   constexpr int kShift = 4;
   constexpr double kScale = 1 << kShift;
   const double w = out.cols, h = out.rows;
-  std::vector<cv::Point> pts;
-  pts.reserve(world_pts.size());
+  thread_local std::vector<cv::Point2d> image_pts;
+  image_pts.clear();
   double umin = 1e18, umax = -1e18, vmin = 1e18, vmax = -1e18;
   for (const auto& pw : world_pts) {
     cv::Point2d px;
@@ -264,11 +264,37 @@ void CameraRenderer::draw_polygon(cv::Mat& out, const std::vector<Eigen::Vector3
     umax = std::max(umax, px.x);
     vmin = std::min(vmin, px.y);
     vmax = std::max(vmax, px.y);
-    pts.emplace_back(static_cast<int>(std::lround(px.x * kScale)),
-                     static_cast<int>(std::lround(px.y * kScale)));
+    image_pts.push_back(px);
   }
   if (umax < -1 || vmax < -1 || umin > w || vmin > h) return;
   if (umax - umin > 8 * w || vmax - vmin > 8 * h) return;
+  // cv::fillConvexPoly fills every pixel its edges touch, which grows a shape by about half a
+  // pixel all round (a 20 px disc by 4 % in area): every edge moves half a pixel inwards (mitred
+  // vertices), so the shape keeps its true area, as a camera thresholded at half coverage sees it.
+  const std::size_t n = image_pts.size();
+  double twice_area = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const cv::Point2d& a = image_pts[i];
+    const cv::Point2d& b = image_pts[(i + 1) % n];
+    twice_area += a.x * b.y - a.y * b.x;
+  }
+  const double inward = twice_area > 0 ? 1.0 : -1.0;  // left normals point inside when CCW
+  auto normal = [&](const cv::Point2d& a, const cv::Point2d& b) {
+    const cv::Point2d d = b - a;
+    const double len = std::hypot(d.x, d.y);
+    return len > 1e-9 ? cv::Point2d(-d.y, d.x) * (inward / len) : cv::Point2d(0, 0);
+  };
+  std::vector<cv::Point> pts;
+  pts.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const cv::Point2d& v = image_pts[i];
+    const cv::Point2d n1 = normal(image_pts[(i + n - 1) % n], v);
+    const cv::Point2d n2 = normal(v, image_pts[(i + 1) % n]);
+    const double c = std::max(0.2, 1 + n1.dot(n2));
+    const cv::Point2d q = v + (n1 + n2) * (0.5 / c);
+    pts.emplace_back(static_cast<int>(std::lround(q.x * kScale)),
+                     static_cast<int>(std::lround(q.y * kScale)));
+  }
   cv::fillConvexPoly(out, pts, cv::Scalar(color[0], color[1], color[2]), cv::LINE_8, kShift);
 }
 
