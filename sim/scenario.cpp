@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
+#include <utility>
 
 namespace aerie::sim {
 namespace {
@@ -154,6 +155,10 @@ CameraParams read_camera(const Config& c, CameraParams v) {
 }
 
 }  // namespace
+
+CameraParams read_camera_params(const Config& c, CameraParams base) {
+  return read_camera(c, std::move(base));
+}
 
 std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t component, std::uint64_t index) {
   std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (component * 1000003ull + index + 1);

@@ -89,6 +89,12 @@ struct CameraParams {
   static CameraParams ch1();
 };
 
+// The camera keys of a scenario (`preset`, `model`, `resolution`, `intrinsics`, `distortion`,
+// ...; deploy/scenarios/ch3.yaml) read from the map `c` over `base`: what a scenario's `camera`
+// section, a MAV's own `camera`, and a camera file of `aerie detect` hold.
+// @throws ConfigError for a bad value; keys it does not know are the caller's reject_unknown().
+CameraParams read_camera_params(const Config& c, CameraParams base);
+
 struct MavStart {
   int id = 1;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // [m] [enu]
