@@ -23,3 +23,5 @@ add_subdirectory(agent)
 add_subdirectory(layout)
 # The HAL's backends, its own executable beside agent/'s tests.
 add_subdirectory(agent/hal)
+# Object detection on rendered frames, its own executable beside agent/'s tests.
+add_subdirectory(agent/perception)
