@@ -1,7 +1,9 @@
 # The operator's command line: plans, launches and inspects; not a node on the bus.
-add_executable(aerie main.cpp demo.cpp)
-target_link_libraries(aerie PRIVATE aerie_coverage aerie_protocol aerie_groundstation aerie_sil
+add_executable(aerie main.cpp demo.cpp detect.cpp)
+target_link_libraries(aerie PRIVATE aerie_coverage aerie_protocol aerie_groundstation aerie_sil aerie_perception
                       nlohmann_json::nlohmann_json CLI11::CLI11 aerie_warnings)
 target_include_directories(aerie PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(aerie PRIVATE AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                          AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+find_package(OpenCV REQUIRED imgcodecs)
+target_link_libraries(aerie PRIVATE opencv_imgcodecs)  # aerie detect reads and draws images

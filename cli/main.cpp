@@ -20,6 +20,7 @@
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/operator_reply_t.hpp"
 #include "cli/demo.hpp"
+#include "cli/detect.hpp"
 #include "coverage/arena.hpp"
 #include "coverage/coverage_check.hpp"
 #include "coverage/plan_io.hpp"
@@ -338,6 +339,9 @@ int main(int argc, char** argv) {
   demo_cmd->add_option("--fleet", demo.fleet, "fleet file (default: deploy/)");
 
   LogOptions lo;
+  aerie::cli::DetectOptions detect;
+  auto* detect_cmd = aerie::cli::add_detect_command(app, detect);
+
   auto* log_cmd = app.add_subcommand("log", "inspect, export and replay a telemetry database");
   log_cmd->require_subcommand(1);
   auto* log_list_cmd = log_cmd->add_subcommand("list", "the flights: start, duration, counts");
@@ -435,6 +439,7 @@ int main(int argc, char** argv) {
       }
     }
     if (demo_cmd->parsed()) return aerie::cli::run_demo(demo);
+    if (detect_cmd->parsed()) return aerie::cli::run_detect(detect);
     if (arena->parsed()) return show_arena(arena_file);
     if (keygen->parsed()) {
       if (std::filesystem::exists(key_file) && !force) {

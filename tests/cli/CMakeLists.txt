@@ -60,3 +60,10 @@ add_test(NAME cli.aerie-agent.links_no_ground_station_libraries
           sh $<TARGET_FILE:aerie-agent>)
 set_tests_properties(cli.aerie-agent.links_no_ground_station_libraries PROPERTIES
   PASS_REGULAR_EXPRESSION "CLEAN")
+
+# `aerie detect` on saved frames against the perception library's calls, and its refusals.
+find_package(OpenCV REQUIRED imgcodecs)
+aerie_test(detect_test
+  SOURCES detect_test.cpp
+  LIBS aerie_perception aerie_sim_camera_link nlohmann_json::nlohmann_json opencv_imgcodecs)
+add_dependencies(detect_test aerie)
