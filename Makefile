@@ -38,6 +38,7 @@ bench: build
 	$(BUILD)/bin/fleet_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 	$(BUILD)/bin/sim_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 	$(BUILD)/bin/camera_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+	$(BUILD)/bin/perception_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 	$(BUILD)/bin/recorder_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 format:

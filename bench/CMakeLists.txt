@@ -45,3 +45,9 @@ add_dependencies(recorder_bench aerie-gs)
 add_executable(camera_bench camera_bench.cpp)
 target_link_libraries(camera_bench PRIVATE aerie_sim benchmark::benchmark aerie_warnings)
 target_include_directories(camera_bench PRIVATE ${PROJECT_SOURCE_DIR})
+# Object detection: perception::Detector at full and quarter resolution beside the plain OpenCV
+# pipeline on the same rendered Challenge 3 frames, with the ratios.
+add_executable(perception_bench perception_bench.cpp)
+target_link_libraries(perception_bench PRIVATE aerie_perception aerie_sim_camera_link
+                      benchmark::benchmark aerie_warnings)
+target_include_directories(perception_bench PRIVATE ${PROJECT_SOURCE_DIR})
