@@ -1,6 +1,7 @@
 # On-board autonomy stack. The agent never links ground-station libraries.
 add_subdirectory(hal)
 add_subdirectory(perception)
+add_subdirectory(tracking)
 
 add_library(aerie_agent
   agent_node.cpp

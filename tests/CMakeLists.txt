@@ -25,3 +25,5 @@ add_subdirectory(layout)
 add_subdirectory(agent/hal)
 # Object detection on rendered frames, its own executable beside agent/'s tests.
 add_subdirectory(agent/perception)
+# Multi-target tracking of the objects.
+add_subdirectory(agent/tracking)
