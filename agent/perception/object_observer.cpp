@@ -41,8 +41,7 @@ ObjectObserver::ObjectObserver(PerceptionConfig config) : config_(std::move(conf
 std::vector<Observation> ObjectObserver::observe(const hal::CameraFrame& frame,
                                                  const Eigen::Quaterniond& enu_from_body,
                                                  const Eigen::Vector3d& body_in_enu,
-                                                 double ground_height_m,
-                                                 Resolution resolution) const {
+                                                 double ground_height_m, Resolution resolution) {
   const auto& k = frame.intrinsics;
   if (!frame.bgr || frame.bgr->size() != static_cast<std::size_t>(k.width) * k.height * 3)
     throw std::invalid_argument("observer: a camera frame without an image of its size");

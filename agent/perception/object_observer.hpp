@@ -38,18 +38,19 @@ class ObjectObserver {
  public:
   explicit ObjectObserver(PerceptionConfig config);
 
-  // The objects of `frame` (its image must match its intrinsics). The MAV's pose at the frame's
+  // The objects of `frame` (its image must match its intrinsics). Not thread-safe: it keeps the
+  // detector of the last frame's intrinsics. The MAV's pose at the frame's
   // stamp: `enu_from_body`, `body_in_enu` [m]; `ground_height_m`: the ground's enu z [m].
   // @throws std::invalid_argument for a frame without an image, of the wrong size, or a camera
   //         not above the ground.
   std::vector<Observation> observe(const hal::CameraFrame& frame,
                                    const Eigen::Quaterniond& enu_from_body,
                                    const Eigen::Vector3d& body_in_enu, double ground_height_m,
-                                   Resolution resolution) const;
+                                   Resolution resolution);
 
  private:
   PerceptionConfig config_;
-  mutable std::unique_ptr<Detector> detector_;  // for the intrinsics of the last frame
+  std::unique_ptr<Detector> detector_;  // for the intrinsics of the last frame
 };
 
 }  // namespace aerie::perception

@@ -22,7 +22,7 @@ TEST(ObjectObserver, FramesFromATiltedMavGiveDiscsInEnu) {
   mount.pitch_deg = -4;
   mount.roll_deg = 2;
   const Eigen::Isometry3d bc = sim::body_from_camera(mount);
-  const ObjectObserver observer{PerceptionConfig{}};
+  ObjectObserver observer{PerceptionConfig{}};
   const auto& k = config.intrinsics;
   for (const Resolution res : {Resolution::kFull, Resolution::kQuarter}) {
     double worst = 0, worst_centre = 0;
@@ -66,7 +66,7 @@ TEST(ObjectObserver, FramesFromATiltedMavGiveDiscsInEnu) {
 }
 
 TEST(ObjectObserver, RefusesBadFrames) {
-  const ObjectObserver observer{PerceptionConfig{}};
+  ObjectObserver observer{PerceptionConfig{}};
   hal::CameraFrame frame;
   frame.intrinsics = sim::ch3_camera().intrinsics;
   const Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
