@@ -44,18 +44,6 @@ void draw(cv::Mat& img, const landing::PlatformDetector& det,
 
 }  // namespace
 
-void add_detect_ch1_options(CLI::App& cmd, DetectCh1Options& o) {
-  cmd.add_flag("--ch1", o.ch1, "Challenge 1: the landing platform (quad and cross detectors)");
-  cmd.add_option("--camera", o.camera, "camera YAML (the keys of a scenario's camera map)")
-      ->check(CLI::ExistingFile);
-  cmd.add_option("--altitude", o.altitude_m, "camera height over the deck plane [m] (nadir)");
-  cmd.add_option("IMAGE", o.images, "image files")->check(CLI::ExistingFile);
-  cmd.add_option("--json", o.json, "write the detections here (default: standard output)");
-  cmd.add_option("--draw", o.draw, "write each image with its segments and detections here");
-  cmd.add_option("--params", o.params, "aerie-agent parameter file (platform.detector.*)")
-      ->check(CLI::ExistingFile);
-}
-
 int detect_ch1(const DetectCh1Options& o) {
   if (o.camera.empty() || o.images.empty() || !(o.altitude_m > 0)) {
     fmt::print(stderr, "aerie detect --ch1: needs --camera FILE, --altitude M > 0 and images\n");

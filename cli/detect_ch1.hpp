@@ -5,7 +5,6 @@
 // standard output, and with --draw an annotated copy of each image.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -13,7 +12,6 @@
 namespace aerie::cli {
 
 struct DetectCh1Options {
-  bool ch1 = false;
   std::filesystem::path camera;  // YAML: the keys of a scenario's `camera` map (or that map)
   double altitude_m = 0;         // [m] camera over the deck plane
   std::vector<std::filesystem::path> images;
@@ -22,8 +20,6 @@ struct DetectCh1Options {
   std::filesystem::path params;  // aerie-agent parameter file (platform.detector.*)
 };
 
-// Declares the options on `cmd` (the `aerie detect` subcommand).
-void add_detect_ch1_options(CLI::App& cmd, DetectCh1Options& o);
 // Runs it: 0 on success; 2 with a message on stderr naming the file for a bad camera file,
 // parameter file or image (nothing is written then).
 int detect_ch1(const DetectCh1Options& o);

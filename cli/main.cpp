@@ -20,6 +20,7 @@
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/operator_reply_t.hpp"
 #include "cli/demo.hpp"
+#include "cli/detect.hpp"
 #include "cli/detect_ch1.hpp"
 #include "coverage/arena.hpp"
 #include "coverage/coverage_check.hpp"
@@ -349,12 +350,10 @@ int main(int argc, char** argv) {
                      "do not start the mission automatically: the operator starts it (dashboard "
                      "or aerie command --fleet start; multi-process mode)");
 
-  aerie::cli::DetectCh1Options detect;
-  auto* detect_cmd =
-      app.add_subcommand("detect", "run the on-board detectors on saved camera frames");
-  aerie::cli::add_detect_ch1_options(*detect_cmd, detect);
-
   LogOptions lo;
+  aerie::cli::DetectOptions detect;
+  auto* detect_cmd = aerie::cli::add_detect_command(app, detect);
+
   auto* log_cmd = app.add_subcommand("log", "inspect, export and replay a telemetry database");
   log_cmd->require_subcommand(1);
   auto* log_list_cmd = log_cmd->add_subcommand("list", "the flights: start, duration, counts");
@@ -453,11 +452,13 @@ int main(int argc, char** argv) {
     }
     if (demo_cmd->parsed()) return aerie::cli::run_demo(demo);
     if (detect_cmd->parsed()) {
-      if (!detect.ch1) {
-        fmt::print(stderr, "aerie detect: choose the detectors: --ch1 (see --help)\n");
-        return 2;
-      }
-      return aerie::cli::detect_ch1(detect);
+      if (!detect.ch1) return aerie::cli::run_detect(detect);
+      return aerie::cli::detect_ch1({.camera = detect.camera,
+                                     .altitude_m = detect.altitude_m,
+                                     .images = detect.images,
+                                     .json = detect.json,
+                                     .draw = detect.draw,
+                                     .params = detect.params});
     }
     if (arena->parsed()) return show_arena(arena_file);
     if (keygen->parsed()) {

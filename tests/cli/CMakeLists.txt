@@ -72,3 +72,9 @@ set_tests_properties(cli.aerie-agent.links_no_ground_station_libraries PROPERTIE
 aerie_test(detect_ch1_test SOURCES detect_ch1_test.cpp
   LIBS aerie_sim opencv_imgcodecs nlohmann_json::nlohmann_json)
 add_dependencies(detect_ch1_test aerie)
+# `aerie detect` on saved frames against the perception library's calls, and its refusals.
+find_package(OpenCV REQUIRED imgcodecs)
+aerie_test(detect_test
+  SOURCES detect_test.cpp
+  LIBS aerie_perception aerie_sim_camera_link nlohmann_json::nlohmann_json opencv_imgcodecs)
+add_dependencies(detect_test aerie)
