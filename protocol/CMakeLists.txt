@@ -35,12 +35,16 @@ add_library(aerie_protocol
   lcm_bus.cpp
   node_process.cpp
   lockstep_executor.cpp
+  message_policy.cpp
+  node_key.cpp
   paced_lockstep.cpp
   ramp_profile.cpp
   realtime_executor.cpp
   rtcm3.cpp
+  roster.cpp
   rtcm_dedup.cpp
   signing.cpp
+  simulation_keys.cpp
   sim_clock_executor.cpp)
 target_include_directories(aerie_protocol PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerie_protocol

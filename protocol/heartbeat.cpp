@@ -4,10 +4,10 @@
 
 namespace aerie {
 
-HeartbeatNode::HeartbeatNode(Bus& bus, Executor& executor, std::int32_t sender, std::int8_t role,
+HeartbeatNode::HeartbeatNode(Bus& bus, Executor& executor, const Signer& signer, std::int8_t role,
                              Duration period)
     : executor_(executor),
-      publisher_(bus, executor, std::string(channels::kHeartbeat), sender),
+      publisher_(bus, executor, std::string(channels::kHeartbeat), signer.node_id(), &signer),
       role_(role),
       start_(executor.now()),
       timer_(executor.every(

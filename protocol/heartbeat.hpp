@@ -1,5 +1,5 @@
 // Node that announces its owner on the bus: one heartbeat_t per second (period configurable),
-// which the ground station and the agents use to tell a live link from a lost one.
+// signed, which the ground station and the agents use to tell a live link from a lost one.
 #pragma once
 
 #include <cstdint>
@@ -13,8 +13,10 @@ namespace aerie {
 
 class HeartbeatNode {
  public:
-  // @param role one of heartbeat_t::ROLE_*. @pre bus and executor outlive the node.
-  HeartbeatNode(Bus& bus, Executor& executor, std::int32_t sender, std::int8_t role,
+  // Signed heartbeats from signer.node_id(). @param role one of heartbeat_t::ROLE_*, the
+  // signer's role in the roster (receivers refuse another). @pre bus, executor and signer
+  // outlive the node.
+  HeartbeatNode(Bus& bus, Executor& executor, const Signer& signer, std::int8_t role,
                 Duration period = std::chrono::seconds(1));
 
   std::int64_t sent() const { return publisher_.last_seq(); }

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -22,9 +23,11 @@ concept HasHeader = requires(T m) {
 };
 
 // Publishes messages of one type on one channel for one sender. Stamps header.utime from the
-// executor's clock, header.sender and a header.seq that starts at 1 and grows by one per message;
-// signs the message when constructed with a Signer (and the type has a signature).
+// executor's clock and header.sender; signs the message when constructed with a Signer (and the
+// type has a signature), header.seq then counting the signer's messages of this type (1, 2, ...,
+// across channels); unsigned, header.seq counts this publisher's messages from 1.
 // @pre bus, executor and signer outlive the publisher.
+// @throws std::invalid_argument when the signer signs for another node than `sender`.
 template <LcmMessage T>
 requires HasHeader<T>
 class Publisher {
@@ -35,17 +38,30 @@ class Publisher {
         executor_(&executor),
         channel_(std::move(channel)),
         sender_(sender),
-        signer_(signer) {}
+        signer_(signer) {
+    if (signer_ != nullptr && signer_->node_id() != sender_)
+      throw std::invalid_argument("publisher on " + channel_ + " for sender " +
+                                  std::to_string(sender_) + " with the signer of node " +
+                                  std::to_string(signer_->node_id()));
+  }
 
   // Stamps and (if set up) signs `msg` in place, then publishes it. Returns what Bus::publish
   // returns.
-  bool publish(T& msg) {
-    msg.header.utime = to_utime(executor_->now());
+  bool publish(T& msg) { return publish_at(msg, executor_->now()); }
+
+  // As publish(), stamped `at` instead of the executor's time (a client that signs with the
+  // clock of the node it talks to).
+  bool publish_at(T& msg, Time at) {
+    msg.header.utime = to_utime(at);
     msg.header.sender = sender_;
-    msg.header.seq = ++seq_;
     if constexpr (SignedMessage<T>) {
-      if (signer_ != nullptr) signer_->sign(msg);
+      if (signer_ != nullptr) {
+        msg.header.seq = seq_ = signer_->template next_seq<T>();
+        signer_->sign(msg);
+        return bus_->publish(channel_, encode(msg));
+      }
     }
+    msg.header.seq = ++seq_;
     return bus_->publish(channel_, encode(msg));
   }
 
@@ -96,7 +112,7 @@ template <SignedMessage T, class Fn>
       bus, std::move(pattern),
       [handler = std::move(handler), &verifier, &executor, drops](
           const T& msg, std::string_view channel) mutable {
-        const Verification v = verifier.verify(msg, channel, executor.now());
+        const Verification v = verifier.verify(msg, channel, std::optional<Time>(executor.now()));
         if (!v.ok()) {
           if (drops != nullptr) ++drops->unauthenticated;
           spdlog::warn("rejected {}", v.reason);

@@ -31,14 +31,15 @@ int run_node_process(const NodeProcessOptions& options, const NodeSetup& setup) 
   }
 }
 
-int run_sim_node_process(const NodeProcessOptions& options, const SimNodeSetup& setup) {
+int run_sim_node_process(const NodeProcessOptions& options, const Roster& roster,
+                         const SimNodeSetup& setup) {
   return run_node_process(options, [&](Bus& bus, RealtimeExecutor& ex) -> std::shared_ptr<void> {
     struct Held {
       std::unique_ptr<SimClockExecutor> clock;
       std::shared_ptr<void> nodes;  // destroyed before the clock they run on
     };
     auto held = std::make_shared<Held>();
-    held->clock = std::make_unique<SimClockExecutor>(ex, bus);
+    held->clock = std::make_unique<SimClockExecutor>(ex, bus, roster);
     held->nodes = setup(bus, *held->clock, ex);
     return held;
   });

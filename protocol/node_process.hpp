@@ -33,8 +33,10 @@ using SimNodeSetup =
 
 // As run_node_process, for an agent or ground station in a multi-process simulation: the nodes
 // run on a SimClockExecutor that follows sim_clock_t on the bus (sim/README.md), driven by the
-// real-time executor that runs the bus. options.duration_s is still wall time; SIGINT/SIGTERM
-// and SimClockExecutor::stop() end the run.
-int run_sim_node_process(const NodeProcessOptions& options, const SimNodeSetup& setup);
+// real-time executor that runs the bus; the clock messages are verified against `roster` (the
+// simulator's key). options.duration_s is still wall time; SIGINT/SIGTERM and
+// SimClockExecutor::stop() end the run.
+int run_sim_node_process(const NodeProcessOptions& options, const Roster& roster,
+                         const SimNodeSetup& setup);
 
 }  // namespace aerie

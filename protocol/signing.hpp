@@ -1,44 +1,30 @@
-// Authentication of control messages (commands, missions, drop-box semaphore), in the spirit of
-// MAVLink 2 message signing: HMAC-SHA256 with a pre-shared key over the whole encoded message,
-// whose header carries the sender's timestamp and sequence number for replay protection.
+// Authentication of the messages that drive decisions: every node signs what it sends with its
+// own Ed25519 private key (protocol/node_key.hpp); a message's signer is its header.sender; a
+// receiver checks it with that sender's public key from the roster (protocol/roster.hpp), the
+// sender's right to send it from the policy table (protocol/message_policy.hpp), and its
+// freshness. Nobody can speak for another node: holding one node's key gives its messages only.
+//
+// Signed bytes: the LCM encoding of the whole message with signature.ed25519 set to zeros; the
+// header's utime, sender and seq are inside them.
 #pragma once
 
-#include <array>
+#include <chrono>
 #include <cstdint>
 #include <cstring>
-#include <filesystem>
 #include <map>
-#include <span>
+#include <optional>
 #include <string>
-#include <tuple>
-#include <vector>
+#include <string_view>
+#include <utility>
 
 #include "protocol/codec.hpp"
 #include "protocol/enum_names.hpp"
+#include "protocol/message_policy.hpp"
+#include "protocol/node_key.hpp"
+#include "protocol/roster.hpp"
 #include "protocol/time.hpp"
 
 namespace aerie {
-
-// A pre-shared key. id 0 is reserved for "unsigned".
-struct SigningKey {
-  std::int32_t id = 0;
-  std::vector<std::uint8_t> secret;  // at least kMinKeyBytes
-};
-
-inline constexpr std::size_t kMinKeyBytes = 32;
-
-// Reads a key file: one key per line, "ID HEX" (ID a positive integer, HEX the secret, at least
-// 64 hex digits); blank lines and lines starting with '#' are ignored.
-// @throws std::runtime_error "FILE:LINE: what is wrong" for a missing file, a malformed line, a
-//         short key, a duplicate id, or a file with no key; the file's bytes are never echoed.
-std::vector<SigningKey> load_keys(const std::filesystem::path& file);
-
-// A new random key (OpenSSL's CSPRNG). @throws std::runtime_error when the RNG fails.
-SigningKey generate_key(std::int32_t id);
-
-// Writes keys to `file` readable by the owner only, atomically (a temporary file renamed over).
-// @throws std::runtime_error when the file cannot be written.
-void write_keys(const std::filesystem::path& file, const std::vector<SigningKey>& keys);
 
 // A message type that carries a header and a signature.
 template <class T>
@@ -46,37 +32,51 @@ concept SignedMessage = LcmMessage<T> && requires(T m) {
   { m.header.utime } -> std::convertible_to<std::int64_t>;
   { m.header.seq } -> std::convertible_to<std::int64_t>;
   { m.header.sender } -> std::convertible_to<std::int32_t>;
-  m.signature.key_id;
-  m.signature.hmac[0];
+  m.signature.ed25519[0];
 };
 
-using Mac = std::array<std::uint8_t, 32>;
+// The bytes a signature covers: `msg` encoded with its signature zeroed.
+template <SignedMessage T>
+std::vector<std::uint8_t> signed_bytes(const T& msg) {
+  T copy = msg;
+  std::memset(copy.signature.ed25519, 0, sizeof copy.signature.ed25519);
+  return encode(copy);
+}
 
-// HMAC-SHA256 of `data` under `key`.
-Mac hmac_sha256(const SigningKey& key, std::span<const std::uint8_t> data);
-
+// Signs as one node. Its only state is the per-type sequence counter of the node's messages.
 class Signer {
  public:
-  // @throws std::invalid_argument for key id 0 or a secret shorter than kMinKeyBytes.
-  explicit Signer(SigningKey key);
+  // @param node_id the header.sender of everything this signer signs.
+  Signer(std::int32_t node_id, PrivateKey key) : id_(node_id), key_(std::move(key)) {}
 
   // Fills msg.signature; sign after the header is final (utime, sender, seq are signed).
+  // @pre msg.header.sender == node_id() (else receivers refuse it).
   template <SignedMessage T>
   void sign(T& msg) const {
-    msg.signature.key_id = key_.id;
-    std::memset(msg.signature.hmac, 0, sizeof msg.signature.hmac);
-    const Mac mac = hmac_sha256(key_, encode(msg));
-    std::memcpy(msg.signature.hmac, mac.data(), mac.size());
+    const Signature s = key_.sign(signed_bytes(msg));
+    std::memcpy(msg.signature.ed25519, s.data(), s.size());
   }
 
-  std::int32_t key_id() const { return key_.id; }
+  // The next header.seq of this node's messages of type T: 1, 2, ... per type, whatever the
+  // channel (receivers check replay per sender and type).
+  template <SignedMessage T>
+  std::int64_t next_seq() const {
+    return ++seq_[T::getHash()];
+  }
+
+  std::int32_t node_id() const { return id_; }
+  const PublicKey& public_key() const { return key_.public_key(); }
 
  private:
-  SigningKey key_;
+  std::int32_t id_;
+  PrivateKey key_;
+  mutable std::map<std::int64_t, std::int64_t> seq_;
 };
 
-// name_of: "ACCEPTED", "UNSIGNED", "UNKNOWN_KEY", "BAD_MAC", "STALE", "REPLAYED".
-AERIE_ENUM(Verdict, std::uint8_t, kAccepted, kUnsigned, kUnknownKey, kBadMac, kStale, kReplayed);
+// name_of: "ACCEPTED", "UNSIGNED", "UNKNOWN_SENDER", "NOT_ALLOWED", "BAD_SIGNATURE", "STALE",
+// "FUTURE", "REPLAYED".
+AERIE_ENUM(Verdict, std::uint8_t, kAccepted, kUnsigned, kUnknownSender, kNotAllowed, kBadSignature,
+           kStale, kFuture, kReplayed);
 
 struct Verification {
   Verdict verdict;
@@ -84,54 +84,61 @@ struct Verification {
   bool ok() const { return verdict == Verdict::kAccepted; }
 };
 
-// Checks signatures and rejects replays. A message is accepted when its key is known, its MAC
-// matches, its utime is within `window` of the receiver's clock, and its (utime, seq) is greater
-// than that of the last message accepted from the same sender, type and channel.
+struct VerifierOptions {
+  Duration max_age = std::chrono::seconds(30);   // older than the receiver's clock by more: stale
+  Duration max_ahead = std::chrono::seconds(2);  // newer than the receiver's clock by more: refused
+};
+
+// Checks, in this order (cheap checks before the signature): signed at all; the sender is in the
+// roster; the policy table lets its role send this type on this channel with this content; the
+// signature verifies under the sender's key; utime is at most max_age behind and max_ahead ahead
+// of the receiver's clock `now` (unchecked when `now` is nullopt: a receiver that does not know
+// the time yet); (utime, seq) is after the last message accepted from the same sender and type
+// on any channel (unless the policy says otherwise). Replay state is kept for roster members
+// only: at most one entry per node and type.
+//
+// One Verifier per receiving component: two components verifying the same message through one
+// Verifier would see it as a replay the second time.
 class Verifier {
  public:
-  // @throws std::invalid_argument for a key with id 0, a short secret, or a duplicate id.
-  explicit Verifier(std::vector<SigningKey> keys, Duration window = std::chrono::seconds(30));
+  explicit Verifier(Roster roster, VerifierOptions options = {})
+      : roster_(std::move(roster)), options_(options) {}
 
   template <SignedMessage T>
-  Verification verify(const T& msg, std::string_view channel, Time now) {
-    if (msg.signature.key_id == 0) return reject(Verdict::kUnsigned, "unsigned", msg, channel);
-    auto key = keys_.find(msg.signature.key_id);
-    if (key == keys_.end()) {
-      return reject(Verdict::kUnknownKey, "unknown key id " + std::to_string(msg.signature.key_id),
-                    msg, channel);
+  Verification verify(const T& msg, std::string_view channel, std::optional<Time> now) {
+    const std::string who = std::string(T::getTypeName()) + " from " +
+                            std::to_string(msg.header.sender) + " on " + std::string(channel) +
+                            ": ";
+    Signature sig;
+    std::memcpy(sig.data(), msg.signature.ed25519, sig.size());
+    if (sig == Signature{}) return {Verdict::kUnsigned, who + "unsigned"};
+    const RosterNode* node = roster_.find(msg.header.sender);
+    if (node == nullptr) {
+      return {Verdict::kUnknownSender, who + "sender is not in the fleet file's nodes"};
     }
-    T copy = msg;
-    std::memset(copy.signature.hmac, 0, sizeof copy.signature.hmac);
-    Mac given;
-    std::memcpy(given.data(), msg.signature.hmac, given.size());
-    if (!mac_equal(hmac_sha256(key->second, encode(copy)), given)) {
-      return reject(Verdict::kBadMac, "signature does not match (tampered or wrong key)", msg,
-                    channel);
+    const MessageRule* rule = find_rule(T::getTypeName(), channel);
+    if (rule == nullptr)
+      return {Verdict::kNotAllowed, who + "this type is not sent on this channel"};
+    if (std::string why = check_rule(*rule, channel, *node, facts_of(msg)); !why.empty())
+      return {Verdict::kNotAllowed, who + why};
+    if (!node->key.verify(signed_bytes(msg), sig)) {
+      return {Verdict::kBadSignature,
+              who + "signature does not verify with the sender's key (tampered or forged)"};
     }
-    return check_fresh(T::getHash(), msg.header.sender, msg.header.utime, msg.header.seq, channel,
-                       now, T::getTypeName());
+    return check_fresh(who, T::getHash(), *node, msg.header.utime, msg.header.seq, now,
+                       rule->replay_checked);
   }
 
-  // Whether a key with this id is known.
-  bool has_key(std::int32_t key_id) const { return keys_.count(key_id) > 0; }
+  const Roster& roster() const { return roster_; }
 
  private:
-  template <class T>
-  Verification reject(Verdict v, std::string why, const T& msg, std::string_view channel) {
-    return Verification{v, std::string(T::getTypeName()) + " from " +
-                               std::to_string(msg.header.sender) + " on " + std::string(channel) +
-                               ": " + why};
-  }
-  static bool mac_equal(const Mac& a, const Mac& b);
-  Verification check_fresh(std::int64_t type_hash, std::int32_t sender, std::int64_t utime,
-                           std::int64_t seq, std::string_view channel, Time now,
-                           const char* type_name);
+  Verification check_fresh(const std::string& who, std::int64_t type_hash, const RosterNode& node,
+                           std::int64_t utime, std::int64_t seq, std::optional<Time> now,
+                           bool replay_checked);
 
-  std::map<std::int32_t, SigningKey> keys_;
-  Duration window_;
-  std::map<std::tuple<std::int32_t, std::int64_t, std::string>,
-           std::pair<std::int64_t, std::int64_t>>
-      last_;
+  Roster roster_;
+  VerifierOptions options_;
+  std::map<std::pair<std::int32_t, std::int64_t>, std::pair<std::int64_t, std::int64_t>> last_;
 };
 
 }  // namespace aerie

@@ -4,14 +4,23 @@
 #include <utility>
 
 #include "aerie_msgs/sim_clock_t.hpp"
+#include "protocol/channels.hpp"
 #include "protocol/message_io.hpp"
 
 namespace aerie {
 
-SimClockExecutor::SimClockExecutor(Executor& driver, Bus& bus, std::string clock_channel)
-    : driver_(driver) {
+SimClockExecutor::SimClockExecutor(Executor& driver, Bus& bus, const Roster& roster)
+    : driver_(driver), verifier_(roster) {
   clock_sub_ = subscribe<aerie_msgs::sim_clock_t>(
-      bus, std::move(clock_channel), [this](const aerie_msgs::sim_clock_t& m, std::string_view) {
+      bus, std::string(channels::kSimClock),
+      [this](const aerie_msgs::sim_clock_t& m, std::string_view channel) {
+        const Verification v =
+            verifier_.verify(m, channel, synced_ ? std::optional<Time>(now()) : std::nullopt);
+        if (!v.ok()) {
+          ++refused_;
+          spdlog::warn("rejected {}", v.reason);
+          return;
+        }
         ++clock_messages_;
         rate_ = m.rate;
         paused_ = m.paused;

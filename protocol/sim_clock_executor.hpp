@@ -1,10 +1,11 @@
 // Executor of a process that follows the simulated clock of another process (aerie-sim) in a
 // multi-process software-in-the-loop run. Its now() is the newest simulated time it has been
-// told of: every sim_clock_t.sim_utime on the clock channel, and every sensor stamp a backend
-// (hal::RemoteHal) passes to advance_to(). Its timers fire when that time passes them, in order of
-// (due time, scheduling order) exactly as on the LockstepExecutor, each with now() equal to its
-// due time; so nodes (a 100 Hz control loop, a 1 Hz status) run unchanged and their ticks fall
-// on exact multiples of their period in simulated time. Simulated time never goes backwards:
+// told of: every sim_clock_t.sim_utime on the clock channel that the simulator signed (verified
+// against the roster; others are refused and counted in refused()), and every sensor stamp a
+// backend (hal::RemoteHal) passes to advance_to(). Its timers fire when that time passes them, in
+// order of (due time, scheduling order) exactly as on the LockstepExecutor, each with now() equal
+// to its due time; so nodes (a 100 Hz control loop, a 1 Hz status) run unchanged and their ticks
+// fall on exact multiples of their period in simulated time. Simulated time never goes backwards:
 // older stamps are ignored (counted in stale()). aerie-sim's sim_clock_t.sim_utime is the world's
 // time after its last completed physics step, up to one step (2.5 ms) behind the sensor stamps,
 // so while sensors flow most clock messages are stale here; they drive processes without a HAL.
@@ -27,15 +28,18 @@
 #include "protocol/bus.hpp"
 #include "protocol/executor.hpp"
 #include "protocol/lockstep_executor.hpp"
+#include "protocol/roster.hpp"
+#include "protocol/signing.hpp"
 
 namespace aerie {
 
 class SimClockExecutor final : public Executor {
  public:
-  // Follows sim_clock_t messages on `clock_channel` (AERIE_SIM_CLOCK by default).
+  // Follows the sim_clock_t messages on AERIE_SIM_CLOCK that the simulator of `roster` signed.
+  // Their stamps are checked against this clock once it runs (none before the first).
   // @pre driver and bus outlive this executor; the bus dispatches its messages on `driver`
   //      (LcmBus::attach(driver), or an InProcessBus on it).
-  SimClockExecutor(Executor& driver, Bus& bus, std::string clock_channel = "AERIE_SIM_CLOCK");
+  SimClockExecutor(Executor& driver, Bus& bus, const Roster& roster);
   ~SimClockExecutor() override;
   SimClockExecutor(const SimClockExecutor&) = delete;
   SimClockExecutor& operator=(const SimClockExecutor&) = delete;
@@ -66,6 +70,9 @@ class SimClockExecutor final : public Executor {
   double rate() const { return rate_; }
   bool paused() const { return paused_; }
   std::uint64_t clock_messages() const { return clock_messages_; }
+  // Clock messages refused: unsigned, not from the simulator, tampered, replayed, or too far
+  // from this clock.
+  std::uint64_t refused() const { return refused_; }
   // Times handed to advance_to (clock messages included) that were older than now().
   std::uint64_t stale() const { return stale_; }
   // Timer and posted-task reactions run so far.
@@ -84,7 +91,8 @@ class SimClockExecutor final : public Executor {
   double rate_ = 0;
   bool paused_ = false;
   bool stopping_ = false;
-  std::uint64_t clock_messages_ = 0, stale_ = 0, reactions_ = 0;
+  std::uint64_t clock_messages_ = 0, stale_ = 0, reactions_ = 0, refused_ = 0;
+  Verifier verifier_;
   // The thread running an advance_to() right now (default id: none).
   std::atomic<std::thread::id> advancing_{};
   Subscription clock_sub_;

@@ -9,11 +9,14 @@ aerie_test(protocol_test
     inprocess_bus_test.cpp
     lockstep_executor_test.cpp
     message_io_test.cpp
+    message_policy_test.cpp
     messages_test.cpp
+    node_key_test.cpp
     params_test.cpp
     ramp_profile_test.cpp
     realtime_executor_test.cpp
     rtcm3_test.cpp
+    roster_test.cpp
     rtcm_dedup_test.cpp
     signing_test.cpp
     sim_clock_executor_test.cpp

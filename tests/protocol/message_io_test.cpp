@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include "aerie_msgs/command_t.hpp"
+#include "aerie_msgs/mission_t.hpp"
 #include "aerie_msgs/odometry_t.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
+#include "protocol/simulation_keys.hpp"
 
 namespace aerie {
 namespace {
@@ -58,19 +60,20 @@ TEST(MessageIo, UndecodableBytesAreCountedNotDelivered) {
 TEST(MessageIo, SignedSubscriptionPassesOnlyAuthenticCommands) {
   LockstepExecutor ex(Time{} + 1000s);
   InProcessBus bus(ex);
-  const SigningKey key{1, std::vector<std::uint8_t>(32, 9)};
-  Signer signer(key);
-  Verifier verifier({key});
-  Publisher<aerie_msgs::command_t> signed_pub(bus, ex, "CMD", 1000, &signer);
-  Publisher<aerie_msgs::command_t> unsigned_pub(bus, ex, "CMD", 1001);
+  Signer signer(aerie_msgs::header_t::GROUND_STATION,
+                simulation_key(aerie_msgs::header_t::GROUND_STATION));
+  Verifier verifier(simulation_roster({}));
+  const std::string cmd(channels::kCommand);
+  Publisher<aerie_msgs::command_t> signed_pub(bus, ex, cmd, 1000, &signer);
+  Publisher<aerie_msgs::command_t> unsigned_pub(bus, ex, cmd, 1001);
   DropCounter drops;
   std::vector<std::int64_t> ids;
   std::vector<std::uint8_t> captured;
-  auto spy = bus.subscribe("CMD", [&](const BusMessage& m) {
+  auto spy = bus.subscribe(cmd, [&](const BusMessage& m) {
     if (captured.empty()) captured.assign(m.data.begin(), m.data.end());
   });
   auto sub = subscribe_signed<aerie_msgs::command_t>(
-      bus, "CMD", verifier, ex,
+      bus, cmd, verifier, ex,
       [&](const aerie_msgs::command_t& c, std::string_view) { ids.push_back(c.command_id); },
       &drops);
   aerie_msgs::command_t c{};
@@ -79,13 +82,30 @@ TEST(MessageIo, SignedSubscriptionPassesOnlyAuthenticCommands) {
   c.command_id = 2;
   unsigned_pub.publish(c);
   ex.run();
-  bus.publish("CMD", captured);  // replay of command 1
+  bus.publish(cmd, captured);  // replay of command 1
   ex.run();
   c.command_id = 3;
   signed_pub.publish(c);
   ex.run();
   EXPECT_EQ(ids, (std::vector<std::int64_t>{1, 3}));
   EXPECT_EQ(drops.unauthenticated, 2u);
+}
+
+TEST(MessageIo, SignedPublisherCountsSequencePerTypeAcrossChannels) {
+  LockstepExecutor ex(Time{} + 1000s);
+  InProcessBus bus(ex);
+  Signer signer(aerie_msgs::header_t::GROUND_STATION,
+                simulation_key(aerie_msgs::header_t::GROUND_STATION));
+  Publisher<aerie_msgs::mission_t> to1(bus, ex, channels::mission(1), 1000, &signer);
+  Publisher<aerie_msgs::mission_t> to2(bus, ex, channels::mission(2), 1000, &signer);
+  aerie_msgs::mission_t m{};
+  to1.publish(m);
+  to2.publish(m);
+  EXPECT_EQ(m.header.seq, 2);
+  to1.publish(m);
+  EXPECT_EQ(m.header.seq, 3);
+  EXPECT_THROW(Publisher<aerie_msgs::mission_t>(bus, ex, channels::mission(1), 1, &signer),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -40,8 +40,7 @@ inline aerie_msgs::header_t sample(Rng& rng) {
 template <>
 inline aerie_msgs::signature_t sample(Rng& rng) {
   aerie_msgs::signature_t s;
-  s.key_id = static_cast<std::int32_t>(integer(rng, 0, 100));
-  for (auto& b : s.hmac) b = static_cast<std::uint8_t>(integer(rng, 0, 255));
+  for (auto& b : s.ed25519) b = static_cast<std::uint8_t>(integer(rng, 0, 255));
   return s;
 }
 #define AERIE_ENUM_SAMPLE(T, HI)                             \
@@ -91,6 +90,7 @@ inline aerie_msgs::heartbeat_t sample(Rng& rng) {
   m.header = sample<aerie_msgs::header_t>(rng);
   m.role = static_cast<std::int8_t>(integer(rng, 0, 3));
   m.uptime = real(rng);
+  m.signature = sample<aerie_msgs::signature_t>(rng);
   return m;
 }
 template <>
@@ -112,6 +112,7 @@ inline aerie_msgs::agent_status_t sample(Rng& rng) {
   m.objects_delivered = static_cast<std::int16_t>(integer(rng, 0, 10));
   m.autonomous_fallback = integer(rng, 0, 1) == 1;
   m.detail = text(rng);
+  m.signature = sample<aerie_msgs::signature_t>(rng);
   return m;
 }
 template <>
@@ -125,6 +126,7 @@ inline aerie_msgs::odometry_t sample(Rng& rng) {
   m.angular_velocity = sample<aerie_msgs::vec3_t>(rng);
   fill(m.pose_covariance, rng);
   fill(m.twist_covariance, rng);
+  m.signature = sample<aerie_msgs::signature_t>(rng);
   return m;
 }
 template <>
@@ -233,6 +235,7 @@ inline aerie_msgs::rtcm_t sample(Rng& rng) {
   m.length = static_cast<std::int32_t>(integer(rng, 6, 1029));
   for (int i = 0; i < m.length; ++i)
     m.frame.push_back(static_cast<std::uint8_t>(integer(rng, 0, 255)));
+  m.signature = sample<aerie_msgs::signature_t>(rng);
   return m;
 }
 template <>
@@ -246,6 +249,7 @@ inline aerie_msgs::object_report_t sample(Rng& rng) {
   m.position = sample<aerie_msgs::vec3_t>(rng);
   m.position_variance = real(rng);
   m.confidence = real(rng);
+  m.signature = sample<aerie_msgs::signature_t>(rng);
   return m;
 }
 template <>
@@ -255,6 +259,7 @@ inline aerie_msgs::sim_clock_t sample(Rng& rng) {
   m.sim_utime = integer(rng, 0, INT64_MAX / 2);
   m.rate = real(rng);
   m.paused = integer(rng, 0, 1) == 1;
+  m.signature = sample<aerie_msgs::signature_t>(rng);
   return m;
 }
 template <>

@@ -2,190 +2,166 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
-
 #include "aerie_msgs/command_t.hpp"
+#include "aerie_msgs/heartbeat_t.hpp"
 #include "aerie_msgs/mission_t.hpp"
+#include "aerie_msgs/odometry_t.hpp"
+#include "aerie_msgs/rtcm_t.hpp"
+#include "protocol/channels.hpp"
+#include "protocol/simulation_keys.hpp"
 
 namespace aerie {
 namespace {
 
 using namespace std::chrono_literals;
+using H = aerie_msgs::header_t;
 
-SigningKey key(std::int32_t id, std::uint8_t fill) {
-  return SigningKey{id, std::vector<std::uint8_t>(32, fill)};
-}
+const Time t0 = Time{} + std::chrono::hours(24 * 365 * 50);
 
-aerie_msgs::command_t command(Time t, std::int64_t seq) {
+// One node's signer with the simulation key of its id, as a node stamps its messages.
+struct Node {
+  explicit Node(std::int32_t id) : signer(id, simulation_key(id)) {}
+  template <class T>
+  T sign(T m, Time at) {
+    m.header.utime = to_utime(at);
+    m.header.sender = signer.node_id();
+    m.header.seq = signer.next_seq<T>();
+    signer.sign(m);
+    return m;
+  }
+  Signer signer;
+};
+
+aerie_msgs::command_t command(std::int64_t id) {
   aerie_msgs::command_t c{};
-  c.header.utime = to_utime(t);
-  c.header.sender = aerie_msgs::header_t::GROUND_STATION;
-  c.header.seq = seq;
   c.target = aerie_msgs::command_t::FLEET;
-  c.command_id = seq;
+  c.command_id = id;
   c.kind.value = aerie_msgs::command_kind_t::START;
   return c;
 }
 
-const Time t0 = Time{} + std::chrono::hours(24 * 365 * 50);
+aerie_msgs::odometry_t odometry(std::int32_t about) {
+  aerie_msgs::odometry_t o{};
+  o.agent_id = about;
+  o.position.x = 3;
+  return o;
+}
 
-TEST(Signing, SignedCommandIsAccepted) {
-  Signer signer(key(1, 0xAB));
-  Verifier verifier({key(1, 0xAB)});
-  auto c = command(t0, 1);
-  signer.sign(c);
-  const auto v = verifier.verify(c, "AERIE_COMMAND", t0 + 10ms);
+class SigningTest : public ::testing::Test {
+ protected:
+  Verifier verifier{simulation_roster({1, 2, 3})};
+  Node gs{H::GROUND_STATION}, op{H::OPERATOR}, agent1{1}, agent2{2};
+};
+
+TEST_F(SigningTest, SignedCommandFromTheGroundStationIsAccepted) {
+  const auto c = gs.sign(command(1), t0);
+  const auto v = verifier.verify(c, channels::kCommand, t0 + 10ms);
   EXPECT_TRUE(v.ok()) << v.reason;
 }
 
-TEST(Signing, VerdictsHaveNames) {
-  EXPECT_EQ(name_of(Verdict::kAccepted), "ACCEPTED");
-  EXPECT_EQ(name_of(Verdict::kUnknownKey), "UNKNOWN_KEY");
-  EXPECT_EQ(name_of(Verdict::kBadMac), "BAD_MAC");
-  EXPECT_EQ(enum_from_name<Verdict>("REPLAYED"), Verdict::kReplayed);
+TEST_F(SigningTest, UnsignedIsRefused) {
+  auto c = command(1);
+  c.header.sender = H::GROUND_STATION;
+  c.header.utime = to_utime(t0);
+  c.header.seq = 1;
+  EXPECT_EQ(verifier.verify(c, channels::kCommand, t0).verdict, Verdict::kUnsigned);
 }
 
-TEST(Signing, TamperedCommandIsRejected) {
-  Signer signer(key(1, 0xAB));
-  Verifier verifier({key(1, 0xAB)});
-  auto c = command(t0, 1);
-  signer.sign(c);
-  c.kind.value = aerie_msgs::command_kind_t::ABORT;
-  const auto v = verifier.verify(c, "AERIE_COMMAND", t0);
-  EXPECT_EQ(v.verdict, Verdict::kBadMac);
-  EXPECT_NE(v.reason.find("command_t"), std::string::npos) << v.reason;
-  auto d = command(t0, 2);
-  signer.sign(d);
-  d.signature.hmac[5] ^= 1;
-  EXPECT_EQ(verifier.verify(d, "AERIE_COMMAND", t0).verdict, Verdict::kBadMac);
+TEST_F(SigningTest, TamperedBytesAreRefused) {
+  auto c = gs.sign(command(1), t0);
+  c.target = 3;
+  const auto v = verifier.verify(c, channels::kCommand, t0);
+  EXPECT_EQ(v.verdict, Verdict::kBadSignature) << v.reason;
+  auto d = gs.sign(command(2), t0);
+  d.signature.ed25519[17] ^= 1;
+  EXPECT_EQ(verifier.verify(d, channels::kCommand, t0).verdict, Verdict::kBadSignature);
 }
 
-TEST(Signing, UnsignedCommandIsRejected) {
-  Verifier verifier({key(1, 0xAB)});
-  const auto v = verifier.verify(command(t0, 1), "AERIE_COMMAND", t0);
-  EXPECT_EQ(v.verdict, Verdict::kUnsigned);
-  EXPECT_FALSE(v.reason.empty());
+TEST_F(SigningTest, ForgedSenderIsRefused) {
+  // Agent 1 signs a command and claims to be the ground station: its key is not the sender's.
+  auto c = agent1.sign(command(1), t0);
+  c.header.sender = H::GROUND_STATION;
+  agent1.signer.sign(c);
+  const auto v = verifier.verify(c, channels::kCommand, t0);
+  EXPECT_EQ(v.verdict, Verdict::kBadSignature) << v.reason;
 }
 
-TEST(Signing, WrongKeyIsRejected) {
-  Signer signer(key(1, 0xAB));
-  Verifier same_id_other_secret({key(1, 0xCD)});
-  Verifier other_id({key(2, 0xAB)});
-  auto c = command(t0, 1);
-  signer.sign(c);
-  EXPECT_EQ(same_id_other_secret.verify(c, "C", t0).verdict, Verdict::kBadMac);
-  EXPECT_EQ(other_id.verify(c, "C", t0).verdict, Verdict::kUnknownKey);
+TEST_F(SigningTest, WrongRoleIsRefused) {
+  // Agent 1 signs a command as itself: agents may not command.
+  const auto c = agent1.sign(command(1), t0);
+  const auto v = verifier.verify(c, channels::kCommand, t0);
+  EXPECT_EQ(v.verdict, Verdict::kNotAllowed) << v.reason;
+  // The operator's requests go on the operator channel, never to the agents.
+  const auto r = op.sign(command(2), t0);
+  EXPECT_EQ(verifier.verify(r, channels::kCommand, t0).verdict, Verdict::kNotAllowed);
+  EXPECT_TRUE(verifier.verify(r, channels::kOperatorCommand, t0).ok());
 }
 
-TEST(Signing, ReplayedCommandIsRejected) {
-  Signer signer(key(1, 0xAB));
-  Verifier verifier({key(1, 0xAB)});
-  auto c1 = command(t0, 1);
-  auto c2 = command(t0 + 100ms, 2);
-  signer.sign(c1);
-  signer.sign(c2);
-  EXPECT_TRUE(verifier.verify(c1, "C", t0).ok());
-  EXPECT_EQ(verifier.verify(c1, "C", t0 + 1s).verdict, Verdict::kReplayed);
-  EXPECT_TRUE(verifier.verify(c2, "C", t0 + 1s).ok());
-  EXPECT_EQ(verifier.verify(c1, "C", t0 + 1s).verdict, Verdict::kReplayed);  // older than last
-  EXPECT_EQ(verifier.verify(c2, "C", t0 + 1s).verdict, Verdict::kReplayed);
-  // Replay state is per channel: the same message on another channel is its own stream.
-  EXPECT_TRUE(verifier.verify(c1, "OTHER", t0 + 1s).ok());
+TEST_F(SigningTest, SpeakingForAnotherAgentIsRefused) {
+  const auto o = agent1.sign(odometry(2), t0);
+  const auto v = verifier.verify(o, channels::kOdometry, t0);
+  EXPECT_EQ(v.verdict, Verdict::kNotAllowed) << v.reason;
+  EXPECT_TRUE(verifier.verify(agent2.sign(odometry(2), t0), channels::kOdometry, t0).ok());
 }
 
-TEST(Signing, StaleOrFutureTimestampIsRejected) {
-  Signer signer(key(1, 0xAB));
-  Verifier verifier({key(1, 0xAB)}, 5s);
-  auto c = command(t0, 1);
-  signer.sign(c);
-  EXPECT_EQ(verifier.verify(c, "C", t0 + 6s).verdict, Verdict::kStale);
-  EXPECT_EQ(verifier.verify(c, "C", t0 - 6s).verdict, Verdict::kStale);
-  EXPECT_TRUE(verifier.verify(c, "C", t0 + 4s).ok());
+TEST_F(SigningTest, SenderOutsideTheRosterIsRefused) {
+  Node stranger{7};
+  const auto o = stranger.sign(odometry(7), t0);
+  EXPECT_EQ(verifier.verify(o, channels::kOdometry, t0).verdict, Verdict::kUnknownSender);
 }
 
-TEST(Signing, SenderRestartWithFreshClockIsAccepted) {
-  Signer signer(key(1, 0xAB));
-  Verifier verifier({key(1, 0xAB)});
-  auto before = command(t0, 50);
-  auto after_restart = command(t0 + 2s, 1);  // seq starts again, utime moved on
-  signer.sign(before);
-  signer.sign(after_restart);
-  EXPECT_TRUE(verifier.verify(before, "C", t0).ok());
-  EXPECT_TRUE(verifier.verify(after_restart, "C", t0 + 2s).ok());
+TEST_F(SigningTest, ReplayIsRefusedAcrossChannels) {
+  // A ground-station heartbeat is accepted once; the same bytes again are a replay.
+  aerie_msgs::heartbeat_t hb{};
+  hb.role = aerie_msgs::heartbeat_t::ROLE_GROUND_STATION;
+  const auto m = gs.sign(hb, t0);
+  EXPECT_TRUE(verifier.verify(m, channels::kHeartbeat, t0).ok());
+  EXPECT_EQ(verifier.verify(m, channels::kHeartbeat, t0).verdict, Verdict::kReplayed);
+  // An operator request accepted on its channel, then replayed onto the command channel: refused
+  // (the operator may not send there), and replay state is per sender and type, not per channel:
+  // a mission sent on agent 1's channel and replayed on agent 2's is refused.
+  const auto r = op.sign(command(5), t0);
+  EXPECT_TRUE(verifier.verify(r, channels::kOperatorCommand, t0).ok());
+  EXPECT_FALSE(verifier.verify(r, channels::kCommand, t0).ok());
+  aerie_msgs::mission_t mission{};
+  mission.agent_id = 1;
+  const auto m1 = gs.sign(mission, t0);
+  EXPECT_TRUE(verifier.verify(m1, channels::mission(1), t0).ok());
+  EXPECT_EQ(verifier.verify(m1, channels::mission(2), t0).verdict, Verdict::kNotAllowed);
+  // The ground station's own commands: one replay state for the type over every channel.
+  const auto c1 = gs.sign(command(1), t0);
+  const auto c2 = gs.sign(command(2), t0);
+  EXPECT_TRUE(verifier.verify(c2, channels::kCommand, t0).ok());
+  EXPECT_EQ(verifier.verify(c1, channels::kCommand, t0).verdict, Verdict::kReplayed);
 }
 
-TEST(Signing, SignsNestedMessages) {
-  Signer signer(key(3, 0x11));
-  Verifier verifier({key(3, 0x11)});
-  aerie_msgs::mission_t m{};
-  m.header.utime = to_utime(t0);
-  m.header.seq = 1;
-  m.num_waypoints = 1;
-  m.waypoints.resize(1);
-  signer.sign(m);
-  EXPECT_TRUE(verifier.verify(m, "M", t0).ok());
-  m.waypoints[0].position.x = 1;
-  m.header.seq = 2;
-  EXPECT_EQ(verifier.verify(m, "M", t0).verdict, Verdict::kBadMac);
+TEST_F(SigningTest, FutureAndStaleStampsAreRefused) {
+  const auto ahead = gs.sign(command(1), t0 + 3s);
+  const auto v = verifier.verify(ahead, channels::kCommand, t0);
+  EXPECT_EQ(v.verdict, Verdict::kFuture) << v.reason;
+  // A far-future stamp refused leaves no trace: the genuine next message still passes.
+  EXPECT_TRUE(verifier.verify(gs.sign(command(2), t0 + 1s), channels::kCommand, t0).ok());
+  const auto old = gs.sign(command(3), t0 - 31s);
+  EXPECT_EQ(verifier.verify(old, channels::kCommand, t0).verdict, Verdict::kStale);
+  // A receiver that does not know the time yet checks everything but the stamp.
+  EXPECT_TRUE(verifier.verify(gs.sign(command(4), t0 + 1h), channels::kCommand, std::nullopt).ok());
 }
 
-TEST(Signing, RejectsBadKeys) {
-  EXPECT_THROW(Signer(SigningKey{0, std::vector<std::uint8_t>(32, 1)}), std::invalid_argument);
-  EXPECT_THROW(Signer(SigningKey{1, std::vector<std::uint8_t>(16, 1)}), std::invalid_argument);
-  EXPECT_THROW(Verifier({key(1, 1), key(1, 2)}), std::invalid_argument);
+TEST_F(SigningTest, RtcmCopiesOnBothLinksPassToTheDeduplicator) {
+  aerie_msgs::rtcm_t m{};
+  m.relay_seq = 1;
+  m.frame = {0xD3, 0, 0};
+  m.length = 3;
+  const auto lcm = gs.sign(m, t0);
+  EXPECT_TRUE(verifier.verify(lcm, channels::kRtcm, t0).ok());
+  EXPECT_TRUE(verifier.verify(lcm, channels::kRtcm, t0).ok());
+  EXPECT_EQ(verifier.verify(agent1.sign(m, t0), channels::kRtcm, t0).verdict, Verdict::kNotAllowed);
 }
 
-class KeyFileTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("aerie_keys_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::filesystem::path write(const std::string& text) {
-    auto p = dir_ / "keys";
-    std::ofstream(p) << text;
-    return p;
-  }
-  std::filesystem::path dir_;
-};
-
-TEST_F(KeyFileTest, GeneratedKeysRoundTripThroughAFileReadableByOwnerOnly) {
-  const auto k = generate_key(7);
-  const auto p = dir_ / "k";
-  write_keys(p, {k});
-  const auto back = load_keys(p);
-  ASSERT_EQ(back.size(), 1u);
-  EXPECT_EQ(back[0].id, 7);
-  EXPECT_EQ(back[0].secret, k.secret);
-  const auto perms = std::filesystem::status(p).permissions();
-  EXPECT_EQ(perms & (std::filesystem::perms::group_all | std::filesystem::perms::others_all),
-            std::filesystem::perms::none);
-  EXPECT_FALSE(std::filesystem::exists(dir_ / "k.tmp"));
-}
-
-TEST_F(KeyFileTest, ErrorsNameFileAndLine) {
-  const std::string hex64(64, 'a');
-  auto expect_error = [&](const std::string& text, const std::string& needle) {
-    const auto p = write(text);
-    try {
-      load_keys(p);
-      ADD_FAILURE() << "no error for: " << text;
-    } catch (const std::runtime_error& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
-    }
-  };
-  expect_error("# only a comment\n", "no key");
-  expect_error("1 " + hex64 + "\n\n2 abcd\n", ":3: key is 2 bytes");
-  expect_error("1 " + hex64 + "\n1 " + hex64 + "\n", ":2: key id 1 appears twice");
-  expect_error("x " + hex64 + "\n", ":1: expected 'ID HEX'");
-  expect_error("1 " + std::string(63, 'a') + "z\n", ":1: not a hex digit");
-  expect_error("1 " + hex64 + " extra\n", ":1: expected 'ID HEX'");
-  EXPECT_THROW(load_keys(dir_ / "missing"), std::runtime_error);
+TEST_F(SigningTest, SequenceCountsPerTypeAcrossChannels) {
+  EXPECT_EQ(gs.signer.next_seq<aerie_msgs::mission_t>(), 1);
+  EXPECT_EQ(gs.signer.next_seq<aerie_msgs::mission_t>(), 2);
+  EXPECT_EQ(gs.signer.next_seq<aerie_msgs::command_t>(), 1);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include "protocol/node_process.hpp"
 #include "protocol/paced_lockstep.hpp"
 #include "protocol/realtime_executor.hpp"
+#include "protocol/simulation_keys.hpp"
 
 namespace aerie {
 namespace {
@@ -24,21 +25,43 @@ using namespace std::chrono_literals;
 
 const Time kT0 = from_utime(1'700'000'000'000'000);  // a simulated clock far from zero
 
-// A clock source as aerie-sim's: sim_clock_t on AERIE_SIM_CLOCK, delivered through `driver`.
+constexpr std::int32_t kSim = aerie_msgs::header_t::SIMULATOR;
+
+// A clock source as aerie-sim's: signed sim_clock_t on AERIE_SIM_CLOCK stamped with the
+// simulated time, delivered through `driver`.
 struct Rig {
   LockstepExecutor driver;
   InProcessBus bus{driver};
-  SimClockExecutor ex{driver, bus};
-  Publisher<aerie_msgs::sim_clock_t> clock{bus, driver, "AERIE_SIM_CLOCK",
-                                           aerie_msgs::header_t::SIMULATOR};
+  SimClockExecutor ex{driver, bus, simulation_roster({1})};
+  Signer signer{kSim, simulation_key(kSim)};
+  Publisher<aerie_msgs::sim_clock_t> clock{bus, driver, "AERIE_SIM_CLOCK", kSim, &signer};
   void tick(Time t, double rate = 5) {
     aerie_msgs::sim_clock_t m{};
     m.sim_utime = to_utime(t);
     m.rate = rate;
-    clock.publish(m);
+    clock.publish_at(m, t);
     driver.run();  // delivers it
   }
 };
+
+TEST(SimClockExecutor, FollowsOnlyTheSimulatorsSignedClock) {
+  Rig r;
+  r.tick(kT0);
+  // Unsigned, signed by an agent, or stamped far ahead: refused, the clock stays.
+  aerie_msgs::sim_clock_t m{};
+  m.sim_utime = to_utime(kT0 + 1h);
+  Publisher<aerie_msgs::sim_clock_t> unsigned_clock(r.bus, r.driver, "AERIE_SIM_CLOCK", kSim);
+  unsigned_clock.publish_at(m, kT0 + 1h);
+  const Signer agent(1, simulation_key(1));
+  Publisher<aerie_msgs::sim_clock_t> agent_clock(r.bus, r.driver, "AERIE_SIM_CLOCK", 1, &agent);
+  agent_clock.publish_at(m, kT0 + 1h);
+  r.driver.run();
+  r.tick(kT0 + 1h);
+  EXPECT_EQ(r.ex.now(), kT0);
+  EXPECT_EQ(r.ex.refused(), 3u);
+  r.tick(kT0 + 10ms);
+  EXPECT_EQ(r.ex.now(), kT0 + 10ms);
+}
 
 TEST(SimClockExecutor, FollowsTheClockMessages) {
   Rig r;
@@ -51,10 +74,13 @@ TEST(SimClockExecutor, FollowsTheClockMessages) {
   EXPECT_EQ(r.ex.rate(), 5);
   r.tick(kT0 + 10ms);
   EXPECT_EQ(r.ex.now(), kT0 + 10ms);
-  r.tick(kT0 + 5ms);  // older: ignored
+  r.tick(kT0 + 5ms);  // older: out of order, refused
+  EXPECT_EQ(r.ex.now(), kT0 + 10ms);
+  EXPECT_EQ(r.ex.refused(), 1u);
+  EXPECT_EQ(r.ex.clock_messages(), 2u);
+  r.ex.advance_to(kT0 + 5ms);  // an older sensor stamp: ignored
   EXPECT_EQ(r.ex.now(), kT0 + 10ms);
   EXPECT_EQ(r.ex.stale(), 1u);
-  EXPECT_EQ(r.ex.clock_messages(), 3u);
 }
 
 TEST(SimClockExecutor, TimersCreatedBeforeTheFirstClockCountFromIt) {
@@ -151,7 +177,7 @@ TEST(SimClockExecutor, ATimerMayCancelItselfAndStopStopsTheDriver) {
   EXPECT_EQ(n, 3);
   RealtimeExecutor wall;
   InProcessBus bus(wall);
-  SimClockExecutor ex(wall, bus);
+  SimClockExecutor ex(wall, bus, simulation_roster({}));
   auto t = wall.after(1ms, [&] { ex.stop(); });
   wall.run_for(5s);  // returns at once through ex.stop()
   SUCCEED();
@@ -162,13 +188,16 @@ TEST(SimClockExecutor, RunsTheNodesOfADaemonInSimulatedTime) {
   int ticks = 0;
   std::vector<Time> at;
   const auto wall_start = std::chrono::steady_clock::now();
+  const Signer signer(kSim, simulation_key(kSim));
   const int rc = run_sim_node_process(
-      {"memq://", 10.0},
+      {"memq://", 10.0}, simulation_roster({}),
       [&](Bus& bus, SimClockExecutor& ex, RealtimeExecutor&) -> std::shared_ptr<void> {
+        LockstepExecutor stamps(kT0);
+        Publisher<aerie_msgs::sim_clock_t> clock(bus, stamps, "AERIE_SIM_CLOCK", kSim, &signer);
         for (int i = 0; i <= 100; ++i) {
           aerie_msgs::sim_clock_t m{};
           m.sim_utime = to_utime(kT0 + 10ms * i);
-          bus.publish("AERIE_SIM_CLOCK", encode(m));
+          clock.publish_at(m, kT0 + 10ms * i);
         }
         return std::make_shared<TimerHandle>(ex.every(10ms, [&] {
           at.push_back(ex.now());
