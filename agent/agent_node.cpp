@@ -54,9 +54,9 @@ AgentNode::AgentNode(hal::Hal& hal, Bus& bus, Executor& executor, LocalFrame fra
       controller_(config_.control),
       avoidance_(config_.avoidance),
       link_(bus, executor, hal, config_.id, signer, verifier, config_.link),
-      heartbeat_(bus, executor, config_.id, aerie_msgs::heartbeat_t::ROLE_AGENT),
-      odometry_pub_(bus, executor, std::string(channels::kOdometry), config_.id),
-      status_pub_(bus, executor, std::string(channels::kAgentStatus), config_.id) {
+      heartbeat_(bus, executor, signer, aerie_msgs::heartbeat_t::ROLE_AGENT),
+      odometry_pub_(bus, executor, std::string(channels::kOdometry), config_.id, &signer),
+      status_pub_(bus, executor, std::string(channels::kAgentStatus), config_.id, &signer) {
   estimator_.on_gnss = [this](const hal::GnssFix& g) { last_fix_ = g; };
   estimator_.on_imu = [this](const hal::ImuSample& s) { last_imu_ = s; };
   hal_.on_battery([this](const hal::BatterySample& b) { battery(b); });
@@ -76,10 +76,17 @@ AgentNode::AgentNode(hal::Hal& hal, Bus& bus, Executor& executor, LocalFrame fra
     }
     if (!on) publish_status();
   };
+  // The other agents' odometry, verified (its own comes back too and is not worth verifying).
   odometry_sub_ = subscribe<aerie_msgs::odometry_t>(
       bus, std::string(channels::kOdometry),
-      [this](const aerie_msgs::odometry_t& o, std::string_view) {
-        if (o.agent_id == config_.id || !finite(o.position) || !finite(o.velocity)) return;
+      [this, &verifier](const aerie_msgs::odometry_t& o, std::string_view channel) {
+        if (o.header.sender == config_.id) return;
+        const Verification v = verifier.verify(o, channel, executor_.now());
+        if (!v.ok()) {
+          spdlog::warn("rejected {}", v.reason);
+          return;
+        }
+        if (!finite(o.position) || !finite(o.velocity)) return;
         avoidance_.observe(o.agent_id, from_utime(o.header.utime), vec(o.position),
                            vec(o.velocity));
       });

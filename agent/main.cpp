@@ -25,7 +25,9 @@
 #include "protocol/config.hpp"
 #include "protocol/constants.hpp"
 #include "protocol/geodesy.hpp"
+#include "protocol/node_key.hpp"
 #include "protocol/node_process.hpp"
+#include "protocol/roster.hpp"
 #include "protocol/signing.hpp"
 
 namespace {
@@ -52,7 +54,7 @@ int main(int argc, char** argv) {
   aerie::NodeProcessOptions options;
   aerie::AgentConfig config;
   std::string hal = "sim";
-  std::filesystem::path key_file, arena_file, params_file;
+  std::filesystem::path key_file, fleet_file, arena_file, params_file;
   std::vector<double> origin;
   std::string udp_address = "0.0.0.0";
   int udp_port = aerie::kRtcmUdpPort;
@@ -90,9 +92,14 @@ int main(int argc, char** argv) {
   app.add_option("--hal", hal, aerie::hal::backends_help())
       ->check(CLI::IsMember(aerie::hal::backend_names()))
       ->capture_default_str();
-  app.add_option("--keys", key_file,
-                 "signing key file (aerie keygen): the agent signs with the key of its id and "
-                 "verifies the ground station's")
+  app.add_option("--key", key_file,
+                 "this agent's private key file (aerie keygen; mode 0600): it signs everything "
+                 "it sends with it")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--fleet", fleet_file,
+                 "fleet file: only its nodes section is read, the public keys and roles every "
+                 "received message is checked against")
       ->required()
       ->check(CLI::ExistingFile);
   auto* arena_opt = app.add_option("--arena", arena_file,
@@ -118,7 +125,12 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   aerie::Geodetic frame_origin;
+  aerie::Roster roster;
+  std::optional<aerie::PrivateKey> key;
   try {
+    roster = aerie::Roster::load(fleet_file);
+    key = aerie::PrivateKey::load(key_file);
+    roster.check_own_key(config.id, key->public_key(), key_file.string());
     if (!params_file.empty()) config = aerie::load_agent_params(params_file, config);
     if (fallback_opt->count() > 0) config.link.fallback_after = aerie::from_seconds(fallback_s);
     if (no_preflight) config.require_preflight = false;
@@ -137,17 +149,11 @@ int main(int argc, char** argv) {
   }
 
   return aerie::hal::run_on_hal(
-      hal, options, config.id,
+      hal, options, config.id, roster,
       [&](aerie::hal::Hal& h, aerie::Bus& bus, aerie::Executor& ex, aerie::RealtimeExecutor& io) {
         auto a = std::make_shared<Agent>();
-        std::vector<aerie::SigningKey> keys = aerie::load_keys(key_file);
-        auto own = std::find_if(keys.begin(), keys.end(),
-                                [&](const aerie::SigningKey& k) { return k.id == config.id; });
-        if (own == keys.end())
-          throw std::runtime_error(key_file.string() + " has no key with id " +
-                                   std::to_string(config.id) + " (the agent's own)");
-        a->signer = std::make_unique<aerie::Signer>(*own);
-        a->verifier = std::make_unique<aerie::Verifier>(std::move(keys));
+        a->signer = std::make_unique<aerie::Signer>(config.id, *key);
+        a->verifier = std::make_unique<aerie::Verifier>(roster);
         a->node = std::make_unique<aerie::AgentNode>(h, bus, ex, aerie::LocalFrame(frame_origin),
                                                      *a->signer, *a->verifier, config);
         if (udp_port != 0) {

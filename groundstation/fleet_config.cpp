@@ -70,6 +70,7 @@ FleetConfig from_config(const Config& cfg) {
     }
     f.agents.push_back(agent);
   }
+  f.roster = Roster::from_config(cfg);
   cfg.reject_unknown();
   return f;
 }
@@ -103,6 +104,14 @@ std::vector<params::Spec> fleet_keys() {
        "Launch point latitude, WGS84 (with longitude, instead of east and north)."},
       {"agents[].launch.longitude", "real", "deg", "", "-180 .. 180",
        "Launch point longitude, WGS84."},
+      {"nodes", "list", "-", "", "at least one",
+       "The roster: every node that signs on the bus (needed by every daemon)."},
+      {"nodes[].id", "integer", "-", "", "agent 1 .. 999; 1000, 1001, 1002",
+       "Node id: an agent id, or the ground station's, simulator's, operator's."},
+      {"nodes[].role", "string", "-", "", "agent, ground_station, simulator, operator",
+       "What the node may send (protocol/message_policy.hpp)."},
+      {"nodes[].public_key", "string", "-", "", "64 hex digits",
+       "Its Ed25519 public key, as aerie keygen prints it."},
   };
 }
 

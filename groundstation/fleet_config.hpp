@@ -14,6 +14,9 @@
 //     - id: 2
 //       launch: {latitude: 24.46705, longitude: 54.6027} # [deg] WGS84 (height ignored)
 //     - id: 3                                            # no launch: the arena's, else default
+//   nodes:                 # the roster: public keys and roles (protocol/roster.hpp)
+//     - {id: 1000, role: ground_station, public_key: HEX}
+//     - {id: 1, role: agent, public_key: HEX}
 #pragma once
 
 #include <filesystem>
@@ -25,6 +28,7 @@
 #include "coverage/planner.hpp"
 #include "protocol/geodesy.hpp"
 #include "protocol/params.hpp"
+#include "protocol/roster.hpp"
 
 namespace aerie {
 
@@ -39,10 +43,12 @@ struct FleetConfig {
   std::string source;  // file name, for logs
   coverage::PlanParams params;
   std::vector<FleetAgent> agents;
+  Roster roster;  // the nodes section; empty when the file has none
 };
 
 // @throws ConfigError (file:line:col, key) for a syntax error, a missing or unknown key, a value
-//         out of range, an empty agent list or a duplicate id.
+//         out of range, an empty agent list or a duplicate id, or a bad nodes section
+//         (Roster::from_config).
 FleetConfig load_fleet(const std::filesystem::path& file);
 FleetConfig parse_fleet(const std::string& text, const std::string& source);
 

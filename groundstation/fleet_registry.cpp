@@ -15,16 +15,16 @@ namespace {
 bool valid_agent(int id) { return id >= 1 && id <= aerie_msgs::header_t::MAX_AGENT; }
 }  // namespace
 
-FleetRegistry::FleetRegistry(Bus& bus, Executor& executor, EventLog& log, std::vector<int> fleet,
-                             FleetRegistryOptions options)
+FleetRegistry::FleetRegistry(Bus& bus, Executor& executor, EventLog& log, Verifier& verifier,
+                             std::vector<int> fleet, FleetRegistryOptions options)
     : executor_(executor), log_(log), fleet_(std::move(fleet)), options_(options) {
   for (int id : fleet_) {
     TrackedMav& m = mavs_[id];
     m.id = id;
     m.in_fleet = true;
   }
-  heartbeat_sub_ = subscribe<aerie_msgs::heartbeat_t>(
-      bus, std::string(channels::kHeartbeat),
+  heartbeat_sub_ = subscribe_signed<aerie_msgs::heartbeat_t>(
+      bus, std::string(channels::kHeartbeat), verifier, executor,
       [this](const aerie_msgs::heartbeat_t& hb, std::string_view) {
         ++messages_;
         if (hb.role != aerie_msgs::heartbeat_t::ROLE_AGENT || !valid_agent(hb.header.sender))
@@ -32,11 +32,11 @@ FleetRegistry::FleetRegistry(Bus& bus, Executor& executor, EventLog& log, std::v
         heard(track(hb.header.sender), executor_.now());
       },
       &drops_);
-  status_sub_ = subscribe<aerie_msgs::agent_status_t>(
-      bus, std::string(channels::kAgentStatus),
+  status_sub_ = subscribe_signed<aerie_msgs::agent_status_t>(
+      bus, std::string(channels::kAgentStatus), verifier, executor,
       [this](const aerie_msgs::agent_status_t& s, std::string_view) { on_status(s); }, &drops_);
-  odometry_sub_ = subscribe<aerie_msgs::odometry_t>(
-      bus, std::string(channels::kOdometry),
+  odometry_sub_ = subscribe_signed<aerie_msgs::odometry_t>(
+      bus, std::string(channels::kOdometry), verifier, executor,
       [this](const aerie_msgs::odometry_t& o, std::string_view) {
         ++messages_;
         if (!valid_agent(o.agent_id)) return;

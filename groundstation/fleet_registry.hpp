@@ -2,8 +2,9 @@
 // where the fleet's liveness is decided. The mission manager (mission re-sends, commands,
 // re-planning) and the fleet view read it; nothing else follows heartbeats for liveness.
 //
-// A node on the executor. It follows heartbeat_t (ROLE_AGENT only), agent_status_t and
-// odometry_t of every agent id 1..header_t::MAX_AGENT:
+// A node on the executor. It follows the signed heartbeat_t (ROLE_AGENT only), agent_status_t and
+// odometry_t of every agent of the roster, each verified (protocol/signing.hpp: from the agent it
+// names, fresh, not replayed); what fails verification is counted in drops(), never tracked:
 //   - a MAV is NEVER_HEARD until its first heartbeat or status, then UP;
 //   - an UP MAV with no heartbeat or status for `lost_after` becomes LOST, decided on a timer
 //     every `check_period` (so up to one period late); odometry alone does not keep it UP;
@@ -61,9 +62,9 @@ class FleetRegistry {
 
   // `fleet`: the MAV ids expected (tracked as NEVER_HEARD from the start); others that appear are
   // tracked too and logged as outside the fleet. Empty: no fleet file, every MAV is welcome.
-  // @pre bus, executor and log outlive the registry.
-  FleetRegistry(Bus& bus, Executor& executor, EventLog& log, std::vector<int> fleet = {},
-                FleetRegistryOptions options = {});
+  // @pre bus, executor, log and verifier outlive the registry.
+  FleetRegistry(Bus& bus, Executor& executor, EventLog& log, Verifier& verifier,
+                std::vector<int> fleet = {}, FleetRegistryOptions options = {});
   FleetRegistry(const FleetRegistry&) = delete;
   FleetRegistry& operator=(const FleetRegistry&) = delete;
 

@@ -32,8 +32,9 @@ std::string FleetSnapshot::summary() const {
   return s;
 }
 
-FleetView::FleetView(Bus& bus, Executor& executor, EventLog& log, const MissionManager* manager,
-                     const LeaseServer* lease, RtkHealthFn rtk, FleetViewOptions options)
+FleetView::FleetView(Bus& bus, Executor& executor, EventLog& log, Verifier& verifier,
+                     const MissionManager* manager, const LeaseServer* lease, RtkHealthFn rtk,
+                     FleetViewOptions options)
     : executor_(executor),
       log_(log),
       manager_(manager),
@@ -42,7 +43,7 @@ FleetView::FleetView(Bus& bus, Executor& executor, EventLog& log, const MissionM
       options_(options),
       registry_(manager != nullptr
                     ? &manager->registry()
-                    : &own_registry_.emplace(bus, executor, log, std::vector<int>{},
+                    : &own_registry_.emplace(bus, executor, log, verifier, std::vector<int>{},
                                              FleetRegistryOptions{options.lost_after})),
       snapshot_(std::make_shared<const FleetSnapshot>()) {
   timer_ = executor.every(options_.snapshot_period, [this] { rebuild(); });

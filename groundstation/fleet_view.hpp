@@ -104,10 +104,10 @@ class FleetView {
   // `manager` (its registry, missions, replan), `lease` (drop-box holder) and `rtk` are optional.
   // Without a manager the view follows the fleet with a FleetRegistry of its own (no fleet file:
   // every MAV heard is shown).
-  // @pre bus, executor, log, manager and lease outlive the view.
-  FleetView(Bus& bus, Executor& executor, EventLog& log, const MissionManager* manager = nullptr,
-            const LeaseServer* lease = nullptr, RtkHealthFn rtk = {},
-            FleetViewOptions options = {});
+  // @pre bus, executor, log, verifier, manager and lease outlive the view.
+  FleetView(Bus& bus, Executor& executor, EventLog& log, Verifier& verifier,
+            const MissionManager* manager = nullptr, const LeaseServer* lease = nullptr,
+            RtkHealthFn rtk = {}, FleetViewOptions options = {});
   FleetView(const FleetView&) = delete;
   FleetView& operator=(const FleetView&) = delete;
 

@@ -5,13 +5,13 @@
 // What runs, in construction order (the order matters for a deterministic lockstep run):
 //   1. Recorder          when options.record.database is set; every ground-station event is
 //                        recorded into it as well;
-//   2. MissionManager    when options.arena is set (with options.fleet; needs keys): its
+//   2. MissionManager    when options.arena is set (with options.fleet): its
 //                        FleetRegistry, missions, commands, operator gateway, re-planning;
 //   3. HeartbeatNode     always (sender GROUND_STATION, ROLE_GROUND_STATION, 1 Hz);
 //   4. RTCM relay        either RtcmRelay from options.rtcm_source (real time: its sockets on
 //                        `io`), or an RtcmRelayCore fed through feed_rtcm() (options.rtcm_feed);
 //      RtcmHealthPublisher with either (1 Hz on channels::kRtcmHealth);
-//   5. LeaseServer       when options.semaphore is set (needs keys);
+//   5. LeaseServer       when options.semaphore is set;
 //   6. FleetView         always (the manager's registry, or its own);
 //   7. the status log    one line of the fleet view every options.status_period (zero: none).
 // The missions are planned and sent at the end of the constructor. Destroying the object stops
@@ -39,7 +39,9 @@
 #include "protocol/bus.hpp"
 #include "protocol/executor.hpp"
 #include "protocol/heartbeat.hpp"
+#include "protocol/node_key.hpp"
 #include "protocol/realtime_executor.hpp"
+#include "protocol/roster.hpp"
 #include "protocol/signing.hpp"
 #include "semaphore/lease_server.hpp"
 
@@ -52,10 +54,12 @@ struct RtcmFeedOptions {
 };
 
 struct GroundStationOptions {
-  // Pre-shared keys: the ground station signs with key header_t::GROUND_STATION if present, else
-  // with the first key, and verifies with all of them. Empty: no signing (then no missions and no
-  // semaphore).
-  std::vector<SigningKey> keys;
+  // The ground station's private key (it signs everything it sends as header_t::GROUND_STATION:
+  // heartbeat, missions, commands, replies, lease answers, RTCM) and the fleet's roster, which
+  // every message received is verified against. The roster must hold this key as the
+  // ground_station and every agent of `fleet`.
+  std::optional<PrivateKey> key;
+  Roster roster;
   // Missions: the arena to plan among `fleet` (both or neither).
   std::optional<coverage::Arena> arena;
   std::optional<FleetConfig> fleet;
@@ -77,8 +81,9 @@ class GroundStation {
  public:
   // `io` runs the real-time relay's sockets (the same executor as `executor` unless the
   // processes follow a simulated clock); needed only with options.rtcm_source.
-  // @throws std::invalid_argument for inconsistent options (arena without fleet or keys,
-  //         semaphore without keys, both RTCM inputs, rtcm_source without io); what the parts
+  // @throws std::invalid_argument for inconsistent options (no key, a key or a fleet agent the
+  //         roster does not have, arena without fleet, both RTCM inputs, rtcm_source without
+  //         io); what the parts
   //         throw (coverage::PlanError when the planner refuses, std::runtime_error from the
   //         semaphore database, the recorder or the relay's source).
   // @pre bus, executor and io outlive the ground station.
@@ -107,8 +112,8 @@ class GroundStation {
  private:
   GroundStationOptions options_;
   std::unique_ptr<Recorder> recorder_;
-  std::optional<Signer> signer_;
-  std::optional<Verifier> verifier_;
+  Signer signer_;
+  Verifier verifier_;
   EventLog events_;
   std::unique_ptr<MissionManager> missions_;
   std::optional<HeartbeatNode> heartbeat_;

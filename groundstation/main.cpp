@@ -1,8 +1,11 @@
 // aerie-gs: the ground station daemon: its options, then the GroundStation composition.
+#include <spdlog/spdlog.h>
+
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -11,8 +14,9 @@
 #include "groundstation/ground_station.hpp"
 #include "groundstation/recorder.hpp"
 #include "groundstation/rtcm_relay.hpp"
+#include "protocol/node_key.hpp"
 #include "protocol/node_process.hpp"
-#include "protocol/signing.hpp"
+#include "protocol/roster.hpp"
 #include "semaphore/lease_server.hpp"
 
 int main(int argc, char** argv) {
@@ -25,11 +29,12 @@ int main(int argc, char** argv) {
   std::filesystem::path key_file;
   aerie::LeaseServerOptions semaphore;
   double lease_s = aerie::to_seconds(semaphore.lease);
-  app.add_option("--keys", key_file,
-                 "signing key file (aerie keygen); the ground station signs with key 1000 if the "
-                 "file has it, else with its first key");
+  app.add_option("--key", key_file,
+                 "the ground station's private key file (aerie keygen --role ground_station; mode "
+                 "0600): it signs everything it sends with it")
+      ->required();
   app.add_option("--semaphore-db", semaphore.database,
-                 "SQLite file of the drop-box semaphore; runs the semaphore server (needs --keys)");
+                 "SQLite file of the drop-box semaphore; runs the semaphore server");
   app.add_option("--lease", lease_s, "drop-box lease lifetime [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -55,7 +60,10 @@ int main(int argc, char** argv) {
   double status_period_s = 5;
   app.add_option("--arena", arena_file,
                  "arena (GeoJSON or YAML) to plan and distribute (needs --fleet)");
-  app.add_option("--fleet", fleet_file, "fleet YAML: MAV ids, launch points, altitudes, camera");
+  app.add_option("--fleet", fleet_file,
+                 "fleet YAML: the nodes (public keys and roles) every message is verified "
+                 "against; with --arena also the MAV ids, launch points, altitudes, camera")
+      ->required();
   app.add_flag_callback(
          "--print-fleet-keys",
          [] {
@@ -83,21 +91,29 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   semaphore.lease = aerie::from_seconds(lease_s);
 
+  std::optional<aerie::PrivateKey> key;
+  aerie::Roster roster;
+  try {
+    key = aerie::PrivateKey::load(key_file);
+    roster = aerie::Roster::load(fleet_file);
+    roster.check_own_key(aerie_msgs::header_t::GROUND_STATION, key->public_key(),
+                         key_file.string());
+  } catch (const std::exception& e) {
+    spdlog::error("aerie-gs: {}", e.what());
+    return 2;
+  }
+
   // `ex` runs every node; `io` (the same executor unless --sim-clock) the relay's sockets.
   const auto setup = [&](aerie::Bus& bus, aerie::Executor& ex,
                          aerie::RealtimeExecutor& io) -> std::shared_ptr<void> {
-    if (arena_file.empty() != fleet_file.empty())
-      throw std::runtime_error("--arena and --fleet go together");
     if (auto_start && arena_file.empty()) throw std::runtime_error("--auto-start needs --arena");
-    if (!semaphore.database.empty() && key_file.empty())
-      throw std::runtime_error("--semaphore-db needs --keys");
-    if (!arena_file.empty() && key_file.empty()) throw std::runtime_error("--arena needs --keys");
     aerie::GroundStationOptions o;
+    o.key = *key;
+    o.roster = roster;
     if (!record.database.empty()) {
       o.record = record;
       o.record.flight_name = "aerie-gs";
     }
-    if (!key_file.empty()) o.keys = aerie::load_keys(key_file);
     if (!semaphore.database.empty()) o.semaphore = semaphore;
     if (!rtcm_source.empty()) {
       rtcm.source = aerie::RtcmSource::parse(rtcm_source);
@@ -121,7 +137,8 @@ int main(int argc, char** argv) {
   };
   if (sim_clock) {
     return aerie::run_sim_node_process(
-        options, [&](aerie::Bus& bus, aerie::SimClockExecutor& ex, aerie::RealtimeExecutor& io) {
+        options, roster,
+        [&](aerie::Bus& bus, aerie::SimClockExecutor& ex, aerie::RealtimeExecutor& io) {
           return setup(bus, ex, io);
         });
   }

@@ -22,7 +22,7 @@ MissionManager::MissionManager(Bus& bus, Executor& executor, const Signer& signe
       verifier_(verifier),
       log_(log),
       options_(options),
-      registry_(bus, executor, log, fleet_ids(fleet, arena),
+      registry_(bus, executor, log, verifier, fleet_ids(fleet, arena),
                 FleetRegistryOptions{options.lost_after, options.check_period}),
       ids_(executor),
       missions_(bus, executor, signer, registry_, std::move(arena), std::move(fleet), ids_, log,
@@ -59,12 +59,6 @@ void MissionManager::on_ack(const aerie_msgs::ack_t& ack, std::string_view chann
   if (!v.ok()) {
     ++refused_acks_;
     log(EventLevel::kWarning, "refused ack: " + v.reason);
-    return;
-  }
-  if (ack.header.sender != ack.agent_id) {
-    ++refused_acks_;
-    log(EventLevel::kWarning, fmt::format("refused ack: sender {} acknowledges for agent {}",
-                                          ack.header.sender, ack.agent_id));
     return;
   }
   if (missions_.missions().count(ack.agent_id) == 0) {

@@ -5,6 +5,7 @@
 
 #include "aerie_msgs/command_kind_t.hpp"
 #include "aerie_msgs/header_t.hpp"
+#include "aerie_msgs/heartbeat_t.hpp"
 #include "protocol/channels.hpp"
 
 namespace aerie {
@@ -12,13 +13,6 @@ namespace aerie {
 namespace {
 constexpr std::int32_t kOperator = aerie_msgs::header_t::OPERATOR;
 }  // namespace
-
-const SigningKey& operator_key(const std::vector<SigningKey>& keys) {
-  if (keys.empty()) throw std::invalid_argument("no signing key");
-  auto own =
-      std::find_if(keys.begin(), keys.end(), [](const SigningKey& k) { return k.id == kOperator; });
-  return own != keys.end() ? *own : keys.front();
-}
 
 std::int8_t operator_command_kind(const std::string& word) {
   using K = aerie_msgs::command_kind_t;
@@ -34,11 +28,52 @@ std::int8_t operator_command_kind(const std::string& word) {
 OperatorClient::OperatorClient(Bus& bus, Executor& executor, const Signer& signer,
                                Verifier& verifier, OperatorClientOptions options)
     : executor_(executor),
+      verifier_(verifier),
       options_(options),
       pub_(bus, executor, std::string(channels::kOperatorCommand), kOperator, &signer) {
-  reply_sub_ = subscribe_signed<aerie_msgs::operator_reply_t>(
-      bus, std::string(channels::kOperatorReply), verifier, executor,
-      [this](const aerie_msgs::operator_reply_t& r, std::string_view) { on_reply(r); }, &drops_);
+  // The ground station's clock is not known before its first heartbeat: that one is checked for
+  // signature, role and replay only.
+  heartbeat_sub_ = subscribe<aerie_msgs::heartbeat_t>(
+      bus, std::string(channels::kHeartbeat),
+      [this](const aerie_msgs::heartbeat_t& hb, std::string_view channel) {
+        if (hb.header.sender != aerie_msgs::header_t::GROUND_STATION) return;
+        const Verification v = verifier_.verify(hb, channel, std::nullopt);
+        if (!v.ok()) {
+          ++drops_.unauthenticated;
+          return;
+        }
+        const bool first = !gs_utime_;
+        gs_utime_ = hb.header.utime;
+        gs_heard_at_ = executor_.now();
+        if (first)
+          for (auto& [id, p] : pending_)
+            if (!p.answered) send(p);
+      });
+  reply_sub_ = subscribe<aerie_msgs::operator_reply_t>(
+      bus, std::string(channels::kOperatorReply),
+      [this](const aerie_msgs::operator_reply_t& r, std::string_view channel) {
+        const std::optional<Time> now = ground_clock();
+        if (!now) return;  // nothing was asked yet
+        const Verification v = verifier_.verify(r, channel, now);
+        if (!v.ok()) {
+          ++drops_.unauthenticated;
+          return;
+        }
+        on_reply(r);
+      },
+      &drops_);
+}
+
+std::optional<Time> OperatorClient::ground_clock() const {
+  if (!gs_utime_) return std::nullopt;
+  return from_utime(*gs_utime_) + std::min(executor_.now() - gs_heard_at_, kClockExtrapolation);
+}
+
+void OperatorClient::send(Pending& p) {
+  const std::optional<Time> at = ground_clock();
+  if (!at) return;
+  ++p.sends;
+  pub_.publish_at(p.request, *at);
 }
 
 std::int64_t OperatorClient::request(std::int32_t target, std::int8_t kind,
@@ -53,13 +88,7 @@ std::int64_t OperatorClient::request(std::int32_t target, std::int8_t kind,
   p.on_answer = std::move(on_answer);
   // Re-sent (freshly signed) until answered: the ground station executes a request once.
   p.resend = executor_.every(
-      options_.resend_period,
-      [this, id] {
-        Pending& q = pending_.at(id);
-        ++q.sends;
-        pub_.publish(q.request);
-      },
-      Duration::zero());
+      options_.resend_period, [this, id] { send(pending_.at(id)); }, Duration::zero());
   return id;
 }
 

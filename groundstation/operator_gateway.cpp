@@ -53,17 +53,6 @@ void OperatorGateway::on_request(const aerie_msgs::command_t& req, std::string_v
     refuse(v.reason);
     return;
   }
-  constexpr std::int32_t kOperator = aerie_msgs::header_t::OPERATOR;
-  if (req.header.sender != kOperator) {
-    refuse(fmt::format("request {} from sender {}: only the operator ({}) sends these",
-                       req.command_id, req.header.sender, kOperator));
-    return;
-  }
-  if (verifier_.has_key(kOperator) && req.signature.key_id != kOperator) {
-    refuse(fmt::format("request {} signed with key {}, not the operator's key {}", req.command_id,
-                       req.signature.key_id, kOperator));
-    return;
-  }
   const auto key = std::make_pair(req.header.sender, req.command_id);
   if (auto it = answered_.find(key); it != answered_.end()) {
     aerie_msgs::operator_reply_t again = it->second;

@@ -108,18 +108,11 @@ void ReliableCommands::on_ack(const aerie_msgs::ack_t& ack) {
 
 void ReliableCommands::on_seen(const aerie_msgs::command_t& cmd, std::string_view channel) {
   // Our own commands come back here too; anything on the command channel that fails
-  // verification is someone else's and is reported.
+  // verification (the ground station alone may command) is someone else's and is reported.
   const Verification v = verifier_.verify(cmd, channel, executor_.now());
   if (!v.ok()) {
     ++refused_;
     log(EventLevel::kWarning, 0, "refused command on the bus: " + v.reason);
-    return;
-  }
-  if (cmd.header.sender != aerie_msgs::header_t::GROUND_STATION) {
-    log(EventLevel::kInfo, 0,
-        fmt::format("command {} ({} to {}) from sender {} seen on the bus", cmd.command_id,
-                    command_name(cmd.kind.value), command_target_name(cmd.target),
-                    cmd.header.sender));
   }
 }
 

@@ -16,16 +16,16 @@ RtcmRelayCoreOptions core_options(const RtcmRelayOptions& o) {
   RtcmRelayCoreOptions c;
   c.source_name = o.source.url();
   c.rate_window = o.rate_window;
-  c.sender = o.sender;
   return c;
 }
 }  // namespace
 
-RtcmRelay::RtcmRelay(Bus& bus, RealtimeExecutor& executor, RtcmRelayOptions options)
+RtcmRelay::RtcmRelay(Bus& bus, RealtimeExecutor& executor, const Signer& signer,
+                     RtcmRelayOptions options)
     : executor_(executor),
       options_(std::move(options)),
       udp_out_(executor.io_context()),
-      core_(bus, executor, core_options(options_),
+      core_(bus, executor, signer, core_options(options_),
             options_.udp_enabled
                 ? RtcmDatagramSink([this](std::span<const std::uint8_t> d) { return send_udp(d); })
                 : RtcmDatagramSink{}),

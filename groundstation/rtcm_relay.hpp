@@ -56,7 +56,6 @@ struct RtcmRelayOptions {
   Duration backoff_max = std::chrono::seconds(10);
   Duration file_tick = std::chrono::milliseconds(10);  // file replay: one read per tick
   Duration rate_window = std::chrono::seconds(5);      // rates are averaged over this long
-  std::int32_t sender = aerie_msgs::header_t::GROUND_STATION;
 };
 
 // The real-time relay: an RtcmRelayCore fed from the source of options.source, with a UDP socket
@@ -71,8 +70,9 @@ class RtcmRelay {
   //         udp:// listen port cannot be set up. A TCP server that refuses or is not up yet, and
   //         every failure after the start (device gone, connection closed, stall), is logged
   //         and retried, never thrown.
-  // @pre bus and executor outlive the relay.
-  RtcmRelay(Bus& bus, RealtimeExecutor& executor, RtcmRelayOptions options);
+  // Every frame is signed by `signer` (the ground station). @pre bus, executor and signer
+  // outlive the relay.
+  RtcmRelay(Bus& bus, RealtimeExecutor& executor, const Signer& signer, RtcmRelayOptions options);
   ~RtcmRelay();
   RtcmRelay(const RtcmRelay&) = delete;
   RtcmRelay& operator=(const RtcmRelay&) = delete;

@@ -11,12 +11,13 @@
 
 namespace aerie {
 
-RtcmRelayCore::RtcmRelayCore(Bus& bus, Executor& executor, RtcmRelayCoreOptions options,
-                             RtcmDatagramSink second_link)
+RtcmRelayCore::RtcmRelayCore(Bus& bus, Executor& executor, const Signer& signer,
+                             RtcmRelayCoreOptions options, RtcmDatagramSink second_link)
     : executor_(executor),
+      signer_(signer),
       options_(std::move(options)),
       sink_(std::move(second_link)),
-      publisher_(bus, executor, std::string(channels::kRtcm), options_.sender) {
+      publisher_(bus, executor, std::string(channels::kRtcm), signer.node_id(), &signer) {
   if (options_.rate_window <= Duration::zero()) {
     throw std::invalid_argument("rtcm relay: rate_window must be positive");
   }
@@ -64,6 +65,7 @@ void RtcmRelayCore::on_frame(std::span<const std::uint8_t> frame) {
 
   if (!sink_) return;
   msg_.link = aerie_msgs::rtcm_t::LINK_UDP_BROADCAST;  // header as stamped for LCM
+  signer_.sign(msg_);
   datagram_.resize(static_cast<std::size_t>(msg_.getEncodedSize()));
   msg_.encode(datagram_.data(), 0, static_cast<int>(datagram_.size()));
   bool sent = false;

@@ -69,7 +69,6 @@ using RtcmDatagramSink = std::function<bool(std::span<const std::uint8_t> datagr
 struct RtcmRelayCoreOptions {
   std::string source_name = "feed";                // the source as shown in health().source.url
   Duration rate_window = std::chrono::seconds(5);  // rates are averaged over this long
-  std::int32_t sender = aerie_msgs::header_t::GROUND_STATION;
 };
 
 // Framing, sequencing, two-link fan-out and health counters of the relay, on any Executor.
@@ -78,7 +77,8 @@ struct RtcmRelayCoreOptions {
 //   - feed(bytes) takes the next bytes of the source's stream, in order, in chunks of any size;
 //     every valid frame (rtcm3::Framer: preamble, 10-bit length, CRC-24Q) is sent at once, before
 //     feed() returns: first on the bus (rtcm_t, channels::kRtcm, link LINK_LCM), then to the sink
-//     (same header, same relay_seq, link LINK_UDP_BROADCAST). relay_seq is 1, 2, 3... per core.
+//     (same header, same relay_seq, link LINK_UDP_BROADCAST), each signed by `signer` (the
+//     ground station; header.sender is its node id). relay_seq is 1, 2, 3... per core.
 //     header.utime is the executor's now() at the frame: in lockstep the simulated time.
 //   - Bad candidates (CRC) and bytes outside frames are counted and dropped; the framer
 //     resynchronises byte by byte.
@@ -90,8 +90,8 @@ struct RtcmRelayCoreOptions {
 class RtcmRelayCore {
  public:
   // @throws std::invalid_argument when options.rate_window is not positive.
-  // @pre bus and executor outlive the core.
-  RtcmRelayCore(Bus& bus, Executor& executor, RtcmRelayCoreOptions options,
+  // @pre bus, executor and signer outlive the core.
+  RtcmRelayCore(Bus& bus, Executor& executor, const Signer& signer, RtcmRelayCoreOptions options,
                 RtcmDatagramSink second_link = {});
   RtcmRelayCore(const RtcmRelayCore&) = delete;
   RtcmRelayCore& operator=(const RtcmRelayCore&) = delete;
@@ -125,6 +125,7 @@ class RtcmRelayCore {
   void sample();
 
   Executor& executor_;
+  const Signer& signer_;
   RtcmRelayCoreOptions options_;
   RtcmDatagramSink sink_;
   Publisher<aerie_msgs::rtcm_t> publisher_;

@@ -40,8 +40,8 @@ LeaseServer::LeaseServer(Bus& bus, Executor& executor, const Signer& signer, Ver
     : executor_(executor),
       options_(checked(std::move(options))),
       store_(options_.database),
-      grant_pub_(bus, executor, std::string(channels::kDropboxGrant), options_.sender, &signer),
-      deny_pub_(bus, executor, std::string(channels::kDropboxDeny), options_.sender, &signer) {
+      grant_pub_(bus, executor, std::string(channels::kDropboxGrant), signer.node_id(), &signer),
+      deny_pub_(bus, executor, std::string(channels::kDropboxDeny), signer.node_id(), &signer) {
   holder_ = store_.open_lease();
   for (const QueuedRequest& q : store_.queue()) queue_.push_back(Waiting{q, executor_.now()});
   last_request_ = store_.last_request_ids();
@@ -81,13 +81,8 @@ std::deque<LeaseServer::Waiting>::iterator LeaseServer::find_waiting(std::int32_
                       [agent](const Waiting& w) { return w.request.agent_id == agent; });
 }
 
+// The Verifier let through only requests and releases signed by the agent they name.
 void LeaseServer::on_request(const aerie_msgs::dropbox_request_t& r) {
-  if (r.header.sender != r.agent_id) {
-    ++stats_.impostors;
-    spdlog::warn("semaphore: request for agent {} sent by {}: refused", r.agent_id,
-                 r.header.sender);
-    return;
-  }
   ++stats_.requests;
   const std::int32_t agent = r.agent_id;
   const Time now = executor_.now();
@@ -141,12 +136,6 @@ void LeaseServer::on_request(const aerie_msgs::dropbox_request_t& r) {
 }
 
 void LeaseServer::on_release(const aerie_msgs::dropbox_release_t& r) {
-  if (r.header.sender != r.agent_id) {
-    ++stats_.impostors;
-    spdlog::warn("semaphore: release for agent {} sent by {}: refused", r.agent_id,
-                 r.header.sender);
-    return;
-  }
   const std::int32_t agent = r.agent_id;
   if (r.fencing_token == 0) {
     auto it = find_waiting(agent);

@@ -17,8 +17,8 @@
 //   waiting request.
 // - A lease nobody released ends at its expiry (a crashed or silent holder blocks the box for at
 //   most one lease).
-// - Requests and releases that the Verifier refuses (unsigned, unknown key, bad MAC, stale,
-//   replayed), or whose header.sender is not the agent id they name, are logged and dropped.
+// - Requests and releases that the Verifier refuses (unsigned, not an agent of the roster, for
+//   another agent than the signer, bad signature, stale, replayed) are logged and dropped.
 //
 // Every state change is written to the LeaseStore (SQLite) before it is announced.
 #pragma once
@@ -51,7 +51,6 @@ struct LeaseServerOptions {
   // A waiting agent silent for longer than this is skipped when its turn comes. > 0; must be
   // well above the clients' retry interval (LeaseClientOptions::retry_interval, 1 s).
   Duration queue_timeout = std::chrono::seconds(10);
-  std::int32_t sender = aerie_msgs::header_t::GROUND_STATION;  // header.sender of the answers
 
   // Reads `database` (a path, relative to the working directory), `lease_s` and
   // `queue_timeout_s` [s] from `c`; absent keys keep the defaults above.
@@ -60,16 +59,15 @@ struct LeaseServerOptions {
 };
 
 struct LeaseServerStats {
-  std::uint64_t requests = 0;   // authenticated requests handled
-  std::uint64_t releases = 0;   // releases that freed the box
-  std::uint64_t grants = 0;     // leases granted
-  std::uint64_t regrants = 0;   // grants re-sent to a holder that asked again
-  std::uint64_t expiries = 0;   // leases that ran out
-  std::uint64_t refused = 0;    // releases and fence checks refused (STALE_TOKEN, NOT_HOLDER)
-  std::uint64_t ignored = 0;    // requests with an old or already served request id
-  std::uint64_t skipped = 0;    // waiting agents dropped from the queue for silence
-  std::uint64_t impostors = 0;  // messages whose sender is not the agent they name
-  DropCounter drops;            // undecodable and unauthenticated messages
+  std::uint64_t requests = 0;  // authenticated requests handled
+  std::uint64_t releases = 0;  // releases that freed the box
+  std::uint64_t grants = 0;    // leases granted
+  std::uint64_t regrants = 0;  // grants re-sent to a holder that asked again
+  std::uint64_t expiries = 0;  // leases that ran out
+  std::uint64_t refused = 0;   // releases and fence checks refused (STALE_TOKEN, NOT_HOLDER)
+  std::uint64_t ignored = 0;   // requests with an old or already served request id
+  std::uint64_t skipped = 0;   // waiting agents dropped from the queue for silence
+  DropCounter drops;           // undecodable and unauthenticated messages
 };
 
 class LeaseServer {

@@ -5,6 +5,7 @@
 #include "aerie_msgs/rtcm_t.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/codec.hpp"
+#include "protocol/simulation_keys.hpp"
 
 namespace aerie::sil {
 
@@ -12,25 +13,19 @@ namespace {
 constexpr std::int32_t kGroundStation = aerie_msgs::header_t::GROUND_STATION;
 }  // namespace
 
-SigningKey simulation_key(std::int32_t id) {
-  SigningKey k;
-  k.id = id;
-  for (int i = 0; i < 32; ++i) k.secret.push_back(static_cast<std::uint8_t>(id * 31 + i * 7 + 1));
-  return k;
-}
-
 LockstepMission::LockstepMission(sim::Scenario scenario, LockstepMissionOptions options)
     : options_(std::move(options)),
       bus_(ex_),
       rig_(std::move(scenario), ex_, bus_, /*direct_rtcm=*/false) {
-  keys_.push_back(simulation_key(kGroundStation));
-  for (const sim::MavStart& m : rig_.world().scenario().mavs) keys_.push_back(simulation_key(m.id));
+  std::vector<std::int32_t> ids;
+  for (const sim::MavStart& m : rig_.world().scenario().mavs) ids.push_back(m.id);
+  roster_ = simulation_roster(ids);
   for (const sim::MavStart& m : rig_.world().scenario().mavs) {
     AgentConfig c = options_.agent;
     c.id = m.id;
     Agent& a = agents_[m.id];
-    a.signer = std::make_unique<Signer>(simulation_key(m.id));
-    a.verifier = std::make_unique<Verifier>(keys_);
+    a.signer = std::make_unique<Signer>(m.id, simulation_key(m.id));
+    a.verifier = std::make_unique<Verifier>(roster_);
     a.node = std::make_unique<AgentNode>(rig_.hal(m.id), bus_, ex_, rig_.world().frame(), *a.signer,
                                          *a.verifier, c);
   }
@@ -52,7 +47,8 @@ void LockstepMission::start_ground_station(coverage::Arena arena, FleetConfig fl
   // The ground station as aerie-gs composes it, on the simulated clock, with the simulated
   // base's stream fed in-process and no status log.
   GroundStationOptions o;
-  o.keys = keys_;
+  o.key = simulation_key(kGroundStation);
+  o.roster = roster_;
   o.arena = std::move(arena);
   o.fleet = std::move(fleet);
   o.missions = options_.manager;
@@ -62,9 +58,8 @@ void LockstepMission::start_ground_station(coverage::Arena arena, FleetConfig fl
     lease.database = options_.semaphore_db;
     o.semaphore = lease;
   }
-  o.rtcm_feed =
-      RtcmFeedOptions{RtcmRelayCoreOptions{"sim-base", std::chrono::seconds(5), kGroundStation},
-                      std::move(second_link)};
+  o.rtcm_feed = RtcmFeedOptions{RtcmRelayCoreOptions{"sim-base", std::chrono::seconds(5)},
+                                std::move(second_link)};
   o.status_period = Duration::zero();
   o.on_event = options_.on_gs_event;
   gs_ = std::make_unique<aerie::GroundStation>(bus_, ex_, nullptr, std::move(o));

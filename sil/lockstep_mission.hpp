@@ -4,7 +4,9 @@
 // on one LockstepExecutor and one InProcessBus. Deterministic for a given scenario and seed.
 // What `aerie demo --lockstep` runs and what the SIL mission tests use.
 //
-// Every agent talks to the ground station through the bus only, as in the field. The scorer
+// Every agent talks to the ground station through the bus only, as in the field: each node signs
+// with its own key (deterministic simulation keys, protocol/simulation_keys.hpp) and verifies
+// against one roster of every node's public key (roster()). The scorer
 // (BusScorer) listens on the bus like any other node; only it and the scoring read ground
 // truth.
 #pragma once
@@ -29,16 +31,13 @@
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/message_io.hpp"
+#include "protocol/roster.hpp"
 #include "protocol/signing.hpp"
 #include "semaphore/lease_server.hpp"
 #include "sil/bus_scorer.hpp"
 #include "sim/lockstep_rig.hpp"
 
 namespace aerie::sil {
-
-// Deterministic pre-shared keys for simulated runs (never for flying): the ground station's
-// (header_t::GROUND_STATION) and one per agent id.
-SigningKey simulation_key(std::int32_t id);
 
 struct LockstepMissionOptions {
   AgentConfig agent;                   // for every agent (its id is set per MAV)
@@ -80,6 +79,8 @@ class LockstepMission {
   // The ground station's correction relay (between the simulated base and the agents).
   RtcmRelayCore* relay();
   FleetView* fleet_view();
+  // The public keys and roles of every node of the run.
+  const Roster& roster() const { return roster_; }
   // When the ground station sent START (kept after it was killed).
   std::optional<Time> started_at() const;
   // The initial plan, kept after the ground station was killed.
@@ -102,7 +103,7 @@ class LockstepMission {
   LockstepExecutor ex_;
   InProcessBus bus_;
   sim::LockstepRig rig_;
-  std::vector<SigningKey> keys_;
+  Roster roster_;
   std::map<int, Agent> agents_;
   std::unique_ptr<aerie::GroundStation> gs_;
   std::optional<coverage::Plan> plan_;

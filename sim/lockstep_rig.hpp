@@ -17,8 +17,11 @@
 #include <map>
 #include <memory>
 
+#include "aerie_msgs/header_t.hpp"
 #include "protocol/bus.hpp"
 #include "protocol/lockstep_executor.hpp"
+#include "protocol/signing.hpp"
+#include "protocol/simulation_keys.hpp"
 #include "sim/rtcm_base.hpp"
 #include "sim/sim_hal.hpp"
 #include "sim/world.hpp"
@@ -47,7 +50,7 @@ class LockstepRig {
       for (auto& [id, h] : hals_) h->send_rtcm(f);
     });
     base_.start(ex);
-    publisher_ = std::make_unique<WorldPublisher>(world_, bus, ex, 0);
+    publisher_ = std::make_unique<WorldPublisher>(world_, bus, ex, signer_, 0);
   }
 
   World& world() { return world_; }
@@ -60,6 +63,8 @@ class LockstepRig {
   std::function<void(std::span<const std::uint8_t>)> on_rtcm;
 
  private:
+  // The simulator signs its clock with its simulation key (protocol/simulation_keys.hpp).
+  Signer signer_{aerie_msgs::header_t::SIMULATOR, simulation_key(aerie_msgs::header_t::SIMULATOR)};
   World world_;
   RtcmBase base_;
   std::map<int, std::unique_ptr<SimHal>> hals_;

@@ -18,8 +18,11 @@
 #include "aerie_msgs/heartbeat_t.hpp"
 #include "protocol/heartbeat.hpp"
 #include "protocol/lockstep_executor.hpp"
+#include "protocol/node_key.hpp"
 #include "protocol/node_process.hpp"
 #include "protocol/paced_lockstep.hpp"
+#include "protocol/roster.hpp"
+#include "protocol/signing.hpp"
 #include "sim/hal_server.hpp"
 #include "sim/rtcm_base.hpp"
 #include "sim/scenario.hpp"
@@ -52,8 +55,9 @@ aerie::sim::Scenario with_clock_rate(aerie::sim::Scenario s, double rate_hz) {
 
 struct SimProcess {
   SimProcess(aerie::sim::Scenario scenario, aerie::Bus& bus, aerie::RealtimeExecutor& wall,
-             const Options& o)
-      : sim(start_time()),
+             const Options& o, const aerie::PrivateKey& key)
+      : signer(aerie_msgs::header_t::SIMULATOR, key),
+        sim(start_time()),
         world(with_clock_rate(std::move(scenario), o.clock_rate_hz)),
         log_path(o.event_log) {
     world.on_event = [](const aerie::sim::Event& e) {
@@ -64,9 +68,8 @@ struct SimProcess {
     // then the sensors (so a sample at t is taken after the step to t, and the clock message
     // for t goes out before the samples stamped t).
     world.start(sim);
-    publisher.emplace(world, bus, sim, o.rate);
-    heartbeat.emplace(bus, sim, aerie_msgs::header_t::SIMULATOR,
-                      aerie_msgs::heartbeat_t::ROLE_SIMULATOR);
+    publisher.emplace(world, bus, sim, signer, o.rate);
+    heartbeat.emplace(bus, sim, signer, aerie_msgs::heartbeat_t::ROLE_SIMULATOR);
     for (const aerie::sim::MavStart& m : world.scenario().mavs)
       servers.emplace(m.id, std::make_unique<aerie::sim::HalServer>(world, sim, bus, m.id, o.hal));
     const auto& b = world.scenario().base;
@@ -118,6 +121,7 @@ struct SimProcess {
     world.write_log(out);
   }
 
+  aerie::Signer signer;
   aerie::LockstepExecutor sim;
   aerie::sim::World world;
   std::optional<aerie::sim::WorldPublisher> publisher;
@@ -170,11 +174,28 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(-1, 65535));
   app.add_option("--event-log", o.event_log, "write the event log (crashes, pickups, ...) here");
+  std::filesystem::path key_file, fleet_file;
+  app.add_option("--key", key_file,
+                 "the simulator's private key file (aerie keygen --role simulator; mode 0600): "
+                 "it signs the simulated clock and its heartbeat")
+      ->required();
+  app.add_option("--fleet", fleet_file,
+                 "fleet file whose nodes section holds the simulator's public key")
+      ->required();
   CLI11_PARSE(app, argc, argv);
+  std::optional<aerie::PrivateKey> key;
+  try {
+    key = aerie::PrivateKey::load(key_file);
+    aerie::Roster::load(fleet_file)
+        .check_own_key(aerie_msgs::header_t::SIMULATOR, key->public_key(), key_file.string());
+  } catch (const std::exception& e) {
+    spdlog::error("aerie-sim: {}", e.what());
+    return 2;
+  }
   return aerie::run_node_process(options, [&](aerie::Bus& bus, aerie::RealtimeExecutor& ex) {
     aerie::sim::Scenario s =
         scenario_file.empty() ? aerie::sim::Scenario{} : aerie::sim::Scenario::load(scenario_file);
     if (seed) s.seed = static_cast<std::uint64_t>(*seed);
-    return std::make_shared<SimProcess>(std::move(s), bus, ex, o);
+    return std::make_shared<SimProcess>(std::move(s), bus, ex, o, *key);
   });
 }

@@ -246,12 +246,12 @@ void SimHal::sample_gripper() {
 // --- ground truth and clock on the bus -----------------------------------------------------
 
 struct WorldPublisher::Impl {
-  Impl(const World& w, Bus& bus, Executor& ex, double r)
+  Impl(const World& w, Bus& bus, Executor& ex, const Signer& signer, double r)
       : world(w),
         executor(ex),
         rate(r),
         epoch(ex.now() - w.elapsed()),
-        clock(bus, ex, std::string(channels::kSimClock), aerie_msgs::header_t::SIMULATOR),
+        clock(bus, ex, std::string(channels::kSimClock), aerie_msgs::header_t::SIMULATOR, &signer),
         truth(bus, ex, std::string(channels::kSimGroundTruth), aerie_msgs::header_t::SIMULATOR),
         events(bus, ex, std::string(channels::kSimEvent), aerie_msgs::header_t::SIMULATOR) {
     const Scenario& s = w.scenario();
@@ -343,8 +343,9 @@ struct WorldPublisher::Impl {
   TimerHandle clock_timer, truth_timer;
 };
 
-WorldPublisher::WorldPublisher(const World& world, Bus& bus, Executor& ex, double rate)
-    : impl_(std::make_unique<Impl>(world, bus, ex, rate)) {}
+WorldPublisher::WorldPublisher(const World& world, Bus& bus, Executor& ex, const Signer& signer,
+                               double rate)
+    : impl_(std::make_unique<Impl>(world, bus, ex, signer, rate)) {}
 WorldPublisher::~WorldPublisher() = default;
 
 }  // namespace aerie::sim

@@ -15,6 +15,7 @@
 #include "protocol/bus.hpp"
 #include "protocol/executor.hpp"
 #include "protocol/rtcm3.hpp"
+#include "protocol/signing.hpp"
 #include "sim/camera.hpp"
 #include "sim/world.hpp"
 
@@ -112,7 +113,9 @@ CameraScene scene_from_world(const World& world);
 class WorldPublisher {
  public:
   // @param rate the speed factor reported in sim_clock_t (0: as fast as possible).
-  WorldPublisher(const World& world, Bus& bus, Executor& ex, double rate);
+  // sim_clock_t is signed by `signer` (the simulator's key, header_t::SIMULATOR).
+  // @pre world, bus, ex and signer outlive the publisher.
+  WorldPublisher(const World& world, Bus& bus, Executor& ex, const Signer& signer, double rate);
   ~WorldPublisher();
 
  private:

@@ -25,6 +25,7 @@ GroundLink::GroundLink(Bus& bus, Executor& executor, hal::Hal& hal, std::int32_t
       hal_(hal),
       id_(agent_id),
       options_(options),
+      verifier_(verifier),
       ack_pub_(bus, executor, std::string(channels::kAck), agent_id, &signer) {
   if (agent_id < 1 || agent_id > aerie_msgs::header_t::MAX_AGENT)
     throw std::invalid_argument("agent id " + std::to_string(agent_id) + " is not in 1.." +
@@ -35,10 +36,17 @@ GroundLink::GroundLink(Bus& bus, Executor& executor, hal::Hal& hal, std::int32_t
   command_sub_ = subscribe_signed<aerie_msgs::command_t>(
       bus, std::string(channels::kCommand), verifier, executor,
       [this](const aerie_msgs::command_t& c, std::string_view) { command(c); }, &stats_.drops);
+  // Only the ground station's heartbeat matters here: the others are not worth a verification.
   heartbeat_sub_ = subscribe<aerie_msgs::heartbeat_t>(
       bus, std::string(channels::kHeartbeat),
-      [this](const aerie_msgs::heartbeat_t& hb, std::string_view) {
-        if (hb.role != aerie_msgs::heartbeat_t::ROLE_GROUND_STATION) return;
+      [this](const aerie_msgs::heartbeat_t& hb, std::string_view channel) {
+        if (hb.header.sender != aerie_msgs::header_t::GROUND_STATION) return;
+        const Verification v = verifier_.verify(hb, channel, executor_.now());
+        if (!v.ok()) {
+          ++stats_.drops.unauthenticated;
+          spdlog::warn("rejected {}", v.reason);
+          return;
+        }
         last_heartbeat_ = executor_.now();
         if (fallback_) {
           fallback_ = false;
@@ -71,6 +79,13 @@ double GroundLink::correction_age_s() const {
 }
 
 void GroundLink::rtcm(const aerie_msgs::rtcm_t& msg) {
+  // Both links carry the same signed message; the policy leaves the copies to the de-duplicator.
+  const Verification v = verifier_.verify(msg, channels::kRtcm, executor_.now());
+  if (!v.ok()) {
+    ++stats_.drops.unauthenticated;
+    spdlog::warn("rejected {}", v.reason);
+    return;
+  }
   if (!dedup_.accept(msg)) return;
   hal_.send_rtcm(std::span<const std::uint8_t>(msg.frame.data(), msg.frame.size()));
   last_rtcm_ = executor_.now();

@@ -1,7 +1,7 @@
 // The agent's side of the link to the ground station: missions and operator commands in (signed,
-// verified, checked, acknowledged with a signed ack_t), the ground station's heartbeat watched
-// (autonomous fallback after `fallback_after` of silence), and RTK corrections from both relay
-// links passed once each (RtcmDedup) to the GNSS receiver.
+// verified, checked, acknowledged with a signed ack_t), the ground station's signed heartbeat
+// watched (autonomous fallback after `fallback_after` of silence), and the relay's signed RTK
+// corrections from both links passed once each (RtcmDedup) to the GNSS receiver.
 //
 // A node: it reacts to bus messages and one timer on the executor. What a mission or a command
 // means is the agent's business: GroundLink asks `on_mission` / `on_command`, which answer with
@@ -63,7 +63,8 @@ class GroundLink {
   std::function<void(bool fallback)> on_fallback;
 
   // A correction frame from either link (the LCM one is subscribed here; the UDP broadcast
-  // link's receiver hands its decoded datagrams to this). Passed to the HAL if new.
+  // link's receiver hands its decoded datagrams to this). Passed to the HAL if the ground
+  // station signed it (else counted in stats().drops) and it is new.
   void rtcm(const aerie_msgs::rtcm_t& msg);
 
   // True while the ground station is silent for fallback_after (also before it was ever heard).
@@ -86,6 +87,7 @@ class GroundLink {
   hal::Hal& hal_;
   std::int32_t id_;
   GroundLinkOptions options_;
+  Verifier& verifier_;
   Publisher<aerie_msgs::ack_t> ack_pub_;
   RtcmDedup dedup_;
   GroundLinkStats stats_;

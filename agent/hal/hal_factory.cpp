@@ -65,7 +65,7 @@ std::string backends_help() {
 }
 
 int run_on_hal(std::string_view name, const NodeProcessOptions& options, int mav_id,
-               const HalNodeSetup& setup) {
+               const Roster& roster, const HalNodeSetup& setup) {
   const Backend& backend = find(name);
   auto fly = [&](Bus& bus, Executor& ex, RealtimeExecutor& io,
                  SimClockExecutor* sim_clock) -> std::shared_ptr<void> {
@@ -80,7 +80,7 @@ int run_on_hal(std::string_view name, const NodeProcessOptions& options, int mav
   };
   switch (backend.info.clock) {
     case ProcessClock::kSimulator:
-      return run_sim_node_process(options,
+      return run_sim_node_process(options, roster,
                                   [&](Bus& bus, SimClockExecutor& ex, RealtimeExecutor& io) {
                                     return fly(bus, ex, io, &ex);
                                   });

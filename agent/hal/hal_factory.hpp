@@ -18,6 +18,7 @@
 #include "protocol/executor.hpp"
 #include "protocol/node_process.hpp"
 #include "protocol/realtime_executor.hpp"
+#include "protocol/roster.hpp"
 
 namespace aerie::hal {
 
@@ -49,9 +50,10 @@ using HalNodeSetup =
 // Runs the process of MAV `mav_id` on the backend `name`, as run_node_process (kWall) or
 // run_sim_node_process (kSimulator) does: opens the bus, creates the HAL and the nodes of
 // `setup` on it, runs until a signal or options.duration_s, and returns the exit code (0 after a
-// signal or the duration, 1 when the bus cannot be opened or the HAL or setup throws).
+// signal or the duration, 1 when the bus cannot be opened or the HAL or setup throws). A
+// kSimulator backend's clock messages are verified against `roster`.
 // @throws std::invalid_argument for a name not in backends(), before anything is opened.
 int run_on_hal(std::string_view name, const NodeProcessOptions& options, int mav_id,
-               const HalNodeSetup& setup);
+               const Roster& roster, const HalNodeSetup& setup);
 
 }  // namespace aerie::hal

@@ -10,11 +10,14 @@
 #include "aerie_msgs/ack_t.hpp"
 #include "aerie_msgs/agent_status_t.hpp"
 #include "aerie_msgs/command_kind_t.hpp"
+#include "aerie_msgs/heartbeat_t.hpp"
 #include "aerie_msgs/mission_state_t.hpp"
 #include "aerie_msgs/odometry_t.hpp"
+#include "aerie_msgs/rtcm_t.hpp"
 #include "coverage/arena.hpp"
 #include "groundstation/fleet_config.hpp"
 #include "protocol/channels.hpp"
+#include "protocol/simulation_keys.hpp"
 #include "sil/lockstep_mission.hpp"
 
 namespace aerie {
@@ -24,7 +27,6 @@ using namespace std::chrono_literals;
 using aerie_msgs::command_kind_t;
 using aerie_msgs::mission_state_t;
 constexpr std::int32_t kGroundStation = aerie_msgs::header_t::GROUND_STATION;
-using sil::simulation_key;
 
 sim::Scenario one_mav() {
   sim::Scenario s = sim::Scenario::load(AERIE_SOURCE_DIR "/deploy/scenarios/ch3.yaml");
@@ -35,7 +37,7 @@ sim::Scenario one_mav() {
 // A hand-driven ground station: signs what it sends, collects the acks.
 struct Operator {
   Operator(Bus& bus, LockstepExecutor& ex, int agent)
-      : signer(simulation_key(kGroundStation)),
+      : signer(kGroundStation, simulation_key(kGroundStation)),
         mission_pub(bus, ex, channels::mission(agent), kGroundStation, &signer),
         command_pub(bus, ex, std::string(channels::kCommand), kGroundStation, &signer),
         unsigned_pub(bus, ex, std::string(channels::kCommand), kGroundStation) {
@@ -129,7 +131,8 @@ TEST(AgentNode, AcceptsRefusesAndAcknowledgesWithReasons) {
   EXPECT_EQ(acks20, 2);
   EXPECT_EQ(fleet.agent(1).link().stats().duplicates, 1u);
   for (const auto& a : op.acks) EXPECT_EQ(a.header.sender, 1);
-  for (const auto& a : op.acks) EXPECT_NE(a.signature.key_id, 0);
+  Verifier verifier(fleet.roster());
+  for (const auto& a : op.acks) EXPECT_TRUE(verifier.verify(a, channels::kAck, std::nullopt).ok());
 
   // No corrections have flowed: the estimator cannot pass its pre-flight check.
   op.command(2, command_kind_t::START);
@@ -218,6 +221,39 @@ TEST(AgentNode, FallsBackThreeSecondsAfterTheGroundStationGoesSilent) {
   fleet.start_ground_station(arena, cfg);
   fleet.executor().run_for(2s);
   EXPECT_FALSE(fleet.agent(1).fallback());
+}
+
+// What the agent hears from the fleet link is authenticated: a heartbeat or RTCM frame not
+// signed by the ground station (unsigned, or signed with another node's key) is refused and
+// counted, and changes nothing.
+TEST(AgentNode, RefusesUnsignedAndForgedGroundStationMessages) {
+  sil::LockstepMission fleet(one_mav());
+  auto& ex = fleet.executor();
+  auto& bus = fleet.bus();
+  ex.run_for(1s);
+  Publisher<aerie_msgs::heartbeat_t> unsigned_hb(bus, ex, std::string(channels::kHeartbeat),
+                                                 kGroundStation);
+  const Signer forger(kGroundStation, simulation_key(1));  // agent 1's key, the gs's id
+  Publisher<aerie_msgs::heartbeat_t> forged_hb(bus, ex, std::string(channels::kHeartbeat),
+                                               kGroundStation, &forger);
+  aerie_msgs::heartbeat_t hb{};
+  hb.role = aerie_msgs::heartbeat_t::ROLE_GROUND_STATION;
+  unsigned_hb.publish(hb);
+  forged_hb.publish(hb);
+  Publisher<aerie_msgs::rtcm_t> forged_rtcm(bus, ex, std::string(channels::kRtcm), kGroundStation,
+                                            &forger);
+  aerie_msgs::rtcm_t r{};
+  r.relay_seq = std::int64_t{1} << 60;  // would make the de-duplicator drop every real frame
+  r.frame = {0xD3, 0x00, 0x00, 0x47, 0xEA, 0x4B};
+  r.length = static_cast<std::int32_t>(r.frame.size());
+  forged_rtcm.publish(r);
+  fleet.agent(1).link().rtcm(r);  // the UDP second link's input
+  ex.run_for(100ms);
+  const fleet::GroundLink& link = fleet.agent(1).link();
+  EXPECT_FALSE(link.ever_heard());
+  EXPECT_EQ(link.stats().rtcm_forwarded, 0u);
+  EXPECT_EQ(link.rtcm_stats().passed, 0u);
+  EXPECT_EQ(link.stats().drops.unauthenticated, 4u);
 }
 
 }  // namespace

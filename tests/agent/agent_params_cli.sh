@@ -11,9 +11,11 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
 
-"$aerie" keygen --force "$tmp/keys.txt" >/dev/null || { echo "FAIL keygen"; exit 1; }
-run() { "$agent" --id 1 --keys "$tmp/keys.txt" --origin 24.4672 54.6031 5 --bus memq:// \
-  --rtcm-udp-port 0 "$@"; }
+"$aerie" keygen --force "$tmp/agent.key" --role agent --id 1 >"$tmp/node" ||
+  { echo "FAIL keygen"; exit 1; }
+{ echo "nodes:"; cat "$tmp/node"; } >"$tmp/fleet.yaml"
+run() { "$agent" --id 1 --key "$tmp/agent.key" --fleet "$tmp/fleet.yaml" \
+  --origin 24.4672 54.6031 5 --bus memq:// --rtcm-udp-port 0 "$@"; }
 
 # --print-params: a table row per parameter, exit 0.
 if ! "$agent" --print-params >"$tmp/table" 2>&1; then

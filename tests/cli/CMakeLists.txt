@@ -26,10 +26,16 @@ add_test(NAME cli.aerie.plan_bad_input
 # The ground station refuses a semaphore database it cannot open, naming the file.
 add_test(NAME cli.aerie-gs.semaphore_bad_db
   COMMAND ${CMAKE_COMMAND} -E env sh -c
-    "$<TARGET_FILE:aerie> keygen --force \"$1\" >/dev/null && $<TARGET_FILE:aerie-gs> --bus memq:// --keys \"$1\" --semaphore-db /no/such/dir/semaphore.db --duration 1 2>&1; test $? -eq 1"
-    sh ${CMAKE_CURRENT_BINARY_DIR}/gs_keys.txt)
+    "{ echo nodes: && $<TARGET_FILE:aerie> keygen --force \"$1.key\" --role ground_station; } >\"$1.yaml\" && $<TARGET_FILE:aerie-gs> --bus memq:// --key \"$1.key\" --fleet \"$1.yaml\" --semaphore-db /no/such/dir/semaphore.db --duration 1 2>&1; test $? -eq 1"
+    sh ${CMAKE_CURRENT_BINARY_DIR}/gs_semaphore)
 set_tests_properties(cli.aerie-gs.semaphore_bad_db PROPERTIES
   PASS_REGULAR_EXPRESSION "/no/such/dir/semaphore.db")
+# Every daemon refuses a private key file that group or others can read (exit 2, how to fix it,
+# the key never echoed), and a key that is not the fleet file's key of the node.
+add_test(NAME cli.keys.refused
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/keys_refused.sh $<TARGET_FILE:aerie>
+          $<TARGET_FILE:aerie-gs> $<TARGET_FILE:aerie-agent> $<TARGET_FILE:aerie-sim>)
+set_tests_properties(cli.keys.refused PROPERTIES PASS_REGULAR_EXPRESSION "PASS")
 
 # A whole lockstep mission from the deploy/ configs (the real agents, ground-station services and
 # simulator in one process): summary.json, determinism, fault injection, bad options.

@@ -48,12 +48,30 @@ class CommandUdpmTest : public ::testing::Test {
     dir = fs::temp_directory_path() / ("aerie_command_udpm_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
-    keys = dir / "fleet.keys";
-    write_keys(
-        keys, {generate_key(aerie_msgs::header_t::GROUND_STATION), generate_key(1), generate_key(2),
-               generate_key(3), generate_key(aerie_msgs::header_t::OPERATOR)});
-    stranger = dir / "stranger.keys";
-    write_keys(stranger, {generate_key(aerie_msgs::header_t::OPERATOR)});
+    // The node keys of the fleet, and a fleet file with their public keys; a stranger's fleet
+    // file lists the stranger's key as the operator's (the ground station's file does not).
+    using H = aerie_msgs::header_t;
+    std::vector<RosterNode> nodes, strangers;
+    const auto make = [&](std::int32_t id, Role role, const std::string& name) {
+      const PrivateKey k = PrivateKey::generate();
+      k.save(dir / (name + ".key"));
+      nodes.push_back({id, role, k.public_key()});
+    };
+    make(H::GROUND_STATION, Role::kGroundStation, "gs");
+    make(H::OPERATOR, Role::kOperator, "operator");
+    for (int id = 1; id <= 3; ++id) make(id, Role::kAgent, "agent" + std::to_string(id));
+    const PrivateKey stranger_key = PrivateKey::generate();
+    stranger_key.save(dir / "stranger.key");
+    strangers = nodes;
+    strangers[1].key = stranger_key.public_key();
+    const std::string base = slurp(fs::path(AERIE_SOURCE_DIR) / "deploy/fleets/mbzirc3.yaml");
+    fleet = dir / "fleet.yaml";
+    std::ofstream(fleet) << base << Roster(nodes).yaml();
+    stranger_fleet = dir / "stranger.yaml";
+    std::ofstream(stranger_fleet) << base << Roster(strangers).yaml();
+    gs_key = dir / "gs.key";
+    op_key = dir / "operator.key";
+    stranger = dir / "stranger.key";
   }
   void TearDown() override {
     if (!dir.empty()) fs::remove_all(dir);
@@ -72,7 +90,7 @@ class CommandUdpmTest : public ::testing::Test {
     r.err = slurp(err);
     return r;
   }
-  fs::path dir, keys, stranger;
+  fs::path dir, fleet, stranger_fleet, gs_key, op_key, stranger;
   const std::string url = test::udpm_url(7660);
 };
 
@@ -80,10 +98,10 @@ TEST_F(CommandUdpmTest, OperatorCommandsThroughARealGroundStation) {
   const fs::path gs_log = dir / "gs.log";
   const std::string capture = std::string(AERIE_SOURCE_DIR) + "/tests/data/rtcm/bend_orgn.rtcm3";
   ChildProcess gs({"/bin/sh", "-c",
-                   "exec " + std::string(AERIE_BIN_DIR) + "/aerie-gs --bus '" + url + "' --keys " +
-                       keys.string() + " --arena " + AERIE_SOURCE_DIR +
-                       "/deploy/arenas/mbzirc_ch3.geojson --fleet " + AERIE_SOURCE_DIR +
-                       "/deploy/fleets/mbzirc3.yaml --rtcm-source 'file://" + capture +
+                   "exec " + std::string(AERIE_BIN_DIR) + "/aerie-gs --bus '" + url + "' --key " +
+                       gs_key.string() + " --arena " + AERIE_SOURCE_DIR +
+                       "/deploy/arenas/mbzirc_ch3.geojson --fleet " + fleet.string() +
+                       " --rtcm-source 'file://" + capture +
                        "?rate=1000&loop=1' --rtcm-udp-address 127.0.0.1 --duration 60 >" +
                        gs_log.string() + " 2>&1"});
 
@@ -111,40 +129,55 @@ TEST_F(CommandUdpmTest, OperatorCommandsThroughARealGroundStation) {
   }
 
   // Accepted: the fleet, then one MAV. The CLI re-sends until aerie-gs answers.
-  CliRun r = aerie(
-      {"command", "--keys", keys.string(), "--bus", url, "--fleet", "pause", "--timeout", "20"});
+  CliRun r = aerie({"command", "--key", op_key.string(), "--fleet-file", fleet.string(), "--bus",
+                    url, "--fleet", "pause", "--timeout", "20"});
   EXPECT_EQ(r.rc, 0) << r.out << r.err << slurp(gs_log);
   EXPECT_NE(r.out.find("accepted: command "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("PAUSE to FLEET"), std::string::npos) << r.out;
-  r = aerie({"command", "--keys", keys.string(), "--bus", url, "--agent", "2", "return"});
+  r = aerie({"command", "--key", op_key.string(), "--fleet-file", fleet.string(), "--bus", url,
+             "--agent", "2", "return"});
   EXPECT_EQ(r.rc, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("RETURN_TO_LAUNCH to agent 2"), std::string::npos) << r.out;
 
   // Refused: no MAV 9 in the fleet.
-  r = aerie({"command", "--keys", keys.string(), "--bus", url, "--agent", "9", "land"});
+  r = aerie({"command", "--key", op_key.string(), "--fleet-file", fleet.string(), "--bus", url,
+             "--agent", "9", "land"});
   EXPECT_EQ(r.rc, 1) << r.out << r.err;
   EXPECT_NE(r.err.find("refused: request "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("no such agent"), std::string::npos) << r.err;
 
-  // A key the ground station does not know: refused there (logged), and the CLI cannot trust
-  // any answer: no answer, exit 3.
-  r = aerie({"command", "--keys", stranger.string(), "--bus", url, "--fleet", "abort", "--timeout",
-             "1.5"});
+  // A key the ground station does not know (the stranger's own fleet file lists it as the
+  // operator's): refused there (logged), no answer, exit 3.
+  r = aerie({"command", "--key", stranger.string(), "--fleet-file", stranger_fleet.string(),
+             "--bus", url, "--fleet", "abort", "--timeout", "1.5"});
   EXPECT_EQ(r.rc, 3) << r.out << r.err;
   EXPECT_NE(r.err.find("no answer from the ground station"), std::string::npos) << r.err;
 
   // Bad input: exit 2 with one clear line, nothing sent.
-  r = aerie({"command", "--keys", keys.string(), "--bus", url, "pause"});
+  const std::vector<std::string> keyed = {"command", "--key", op_key.string(), "--fleet-file",
+                                          fleet.string()};
+  const auto with = [&](std::vector<std::string> more) {
+    std::vector<std::string> args = keyed;
+    args.insert(args.end(), more.begin(), more.end());
+    return args;
+  };
+  r = aerie(with({"--bus", url, "pause"}));
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("--agent N or --fleet"), std::string::npos) << r.err;
-  r = aerie({"command", "--keys", keys.string(), "--fleet", "fly"});
+  r = aerie(with({"--fleet", "fly"}));
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("fly"), std::string::npos) << r.err;
-  r = aerie({"command", "--keys", keys.string(), "--agent", "2", "--fleet", "land"});
+  r = aerie(with({"--agent", "2", "--fleet", "land"}));
   EXPECT_EQ(r.rc, 2) << r.err;
-  r = aerie({"command", "--keys", (dir / "missing.keys").string(), "--fleet", "land"});
+  r = aerie({"command", "--key", (dir / "missing.key").string(), "--fleet-file", fleet.string(),
+             "--fleet", "land"});
   EXPECT_EQ(r.rc, 2);
-  EXPECT_NE(r.err.find("missing.keys"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("missing.key"), std::string::npos) << r.err;
+  // The operator's key file readable by others: refused before anything is sent.
+  fs::permissions(op_key, fs::perms::group_read | fs::perms::others_read, fs::perm_options::add);
+  r = aerie(with({"--bus", url, "--fleet", "land"}));
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("chmod 600"), std::string::npos) << r.err;
 
   gs.signal(SIGINT);
   EXPECT_TRUE(gs.wait_for(10000ms).has_value());
@@ -152,7 +185,7 @@ TEST_F(CommandUdpmTest, OperatorCommandsThroughARealGroundStation) {
   EXPECT_NE(log.find("operator request"), std::string::npos) << log;
   EXPECT_NE(log.find("PAUSE to FLEET"), std::string::npos);
   EXPECT_NE(log.find("refused operator command"), std::string::npos);
-  EXPECT_NE(log.find("signature does not match"), std::string::npos);
+  EXPECT_NE(log.find("signature does not verify"), std::string::npos);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -16,17 +17,29 @@
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/message_io.hpp"
+#include "protocol/simulation_keys.hpp"
 
 namespace aerie {
 namespace {
 
 using namespace std::chrono_literals;
 
+// Agents 1, 2 (the fleet), 3 and 7 are in the roster; each signs with its simulation key.
+const Roster& roster() {
+  static const Roster r = simulation_roster({1, 2, 3, 7});
+  return r;
+}
+
 struct RegistryRig {
   LockstepExecutor ex;
   InProcessBus bus{ex};
   EventLog log;
-  FleetRegistry registry{bus, ex, log, {1, 2}};
+  Verifier verifier{roster()};
+  FleetRegistry registry{bus, ex, log, verifier, {1, 2}};
+  std::map<int, Signer> signers;
+  const Signer* signer(int id) {
+    return &signers.try_emplace(id, id, simulation_key(id)).first->second;
+  }
   std::vector<std::tuple<int, LinkState, LinkState>> changes;
 
   RegistryRig() {
@@ -34,20 +47,23 @@ struct RegistryRig {
         [this](int id, LinkState from, LinkState to) { changes.emplace_back(id, from, to); });
   }
   void heartbeat(int id, std::int8_t role = aerie_msgs::heartbeat_t::ROLE_AGENT) {
-    Publisher<aerie_msgs::heartbeat_t> pub(bus, ex, std::string(channels::kHeartbeat), id);
+    Publisher<aerie_msgs::heartbeat_t> pub(bus, ex, std::string(channels::kHeartbeat), id,
+                                           signer(id));
     aerie_msgs::heartbeat_t hb{};
     hb.role = role;
     pub.publish(hb);
   }
   void status(int id, std::int8_t state) {
-    Publisher<aerie_msgs::agent_status_t> pub(bus, ex, std::string(channels::kAgentStatus), id);
+    Publisher<aerie_msgs::agent_status_t> pub(bus, ex, std::string(channels::kAgentStatus), id,
+                                              signer(id));
     aerie_msgs::agent_status_t s{};
     s.agent_id = id;
     s.mission_state.value = state;
     pub.publish(s);
   }
   void odometry(int id, double east) {
-    Publisher<aerie_msgs::odometry_t> pub(bus, ex, std::string(channels::kOdometry), id);
+    Publisher<aerie_msgs::odometry_t> pub(bus, ex, std::string(channels::kOdometry), id,
+                                          signer(id));
     aerie_msgs::odometry_t o{};
     o.agent_id = id;
     o.position.x = east;
@@ -107,7 +123,7 @@ TEST(FleetRegistry, KeepsStatusOdometryAndAgentsOutsideTheFleet) {
   RegistryRig rig;
   rig.status(7, aerie_msgs::mission_state_t::TAKEOFF);
   rig.odometry(7, 4.5);
-  rig.heartbeat(1, aerie_msgs::heartbeat_t::ROLE_GROUND_STATION);  // not an agent
+  rig.heartbeat(1, aerie_msgs::heartbeat_t::ROLE_GROUND_STATION);  // an agent posing: refused
   rig.ex.run_for(10ms);
   EXPECT_TRUE(rig.logged("agent 7 appeared (not in the fleet file)"));
   EXPECT_TRUE(rig.logged("agent 7 state (none) -> TAKEOFF"));
@@ -127,15 +143,45 @@ TEST(FleetRegistry, KeepsStatusOdometryAndAgentsOutsideTheFleet) {
   rig.ex.run_for(10ms);
   EXPECT_TRUE(rig.logged("agent 7 state TAKEOFF -> EXPLORE"));
   EXPECT_EQ(rig.registry.drops().undecodable, 1u);
-  EXPECT_EQ(rig.registry.messages(), 4u);  // the garbage did not decode
+  EXPECT_EQ(rig.registry.drops().unauthenticated, 1u);
+  EXPECT_EQ(rig.registry.messages(), 3u);  // neither the garbage nor the posing heartbeat
+}
+
+TEST(FleetRegistry, NoPhantomMavFromUnsignedOrForgedMessages) {
+  RegistryRig rig;
+  // Unsigned odometry and a heartbeat of an agent outside the roster, and agent 3 speaking for
+  // agent 2: none of them is tracked.
+  Publisher<aerie_msgs::odometry_t> unsigned_pub(rig.bus, rig.ex, std::string(channels::kOdometry),
+                                                 2);
+  aerie_msgs::odometry_t o{};
+  o.agent_id = 2;
+  o.position.x = 1e3;
+  unsigned_pub.publish(o);
+  const Signer stranger(9, simulation_key(9));
+  Publisher<aerie_msgs::heartbeat_t> hb_pub(rig.bus, rig.ex, std::string(channels::kHeartbeat), 9,
+                                            &stranger);
+  aerie_msgs::heartbeat_t hb{};
+  hb.role = aerie_msgs::heartbeat_t::ROLE_AGENT;
+  hb_pub.publish(hb);
+  Publisher<aerie_msgs::odometry_t> as3(rig.bus, rig.ex, std::string(channels::kOdometry), 3,
+                                        rig.signer(3));
+  as3.publish(o);
+  rig.ex.run_for(10ms);
+  EXPECT_EQ(rig.registry.find(9), nullptr);
+  EXPECT_EQ(rig.registry.find(3), nullptr);
+  EXPECT_FALSE(rig.registry.find(2)->odometry_at.has_value());
+  EXPECT_EQ(rig.registry.drops().unauthenticated, 3u);
+  EXPECT_EQ(rig.registry.messages(), 0u);
 }
 
 TEST(FleetRegistry, WithoutAFleetEveryAgentIsWelcome) {
   LockstepExecutor ex;
   InProcessBus bus(ex);
   EventLog log;
-  FleetRegistry registry(bus, ex, log);
-  Publisher<aerie_msgs::heartbeat_t> pub(bus, ex, std::string(channels::kHeartbeat), 3);
+  Verifier verifier(roster());
+  FleetRegistry registry(bus, ex, log, verifier);
+  const Signer signer(3, simulation_key(3));
+  Publisher<aerie_msgs::heartbeat_t> pub(bus, ex, std::string(channels::kHeartbeat), 3, &signer);
   aerie_msgs::heartbeat_t hb{};
   hb.role = aerie_msgs::heartbeat_t::ROLE_AGENT;
   pub.publish(hb);

@@ -18,9 +18,16 @@
 namespace aerie::mission_test {
 namespace {
 
-GroundStationOptions simulated(const std::filesystem::path& dir) {
+// The ground station's key and the test roster, nothing else.
+GroundStationOptions keyed() {
   GroundStationOptions o;
-  o.keys = keys();
+  o.key = simulation_key(kGs);
+  o.roster = roster();
+  return o;
+}
+
+GroundStationOptions simulated(const std::filesystem::path& dir) {
+  GroundStationOptions o = keyed();
   o.arena = coverage::load_arena_geojson(kArena);
   o.fleet = load_fleet(kFleet);
   o.missions.auto_start = true;
@@ -105,7 +112,7 @@ TEST(GroundStation, ComposedForALockstepRunAndKilledByDestruction) {
 TEST(GroundStation, WithoutAnArenaTheViewFollowsTheFleetAlone) {
   LockstepExecutor ex;
   InProcessBus bus(ex);
-  GroundStationOptions o;
+  GroundStationOptions o = keyed();
   o.status_period = std::chrono::seconds(1);
   GroundStation gs(bus, ex, nullptr, std::move(o));
   EXPECT_EQ(gs.missions(), nullptr);
@@ -130,20 +137,25 @@ TEST(GroundStation, InconsistentOptionsAreRefused) {
     }
     return std::string("accepted");
   };
-  GroundStationOptions arena_only;
+  GroundStationOptions arena_only = keyed();
   arena_only.arena = coverage::load_arena_geojson(kArena);
   EXPECT_NE(refused(arena_only).find("go together"), std::string::npos);
-  GroundStationOptions unsigned_missions;
-  unsigned_missions.arena = coverage::load_arena_geojson(kArena);
-  unsigned_missions.fleet = load_fleet(kFleet);
-  EXPECT_NE(refused(unsigned_missions).find("signing keys"), std::string::npos);
-  GroundStationOptions unsigned_semaphore;
-  unsigned_semaphore.semaphore = LeaseServerOptions{};
-  EXPECT_NE(refused(unsigned_semaphore).find("signing keys"), std::string::npos);
-  GroundStationOptions source_in_lockstep;
+  GroundStationOptions unsigned_gs;
+  unsigned_gs.roster = roster();
+  EXPECT_NE(refused(unsigned_gs).find("no private key"), std::string::npos);
+  GroundStationOptions wrong_key = keyed();
+  wrong_key.key = simulation_key(1);
+  EXPECT_NE(refused(wrong_key).find("not the ground_station's key"), std::string::npos);
+  GroundStationOptions unknown_agents = keyed();
+  unknown_agents.roster = simulation_roster({1, 2});
+  unknown_agents.arena = coverage::load_arena_geojson(kArena);
+  unknown_agents.fleet = load_fleet(kFleet);
+  EXPECT_NE(refused(unknown_agents).find("agent 3 of the fleet has no agent entry"),
+            std::string::npos);
+  GroundStationOptions source_in_lockstep = keyed();
   source_in_lockstep.rtcm_source = RtcmRelayOptions{};
   EXPECT_NE(refused(source_in_lockstep).find("real-time executor"), std::string::npos);
-  GroundStationOptions both;
+  GroundStationOptions both = keyed();
   both.rtcm_source = RtcmRelayOptions{};
   both.rtcm_feed = RtcmFeedOptions{};
   EXPECT_NE(refused(both).find("one RTCM input"), std::string::npos);

@@ -47,7 +47,7 @@ TEST(MissionManager, UnsignedOrTamperedAckIsIgnoredAndLogged) {
   Publisher<aerie_msgs::ack_t> unsigned_pub(rig.bus, rig.ex, std::string(channels::kAck), 1);
   unsigned_pub.publish(a);
   // Tampered: signed by agent 1, then the reference changed.
-  Signer s1(key(1));
+  Signer s1(1, simulation_key(1));
   aerie_msgs::ack_t t = a;
   t.header.utime = to_utime(rig.ex.now());
   t.header.sender = 1;
@@ -56,16 +56,16 @@ TEST(MissionManager, UnsignedOrTamperedAckIsIgnoredAndLogged) {
   s1.sign(t);
   t.ref_id = mission;
   ASSERT_TRUE(rig.bus.publish(channels::kAck, encode(t)));
-  // Signed with agent 2's key but claiming to be agent 1.
-  Signer s2(key(2));
+  // Agent 2 acknowledging for agent 1.
+  Signer s2(2, simulation_key(2));
   Publisher<aerie_msgs::ack_t> impostor(rig.bus, rig.ex, std::string(channels::kAck), 2, &s2);
   impostor.publish(a);
   rig.ex.run_for(3s);
   EXPECT_FALSE(rig.manager.missions().at(1).mission_acked);
   EXPECT_GE(rig.agent(1).missions_received, 4);  // still resent
   EXPECT_TRUE(rig.logged("refused ack: ack_t from 1 on AERIE_ACK: unsigned"));
-  EXPECT_TRUE(rig.logged("refused ack: ack_t from 1 on AERIE_ACK: signature does not match"));
-  EXPECT_TRUE(rig.logged("refused ack: sender 2 acknowledges for agent 1"));
+  EXPECT_TRUE(rig.logged("refused ack: ack_t from 1 on AERIE_ACK: signature does not verify"));
+  EXPECT_TRUE(rig.logged("refused ack: ack_t from 2 on AERIE_ACK: agent 2 speaks for agent 1"));
   EXPECT_EQ(rig.manager.refused_messages(), 3u);
 }
 

@@ -33,6 +33,7 @@
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/signing.hpp"
+#include "protocol/simulation_keys.hpp"
 
 namespace aerie::mission_test {
 
@@ -45,16 +46,11 @@ inline const std::string kArena =
 inline const std::string kFleet = std::string(AERIE_SOURCE_DIR) + "/deploy/fleets/mbzirc3.yaml";
 inline constexpr std::int32_t kGs = aerie_msgs::header_t::GROUND_STATION;
 
-inline std::vector<SigningKey> keys() {
-  static const std::vector<SigningKey> k = {generate_key(kGs), generate_key(1), generate_key(2),
-                                            generate_key(3),
-                                            generate_key(aerie_msgs::header_t::OPERATOR)};
-  return k;
-}
-inline SigningKey key(std::int32_t id) {
-  for (const SigningKey& k : keys())
-    if (k.id == id) return k;
-  throw std::logic_error("no key");
+// The roster of every test: the ground station, the operator, the simulator and agents 1..3, each
+// with its simulation key.
+inline const Roster& roster() {
+  static const Roster r = simulation_roster({1, 2, 3});
+  return r;
 }
 
 // A stand-in for the on-board agent: verifies and acknowledges missions and commands (each
@@ -64,12 +60,12 @@ struct TestAgent {
   TestAgent(Bus& bus, LockstepExecutor& ex, int agent_id)
       : id(agent_id),
         ex(ex),
-        signer(key(id)),
-        verifier(keys()),
+        signer(id, simulation_key(id)),
+        verifier(roster()),
         ack_pub(bus, ex, std::string(channels::kAck), id, &signer),
-        status_pub(bus, ex, std::string(channels::kAgentStatus), id),
-        odom_pub(bus, ex, std::string(channels::kOdometry), id),
-        hb_pub(bus, ex, std::string(channels::kHeartbeat), id) {
+        status_pub(bus, ex, std::string(channels::kAgentStatus), id, &signer),
+        odom_pub(bus, ex, std::string(channels::kOdometry), id, &signer),
+        hb_pub(bus, ex, std::string(channels::kHeartbeat), id, &signer) {
     mission_sub = subscribe_signed<aerie_msgs::mission_t>(
         bus, channels::mission(id), verifier, ex, [this](const aerie_msgs::mission_t& m, auto) {
           ++missions_received;
@@ -158,11 +154,11 @@ struct Rig {
   explicit Rig(bool replan = true, bool auto_start = false)
       : ex(from_utime(1'760'000'000'000'000)),
         bus(ex),
-        gs_signer(key(kGs)),
-        gs_verifier(keys()),
+        gs_signer(kGs, simulation_key(kGs)),
+        gs_verifier(roster()),
         manager(bus, ex, gs_signer, gs_verifier, coverage::load_arena_geojson(kArena),
                 load_fleet(kFleet), log, options(replan, auto_start)),
-        view(bus, ex, log, &manager) {
+        view(bus, ex, log, gs_verifier, &manager) {
     for (int id = 1; id <= 3; ++id) agents.emplace(id, std::make_unique<TestAgent>(bus, ex, id));
   }
   static MissionManagerOptions options(bool replan, bool auto_start) {
@@ -188,14 +184,15 @@ struct Rig {
 };
 
 // The operator's side of `aerie command`, in lockstep: signed requests on the operator channel,
-// the ground station's signed replies collected.
+// the ground station's signed replies collected. It sends as `sender` with the key of node
+// `key_id` (another node's key: a forgery).
 struct TestOperator {
   TestOperator(Bus& bus, LockstepExecutor& ex, std::int32_t key_id = kOperator,
                std::int32_t sender = kOperator)
       : bus(bus),
         ex(ex),
-        signer(key(key_id)),
-        verifier(keys()),
+        signer(sender, simulation_key(key_id)),
+        verifier(roster()),
         pub(bus, ex, std::string(channels::kOperatorCommand), sender, &signer) {
     sub = subscribe_signed<aerie_msgs::operator_reply_t>(
         bus, std::string(channels::kOperatorReply), verifier, ex,

@@ -103,7 +103,7 @@ TEST(OperatorCommand, UnsignedReplayedForgedAndBadRequestsAreRefusedLoggedAndAns
   t.kind.value = command_kind_t::START;
   ASSERT_TRUE(rig.bus.publish(channels::kOperatorCommand, encode(t)));
   rig.ex.run_for(100ms);
-  EXPECT_TRUE(rig.logged("signature does not match"));
+  EXPECT_TRUE(rig.logged("signature does not verify"));
 
   // An agent's key cannot speak for the operator; an agent cannot send operator requests.
   TestOperator agent_key(rig.bus, rig.ex, /*key_id=*/1);
@@ -114,8 +114,11 @@ TEST(OperatorCommand, UnsignedReplayedForgedAndBadRequestsAreRefusedLoggedAndAns
   op.request(5, 9, command_kind_t::LAND);
   op.request(6, 2, 42);
   rig.ex.run_for(2s);
-  EXPECT_TRUE(rig.logged("request 3 signed with key 1, not the operator's key 1002"));
-  EXPECT_TRUE(rig.logged("request 4 from sender 1: only the operator (1002) sends these"));
+  EXPECT_TRUE(rig.logged(
+      "command_t from 1002 on AERIE_OPERATOR_COMMAND: signature does not verify with the "
+      "sender's key"));
+  EXPECT_TRUE(rig.logged(
+      "command_t from 1 on AERIE_OPERATOR_COMMAND: role agent may not send it (only operator)"));
   EXPECT_TRUE(rig.logged("request 5: LAND to agent 9: no such agent in the fleet"));
   EXPECT_TRUE(rig.logged("request 6: UNKNOWN(42) is not a command"));
   for (std::int64_t id : {5, 6}) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "aerie_msgs/header_t.hpp"
 #include "groundstation/rtcm_relay_core.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/codec.hpp"
@@ -17,6 +18,7 @@
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/rtcm_dedup.hpp"
+#include "protocol/simulation_keys.hpp"
 #include "sim/lockstep_rig.hpp"
 
 namespace aerie {
@@ -55,7 +57,8 @@ struct RelayInTheLoop {
       : ex(from_utime(1'760'000'000'000'000)),
         bus(ex),
         rig(three_at_rest(seed), ex, bus, /*direct_rtcm=*/false),
-        core(bus, ex, options(), [this](std::span<const std::uint8_t> d) { return second(d); }) {
+        core(bus, ex, signer, options(),
+             [this](std::span<const std::uint8_t> d) { return second(d); }) {
     for (int id = 1; id <= 3; ++id)
       agents.emplace(id, std::make_unique<AgentRtk>(bus, rig.hal(id)));
     rig.on_rtcm = [this](std::span<const std::uint8_t> f) { core.feed(f); };
@@ -84,6 +87,8 @@ struct RelayInTheLoop {
 
   LockstepExecutor ex;
   InProcessBus bus;
+  Signer signer{aerie_msgs::header_t::GROUND_STATION,
+                simulation_key(aerie_msgs::header_t::GROUND_STATION)};
   sim::LockstepRig rig;
   RtcmRelayCore core;
   std::map<int, std::unique_ptr<AgentRtk>> agents;

@@ -11,7 +11,7 @@ namespace {
 TEST_F(RtcmRelayTest, FileIsReplayedAtTheConfiguredRate) {
   const Bytes stream = read_capture("bend_orgn.rtcm3");
   const auto t0 = std::chrono::steady_clock::now();
-  RtcmRelay relay(bus, ex,
+  RtcmRelay relay(bus, ex, relay_signer(),
                   options_for("file://" + capture_path("bend_orgn.rtcm3") + "?rate=20000", rx));
   ASSERT_TRUE(run_until(
       ex, [&] { return relay.health().source.state == RtcmSourceState::kFinished; }, 20s));
@@ -28,7 +28,7 @@ TEST_F(RtcmRelayTest, FileIsReplayedAtTheConfiguredRate) {
 }
 
 TEST_F(RtcmRelayTest, UnthrottledLoopedFileKeepsRelaying) {
-  RtcmRelay relay(bus, ex,
+  RtcmRelay relay(bus, ex, relay_signer(),
                   options_for("file://" + capture_path("standard_examples.rtcm3") + "?loop=1", rx));
   ASSERT_TRUE(run_until(
       ex, [&] { return got(20); }, 10s));

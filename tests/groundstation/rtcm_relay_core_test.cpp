@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/rtcm_relay_health_t.hpp"
 #include "groundstation/rtcm_relay_core.hpp"
 #include "protocol/channels.hpp"
@@ -20,6 +21,7 @@
 #include "protocol/message_io.hpp"
 #include "protocol/rtcm3.hpp"
 #include "protocol/rtcm_dedup.hpp"
+#include "protocol/simulation_keys.hpp"
 
 namespace aerie {
 namespace {
@@ -53,7 +55,7 @@ struct LockstepRelay {
       : stream(std::move(stream_)),
         ex(kStart),
         bus(ex),
-        core(bus, ex, core_options(),
+        core(bus, ex, signer, core_options(),
              second_link ? RtcmDatagramSink(
                                [this](std::span<const std::uint8_t> d) { return on_datagram(d); })
                          : RtcmDatagramSink{}) {
@@ -90,6 +92,8 @@ struct LockstepRelay {
   Bytes stream;
   LockstepExecutor ex;
   InProcessBus bus;
+  Signer signer{aerie_msgs::header_t::GROUND_STATION,
+                simulation_key(aerie_msgs::header_t::GROUND_STATION)};
   RtcmRelayCore core;
   RtcmDedup dedup;
   std::vector<aerie_msgs::rtcm_t> lcm, udp;
@@ -272,7 +276,9 @@ TEST(RtcmRelayCore, BadOptionsAreRefused) {
   InProcessBus bus(ex);
   RtcmRelayCoreOptions o;
   o.rate_window = Duration::zero();
-  EXPECT_THROW(RtcmRelayCore(bus, ex, o), std::invalid_argument);
+  const Signer signer(aerie_msgs::header_t::GROUND_STATION,
+                      simulation_key(aerie_msgs::header_t::GROUND_STATION));
+  EXPECT_THROW(RtcmRelayCore(bus, ex, signer, o), std::invalid_argument);
   EXPECT_THROW(RtcmHealthPublisher(bus, ex, {}), std::invalid_argument);
   EXPECT_THROW(RtcmHealthPublisher(
                    bus, ex, [] { return RtcmRelayHealth{}; }, Duration::zero()),

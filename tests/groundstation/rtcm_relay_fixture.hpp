@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "aerie_msgs/header_t.hpp"
 #include "groundstation/rtcm_relay.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/codec.hpp"
@@ -26,12 +27,21 @@
 #include "protocol/message_io.hpp"
 #include "protocol/realtime_executor.hpp"
 #include "protocol/rtcm3.hpp"
+#include "protocol/signing.hpp"
+#include "protocol/simulation_keys.hpp"
 #include "tests/groundstation/netns.hpp"
 
 namespace aerie::rtcm_test {
 
 namespace asio = boost::asio;
 using namespace std::chrono_literals;
+
+// The ground station's signer, as the relay signs every frame.
+inline const Signer& relay_signer() {
+  static const Signer s(aerie_msgs::header_t::GROUND_STATION,
+                        simulation_key(aerie_msgs::header_t::GROUND_STATION));
+  return s;
+}
 using Bytes = std::vector<std::uint8_t>;
 
 inline std::string capture_path(const std::string& name) {

@@ -17,7 +17,8 @@ namespace {
 TEST_F(RtcmRelayTest, AgentsPassEachFrameOnceFromBothLinks) {
   const Bytes stream = read_capture("bend_orgn.rtcm3");
   TcpFeeder server(ex.io_context(), {stream}, true, 12);
-  RtcmRelay relay(bus, ex, options_for("tcp://127.0.0.1:" + std::to_string(server.port()), rx));
+  RtcmRelay relay(bus, ex, relay_signer(),
+                  options_for("tcp://127.0.0.1:" + std::to_string(server.port()), rx));
   ASSERT_TRUE(run_until(
       ex, [&] { return got(100); }, 20s));
   RtcmDedup dedup;
@@ -64,7 +65,7 @@ TEST_F(RtcmRelayTest, UdpBroadcastReachesAListenerOnTheSubnet) {
   };
   r1();
   r2();
-  RtcmRelay relay(bus, ex, o);
+  RtcmRelay relay(bus, ex, relay_signer(), o);
   EXPECT_TRUE(run_until(
       ex, [&] { return first_got == 2 && other_got == 2; }, 5s))
       << first_got << " " << other_got;
@@ -78,7 +79,7 @@ TEST_F(RtcmRelayTest, StalledSourceIsClosedAndReconnected) {
   TcpFeeder server(ex.io_context(), {concat(first), concat(rest)}, true, 5);
   RtcmRelayOptions o = options_for("tcp://127.0.0.1:" + std::to_string(server.port()), rx);
   o.stall_timeout = 300ms;
-  RtcmRelay relay(bus, ex, o);
+  RtcmRelay relay(bus, ex, relay_signer(), o);
   ASSERT_TRUE(run_until(
       ex, [&] { return got(40); }, 20s));
   EXPECT_EQ(relay.health().source.reconnects, 0u);
@@ -100,7 +101,8 @@ TEST_F(RtcmRelayTest, RefusedAndClosedConnectionsAreRetriedWithBackoff) {
                                   asio::ip::tcp::endpoint(asio::ip::make_address("127.0.0.1"), 0));
     port = probe.local_endpoint().port();
   }
-  RtcmRelay relay(bus, ex, options_for("tcp://127.0.0.1:" + std::to_string(port), rx));
+  RtcmRelay relay(bus, ex, relay_signer(),
+                  options_for("tcp://127.0.0.1:" + std::to_string(port), rx));
   run_until(
       ex, [] { return false; }, 300ms);
   auto h = relay.health();

@@ -21,7 +21,7 @@ TEST_F(RtcmRelayTest, SerialDeviceIsReadInRawMode) {
   const std::string slave = ptsname(master);
   asio::posix::stream_descriptor m(ex.io_context(), master);
   const Bytes stream = read_capture("bend_orgn.rtcm3");
-  RtcmRelay relay(bus, ex, options_for("serial://" + slave + "?baud=115200", rx));
+  RtcmRelay relay(bus, ex, relay_signer(), options_for("serial://" + slave + "?baud=115200", rx));
   std::size_t i = 0;
   asio::steady_timer timer(ex.io_context());
   std::function<void()> next = [&] {

@@ -19,7 +19,8 @@ TEST_F(RtcmRelayTest, TcpCaptureGivesExactlyTheValidFramesOnBothLinks) {
   const auto expected = frames_of(stream);
   ASSERT_EQ(expected.size(), 192u);
   TcpFeeder server(ex.io_context(), {stream}, true, 11);
-  RtcmRelay relay(bus, ex, options_for("tcp://127.0.0.1:" + std::to_string(server.port()), rx));
+  RtcmRelay relay(bus, ex, relay_signer(),
+                  options_for("tcp://127.0.0.1:" + std::to_string(server.port()), rx));
   ASSERT_TRUE(run_until(
       ex, [&] { return got(192); }, 20s));
   run_until(
@@ -59,7 +60,8 @@ TEST_F(RtcmRelayTest, GarbageBetweenFramesIsCountedAndSkipped) {
     stream.insert(stream.end(), f.begin(), f.end());
   }
   TcpFeeder server(ex.io_context(), {stream}, true, 4);
-  RtcmRelay relay(bus, ex, options_for("tcp://127.0.0.1:" + std::to_string(server.port()), rx));
+  RtcmRelay relay(bus, ex, relay_signer(),
+                  options_for("tcp://127.0.0.1:" + std::to_string(server.port()), rx));
   ASSERT_TRUE(run_until(
       ex, [&] { return got(frames.size()); }, 20s));
   expect_both_links(rx, frames);
@@ -97,7 +99,8 @@ TEST_F(RtcmRelayTest, ThroughRtklibStr2str) {
   };
   ChildProcess s2s({str2str, "-in", "tcpcli://127.0.0.1:" + std::to_string(base.port()), "-out",
                     "tcpsvr://:" + std::to_string(out_port)});
-  RtcmRelay relay(bus, ex, options_for("tcp://127.0.0.1:" + std::to_string(out_port), rx));
+  RtcmRelay relay(bus, ex, relay_signer(),
+                  options_for("tcp://127.0.0.1:" + std::to_string(out_port), rx));
   relay_ptr = &relay;
   const bool ok = run_until(
       ex, [&] { return got(192); }, 30s);

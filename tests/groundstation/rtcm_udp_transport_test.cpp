@@ -8,7 +8,7 @@ namespace {
 
 TEST_F(RtcmRelayTest, UdpSourceDatagramsAreFramed) {
   const auto frames = frames_of(read_capture("bend_orgn.rtcm3"));
-  RtcmRelay relay(bus, ex, options_for("udp://127.0.0.1:0", rx));
+  RtcmRelay relay(bus, ex, relay_signer(), options_for("udp://127.0.0.1:0", rx));
   ASSERT_NE(relay.udp_port(), 0);
   asio::ip::udp::socket tx(ex.io_context(), asio::ip::udp::endpoint(asio::ip::udp::v4(), 0));
   const asio::ip::udp::endpoint to(asio::ip::make_address("127.0.0.1"), relay.udp_port());

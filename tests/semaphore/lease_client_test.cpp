@@ -21,8 +21,8 @@ const Time t0 = Time{} + 50000s;
 // One client with its own keys and verifier, recording its state changes.
 struct Agent {
   Agent(Bus& bus, Executor& ex, std::int32_t id, LeaseClientOptions o = {})
-      : signer(testing::key_for(id)),
-        verifier(testing::fleet_keys(6)),
+      : signer(id, testing::key_for(id)),
+        verifier(testing::fleet_roster(6)),
         client(bus, ex, id, signer, verifier, o) {
     client.on_state_change([this](LeaseState s) { states.push_back(s); });
   }
@@ -44,8 +44,8 @@ class LeaseClientTest : public ::testing::Test {
   testing::TempDir dir;
   LockstepExecutor ex;
   InProcessBus bus;
-  Signer signer{testing::key_for(kGs)};
-  Verifier verifier{testing::fleet_keys(6)};
+  Signer signer{kGs, testing::key_for(kGs)};
+  Verifier verifier{testing::fleet_roster(6)};
   std::optional<LeaseServer> server;
 };
 
@@ -193,8 +193,8 @@ TEST_F(LeaseClientTest, RejectsForgedGrants) {
 TEST(LeaseClient, RejectsBadArguments) {
   LockstepExecutor ex;
   InProcessBus bus(ex);
-  Signer s(testing::key_for(1));
-  Verifier v(testing::fleet_keys(1));
+  Signer s(1, testing::key_for(1));
+  Verifier v(testing::fleet_roster(1));
   EXPECT_THROW(LeaseClient(bus, ex, 0, s, v), std::invalid_argument);
   EXPECT_THROW(LeaseClient(bus, ex, 1000, s, v), std::invalid_argument);
   LeaseClientOptions o;

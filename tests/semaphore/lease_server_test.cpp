@@ -6,6 +6,7 @@
 
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
+#include "protocol/simulation_keys.hpp"
 #include "tests/semaphore/semaphore_fixture.hpp"
 
 namespace aerie {
@@ -23,7 +24,7 @@ class LeaseServerTest : public ::testing::Test {
 
   void start() {
     server.reset();
-    verifier.emplace(testing::fleet_keys(6));
+    verifier.emplace(testing::fleet_roster(6));
     LeaseServerOptions o;
     o.database = dir.path() / "semaphore.db";
     server.emplace(bus, ex, signer, *verifier, o);
@@ -33,7 +34,7 @@ class LeaseServerTest : public ::testing::Test {
   testing::TempDir dir;
   LockstepExecutor ex;
   InProcessBus bus;
-  Signer signer{testing::key_for(kGs)};
+  Signer signer{kGs, testing::key_for(kGs)};
   std::optional<Verifier> verifier;
   std::optional<LeaseServer> server;
 };
@@ -206,22 +207,21 @@ TEST_F(LeaseServerTest, UnsignedWrongKeyReplayedAndImpostorRequestsAreRejected) 
   r.agent_id = 3;
   r.request_id = 1;
   unsigned_pub.publish(r);
-  // Signed with a key the server does not know.
-  const Signer stranger(SigningKey{77, std::vector<std::uint8_t>(32, 0x55)});
+  // Signed with a key the server does not know for that agent.
+  const Signer stranger(4, simulation_key(77));
   Publisher<aerie_msgs::dropbox_request_t> stranger_pub(
       bus, ex, std::string(channels::kDropboxRequest), 4, &stranger);
   r.agent_id = 4;
   stranger_pub.publish(r);
   // Agent 2 asking on behalf of agent 5 (a valid key, the wrong agent).
-  const Signer two(testing::key_for(2));
+  const Signer two(2, testing::key_for(2));
   Publisher<aerie_msgs::dropbox_request_t> impostor(bus, ex, std::string(channels::kDropboxRequest),
                                                     2, &two);
   r.agent_id = 5;
   impostor.publish(r);
   run(100ms);
   EXPECT_FALSE(server->holder());
-  EXPECT_EQ(server->stats().drops.unauthenticated, 2u);
-  EXPECT_EQ(server->stats().impostors, 1u);
+  EXPECT_EQ(server->stats().drops.unauthenticated, 3u);
 
   // A replay of a genuine request, after the agent released.
   std::vector<std::uint8_t> captured;
@@ -236,7 +236,7 @@ TEST_F(LeaseServerTest, UnsignedWrongKeyReplayedAndImpostorRequestsAreRejected) 
   bus.publish(channels::kDropboxRequest, captured);
   run(100ms);
   EXPECT_FALSE(server->holder());
-  EXPECT_EQ(server->stats().drops.unauthenticated, 3u);
+  EXPECT_EQ(server->stats().drops.unauthenticated, 4u);
   EXPECT_EQ(server->stats().grants, 1u);
 }
 
@@ -275,7 +275,7 @@ TEST_F(LeaseServerTest, OptionsFromConfig) {
 TEST_F(LeaseServerTest, BadDatabasePathThrowsNamingTheFile) {
   LeaseServerOptions o;
   o.database = "/no/such/dir/semaphore.db";
-  Verifier v(testing::fleet_keys(1));
+  Verifier v(testing::fleet_roster(1));
   try {
     LeaseServer s(bus, ex, signer, v, o);
     FAIL() << "no exception";

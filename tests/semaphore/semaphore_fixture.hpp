@@ -10,6 +10,7 @@
 
 #include "aerie_msgs/header_t.hpp"
 #include "protocol/signing.hpp"
+#include "protocol/simulation_keys.hpp"
 
 namespace aerie::testing {
 
@@ -40,15 +41,14 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-// Every node has a key of its own (the agent's id, or GROUND_STATION); every verifier knows all.
-inline SigningKey key_for(std::int32_t id) {
-  return SigningKey{id, std::vector<std::uint8_t>(32, static_cast<std::uint8_t>(id * 7 + 1))};
-}
+// Every node has a key of its own (the agent's id, or GROUND_STATION); every verifier knows the
+// roster of the ground station and agents 1..agents.
+inline PrivateKey key_for(std::int32_t id) { return simulation_key(id); }
 
-inline std::vector<SigningKey> fleet_keys(int agents) {
-  std::vector<SigningKey> keys{key_for(aerie_msgs::header_t::GROUND_STATION)};
-  for (int i = 1; i <= agents; ++i) keys.push_back(key_for(i));
-  return keys;
+inline Roster fleet_roster(int agents) {
+  std::vector<std::int32_t> ids;
+  for (int i = 1; i <= agents; ++i) ids.push_back(i);
+  return simulation_roster(ids);
 }
 
 }  // namespace aerie::testing
@@ -68,8 +68,8 @@ class ScriptedAgent {
  public:
   ScriptedAgent(Bus& bus, Executor& ex, std::int32_t id, int fleet = 6)
       : id_(id),
-        signer_(key_for(id)),
-        verifier_(fleet_keys(fleet)),
+        signer_(id, key_for(id)),
+        verifier_(fleet_roster(fleet)),
         request_pub_(bus, ex, std::string(channels::kDropboxRequest), id, &signer_),
         release_pub_(bus, ex, std::string(channels::kDropboxRelease), id, &signer_) {
     grant_sub_ = subscribe_signed<aerie_msgs::dropbox_grant_t>(

@@ -68,8 +68,8 @@ class SimAgent {
   double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng_); }
 
   void boot() {
-    signer_.emplace(testing::key_for(id_));
-    verifier_.emplace(testing::fleet_keys(sc_.agents));
+    signer_.emplace(id_, testing::key_for(id_));
+    verifier_.emplace(testing::fleet_roster(sc_.agents));
     client_.emplace(bus_, ex_, id_, *signer_, *verifier_);
     client_->on_state_change([this](LeaseState s) { on_state(s); });
     explore();
@@ -139,12 +139,12 @@ Outcome run_scenario(const Scenario& sc, const std::filesystem::path& db) {
   InProcessBus inner(ex);
   testing::FaultBus bus(inner, ex, sc.faults, sc.seed);
   Outcome out;
-  const Signer gs_signer(testing::key_for(kGs));
+  const Signer gs_signer(kGs, testing::key_for(kGs));
   std::optional<Verifier> gs_verifier;
   std::optional<LeaseServer> server;
   LeaseServerStats total;
   auto start_server = [&] {
-    gs_verifier.emplace(testing::fleet_keys(sc.agents));
+    gs_verifier.emplace(testing::fleet_roster(sc.agents));
     LeaseServerOptions o;
     o.database = db;
     server.emplace(bus, ex, gs_signer, *gs_verifier, o);

@@ -15,6 +15,7 @@
 #include "aerie_msgs/mission_state_t.hpp"
 #include "coverage/arena.hpp"
 #include "groundstation/fleet_config.hpp"
+#include "protocol/simulation_keys.hpp"
 #include "semaphore/lease_client.hpp"
 
 namespace aerie::sil {
@@ -27,8 +28,8 @@ struct BoxPlayer {
   BoxPlayer(LockstepMission& m, int id, std::uint64_t seed)
       : mission(m),
         agent(id),
-        signer(simulation_key(id)),
-        verifier({simulation_key(aerie_msgs::header_t::GROUND_STATION)}),
+        signer(id, simulation_key(id)),
+        verifier(m.roster()),
         client(m.bus(), m.executor(), id, signer, verifier),
         rng(seed) {
     client.on_state_change([this](LeaseState s) {

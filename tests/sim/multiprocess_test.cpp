@@ -5,7 +5,11 @@
 // aerie_hal_sim and, for the cameras rendered here from the published world state,
 // aerie_sim_camera_link (no world), as an agent process would.
 #include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <signal.h>
+#include <filesystem>
+#include <fstream>
 
 #include <boost/asio/connect.hpp>
 #include <boost/asio/ip/tcp.hpp>
@@ -16,13 +20,16 @@
 #include <ostream>
 #include <vector>
 
+#include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/sim_ground_truth_t.hpp"
 #include "agent/hal/sim/remote_hal.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/child_process.hpp"
 #include "protocol/lcm_bus.hpp"
 #include "protocol/message_io.hpp"
+#include "protocol/node_key.hpp"
 #include "protocol/realtime_executor.hpp"
+#include "protocol/roster.hpp"
 #include "protocol/sim_clock_executor.hpp"
 #include "protocol/udpm_sandbox.hpp"
 #include "sim/pilot.hpp"
@@ -36,6 +43,35 @@ using hal::RemoteHal;
 using namespace std::chrono_literals;
 using Stream = RemoteHal::Stream;
 using Steady = std::chrono::steady_clock;
+
+// The simulator's private key and a fleet file with its public key, once per test process.
+struct SimKeys {
+  SimKeys() {
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                      ("aerie_multiprocess_keys_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    key = dir / "sim.key";
+    fleet = dir / "fleet.yaml";
+    const PrivateKey k = PrivateKey::generate();
+    k.save(key);
+    roster = Roster({{aerie_msgs::header_t::SIMULATOR, Role::kSimulator, k.public_key()}});
+    std::ofstream(fleet) << roster.yaml();
+  }
+  std::filesystem::path key, fleet;
+  Roster roster;
+};
+const SimKeys& sim_keys() {
+  static const SimKeys k;
+  return k;
+}
+// aerie-sim's command line with its key and fleet file.
+std::vector<std::string> sim_command(std::vector<std::string> args) {
+  args.insert(args.begin(), std::string(AERIE_BIN_DIR) + "/aerie-sim");
+  for (const std::string& a : {std::string("--key"), sim_keys().key.string(),
+                               std::string("--fleet"), sim_keys().fleet.string()})
+    args.push_back(a);
+  return args;
+}
 
 // The simulator's RTCM 3 base stream (TCP on 127.0.0.1) relayed to the HAL, as the ground
 // station's relay would; connects when the simulator is up (retrying every 100 ms of wall time).
@@ -95,14 +131,14 @@ TEST(MultiProcessSim, FliesAMavToAWaypointAndBackOverLcmAtRate5) {
   const double rate = 5;
   const std::string url = test::udpm_url(7671);
   const std::uint16_t rtcm_port = 7702;
-  ChildProcess sim({std::string(AERIE_BIN_DIR) + "/aerie-sim", "--bus", url, "--rate", "5",
-                    "--scenario", std::string(AERIE_SOURCE_DIR) + "/deploy/scenarios/ch3.yaml",
-                    "--rtcm-port", std::to_string(rtcm_port), "--duration", "60"});
+  ChildProcess sim(sim_command({"--bus", url, "--rate", "5", "--scenario",
+                                std::string(AERIE_SOURCE_DIR) + "/deploy/scenarios/ch3.yaml",
+                                "--rtcm-port", std::to_string(rtcm_port), "--duration", "60"}));
 
   RealtimeExecutor driver;
   LcmBus bus(url);
   bus.attach(driver);
-  SimClockExecutor ex(driver, bus);
+  SimClockExecutor ex(driver, bus, sim_keys().roster);
   RemoteHal hal(bus, ex, 1);
   TcpRtcmRelay relay(driver, hal, rtcm_port);
 
@@ -224,12 +260,12 @@ TEST(MultiProcessSim, FliesAMavToAWaypointAndBackOverLcmAtRate5) {
 TEST(MultiProcessSim, AProcessWithoutAHalFollowsTheClockMessages) {
   if (!test::udpm_skip_reason().empty()) GTEST_SKIP() << test::udpm_skip_reason();
   const std::string url = test::udpm_url(7699);
-  ChildProcess sim({std::string(AERIE_BIN_DIR) + "/aerie-sim", "--bus", url, "--rate", "5",
-                    "--rtcm-port", "-1", "--duration", "30"});
+  ChildProcess sim(
+      sim_command({"--bus", url, "--rate", "5", "--rtcm-port", "-1", "--duration", "30"}));
   RealtimeExecutor driver;
   LcmBus bus(url);
   bus.attach(driver);
-  SimClockExecutor ex(driver, bus);
+  SimClockExecutor ex(driver, bus, sim_keys().roster);
   std::vector<Time> control;
   auto c = ex.every(10ms, [&] { control.push_back(ex.now()); });
   std::optional<std::pair<Time, Steady::time_point>> first;
@@ -280,13 +316,14 @@ TEST_P(MultiProcessRate, FollowsTheSimulatedClock) {
   const std::string url = test::udpm_url(7672 + static_cast<int>(rate));
   char rate_arg[32];
   std::snprintf(rate_arg, sizeof rate_arg, "%g", rate);
-  ChildProcess sim({std::string(AERIE_BIN_DIR) + "/aerie-sim", "--bus", url, "--rate", rate_arg,
-                    "--scenario", std::string(AERIE_SOURCE_DIR) + "/deploy/scenarios/ch3.yaml",
-                    "--rtcm-port", "-1", "--duration", "30", "--imu-batch", std::to_string(batch)});
+  ChildProcess sim(
+      sim_command({"--bus", url, "--rate", rate_arg, "--scenario",
+                   std::string(AERIE_SOURCE_DIR) + "/deploy/scenarios/ch3.yaml", "--rtcm-port",
+                   "-1", "--duration", "30", "--imu-batch", std::to_string(batch)}));
   RealtimeExecutor driver;
   LcmBus bus(url);
   bus.attach(driver);
-  SimClockExecutor ex(driver, bus);
+  SimClockExecutor ex(driver, bus, sim_keys().roster);
   std::vector<std::unique_ptr<RemoteHal>> hals;
   for (int id = 1; id <= 3; ++id) hals.push_back(std::make_unique<RemoteHal>(bus, ex, id));
   std::uint64_t ticks = 0;
@@ -353,12 +390,12 @@ TEST_P(MultiProcessCamera, FramesArriveAtTheirRateInSimulatedTime) {
   const std::string url = test::udpm_url(7650 + static_cast<int>(rate));
   char rate_arg[32];
   std::snprintf(rate_arg, sizeof rate_arg, "%g", rate);
-  ChildProcess sim({std::string(AERIE_BIN_DIR) + "/aerie-sim", "--bus", url, "--rate", rate_arg,
-                    "--scenario", file, "--rtcm-port", "-1", "--duration", "40"});
+  ChildProcess sim(sim_command({"--bus", url, "--rate", rate_arg, "--scenario", file, "--rtcm-port",
+                                "-1", "--duration", "40"}));
   RealtimeExecutor driver;
   LcmBus bus(url);
   bus.attach(driver);
-  SimClockExecutor ex(driver, bus);
+  SimClockExecutor ex(driver, bus, sim_keys().roster);
   struct Mav {
     std::unique_ptr<RemoteHal> hal;
     std::unique_ptr<RemoteCamera> camera;

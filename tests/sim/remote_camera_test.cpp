@@ -10,16 +10,25 @@
 #include <opencv2/imgproc.hpp>
 
 #include "aerie_msgs/body_state_t.hpp"
+#include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/object_color_t.hpp"
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/sim_clock_executor.hpp"
+#include "protocol/simulation_keys.hpp"
 #include "sim/pilot.hpp"
 #include "sim/sim_hal.hpp"
 #include "sim/world.hpp"
 
 namespace aerie::sim {
 namespace {
+
+// The simulator's signer (its simulation key), as aerie-sim signs its clock.
+const Signer& sim_signer() {
+  static const Signer s(aerie_msgs::header_t::SIMULATOR,
+                        simulation_key(aerie_msgs::header_t::SIMULATOR));
+  return s;
+}
 
 using hal::RemoteHal;
 
@@ -72,8 +81,8 @@ struct Twin {
     world->start(ex);
     direct = std::make_unique<SimHal>(*world, ex, 1);
     direct->enable_camera(scenario.camera_for(1));
-    publisher = std::make_unique<WorldPublisher>(*world, bus, ex, 0);
-    follower = std::make_unique<SimClockExecutor>(ex, bus);
+    publisher = std::make_unique<WorldPublisher>(*world, bus, ex, sim_signer(), 0);
+    follower = std::make_unique<SimClockExecutor>(ex, bus, simulation_roster({1}));
     remote = std::make_unique<RemoteHal>(bus, *follower, 1);
     camera = std::make_unique<RemoteCamera>(*remote, bus, *follower, scenario);
     pilot = std::make_unique<Pilot>(*direct, std::vector<Eigen::Vector3d>{{0, 0, 5}, {0.5, 0.3, 6}},
@@ -183,7 +192,7 @@ TEST(RemoteCamera, ACarriedObjectLeavesTheSceneAsInSimHal) {
 TEST(RemoteCamera, RefusesADisabledCameraAndDeliversNothingWithoutAHandler) {
   LockstepExecutor ex{kT0};
   InProcessBus bus{ex};
-  SimClockExecutor follower(ex, bus);
+  SimClockExecutor follower(ex, bus, simulation_roster({1}));
   RemoteHal hal(bus, follower, 1);
   Scenario s;
   s.camera.enabled = false;
@@ -192,7 +201,7 @@ TEST(RemoteCamera, RefusesADisabledCameraAndDeliversNothingWithoutAHandler) {
   s.objects.enabled = false;
   World world(s);
   world.start(ex);
-  WorldPublisher pub(world, bus, ex, 0);
+  WorldPublisher pub(world, bus, ex, sim_signer(), 0);
   RemoteCamera cam(hal, bus, follower, s);
   ex.run_for(1s);
   EXPECT_GT(cam.stats().truth_messages, 40u);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/sim_clock_t.hpp"
 #include "aerie_msgs/sim_event_t.hpp"
 #include "aerie_msgs/sim_ground_truth_t.hpp"
@@ -15,12 +16,20 @@
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/message_io.hpp"
+#include "protocol/simulation_keys.hpp"
 #include "sim/lockstep_rig.hpp"
 #include "sim/pilot.hpp"
 #include "sim/rtcm_base.hpp"
 
 namespace aerie::sim {
 namespace {
+
+// The simulator's signer (its simulation key), as aerie-sim signs its clock.
+const Signer& sim_signer() {
+  static const Signer s(aerie_msgs::header_t::SIMULATOR,
+                        simulation_key(aerie_msgs::header_t::SIMULATOR));
+  return s;
+}
 
 Scenario resting(std::uint64_t seed = 1) {
   Scenario s;
@@ -270,7 +279,7 @@ TEST(SimHal, PublishesGroundTruthAndClock) {
   InProcessBus bus(ex);
   World world(s);
   world.start(ex);
-  WorldPublisher pub(world, bus, ex, 0);
+  WorldPublisher pub(world, bus, ex, sim_signer(), 0);
   int truths = 0, clocks = 0;
   std::size_t bodies = 0;
   auto a = subscribe<aerie_msgs::sim_ground_truth_t>(
@@ -301,7 +310,7 @@ TEST(SimHal, PublishesEveryWorldEventBeforeTheNextClock) {
   InProcessBus bus(ex);
   World world(s);
   world.start(ex);
-  WorldPublisher pub(world, bus, ex, 0);
+  WorldPublisher pub(world, bus, ex, sim_signer(), 0);
   std::vector<aerie_msgs::sim_event_t> got;
   auto sub = subscribe<aerie_msgs::sim_event_t>(
       bus, std::string(channels::kSimEvent),

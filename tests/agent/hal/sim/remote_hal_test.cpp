@@ -12,6 +12,7 @@
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/sim_clock_executor.hpp"
+#include "protocol/simulation_keys.hpp"
 #include "sim/hal_server.hpp"
 #include "sim/pilot.hpp"
 #include "sim/rtcm_base.hpp"
@@ -62,7 +63,7 @@ struct Rig {
     twin.start(ex);
     server = std::make_unique<HalServer>(served, ex, bus, 1);
     direct = std::make_unique<SimHal>(twin, ex, 1);
-    follower = std::make_unique<SimClockExecutor>(ex, agent_bus_);
+    follower = std::make_unique<SimClockExecutor>(ex, agent_bus_, simulation_roster({1}));
     remote = std::make_unique<RemoteHal>(agent_bus_, *follower, 1);
   }
   LockstepExecutor ex{kT0};
@@ -248,7 +249,7 @@ TEST(RemoteHal, CountsLostMessagesBothWays) {
   world.start(ex);
   HalServer server(world, ex, lossy_up, 1);
   LossyBus lossy_down(bus, "AERIE_SIM_ACTUATOR_", 7);
-  SimClockExecutor follower(ex, lossy_down);
+  SimClockExecutor follower(ex, lossy_down, simulation_roster({1}));
   RemoteHal remote(lossy_down, follower, 1);
   int imu = 0;
   remote.on_imu([&](const hal::ImuSample&) { ++imu; });
