@@ -2,6 +2,11 @@ find_package(benchmark REQUIRED)
 add_executable(protocol_bench protocol_bench.cpp)
 target_link_libraries(protocol_bench PRIVATE aerie_protocol benchmark::benchmark aerie_warnings)
 target_include_directories(protocol_bench PRIVATE ${PROJECT_SOURCE_DIR})
+# Ed25519 signing and verification per message beside HMAC-SHA256, and a fleet's second of both.
+add_executable(signing_bench signing_bench.cpp)
+target_link_libraries(signing_bench PRIVATE aerie_protocol OpenSSL::Crypto benchmark::benchmark
+                      aerie_warnings)
+target_include_directories(signing_bench PRIVATE ${PROJECT_SOURCE_DIR})
 
 # RTCM framer throughput and relay latency, with RTKLIB's str2str in the same run when present.
 find_program(STR2STR str2str)

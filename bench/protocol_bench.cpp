@@ -1,15 +1,12 @@
-// Runtime costs every node pays: encoding, decoding, signing, and the lockstep executor's event
-// rate (the ceiling of a simulation's real-time factor). The signing and decode figures have
-// encode-only baselines in the same run for ratios.
+// Runtime costs every node pays: encoding, decoding, and the lockstep executor's event rate (the
+// ceiling of a simulation's real-time factor). Signing and verification: signing_bench.
 #include <benchmark/benchmark.h>
 
-#include "aerie_msgs/command_t.hpp"
 #include "aerie_msgs/mission_t.hpp"
 #include "aerie_msgs/odometry_t.hpp"
 #include "protocol/codec.hpp"
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
-#include "protocol/signing.hpp"
 
 namespace {
 
@@ -39,30 +36,6 @@ void BM_EncodeMission(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(aerie::encode(m));
 }
 BENCHMARK(BM_EncodeMission)->Arg(100)->Arg(1000);
-
-void BM_SignMission(benchmark::State& state) {
-  auto m = mission(static_cast<int>(state.range(0)));
-  const aerie::Signer signer(aerie::SigningKey{1, std::vector<std::uint8_t>(32, 5)});
-  for (auto _ : state) {
-    signer.sign(m);
-    benchmark::ClobberMemory();
-  }
-}
-BENCHMARK(BM_SignMission)->Arg(100)->Arg(1000);
-
-void BM_VerifyCommand(benchmark::State& state) {
-  const aerie::SigningKey key{1, std::vector<std::uint8_t>(32, 5)};
-  const aerie::Signer signer(key);
-  aerie::Verifier verifier({key}, std::chrono::hours(1000000));
-  aerie_msgs::command_t c{};
-  std::int64_t seq = 0;
-  for (auto _ : state) {
-    c.header.seq = ++seq;
-    signer.sign(c);
-    benchmark::DoNotOptimize(verifier.verify(c, "C", aerie::Time{}));
-  }
-}
-BENCHMARK(BM_VerifyCommand);
 
 // Events per second of the lockstep executor: 100 timers at mixed rates.
 void BM_LockstepTimers(benchmark::State& state) {

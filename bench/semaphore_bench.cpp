@@ -19,6 +19,7 @@
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/signing.hpp"
+#include "protocol/simulation_keys.hpp"
 #include "semaphore/lease_server.hpp"
 
 namespace {
@@ -26,9 +27,7 @@ namespace {
 using namespace std::chrono_literals;
 using aerie::Time;
 
-aerie::SigningKey key_for(std::int32_t id) {
-  return aerie::SigningKey{id, std::vector<std::uint8_t>(32, static_cast<std::uint8_t>(id + 1))};
-}
+aerie::PrivateKey key_for(std::int32_t id) { return aerie::simulation_key(id); }
 
 // A server on a fresh database, and signed agent messages made on demand.
 struct Rig {
@@ -37,8 +36,9 @@ struct Rig {
             ("aerie_semaphore_bench_" + std::to_string(::getpid()))),
         ex(Time{} + 1'700'000'000s),
         bus(ex),
-        gs_signer(key_for(aerie_msgs::header_t::GROUND_STATION)),
-        verifier({key_for(aerie_msgs::header_t::GROUND_STATION), key_for(1), key_for(2)}) {
+        gs_signer(aerie_msgs::header_t::GROUND_STATION,
+                  key_for(aerie_msgs::header_t::GROUND_STATION)),
+        verifier(aerie::simulation_roster({1, 2})) {
     spdlog::set_level(spdlog::level::warn);  // the per-grant info line is not what is measured
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
@@ -57,7 +57,7 @@ struct Rig {
     m.header.utime = aerie::to_utime(ex.now());
     m.header.sender = agent;
     m.header.seq = ++seq[agent];
-    aerie::Signer(key_for(agent)).sign(m);
+    aerie::Signer(agent, key_for(agent)).sign(m);
     return aerie::encode(m);
   }
   std::vector<std::uint8_t> request(std::int32_t agent, std::int64_t id) {

@@ -216,8 +216,9 @@ int free_tcp_port() {
 }
 
 // The fleet file for the first `agents` of `fleet`, written for aerie-gs (launch points come
-// from the arena as in the original file).
-void write_fleet(const std::filesystem::path& file, const FleetConfig& fleet, int agents) {
+// from the arena as in the original file), with the run's roster as its nodes section.
+void write_fleet(const std::filesystem::path& file, const FleetConfig& fleet, int agents,
+                 const Roster& roster) {
   std::string y = fmt::format(
       "# aerie demo: the first {} agents of {}\ncamera: {{fov_deg: {}, aspect: {}, overlap: "
       "{}}}\nspeed_mps: {}\nacceleration_mps2: {}\naltitude_m: {}\naltitude_step_m: {}\n"
@@ -233,6 +234,7 @@ void write_fleet(const std::filesystem::path& file, const FleetConfig& fleet, in
       y += fmt::format("    launch: {{east: {}, north: {}}}\n", a.launch_enu->x(),
                        a.launch_enu->y());
   }
+  y += roster.yaml();
   write_file_atomically(file, y);
 }
 
@@ -241,16 +243,29 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
                   const std::filesystem::path& arena_file, const std::filesystem::path& fleet_file,
                   coverage::Arena arena, const FleetConfig& fleet) {
   std::filesystem::create_directories(o.out);
-  const std::filesystem::path fleet_used = o.out / "fleet.yaml";
-  write_fleet(fleet_used, fleet, o.agents);
   (void)fleet_file;
   const std::filesystem::path bin = std::filesystem::path(AERIE_BIN_DIR);
-  // Keys for this run: the ground station's, the operator's and one per agent.
-  std::vector<SigningKey> keys = {generate_key(aerie_msgs::header_t::GROUND_STATION),
-                                  generate_key(aerie_msgs::header_t::OPERATOR)};
-  for (int id = 1; id <= o.agents; ++id) keys.push_back(generate_key(id));
-  const std::filesystem::path key_file = o.out / "keys.txt";
-  write_keys(key_file, keys);
+  // New keys for this run, one private key file per node (each process gets its own only), and
+  // their public keys in the fleet file every process reads.
+  const std::filesystem::path key_dir = o.out / "keys";
+  std::filesystem::create_directories(key_dir);
+  std::vector<RosterNode> nodes;
+  const auto make_key = [&](std::int32_t id, Role role, const std::string& name) {
+    const PrivateKey key = PrivateKey::generate();
+    const std::filesystem::path file = key_dir / (name + ".key");
+    key.save(file);
+    nodes.push_back({id, role, key.public_key()});
+    return file;
+  };
+  const auto gs_key = make_key(aerie_msgs::header_t::GROUND_STATION, Role::kGroundStation, "gs");
+  const auto sim_key = make_key(aerie_msgs::header_t::SIMULATOR, Role::kSimulator, "sim");
+  make_key(aerie_msgs::header_t::OPERATOR, Role::kOperator, "operator");
+  std::map<int, std::filesystem::path> agent_keys;
+  for (int id = 1; id <= o.agents; ++id)
+    agent_keys[id] = make_key(id, Role::kAgent, fmt::format("agent-{}", id));
+  const Roster roster(std::move(nodes));
+  const std::filesystem::path fleet_used = o.out / "fleet.yaml";
+  write_fleet(fleet_used, fleet, o.agents, roster);
   const std::filesystem::path flight_db = o.out / "flight.db";
   for (const char* suffix : {"", "-wal", "-shm"})
     std::filesystem::remove(flight_db.string() + suffix);
@@ -263,7 +278,7 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   RealtimeExecutor driver;
   LcmBus bus(o.bus_url);
   bus.attach(driver);
-  SimClockExecutor clock(driver, bus);
+  SimClockExecutor clock(driver, bus, roster);
   sil::BusScorer scorer(bus, arena, fleet.params);
   std::map<int, std::int8_t> states;
   std::optional<Time> started;
@@ -285,19 +300,21 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
       std::vector<std::string>{(bin / "aerie-sim").string(), "--bus", o.bus_url, "--scenario",
                                scenario_file.string(), "--seed", seed, "--rate", rate,
                                "--rtcm-port", std::to_string(rtcm_port), "--imu-batch", "4",
-                               "--event-log", (o.out / "events.log").string()},
+                               "--event-log", (o.out / "events.log").string(), "--key",
+                               sim_key.string(), "--fleet", fleet_used.string()},
       o.out / "aerie-sim.log");
-  auto gs_proc = launch(
-      std::vector<std::string>{(bin / "aerie-gs").string(), "--bus", o.bus_url, "--sim-clock",
-                               "--arena", arena_file.string(), "--fleet", fleet_used.string(),
-                               "--keys", key_file.string(), "--auto-start", "--rtcm-source",
-                               fmt::format("tcp://127.0.0.1:{}", rtcm_port), "--rtcm-no-udp",
-                               "--record", flight_db.string()},
-      o.out / "aerie-gs.log");
+  auto gs_proc =
+      launch(std::vector<std::string>{(bin / "aerie-gs").string(), "--bus", o.bus_url,
+                                      "--sim-clock", "--arena", arena_file.string(), "--fleet",
+                                      fleet_used.string(), "--key", gs_key.string(), "--auto-start",
+                                      "--rtcm-source", fmt::format("tcp://127.0.0.1:{}", rtcm_port),
+                                      "--rtcm-no-udp", "--record", flight_db.string()},
+             o.out / "aerie-gs.log");
   for (int id = 1; id <= o.agents; ++id) {
     agents.push_back(
         launch(std::vector<std::string>{(bin / "aerie-agent").string(), "--id", std::to_string(id),
-                                        "--bus", o.bus_url, "--keys", key_file.string(), "--arena",
+                                        "--bus", o.bus_url, "--key", agent_keys[id].string(),
+                                        "--fleet", fleet_used.string(), "--arena",
                                         arena_file.string(), "--rtcm-udp-port", "0"},
                o.out / fmt::format("aerie-agent-{}.log", id)));
   }

@@ -209,7 +209,8 @@ int log_replay(const LogOptions& o) {
 // --- aerie command: operator commands through the ground station -------------------------------
 
 struct CommandOptions {
-  std::filesystem::path keys;
+  std::filesystem::path key;
+  std::filesystem::path fleet;
   std::string bus = aerie::LcmBus::kDefaultUrl;
   std::optional<int> agent;
   bool fleet = false;
@@ -220,17 +221,12 @@ struct CommandOptions {
 
 // Exit codes: 0 accepted, 1 refused by the ground station, 2 bad input, 3 no answer in time.
 int operator_command(const CommandOptions& o) {
-  const std::vector<aerie::SigningKey> keys = aerie::load_keys(o.keys);
-  const aerie::Signer signer(aerie::operator_key(keys));
-  aerie::Verifier verifier(keys);
-  constexpr std::int32_t kGs = aerie_msgs::header_t::GROUND_STATION;
-  if (keys.size() > 1 && std::none_of(keys.begin(), keys.end(),
-                                      [](const aerie::SigningKey& k) { return k.id == kGs; })) {
-    fmt::print(stderr,
-               "aerie command: warning: {} has no key {}; an answer signed with it cannot be "
-               "verified\n",
-               o.keys.string(), kGs);
-  }
+  constexpr std::int32_t kOperator = aerie_msgs::header_t::OPERATOR;
+  const aerie::Roster roster = aerie::Roster::load(o.fleet);
+  aerie::PrivateKey key = aerie::PrivateKey::load(o.key);
+  roster.check_own_key(kOperator, key.public_key(), o.key.string());
+  const aerie::Signer signer(kOperator, std::move(key));
+  aerie::Verifier verifier(roster);
   const std::int32_t target = o.fleet ? aerie_msgs::command_t::FLEET : *o.agent;
   const std::int8_t kind = aerie::operator_command_kind(o.kind);
 
@@ -252,14 +248,21 @@ int operator_command(const CommandOptions& o) {
   if (!answer) {
     if (client.unverified() > 0) {
       fmt::print(stderr,
-                 "aerie command: {} answer(s) on {} could not be verified with the keys of {}; "
-                 "the request may have been executed\n",
-                 client.unverified(), aerie::channels::kOperatorReply, o.keys.string());
+                 "aerie command: {} message(s) of the ground station could not be verified with "
+                 "the keys of {}; the request may have been executed\n",
+                 client.unverified(), o.fleet.string());
+    }
+    if (!client.heard_ground_station()) {
+      fmt::print(stderr,
+                 "aerie command: no signed heartbeat of the ground station on {} within {:.1f} s: "
+                 "nothing sent (is aerie-gs running, with the fleet file of {}?)\n",
+                 o.bus, o.timeout_s, o.fleet.string());
+      return 3;
     }
     fmt::print(stderr,
                "aerie command: no answer from the ground station on {} within {:.1f} s ({} "
-               "sends); is aerie-gs running with --arena, --fleet and keys that know key {}?\n",
-               o.bus, o.timeout_s, client.sends(request), signer.key_id());
+               "sends); is aerie-gs running with --arena and the same fleet file?\n",
+               o.bus, o.timeout_s, client.sends(request));
     return 3;
   }
   if (answer->accepted) {
@@ -283,11 +286,21 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
 
   std::filesystem::path key_file;
-  int key_id = 1;
+  std::optional<int> key_id;
+  std::string key_role;
   bool force = false;
-  auto* keygen = app.add_subcommand("keygen", "write a new random signing key file (mode 0600)");
-  keygen->add_option("FILE", key_file, "key file to write")->required();
-  keygen->add_option("--id", key_id, "key id")->check(CLI::PositiveNumber)->capture_default_str();
+  auto* keygen = app.add_subcommand(
+      "keygen",
+      "write a node's new Ed25519 private key (PEM, mode 0600) and print its line for the nodes "
+      "section of the fleet file");
+  keygen->add_option("FILE", key_file, "private key file to write")->required();
+  keygen->add_option("--role", key_role, "the node's role")
+      ->required()
+      ->check(CLI::IsMember({"agent", "ground_station", "simulator", "operator"}));
+  keygen->add_option("--id", key_id,
+                     "node id: the agent's id (1.." +
+                         std::to_string(aerie_msgs::header_t::MAX_AGENT) +
+                         "); the other roles have a fixed id");
   keygen->add_flag("--force", force, "replace an existing file");
 
   PlanOptions po;
@@ -365,10 +378,13 @@ int main(int argc, char** argv) {
       "send a signed operator command to one MAV or the fleet through the ground station; exit 0 "
       "accepted, 1 refused, 2 bad input, 3 no answer in time");
   command_cmd
-      ->add_option("--keys", co.keys,
-                   "key file (aerie keygen); signs with key 1002 (the operator) if the file has "
-                   "it, else with its first key; must also hold the key the ground station signs "
-                   "its replies with")
+      ->add_option("--key", co.key,
+                   "the operator's private key file (aerie keygen --role operator; mode 0600)")
+      ->required();
+  command_cmd
+      ->add_option("--fleet-file", co.fleet,
+                   "fleet file: its nodes section (the operator's and the ground station's "
+                   "public keys) is read")
       ->required();
   command_cmd->add_option("--bus", co.bus, "LCM URL of the fleet bus")->capture_default_str();
   auto* agent_opt = command_cmd->add_option("--agent", co.agent, "target MAV id")
@@ -442,8 +458,23 @@ int main(int argc, char** argv) {
                    key_file.string());
         return 1;
       }
-      aerie::write_keys(key_file, {aerie::generate_key(key_id)});
-      fmt::print("wrote key {} to {}\n", key_id, key_file.string());
+      const aerie::Role role = *aerie::role_from_key(key_role);
+      const std::optional<std::int32_t> fixed = aerie::fixed_id(role);
+      if (fixed && key_id && *key_id != *fixed) {
+        fmt::print(stderr, "aerie keygen: the {}'s id is {}, not {}\n", key_role, *fixed, *key_id);
+        return 2;
+      }
+      if (!fixed && (!key_id || !aerie::id_fits_role(*key_id, role))) {
+        fmt::print(stderr, "aerie keygen: an agent needs --id 1..{}\n",
+                   aerie_msgs::header_t::MAX_AGENT);
+        return 2;
+      }
+      const aerie::PrivateKey key = aerie::PrivateKey::generate();
+      key.save(key_file);
+      const aerie::RosterNode node{fixed ? *fixed : *key_id, role, key.public_key()};
+      fmt::print(stderr, "aerie keygen: wrote the private key of {} {} to {} (mode 0600)\n",
+                 key_role, node.id, key_file.string());
+      fmt::print("{}\n", aerie::Roster::yaml_line(node));
       return 0;
     }
   } catch (const std::exception& e) {
