@@ -17,6 +17,7 @@
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/heartbeat_t.hpp"
 #include "protocol/command_line.hpp"
+#include "protocol/exit_codes.hpp"
 #include "protocol/heartbeat.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/node_key.hpp"
@@ -192,7 +193,7 @@ int main(int argc, char** argv) {
         .check_own_key(aerie_msgs::header_t::SIMULATOR, key->public_key(), key_file.string());
   } catch (const std::exception& e) {
     spdlog::error("aerie-sim: {}", e.what());
-    return 2;
+    return aerie::kExitBadInput;
   }
   return aerie::run_node_process(options, [&](aerie::Bus& bus, aerie::RealtimeExecutor& ex) {
     aerie::sim::Scenario s =

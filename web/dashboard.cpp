@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "aerie_msgs/command_t.hpp"
+#include "aerie_msgs/header_t.hpp"
 #include "web/access_token.hpp"
 #include "web/embedded_assets.hpp"
 #include "web/fleet_json.hpp"
@@ -70,7 +71,8 @@ Response file_response(const EmbeddedFile& file) {
 }  // namespace
 
 Dashboard::Dashboard(GroundStation& gs, Bus& bus, Executor& executor, RealtimeExecutor& io,
-                     const std::vector<SigningKey>& keys, DashboardOptions options)
+                     const Roster& roster, std::optional<PrivateKey> operator_key,
+                     DashboardOptions options)
     : gs_(gs),
       io_(io),
       options_(std::move(options)),
@@ -81,9 +83,9 @@ Dashboard::Dashboard(GroundStation& gs, Bus& bus, Executor& executor, RealtimeEx
           },
           options_.limits) {
   if (options_.token.empty()) throw std::invalid_argument("the dashboard needs a token");
-  if (!keys.empty() && gs_.missions() != nullptr) {
-    signer_.emplace(operator_key(keys));
-    verifier_.emplace(keys);
+  if (operator_key && gs_.missions() != nullptr) {
+    signer_.emplace(aerie_msgs::header_t::OPERATOR, std::move(*operator_key));
+    verifier_.emplace(roster);
     client_ = std::make_unique<OperatorClient>(bus, executor, *signer_, *verifier_);
   }
   gs_.view().rebuild();  // the first page load sees the fleet, not an empty snapshot
@@ -205,8 +207,9 @@ void Dashboard::command(const Request& request, HttpServer::Reply reply) {
                        std::string(e.what()) + " (start, pause, resume, abort, land or return)"));
   }
   if (!client_)
-    return reply(error(http::status::service_unavailable,
-                       "this ground station runs no missions (no --arena or no --keys)"));
+    return reply(error(
+        http::status::service_unavailable,
+        "this ground station runs no missions or has no operator key (--arena, --operator-key)"));
 
   // Answered once: by the gateway's reply, or by the time-out.
   struct Pending {

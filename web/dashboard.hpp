@@ -32,7 +32,9 @@
 #include "groundstation/operator_client.hpp"
 #include "protocol/bus.hpp"
 #include "protocol/executor.hpp"
+#include "protocol/node_key.hpp"
 #include "protocol/realtime_executor.hpp"
+#include "protocol/roster.hpp"
 #include "protocol/signing.hpp"
 #include "web/http_server.hpp"
 
@@ -49,12 +51,13 @@ struct DashboardOptions {
 
 class Dashboard {
  public:
-  // `keys`: the ground station's keys; commands are signed with operator_key(keys) and the
-  // replies verified with all of them. No keys or no mission manager: POST /api/command is 503.
+  // `operator_key`: the operator's private key (node header_t::OPERATOR of `roster`, the
+  // ground station's roster); commands are signed with it and the replies verified against the
+  // roster. No operator key or no mission manager: POST /api/command is 503.
   // @throws std::invalid_argument for an empty token; what HttpServer throws (the address).
   // @pre gs, bus, executor and io outlive the dashboard; executor is the ground station's.
   Dashboard(GroundStation& gs, Bus& bus, Executor& executor, RealtimeExecutor& io,
-            const std::vector<SigningKey>& keys, DashboardOptions options);
+            const Roster& roster, std::optional<PrivateKey> operator_key, DashboardOptions options);
   Dashboard(const Dashboard&) = delete;
   Dashboard& operator=(const Dashboard&) = delete;
 

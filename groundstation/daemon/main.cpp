@@ -9,12 +9,15 @@
 #include <string>
 #include <vector>
 
+#include <spdlog/spdlog.h>
+
 #include "aerie_msgs/header_t.hpp"
 #include "groundstation/fleet_config.hpp"
 #include "groundstation/ground_station.hpp"
 #include "groundstation/recorder.hpp"
 #include "groundstation/rtcm_relay.hpp"
 #include "protocol/command_line.hpp"
+#include "protocol/exit_codes.hpp"
 #include "protocol/input_error.hpp"
 #include "protocol/node_key.hpp"
 #include "protocol/node_process.hpp"
@@ -103,21 +106,30 @@ int main(int argc, char** argv) {
                  "serve the dashboard on this inherited listening TCP socket instead of binding "
                  "--http (aerie demo binds it outside its network namespace)")
       ->check(CLI::NonNegativeNumber);
+  std::filesystem::path operator_key_file;
+  app.add_option("--operator-key", operator_key_file,
+                 "the operator's private key file (aerie keygen --role operator; mode 0600): the "
+                 "dashboard signs the commands it is given with it (without: it only reads)");
   app.add_option("--http-token-file", token_file,
                  "write the dashboard's control token (random per start) to this file, mode 0600");
   if (const auto code = aerie::parse_command_line(app, argc, argv)) return *code;
   semaphore.lease = aerie::from_seconds(lease_s);
 
-  std::optional<aerie::PrivateKey> key;
+  std::optional<aerie::PrivateKey> key, operator_key;
   aerie::Roster roster;
   try {
     key = aerie::PrivateKey::load(key_file);
     roster = aerie::Roster::load(fleet_file);
     roster.check_own_key(aerie_msgs::header_t::GROUND_STATION, key->public_key(),
                          key_file.string());
+    if (!operator_key_file.empty()) {
+      operator_key = aerie::PrivateKey::load(operator_key_file);
+      roster.check_own_key(aerie_msgs::header_t::OPERATOR, operator_key->public_key(),
+                           operator_key_file.string());
+    }
   } catch (const std::exception& e) {
     spdlog::error("aerie-gs: {}", e.what());
-    return 2;
+    return aerie::kExitBadInput;
   }
 
   // `ex` runs every node; `io` (the same executor unless --sim-clock) the relay's sockets.
@@ -170,7 +182,8 @@ int main(int argc, char** argv) {
         }
       }
       if (!token_file.empty()) aerie::web::write_access_token(token_file, d.token);
-      held->dashboard = std::make_unique<aerie::web::Dashboard>(gs, bus, ex, io, keys, d);
+      held->dashboard =
+          std::make_unique<aerie::web::Dashboard>(gs, bus, ex, io, roster, operator_key, d);
       const auto at = held->dashboard->local_endpoint();
       const std::string host =
           at.address().is_v6() ? "[" + at.address().to_string() + "]" : at.address().to_string();

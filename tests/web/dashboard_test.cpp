@@ -21,6 +21,7 @@
 #include "protocol/channels.hpp"
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/realtime_executor.hpp"
+#include "protocol/simulation_keys.hpp"
 #include "tests/web/raw_http.hpp"
 #include "web/access_token.hpp"
 
@@ -34,19 +35,13 @@ using tcp = asio::ip::tcp;
 using test::http_request;
 using test::raw_exchange;
 
-std::vector<SigningKey> test_keys() {
-  static const std::vector<SigningKey> k = {generate_key(aerie_msgs::header_t::GROUND_STATION),
-                                            generate_key(1), generate_key(2), generate_key(3),
-                                            generate_key(aerie_msgs::header_t::OPERATOR)};
-  return k;
-}
-
 // aerie-gs's composition on a real-time executor in a thread of its own; the test is the client.
 class Station {
  public:
   Station() : bus_(ex_) {
     GroundStationOptions o;
-    o.keys = test_keys();
+    o.key = simulation_key(aerie_msgs::header_t::GROUND_STATION);
+    o.roster = simulation_roster({1, 2, 3});
     o.arena = coverage::load_arena_geojson(std::string(AERIE_SOURCE_DIR) +
                                            "/deploy/arenas/mbzirc_ch3.geojson");
     o.fleet = load_fleet(std::string(AERIE_SOURCE_DIR) + "/deploy/fleets/mbzirc3.yaml");
@@ -57,7 +52,8 @@ class Station {
     DashboardOptions d;
     d.listen.endpoint = tcp::endpoint(asio::ip::make_address("127.0.0.1"), 0);
     d.token = token_;
-    dashboard_ = std::make_unique<Dashboard>(*gs_, bus_, ex_, ex_, test_keys(), d);
+    dashboard_ = std::make_unique<Dashboard>(*gs_, bus_, ex_, ex_, simulation_roster({1, 2, 3}),
+                                             simulation_key(aerie_msgs::header_t::OPERATOR), d);
     port_ = dashboard_->local_endpoint().port();
     thread_ = std::thread([this] { ex_.run(); });
   }
