@@ -63,7 +63,8 @@ TEST(AerieDetect, SameDetectionsAsTheLibraryOnSavedFrames) {
     const auto s = perception::testing::render_scene(cam, spec, seed);
     const fs::path p = dir.path / ("frame" + std::to_string(seed) + ".png");
     ASSERT_TRUE(cv::imwrite(p.string(), s.bgr));
-    images += " " + p.string();
+    images += ' ';
+    images += p.string();
   }
   fs::create_directories(dir.path / "drawn");
   for (const bool quarter : {false, true}) {
