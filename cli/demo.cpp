@@ -467,6 +467,12 @@ int run_demo(const DemoOptions& o) {
     fmt::print(stderr, "aerie demo: --duration and --rate must be positive, --kill-gs-at >= 0\n");
     return 2;
   }
+  if (o.lockstep && (o.http || !o.auto_start)) {
+    fmt::print(stderr,
+               "aerie demo: --http and --no-auto-start are for the multi-process mode, not "
+               "--lockstep\n");
+    return 2;
+  }
   scenario.mavs.resize(static_cast<std::size_t>(o.agents));
   fleet.agents.resize(static_cast<std::size_t>(o.agents));
   if (o.seed) scenario.seed = *o.seed;
