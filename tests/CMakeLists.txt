@@ -20,6 +20,7 @@ add_subdirectory(groundstation)
 add_subdirectory(sim)
 add_subdirectory(sil)
 add_subdirectory(agent)
+add_subdirectory(security)
 add_subdirectory(layout)
 # The HAL's backends, its own executable beside agent/'s tests.
 add_subdirectory(agent/hal)

@@ -1,0 +1,88 @@
+#include "tests/security/attacker.hpp"
+
+#include <dirent.h>
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "protocol/channels.hpp"
+
+namespace aerie::test::security {
+
+NodeKey demo_node_key(const std::filesystem::path& demo_out, std::int32_t node) {
+  // Every process of the demo loads the one key file of the run.
+  for (SigningKey& k : load_keys(demo_out / "keys.txt"))
+    if (k.id == node) return NodeKey{node, std::move(k)};
+  throw std::runtime_error("no key for node " + std::to_string(node) + " in " +
+                           (demo_out / "keys.txt").string());
+}
+
+FleetKeys make_fleet_keys(const std::filesystem::path& dir,
+                          const std::vector<std::int32_t>& nodes) {
+  FleetKeys f;
+  std::vector<SigningKey> keys;
+  for (std::int32_t id : nodes) {
+    keys.push_back(generate_key(id));
+    f.nodes[id] = NodeKey{id, keys.back()};
+  }
+  f.gs_keys = dir / "keys.txt";
+  write_keys(f.gs_keys, keys);
+  return f;
+}
+
+Attacker::Attacker(const std::string& url, bool sim_clock) : bus_(url) {
+  bus_.attach(driver_);
+  if (sim_clock) sim_.emplace(driver_, bus_, std::string(channels::kSimClock));
+}
+
+Time Attacker::now() const { return sim_ ? sim_->now() : driver_.now(); }
+
+bool Attacker::clock_synced() const { return !sim_ || sim_->synced(); }
+
+void Attacker::run_for(std::chrono::milliseconds wall) { driver_.run_for(wall); }
+
+bool Attacker::run_until(const std::function<bool()>& done, std::chrono::milliseconds wall) {
+  const auto deadline = std::chrono::steady_clock::now() + wall;
+  while (!done() && std::chrono::steady_clock::now() < deadline)
+    driver_.run_for(std::chrono::milliseconds(20));
+  return done();
+}
+
+void Attacker::send_raw(std::string_view channel, std::span<const std::uint8_t> bytes) {
+  bus_.publish(channel, bytes);
+}
+
+std::optional<long> rss_kib(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  }
+  return std::nullopt;
+}
+
+std::vector<pid_t> children_named(pid_t parent, const std::string& name) {
+  std::vector<pid_t> out;
+  DIR* proc = ::opendir("/proc");
+  if (proc == nullptr) return out;
+  while (const dirent* e = ::readdir(proc)) {
+    const std::string pid = e->d_name;
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    // /proc/PID/stat: "PID (comm) STATE PPID ..."; comm may hold spaces, so split at the last ')'.
+    std::ifstream in("/proc/" + pid + "/stat");
+    std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto open = stat.find('('), close = stat.rfind(')');
+    if (open == std::string::npos || close == std::string::npos) continue;
+    const std::string comm = stat.substr(open + 1, close - open - 1);
+    std::istringstream rest(stat.substr(close + 1));
+    std::string state;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == parent && comm == name) out.push_back(static_cast<pid_t>(std::stol(pid)));
+  }
+  ::closedir(proc);
+  return out;
+}
+
+}  // namespace aerie::test::security
