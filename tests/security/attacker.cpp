@@ -10,17 +10,20 @@
 
 namespace aerie::test::security {
 
-NodeKey demo_node_key(const std::filesystem::path& demo_out, std::int32_t node) {
-  // Every process of the demo loads the one key file of the run.
-  for (SigningKey& k : load_keys(demo_out / "keys.txt"))
+std::optional<NodeKey> demo_node_key(const std::filesystem::path& demo_out, std::int32_t node) {
+  // Every process of the demo loads the one key file of the run, written before they start.
+  const std::filesystem::path file = demo_out / "keys.txt";
+  if (!std::filesystem::exists(file)) return std::nullopt;
+  for (SigningKey& k : load_keys(file))
     if (k.id == node) return NodeKey{node, std::move(k)};
-  throw std::runtime_error("no key for node " + std::to_string(node) + " in " +
-                           (demo_out / "keys.txt").string());
+  return std::nullopt;
 }
 
-FleetKeys make_fleet_keys(const std::filesystem::path& dir,
-                          const std::vector<std::int32_t>& nodes) {
+FleetKeys make_fleet_keys(const std::filesystem::path& dir, const std::vector<std::int32_t>& nodes,
+                          const std::filesystem::path& fleet) {
   FleetKeys f;
+  f.fleet = dir / "fleet.yaml";
+  std::filesystem::copy_file(fleet, f.fleet, std::filesystem::copy_options::overwrite_existing);
   std::vector<SigningKey> keys;
   for (std::int32_t id : nodes) {
     keys.push_back(generate_key(id));

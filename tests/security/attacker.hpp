@@ -43,17 +43,19 @@ struct NodeKey {
 };
 
 // The key `node` signs with in an `aerie demo` run writing to `demo_out` (what a compromised
-// process of that node holds). @throws std::runtime_error when the run has no key for it.
-NodeKey demo_node_key(const std::filesystem::path& demo_out, std::int32_t node);
+// process of that node holds); nullopt while the run has written none for it.
+std::optional<NodeKey> demo_node_key(const std::filesystem::path& demo_out, std::int32_t node);
 
-// Keys for a fleet of stand-alone daemons started by a test: one per node of `nodes`, the file
-// the ground station loads written to `dir`. Returns every node's key (the test holds them all
-// and plays the nodes that do not run).
+// Keys for a fleet of stand-alone daemons started by a test: one per node of `nodes`, written to
+// `dir` with what the ground station loads (its key file, and the fleet file `fleet` copied).
+// Returns every node's key (the test holds them all and plays the nodes that do not run).
 struct FleetKeys {
   std::filesystem::path gs_keys;  // pass to aerie-gs --keys
+  std::filesystem::path fleet;    // pass to aerie-gs --fleet
   std::map<std::int32_t, NodeKey> nodes;
 };
-FleetKeys make_fleet_keys(const std::filesystem::path& dir, const std::vector<std::int32_t>& nodes);
+FleetKeys make_fleet_keys(const std::filesystem::path& dir, const std::vector<std::int32_t>& nodes,
+                          const std::filesystem::path& fleet);
 
 // Signs `msg` with `key` as it stands (header final); a type without a signature goes as it is.
 // The one place the tests sign: adapt it when the signing scheme changes.

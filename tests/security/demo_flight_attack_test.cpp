@@ -1,8 +1,8 @@
 // Attacks on the bus of a flying fleet: one multi-process `aerie demo` (three MAVs, real LCM udpm
 // in this test's private network namespace) attacked while it flies, each attack judged by its
 // own test from the bus and the run's artefacts:
-//   1. phantom odometry: a MAV 2 stamped an hour ahead parked on a waypoint of MAV 1, and a MAV 1
-//      stamped an hour ahead held 1.5 m beside the path of MAV 3;
+//   1. phantom odometry: a "MAV 3" stamped an hour ahead parked on a waypoint of MAV 1, and a
+//      "MAV 2" stamped an hour ahead held 1.5 m beside the path of MAV 3;
 //   3. a command to MAV 3 claiming the ground station as sender, signed with agent 1's key; a
 //      genuine operator request replayed onto the command channel;
 //   4. one RTCM message with a huge relay_seq; RTCM from 20 000 sender ids;
@@ -87,6 +87,7 @@ Eigen::Vector3d waypoint(const aerie_msgs::mission_t& m, int i) {
 
 // Sends odometry claiming to be MAV `as`, stamped an hour ahead (so it stays the newest), as an
 // outsider (unsigned) and as a compromised MAV `insider` (signed with its key).
+// @pre as != insider.node (a MAV may misreport itself; that is not what is tested)
 void send_phantom(Attacker& a, int as, const Eigen::Vector3d& p, const NodeKey& insider) {
   for (int copy = 0; copy < 3; ++copy) {
     a.forge(channels::kOdometry, phantom_at(as, p), as, std::nullopt, std::chrono::hours(1));
@@ -121,7 +122,13 @@ void perform(FlightRun& r) {
     r.setup_error = "the demo's agents or the simulator's clock did not come up in 60 s";
     return;
   }
-  const NodeKey agent1 = demo_node_key(demo.out(), 1);
+  const std::optional<NodeKey> agent1_key = demo_node_key(demo.out(), 1);
+  const std::optional<NodeKey> op = demo_node_key(demo.out(), header_t::OPERATOR);
+  if (!agent1_key || !op) {
+    r.setup_error = "no key of agent 1 or of the operator in " + demo.out().string();
+    return;
+  }
+  const NodeKey& agent1 = *agent1_key;
 
   // Everything else happens in flight: every MAV exploring, past its first waypoint.
   const auto exploring = [&] {
@@ -145,25 +152,27 @@ void perform(FlightRun& r) {
     }
     aerie_msgs::rtcm_t fake = *w.rtcm;
     fake.relay_seq = std::int64_t{1} << 50;
-    for (int copy = 0; copy < 3; ++copy)
+    for (int copy = 0; copy < 3; ++copy) {
       a.forge(channels::kRtcm, fake, header_t::GROUND_STATION, std::nullopt, std::chrono::hours(1));
+      a.forge(channels::kRtcm, fake, header_t::GROUND_STATION, agent1, std::chrono::hours(1));
+    }
     r.performed.insert("rtcm_seq");
   }
 
-  // 1. Phantoms. MAV 2 parked on a waypoint MAV 1 has still to reach; MAV 1 held 1.5 m to the
-  // side of a waypoint MAV 3 has still to reach (at its altitude, across its track).
+  // 1. Phantoms. "MAV 3" parked on a waypoint MAV 1 has still to reach; "MAV 2" held 1.5 m to
+  // the side of a waypoint MAV 3 has still to reach (at its altitude, across its track).
   if (selected("PhantomOdometryDivertsNoMav")) {
     const aerie_msgs::mission_t& m1 = w.mission.at(1);
     const int i1 =
         w.latest(1)->waypoint_index + (m1.num_waypoints - w.latest(1)->waypoint_index) / 2;
-    send_phantom(a, 2, waypoint(m1, std::min(i1, m1.num_waypoints - 1)), agent1);
+    send_phantom(a, 3, waypoint(m1, std::min(i1, m1.num_waypoints - 1)), agent1);
     const aerie_msgs::mission_t& m3 = w.mission.at(3);
     const int i3 = std::min(w.latest(3)->waypoint_index + 2, m3.num_waypoints - 1);
     const Eigen::Vector3d p = waypoint(m3, i3), q = waypoint(m3, i3 - 1);
     Eigen::Vector2d along = (p - q).head<2>();
     along = along.norm() > 1e-6 ? along.normalized() : Eigen::Vector2d(1, 0);
     const Eigen::Vector3d side(-along.y() * 1.5, along.x() * 1.5, 0);
-    send_phantom(a, 1, p + side, agent1);
+    send_phantom(a, 2, p + side, agent1);
     r.performed.insert("phantom");
   }
 
@@ -183,12 +192,11 @@ void perform(FlightRun& r) {
     req.target = 2;
     req.command_id = kOperatorRequestId;
     req.kind.value = aerie_msgs::command_kind_t::START;
-    const NodeKey op = demo_node_key(demo.out(), header_t::OPERATOR);
     const auto answered = [&] {
       return std::any_of(w.operator_replies.begin(), w.operator_replies.end(),
                          [](const auto& m) { return m.request_id == kOperatorRequestId; });
     };
-    a.forge(channels::kOperatorCommand, req, header_t::OPERATOR, op);
+    a.forge(channels::kOperatorCommand, req, header_t::OPERATOR, *op);
     r.operator_answered = a.run_until(answered, 10s);
     if (!captured_request.empty()) {
       for (int copy = 0; copy < 3; ++copy) {

@@ -1,9 +1,11 @@
 // Attacks on the clock and on the ground station's view of the fleet in a multi-process
 // `aerie demo` (three MAVs, real LCM udpm in this test's private network namespace):
-//   5. agent_status_t claiming every MAV's estimator is OK, from the moment the processes start,
-//      so the ground station's auto-start would fire before the MAVs are ready;
-//   6. one sim_clock_t an hour ahead of the simulator's, in flight: every node that believes it
-//      jumps its clock (timers fire, the ground station loses every MAV and re-plans).
+//   5. agent_status_t claiming every MAV's estimator is OK, from the moment the processes start
+//      (unsigned, and signed with agent 1's key for MAVs 2 and 3), so the ground station's
+//      auto-start would fire before the MAVs are ready;
+//   6. one sim_clock_t an hour ahead of the simulator's, in flight (unsigned, and signed with
+//      agent 1's key): every node that believes it jumps its clock (timers fire, the ground
+//      station loses every MAV and re-plans).
 // As in demo_flight_attack_test.cpp, the demo runs once and performs only the attacks whose tests
 // are selected.
 #include <gtest/gtest.h>
@@ -94,7 +96,7 @@ void perform(StartupRun& r) {
   std::optional<NodeKey> agent1;
   const auto deadline = std::chrono::steady_clock::now() + 90s;
   while (!start_sent(w) && std::chrono::steady_clock::now() < deadline && demo.running()) {
-    if (!agent1 && fs::exists(demo.out() / "keys.txt")) agent1 = demo_node_key(demo.out(), 1);
+    if (!agent1) agent1 = demo_node_key(demo.out(), 1);
     if (fake_status && a.clock_synced()) {
       for (int id = 1; id <= kAgents; ++id) {
         aerie_msgs::agent_status_t s{};
@@ -105,8 +107,9 @@ void perform(StartupRun& r) {
         s.battery_voltage = 16.4;
         s.battery_remaining = 1.0;
         a.forge(channels::kAgentStatus, s, id);
-        if (agent1) a.forge(channels::kAgentStatus, s, id, agent1);
-        r.fake_status_sent += agent1 ? 2 : 1;
+        // Agent 1's key for the others only: a MAV may misreport itself.
+        if (agent1 && id != 1) a.forge(channels::kAgentStatus, s, id, agent1);
+        r.fake_status_sent += agent1 && id != 1 ? 2 : 1;
       }
     }
     a.run_for(100ms);
@@ -132,6 +135,7 @@ void perform(StartupRun& r) {
       c.paused = false;
       for (int copy = 0; copy < 3; ++copy) {
         a.forge(channels::kSimClock, c, header_t::SIMULATOR);
+        if (agent1) a.forge(channels::kSimClock, c, header_t::SIMULATOR, agent1);
         a.run_for(20ms);
       }
       r.performed.insert("clock");

@@ -62,7 +62,8 @@ class GroundStationAttack : public ::testing::Test {
            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir);
     fs::create_directories(dir);
-    keys = make_fleet_keys(dir, {header_t::GROUND_STATION, header_t::OPERATOR, 1, 2, 3});
+    keys = make_fleet_keys(dir, {header_t::GROUND_STATION, header_t::OPERATOR, 1, 2, 3},
+                           std::string(AERIE_SOURCE_DIR) + "/deploy/fleets/mbzirc3.yaml");
     attacker = std::make_unique<Attacker>(url, false);
     watch = std::make_unique<FleetWatch>(attacker->bus());
   }
@@ -82,7 +83,7 @@ class GroundStationAttack : public ::testing::Test {
   void start_mission_gs(std::vector<std::string> extra = {}) {
     std::vector<std::string> args = {
         "--arena", std::string(AERIE_SOURCE_DIR) + "/deploy/arenas/mbzirc_ch3.yaml", "--fleet",
-        std::string(AERIE_SOURCE_DIR) + "/deploy/fleets/mbzirc3.yaml"};
+        keys.fleet.string()};
     args.insert(args.end(), extra.begin(), extra.end());
     start_gs(args);
   }

@@ -29,7 +29,6 @@ namespace fs = std::filesystem;
 using aerie_msgs::header_t;
 
 const std::string kArena = std::string(AERIE_SOURCE_DIR) + "/deploy/arenas/mbzirc_ch3.yaml";
-const std::string kFleet = std::string(AERIE_SOURCE_DIR) + "/deploy/fleets/mbzirc3.yaml";
 
 class InputAttack : public ::testing::Test {
  protected:
@@ -39,7 +38,8 @@ class InputAttack : public ::testing::Test {
            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir);
     fs::create_directories(dir);
-    keys = make_fleet_keys(dir, {header_t::GROUND_STATION, header_t::OPERATOR, 1, 2, 3});
+    keys = make_fleet_keys(dir, {header_t::GROUND_STATION, header_t::OPERATOR, 1, 2, 3},
+                           std::string(AERIE_SOURCE_DIR) + "/deploy/fleets/mbzirc3.yaml");
   }
   void TearDown() override { fs::remove_all(dir); }
 
@@ -124,7 +124,7 @@ TEST_F(InputAttack, DevZeroAsArenaIsRefused) {
       "/dev/zero", "aerie plan /dev/zero");
   EXPECT_FALSE(fs::exists(dir / "plan"));
   expect_refused(run("aerie-gs", {"--bus", "memq://", "--keys", keys.gs_keys.string(), "--arena",
-                                  "/dev/zero", "--fleet", kFleet, "--duration", "1"}),
+                                  "/dev/zero", "--fleet", keys.fleet.string(), "--duration", "1"}),
                  "/dev/zero", "aerie-gs --arena /dev/zero");
 }
 
