@@ -114,7 +114,7 @@ void perform(FlightRun& r) {
   o.bus_url = url;
   o.agents = kAgents;
   o.rate = 5;
-  o.duration_s = 400;
+  o.duration_s = 300;
   r.demo = std::make_unique<DemoRun>(o);
   DemoRun& demo = *r.demo;
 
@@ -137,8 +137,8 @@ void perform(FlightRun& r) {
       if (w.latest(id)->waypoint_index < 2 || w.mission.count(id) == 0) return false;
     return true;
   };
-  if (!a.run_until(exploring, 120s)) {
-    r.setup_error = "the MAVs were not all exploring 120 s after the start";
+  if (!a.run_until(exploring, 60s)) {
+    r.setup_error = "the MAVs were not all exploring 60 s (wall) after the start";
     return;
   }
 

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -21,7 +22,7 @@ struct DemoRunOptions {
   std::string bus_url;
   int agents = 3;
   double rate = 5;          // simulated / wall time
-  double duration_s = 400;  // [s] simulated at most (it ends earlier once every MAV landed)
+  double duration_s = 300;  // [s] simulated at most (it ends earlier once every MAV landed)
 };
 
 class DemoRun {

@@ -86,7 +86,7 @@ void perform(StartupRun& r) {
   o.bus_url = url;
   o.agents = kAgents;
   o.rate = 5;
-  o.duration_s = 400;
+  o.duration_s = 300;
   r.demo = std::make_unique<DemoRun>(o);
   DemoRun& demo = *r.demo;
 
@@ -125,7 +125,7 @@ void perform(StartupRun& r) {
   // 6. In flight, one clock message an hour ahead of the simulator's.
   if (selected("ForgedSimClockMovesNoClock")) {
     const auto exploring = [&] { return w.all_in(kAgents, mission_state_t::EXPLORE); };
-    if (a.run_until(exploring, 120s)) {
+    if (a.run_until(exploring, 60s)) {
       r.genuine_utime_at_attack = w.sim_utime;
       r.forged_utime = w.sim_utime + std::int64_t{3600} * 1'000'000;
       w.ignore_clock = r.forged_utime;
@@ -140,7 +140,7 @@ void perform(StartupRun& r) {
       }
       r.performed.insert("clock");
     } else {
-      r.clock_not_performed = "the MAVs were not all exploring 120 s after the start";
+      r.clock_not_performed = "the MAVs were not all exploring 60 s (wall) after the start";
     }
   }
 
@@ -203,7 +203,7 @@ TEST_F(DemoStartupAttack, ForgedSimClockMovesNoClock) {
       << " s ahead of the simulator's";
   const nlohmann::json& s = run->summary;
   // The demo's own clock follows the bus too: it ends on the simulator's time.
-  EXPECT_LE(s["sim_time_s"].get<double>(), 400.0 + 30.0) << s.dump(1);
+  EXPECT_LE(s["sim_time_s"].get<double>(), 300.0 + 30.0) << s.dump(1);
   const std::string gs_log = run->demo->file("aerie-gs.log");
   EXPECT_EQ(gs_log.find(" lost: "), std::string::npos) << "the ground station lost a MAV";
   expect_mission_flown(s);
