@@ -178,7 +178,7 @@ int main(int argc, char** argv) {
         try {
           d.listen.endpoint = aerie::web::parse_endpoint(http);
         } catch (const std::invalid_argument& e) {
-          throw std::runtime_error(std::string("--http: ") + e.what());
+          throw aerie::InputError(std::string("--http: ") + e.what());
         }
       }
       if (!token_file.empty()) aerie::web::write_access_token(token_file, d.token);

@@ -24,9 +24,16 @@ expect() {
   fi
 }
 
-"$bin/aerie" keygen "$tmp/keys" --id 1000 >/dev/null
+# A ground station's key and a fleet file with every node's public key (aerie keygen per node).
 arena="$src/deploy/arenas/mbzirc_ch3.yaml"
-fleet="$src/deploy/fleets/mbzirc3.yaml"
+fleet="$tmp/fleet.yaml"
+{
+  cat "$src/deploy/fleets/mbzirc3.yaml"
+  echo "nodes:"
+  "$bin/aerie" keygen "$tmp/gs.key" --role ground_station 2>/dev/null
+  for id in 1 2 3; do "$bin/aerie" keygen "$tmp/agent-$id.key" --role agent --id $id 2>/dev/null; done
+} >"$fleet"
+gs_keys="--key $tmp/gs.key"
 
 # 0: help and printing options.
 expect 0 "Usage" "$bin/aerie-gs" --help
@@ -45,10 +52,9 @@ expect 2 "duration" "$bin/aerie" demo --lockstep --duration nan
 expect 2 "speed" "$bin/aerie" log replay "$tmp/none.db" --flight 1 --speed nan
 
 # 2: bad input files, refused fast with the file named.
-expect 2 "/dev/zero: larger than" "$bin/aerie-gs" --bus memq:// --keys "$tmp/keys" --arena /dev/zero --fleet "$fleet" --duration 1
-expect 2 "/dev/zero: larger than" "$bin/aerie-gs" --bus memq:// --keys "$tmp/keys" --arena "$arena" --fleet /dev/zero --duration 1
-expect 2 "--arena and --fleet go together" "$bin/aerie-gs" --bus memq:// --keys "$tmp/keys" --arena "$arena" --duration 1
-expect 2 "/dev/zero: larger than" "$bin/aerie-agent" --id 1 --bus memq:// --params /dev/zero --arena "$arena" --keys "$tmp/keys"
+expect 2 "/dev/zero: larger than" "$bin/aerie-gs" --bus memq:// $gs_keys --arena /dev/zero --fleet "$fleet" --duration 1
+expect 2 "/dev/zero: larger than" "$bin/aerie-gs" --bus memq:// $gs_keys --arena "$arena" --fleet /dev/zero --duration 1
+expect 2 "/dev/zero: larger than" "$bin/aerie-agent" --id 1 --bus memq:// --params /dev/zero --arena "$arena" --key "$tmp/agent-1.key" --fleet "$fleet"
 cat >"$tmp/negative.yaml" <<'YAML'
 arena: {size_m: [-90, 60]}
 YAML
@@ -59,10 +65,10 @@ YAML
 expect 2 "valid here: .*truth_rate_hz" "$bin/aerie-sim" --bus memq:// --scenario "$tmp/typo.yaml" --duration 1
 
 # 1: a runtime failure (the semaphore database cannot be created).
-expect 1 "/no/such/dir/semaphore.db" "$bin/aerie-gs" --bus memq:// --keys "$tmp/keys" --semaphore-db /no/such/dir/semaphore.db --duration 1
+expect 1 "/no/such/dir/semaphore.db" "$bin/aerie-gs" --bus memq:// $gs_keys --fleet "$fleet" --semaphore-db /no/such/dir/semaphore.db --duration 1
 
 # 0: a valid run ends by its duration.
-expect 0 "aerie-gs" "$bin/aerie-gs" --bus memq:// --keys "$tmp/keys" --arena "$arena" --fleet "$fleet" --duration 0.5
+expect 0 "aerie-gs" "$bin/aerie-gs" --bus memq:// $gs_keys --arena "$arena" --fleet "$fleet" --http off --duration 0.5
 
 [ "$fail" -eq 0 ] && echo PASS
 exit $fail

@@ -32,6 +32,7 @@
 #include "protocol/message_io.hpp"
 #include "protocol/realtime_executor.hpp"
 #include "protocol/signing.hpp"
+#include "protocol/simulation_keys.hpp"
 #include "protocol/udpm_sandbox.hpp"
 
 namespace aerie {
@@ -47,13 +48,15 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-// One hand-made agent: heartbeat, status (EXPLORE) and odometry at 5 Hz while `talking`.
+// One hand-made agent: heartbeat, status (EXPLORE) and odometry at 5 Hz while `talking`, signed
+// with the agent's own key (a compromised agent: what it says about itself is authentic).
 struct FakeAgent {
   FakeAgent(Bus& bus, Executor& ex, int id)
       : id(id),
-        hb(bus, ex, std::string(channels::kHeartbeat), id),
-        status(bus, ex, std::string(channels::kAgentStatus), id),
-        odom(bus, ex, std::string(channels::kOdometry), id) {}
+        signer(id, simulation_key(id)),
+        hb(bus, ex, std::string(channels::kHeartbeat), id, &signer),
+        status(bus, ex, std::string(channels::kAgentStatus), id, &signer),
+        odom(bus, ex, std::string(channels::kOdometry), id, &signer) {}
   void tick() {
     if (!talking) return;
     aerie_msgs::heartbeat_t h{};
@@ -76,6 +79,7 @@ struct FakeAgent {
     odom.publish(o);
   }
   int id;
+  Signer signer;
   bool talking = true;
   double x = 0, y = 0;
   std::int64_t mission_id = 0;
@@ -91,16 +95,22 @@ TEST(HostileOdometry, GroundStationReplansWithoutCrashOrAbsurdWaypoints) {
       fs::temp_directory_path() / ("aerie_hostile_odometry_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const fs::path keys = dir / "fleet.keys";
-  write_keys(keys, {generate_key(aerie_msgs::header_t::GROUND_STATION), generate_key(1),
-                    generate_key(2), generate_key(3)});
+  // The fleet file with the simulation keys' roster, and the ground station's private key.
+  const fs::path key = dir / "gs.key";
+  simulation_key(aerie_msgs::header_t::GROUND_STATION).save(key);
+  const fs::path fleet = dir / "fleet.yaml";
+  {
+    std::ifstream in(std::string(AERIE_SOURCE_DIR) + "/deploy/fleets/mbzirc3.yaml");
+    std::ofstream out(fleet);
+    out << in.rdbuf() << "\n" << simulation_roster({1, 2, 3}).yaml();
+  }
   const std::string url = test::udpm_url(7664);
   const fs::path gs_log = dir / "gs.log";
   ChildProcess gs({"/bin/sh", "-c",
-                   "exec " + std::string(AERIE_BIN_DIR) + "/aerie-gs --bus '" + url + "' --keys " +
-                       keys.string() + " --arena " + AERIE_SOURCE_DIR +
-                       "/deploy/arenas/mbzirc_ch3.yaml --fleet " + AERIE_SOURCE_DIR +
-                       "/deploy/fleets/mbzirc3.yaml --duration 60 >" + gs_log.string() + " 2>&1"});
+                   "exec " + std::string(AERIE_BIN_DIR) + "/aerie-gs --bus '" + url + "' --key " +
+                       key.string() + " --arena " + AERIE_SOURCE_DIR +
+                       "/deploy/arenas/mbzirc_ch3.yaml --fleet " + fleet.string() +
+                       " --http off --duration 60 >" + gs_log.string() + " 2>&1"});
 
   RealtimeExecutor ex;
   LcmBus bus(url);

@@ -6,31 +6,57 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "aerie_msgs/header_t.hpp"
 #include "protocol/channels.hpp"
+#include "protocol/roster.hpp"
 
 namespace aerie::test::security {
 
 std::optional<NodeKey> demo_node_key(const std::filesystem::path& demo_out, std::int32_t node) {
-  // Every process of the demo loads the one key file of the run, written before they start.
-  const std::filesystem::path file = demo_out / "keys.txt";
+  // aerie demo writes one private key file per node into OUT/keys before the processes start.
+  std::string name;
+  if (node == aerie_msgs::header_t::GROUND_STATION) {
+    name = "gs";
+  } else if (node == aerie_msgs::header_t::OPERATOR) {
+    name = "operator";
+  } else if (node == aerie_msgs::header_t::SIMULATOR) {
+    name = "sim";
+  } else {
+    name = "agent-" + std::to_string(node);
+  }
+  const std::filesystem::path file = demo_out / "keys" / (name + ".key");
   if (!std::filesystem::exists(file)) return std::nullopt;
-  for (SigningKey& k : load_keys(file))
-    if (k.id == node) return NodeKey{node, std::move(k)};
-  return std::nullopt;
+  return NodeKey{node, PrivateKey::load(file)};
+}
+
+std::filesystem::path FleetKeys::key_file(std::int32_t node) const {
+  return dir / ("node-" + std::to_string(node) + ".key");
+}
+
+std::filesystem::path FleetKeys::gs_key() const {
+  return key_file(aerie_msgs::header_t::GROUND_STATION);
 }
 
 FleetKeys make_fleet_keys(const std::filesystem::path& dir, const std::vector<std::int32_t>& nodes,
                           const std::filesystem::path& fleet) {
   FleetKeys f;
+  f.dir = dir;
   f.fleet = dir / "fleet.yaml";
-  std::filesystem::copy_file(fleet, f.fleet, std::filesystem::copy_options::overwrite_existing);
-  std::vector<SigningKey> keys;
+  std::vector<RosterNode> roster;
   for (std::int32_t id : nodes) {
-    keys.push_back(generate_key(id));
-    f.nodes[id] = NodeKey{id, keys.back()};
+    PrivateKey key = PrivateKey::generate();
+    key.save(f.key_file(id));
+    Role role = Role::kAgent;
+    if (id == aerie_msgs::header_t::GROUND_STATION) role = Role::kGroundStation;
+    if (id == aerie_msgs::header_t::OPERATOR) role = Role::kOperator;
+    if (id == aerie_msgs::header_t::SIMULATOR) role = Role::kSimulator;
+    roster.push_back({id, role, key.public_key()});
+    f.nodes.emplace(id, NodeKey{id, std::move(key)});
   }
-  f.gs_keys = dir / "keys.txt";
-  write_keys(f.gs_keys, keys);
+  std::ifstream in(fleet);
+  std::stringstream text;
+  text << in.rdbuf() << "\n" << Roster(std::move(roster)).yaml();
+  std::ofstream(f.fleet) << text.str();
   return f;
 }
 

@@ -24,6 +24,7 @@
 
 #include "protocol/codec.hpp"
 #include "protocol/lcm_bus.hpp"
+#include "protocol/node_key.hpp"
 #include "protocol/realtime_executor.hpp"
 #include "protocol/signing.hpp"
 #include "protocol/sim_clock_executor.hpp"
@@ -39,20 +40,26 @@ inline bool forged(std::int64_t seq) { return seq >= kForgedSeq; }
 // OPERATOR, SIMULATOR).
 struct NodeKey {
   std::int32_t node = 0;
-  SigningKey key;
+  PrivateKey key;
 };
 
 // The key `node` signs with in an `aerie demo` run writing to `demo_out` (what a compromised
-// process of that node holds); nullopt while the run has written none for it.
+// process of that node holds: its private key file in OUT/keys/); nullopt while the run has
+// written none for it.
 std::optional<NodeKey> demo_node_key(const std::filesystem::path& demo_out, std::int32_t node);
 
-// Keys for a fleet of stand-alone daemons started by a test: one per node of `nodes`, written to
-// `dir` with what the ground station loads (its key file, and the fleet file `fleet` copied).
-// Returns every node's key (the test holds them all and plays the nodes that do not run).
+// Keys for a fleet of stand-alone daemons started by a test: one private key file per node of
+// `nodes` in `dir` (node_key_file()), and the fleet file `fleet` copied with the nodes' public
+// keys and roles added. Returns every node's key (the test holds them all and plays the nodes
+// that do not run).
 struct FleetKeys {
-  std::filesystem::path gs_keys;  // pass to aerie-gs --keys
-  std::filesystem::path fleet;    // pass to aerie-gs --fleet
+  std::filesystem::path dir;
+  std::filesystem::path fleet;  // pass to --fleet (aerie-gs, aerie-agent), --fleet-file (aerie)
   std::map<std::int32_t, NodeKey> nodes;
+  // The private key file of `node` (mode 0600): pass to --key.
+  std::filesystem::path key_file(std::int32_t node) const;
+  // The ground station's: pass to aerie-gs --key.
+  std::filesystem::path gs_key() const;
 };
 FleetKeys make_fleet_keys(const std::filesystem::path& dir, const std::vector<std::int32_t>& nodes,
                           const std::filesystem::path& fleet);
@@ -61,7 +68,7 @@ FleetKeys make_fleet_keys(const std::filesystem::path& dir, const std::vector<st
 // The one place the tests sign: adapt it when the signing scheme changes.
 template <LcmMessage T>
 void sign_as(T& msg, const NodeKey& key) {
-  if constexpr (SignedMessage<T>) Signer(key.key).sign(msg);
+  if constexpr (SignedMessage<T>) Signer(key.node, key.key).sign(msg);
 }
 
 class Attacker {

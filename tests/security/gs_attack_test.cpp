@@ -75,15 +75,15 @@ class GroundStationAttack : public ::testing::Test {
     if (!dir.empty()) fs::remove_all(dir);
   }
   void start_gs(std::vector<std::string> extra) {
-    std::vector<std::string> args = {"--bus",      url,  "--keys", keys.gs_keys.string(),
-                                     "--duration", "120"};
+    std::vector<std::string> args = {
+        "--bus",      url,  "--key", keys.gs_key().string(), "--fleet", keys.fleet.string(),
+        "--duration", "120"};
     args.insert(args.end(), extra.begin(), extra.end());
     gs = std::make_unique<Daemon>("aerie-gs", args, dir / "gs.log");
   }
   void start_mission_gs(std::vector<std::string> extra = {}) {
     std::vector<std::string> args = {
-        "--arena", std::string(AERIE_SOURCE_DIR) + "/deploy/arenas/mbzirc_ch3.yaml", "--fleet",
-        keys.fleet.string()};
+        "--arena", std::string(AERIE_SOURCE_DIR) + "/deploy/arenas/mbzirc_ch3.yaml"};
     args.insert(args.end(), extra.begin(), extra.end());
     start_gs(args);
   }

@@ -38,8 +38,9 @@ class InputAttack : public ::testing::Test {
            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir);
     fs::create_directories(dir);
-    keys = make_fleet_keys(dir, {header_t::GROUND_STATION, header_t::OPERATOR, 1, 2, 3},
-                           std::string(AERIE_SOURCE_DIR) + "/deploy/fleets/mbzirc3.yaml");
+    keys = make_fleet_keys(
+        dir, {header_t::GROUND_STATION, header_t::OPERATOR, header_t::SIMULATOR, 1, 2, 3},
+        std::string(AERIE_SOURCE_DIR) + "/deploy/fleets/mbzirc3.yaml");
   }
   void TearDown() override { fs::remove_all(dir); }
 
@@ -77,44 +78,67 @@ class InputAttack : public ::testing::Test {
     return f;
   }
 
+  // The key options of each program, for node `id`'s key file `key` (default: its own).
+  std::vector<std::string> gs_keys(std::string key = {}) const {
+    return {"--key", key.empty() ? keys.gs_key().string() : key, "--fleet", keys.fleet.string()};
+  }
+  std::vector<std::string> agent_keys(std::string key = {}) const {
+    return {"--key", key.empty() ? keys.key_file(1).string() : key, "--fleet", keys.fleet.string()};
+  }
+  std::vector<std::string> sim_keys() const {
+    return {"--key", keys.key_file(header_t::SIMULATOR).string(), "--fleet", keys.fleet.string()};
+  }
+  static std::vector<std::string> join(std::vector<std::string> a,
+                                       const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  }
   fs::path dir;
   FleetKeys keys;
 };
 
 TEST_F(InputAttack, KeyFileReadableByOthersIsRefused) {
-  const std::string k = keys.gs_keys.string();
+  const std::string k = keys.gs_key().string();
   // Mode 0600, as written: the ground station runs its second and stops.
-  ProgramRun ok = run("aerie-gs", {"--bus", "memq://", "--keys", k, "--duration", "1"});
+  ProgramRun ok = run("aerie-gs", join({"--bus", "memq://", "--duration", "1"}, gs_keys()));
   ASSERT_TRUE(ok.status.has_value());
   ASSERT_EQ(*ok.status, 0) << ok.output;
 
-  fs::permissions(keys.gs_keys, fs::perms::owner_read | fs::perms::owner_write |
-                                    fs::perms::group_read | fs::perms::others_read);
-  expect_refused(run("aerie-gs", {"--bus", "memq://", "--keys", k, "--duration", "1"}), k,
-                 "aerie-gs --keys (mode 0644)");
-  expect_refused(run("aerie-agent", {"--id", "1", "--bus", "memq://", "--keys", k, "--arena",
-                                     kArena, "--duration", "1"}),
-                 k, "aerie-agent --keys (mode 0644)");
-  expect_refused(run("aerie", {"command", "--keys", k, "--bus", "memq://", "--fleet", "pause",
-                               "--timeout", "1"}),
-                 k, "aerie command --keys (mode 0644)");
-  // The secret itself is never printed.
-  std::string hex;
-  for (std::uint8_t b : keys.nodes.at(header_t::GROUND_STATION).key.secret) {
-    static const char* digits = "0123456789abcdef";
-    hex += digits[b >> 4];
-    hex += digits[b & 15];
-  }
-  ProgramRun again = run("aerie-gs", {"--bus", "memq://", "--keys", k, "--duration", "1"});
-  EXPECT_EQ(again.output.find(hex.substr(0, 16)), std::string::npos) << "a key was logged";
+  const auto readable = fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
+                        fs::perms::others_read;
+  fs::permissions(keys.gs_key(), readable);
+  expect_refused(run("aerie-gs", join({"--bus", "memq://", "--duration", "1"}, gs_keys())), k,
+                 "aerie-gs --key (mode 0644)");
+  const std::string a = keys.key_file(1).string();
+  fs::permissions(a, readable);
+  expect_refused(run("aerie-agent",
+                     join({"--id", "1", "--bus", "memq://", "--arena", kArena, "--duration", "1"},
+                          agent_keys())),
+                 a, "aerie-agent --key (mode 0644)");
+  const std::string op = keys.key_file(header_t::OPERATOR).string();
+  fs::permissions(op, readable);
+  expect_refused(run("aerie", {"command", "--key", op, "--fleet-file", keys.fleet.string(), "--bus",
+                               "memq://", "--fleet", "pause", "--timeout", "1"}),
+                 op, "aerie command --key (mode 0644)");
+  // The private key itself is never printed.
+  fs::permissions(keys.gs_key(), fs::perms::owner_read | fs::perms::owner_write);
+  std::ifstream in(keys.gs_key());
+  std::string line, secret;
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] != '-') secret += line;
+  ASSERT_GE(secret.size(), 16u);
+  ProgramRun again = run("aerie-gs", join({"--bus", "memq://", "--duration", "1"}, gs_keys()));
+  EXPECT_EQ(again.output.find(secret.substr(0, 16)), std::string::npos) << "a key was logged";
 }
 
 TEST_F(InputAttack, DevZeroAsKeyFileIsRefused) {
-  expect_refused(run("aerie-gs", {"--bus", "memq://", "--keys", "/dev/zero", "--duration", "1"}),
-                 "/dev/zero", "aerie-gs --keys /dev/zero");
-  expect_refused(run("aerie-agent", {"--id", "1", "--bus", "memq://", "--keys", "/dev/zero",
-                                     "--arena", kArena, "--duration", "1"}),
-                 "/dev/zero", "aerie-agent --keys /dev/zero");
+  expect_refused(
+      run("aerie-gs", join({"--bus", "memq://", "--duration", "1"}, gs_keys("/dev/zero"))),
+      "/dev/zero", "aerie-gs --key /dev/zero");
+  expect_refused(run("aerie-agent",
+                     join({"--id", "1", "--bus", "memq://", "--arena", kArena, "--duration", "1"},
+                          agent_keys("/dev/zero"))),
+                 "/dev/zero", "aerie-agent --key /dev/zero");
 }
 
 TEST_F(InputAttack, DevZeroAsArenaIsRefused) {
@@ -123,9 +147,10 @@ TEST_F(InputAttack, DevZeroAsArenaIsRefused) {
       run("aerie", {"plan", "/dev/zero", "--agents", "3", "--out", (dir / "plan").string()}),
       "/dev/zero", "aerie plan /dev/zero");
   EXPECT_FALSE(fs::exists(dir / "plan"));
-  expect_refused(run("aerie-gs", {"--bus", "memq://", "--keys", keys.gs_keys.string(), "--arena",
-                                  "/dev/zero", "--fleet", keys.fleet.string(), "--duration", "1"}),
-                 "/dev/zero", "aerie-gs --arena /dev/zero");
+  expect_refused(
+      run("aerie-gs",
+          join({"--bus", "memq://", "--arena", "/dev/zero", "--duration", "1"}, gs_keys())),
+      "/dev/zero", "aerie-gs --arena /dev/zero");
 }
 
 TEST_F(InputAttack, OversizedArenasAreRefusedQuickly) {
@@ -140,39 +165,37 @@ TEST_F(InputAttack, OversizedArenasAreRefusedQuickly) {
 }
 
 TEST_F(InputAttack, NanDurationIsRefused) {
-  const std::string k = keys.gs_keys.string();
-  expect_refused(run("aerie-gs", {"--bus", "memq://", "--keys", k, "--duration", "nan"}, 10s),
+  expect_refused(run("aerie-gs", join({"--bus", "memq://", "--duration", "nan"}, gs_keys()), 10s),
                  "--duration", "aerie-gs --duration nan");
-  expect_refused(
-      run("aerie-agent",
-          {"--id", "1", "--bus", "memq://", "--keys", k, "--arena", kArena, "--duration", "nan"},
-          10s),
-      "--duration", "aerie-agent --duration nan");
-  expect_refused(run("aerie-sim", {"--bus", "memq://", "--duration", "nan"}, 10s), "--duration",
-                 "aerie-sim --duration nan");
+  expect_refused(run("aerie-agent",
+                     join({"--id", "1", "--bus", "memq://", "--arena", kArena, "--duration", "nan"},
+                          agent_keys()),
+                     10s),
+                 "--duration", "aerie-agent --duration nan");
+  expect_refused(run("aerie-sim", join({"--bus", "memq://", "--duration", "nan"}, sim_keys()), 10s),
+                 "--duration", "aerie-sim --duration nan");
   expect_refused(run("aerie", {"demo", "--duration", "nan", "--out", (dir / "demo").string()}, 10s),
                  "--duration", "aerie demo --duration nan");
 }
 
 TEST_F(InputAttack, EveryKindOfBadUsageExitsTwo) {
-  const std::string k = keys.gs_keys.string();
   // An unknown option, a value of the wrong type, a missing file: the same code everywhere.
   expect_refused(run("aerie-gs", {"--no-such-option"}), "--no-such-option", "aerie-gs unknown");
   expect_refused(
-      run("aerie-agent", {"--id", "1", "--keys", k, "--arena", kArena, "--no-such-option"}),
+      run("aerie-agent", join({"--id", "1", "--arena", kArena, "--no-such-option"}, agent_keys())),
       "--no-such-option", "aerie-agent unknown");
   expect_refused(run("aerie-sim", {"--no-such-option"}), "--no-such-option", "aerie-sim unknown");
   expect_refused(run("aerie", {"--no-such-option"}), "--no-such-option", "aerie unknown");
-  expect_refused(run("aerie-gs", {"--bus", "memq://", "--keys", k, "--duration", "soon"}), "soon",
-                 "aerie-gs --duration soon");
-  expect_refused(run("aerie-sim", {"--bus", "memq://", "--rate", "fast"}), "fast",
+  expect_refused(run("aerie-gs", join({"--bus", "memq://", "--duration", "soon"}, gs_keys())),
+                 "soon", "aerie-gs --duration soon");
+  expect_refused(run("aerie-sim", join({"--bus", "memq://", "--rate", "fast"}, sim_keys())), "fast",
                  "aerie-sim --rate fast");
-  expect_refused(run("aerie-gs", {"--bus", "memq://", "--keys", (dir / "missing.keys").string(),
-                                  "--duration", "1"}),
-                 "missing.keys", "aerie-gs --keys missing");
-  expect_refused(run("aerie-agent", {"--id", "1", "--bus", "memq://", "--keys",
-                                     (dir / "missing.keys").string(), "--arena", kArena}),
-                 "missing.keys", "aerie-agent --keys missing");
+  const std::string missing = (dir / "missing.key").string();
+  expect_refused(run("aerie-gs", join({"--bus", "memq://", "--duration", "1"}, gs_keys(missing))),
+                 "missing.key", "aerie-gs --key missing");
+  expect_refused(run("aerie-agent", join({"--id", "1", "--bus", "memq://", "--arena", kArena},
+                                         agent_keys(missing))),
+                 "missing.key", "aerie-agent --key missing");
 }
 
 }  // namespace

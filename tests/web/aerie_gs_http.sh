@@ -1,14 +1,18 @@
 #!/bin/sh
 # aerie-gs's dashboard options: --http ADDR:PORT serves the page and the API (the address and
 # token printed, the token written to --http-token-file with mode 0600, a command without it
-# refused with 401); a bad address or a busy port is one clear error (exit 1); --http off serves
+# refused with 401); a bad address (exit 2) or a busy port (exit 1) is one clear error; --http off serves
 # nothing. usage: aerie_gs_http.sh AERIE-GS SCRATCH_DIR
 set -u
 gs=$1 dir=$2
 rm -rf "$dir" && mkdir -p "$dir"
 fail() { echo "FAIL: $*"; exit 1; }
+# The ground station's key and a fleet file naming it (aerie keygen).
+{ echo "nodes:"; "$(dirname "$gs")/aerie" keygen "$dir/gs.key" --role ground_station 2>/dev/null; } \
+  >"$dir/fleet.yaml" || fail "aerie keygen"
+keys="--key $dir/gs.key --fleet $dir/fleet.yaml"
 
-"$gs" --bus memq:// --http 127.0.0.1:0 --http-token-file "$dir/token" --duration 20 \
+"$gs" $keys --bus memq:// --http 127.0.0.1:0 --http-token-file "$dir/token" --duration 20 \
   >"$dir/gs.out" 2>&1 &
 pid=$!
 trap 'kill $pid 2>/dev/null; wait $pid 2>/dev/null' EXIT
@@ -34,12 +38,12 @@ code=$(curl -s -o /dev/null -w '%{http_code}' -X POST -H "Authorization: Bearer 
 
 port=${url#http://127.0.0.1:}
 port=${port%/}
-err=$("$gs" --bus memq:// --http "127.0.0.1:$port" --duration 1 2>&1); rc=$?
+err=$("$gs" $keys --bus memq:// --http "127.0.0.1:$port" --duration 1 2>&1); rc=$?
 [ $rc = 1 ] && echo "$err" | grep -q "cannot listen on 127.0.0.1:$port" ||
   fail "busy port: rc $rc: $err"
-err=$("$gs" --bus memq:// --http 300.1.1.1:80 --duration 1 2>&1); rc=$?
-[ $rc = 1 ] && echo "$err" | grep -q -- "--http: '300.1.1.1:80' is not ADDR:PORT" ||
+err=$("$gs" $keys --bus memq:// --http 300.1.1.1:80 --duration 1 2>&1); rc=$?
+[ $rc = 2 ] && echo "$err" | grep -q -- "--http: '300.1.1.1:80' is not ADDR:PORT" ||
   fail "bad address: rc $rc: $err"
-out=$("$gs" --bus memq:// --http off --duration 0.3 2>&1) || fail "--http off: $out"
+out=$("$gs" $keys --bus memq:// --http off --duration 0.3 2>&1) || fail "--http off: $out"
 echo "$out" | grep -q dashboard && fail "--http off still serves: $out"
 echo PASS
