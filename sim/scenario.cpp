@@ -296,6 +296,8 @@ Scenario Scenario::from_config(const Config& cfg) {
     read(*p, "centre_distance_m", v.centre_distance_m);
     if (v.centre_distance_m <= v.radius_m)
       throw p->error("centre_distance_m", "must exceed radius_m");
+    v.centre_m = vec2(*p, "centre_m", v.centre_m);
+    read(*p, "heading_deg", v.heading_deg);
     read(*p, "deck_height_m", v.deck_height_m);
     read(*p, "size_m", v.size_m);
     if (p->has("schedule")) {

@@ -121,6 +121,8 @@ struct Platform {
   bool enabled = false;
   double radius_m = 20.0;
   double centre_distance_m = 55.0;
+  Eigen::Vector2d centre_m = Eigen::Vector2d::Zero();  // [m] [enu] where the straights cross
+  double heading_deg = 0;  // [deg] line through the circle centres, from east
   double deck_height_m = 1.5;
   double size_m = 1.5;
   std::vector<SpeedStep> schedule{{360, 15 / 3.6}, {720, 10 / 3.6}, {1200, 5 / 3.6}};

@@ -34,7 +34,11 @@ Eigen::Quaterniond MavState::orientation() const {
 
 // --- figure eight -------------------------------------------------------------------------
 
-FigureEight::FigureEight(double radius, double centre_distance) : r_(radius) {
+FigureEight::FigureEight(double radius, double centre_distance, const Eigen::Vector2d& centre,
+                         double heading_rad)
+    : r_(radius), centre_(centre) {
+  rot_ << std::cos(heading_rad), -std::sin(heading_rad), std::sin(heading_rad),
+      std::cos(heading_rad);
   d_ = centre_distance / 2;
   alpha_ = std::asin(r_ / d_);
   l_ = std::sqrt(d_ * d_ - r_ * r_);  // origin to a tangent point
@@ -67,11 +71,12 @@ Eigen::Vector2d FigureEight::point(double s, Eigen::Vector2d* tangent) const {
     p = Eigen::Vector2d(-d_, 0) + r_ * Eigen::Vector2d(std::cos(th), std::sin(th));
     t = Eigen::Vector2d(-std::sin(th), std::cos(th));
   }
-  if (tangent != nullptr) *tangent = t;
-  return p;
+  if (tangent != nullptr) *tangent = rot_ * t;
+  return rot_ * p + centre_;
 }
 
-double FigureEight::distance_to(const Eigen::Vector2d& p) const {
+double FigureEight::distance_to(const Eigen::Vector2d& p_enu) const {
+  const Eigen::Vector2d p = rot_.transpose() * (p_enu - centre_);
   auto seg = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& q) {
     const Eigen::Vector2d ab = b - a;
     const double k = std::clamp((q - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
@@ -113,7 +118,8 @@ double schedule_speed(const std::vector<SpeedStep>& schedule, double t_s) {
 World::World(Scenario scenario)
     : scenario_(std::move(scenario)),
       frame_(scenario_.origin),
-      figure_eight_(scenario_.platform.radius_m, scenario_.platform.centre_distance_m),
+      figure_eight_(scenario_.platform.radius_m, scenario_.platform.centre_distance_m,
+                    scenario_.platform.centre_m, scenario_.platform.heading_deg * kPi / 180),
       wind_rng_(derive_seed(scenario_.seed, 1)),
       object_rng_(derive_seed(scenario_.seed, 2)),
       gripper_rng_(derive_seed(scenario_.seed, 3)) {

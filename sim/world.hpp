@@ -84,10 +84,13 @@ struct PlatformState {
 };
 
 // The figure eight of Challenge 1: two circles of radius r whose centres are d apart (on the
-// east axis, symmetric about the origin), joined by two straights crossing at the origin.
+// east axis, symmetric about the origin), joined by two straights crossing at the origin; then
+// turned by `heading_rad` about the origin and moved to `centre` (the scenario's
+// platform.heading_deg and platform.centre_m).
 class FigureEight {
  public:
-  FigureEight(double radius, double centre_distance);
+  FigureEight(double radius, double centre_distance,
+              const Eigen::Vector2d& centre = Eigen::Vector2d::Zero(), double heading_rad = 0);
   double length() const { return length_; }
   // Position [m] and unit tangent at arc length s (wrapped into one lap).
   Eigen::Vector2d point(double s, Eigen::Vector2d* tangent = nullptr) const;
@@ -96,6 +99,8 @@ class FigureEight {
 
  private:
   double r_, d_, alpha_, l_, arc_, length_;
+  Eigen::Vector2d centre_;
+  Eigen::Matrix2d rot_;  // enu <- the track's own frame
 };
 
 // Arc length travelled by the platform after t seconds on the speed schedule (the last speed

@@ -10,6 +10,8 @@ platform:
   enabled: true
   radius_m: 20               # two circles of this radius ...
   centre_distance_m: 55      # ... whose centres are this far apart, joined by crossing straights
+  centre_m: [0, 0]           # where the straights cross, enu
+  heading_deg: 0             # line through the circle centres, from east
   deck_height_m: 1.5
   size_m: 1.5                # square deck
   schedule:                  # speed_kmh holds until until_s; the last one holds after

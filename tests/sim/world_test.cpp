@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 #include "aerie_msgs/body_state_t.hpp"
@@ -269,6 +270,20 @@ TEST(SimWorld, FigureEightGeometry) {
   EXPECT_NEAR(f.point(0).norm(), 18.87, 0.01);
   EXPECT_LT(f.distance_to({0, 0}), 1e-9);  // the straights cross at the origin
   EXPECT_NEAR(f.distance_to({27.5, 0}), 20, 1e-9);
+}
+
+TEST(SimWorld, FigureEightAtAnotherPose) {
+  const FigureEight home(20, 55);
+  const Eigen::Vector2d c(10, -5);
+  const FigureEight posed(20, 55, c, std::numbers::pi / 2);
+  for (double s = 0; s < home.length(); s += 3.7) {
+    Eigen::Vector2d t0, t1;
+    const Eigen::Vector2d p = home.point(s, &t0);
+    EXPECT_LT((posed.point(s, &t1) - (Eigen::Vector2d(-p.y(), p.x()) + c)).norm(), 1e-9);
+    EXPECT_LT((t1 - Eigen::Vector2d(-t0.y(), t0.x())).norm(), 1e-9);
+    EXPECT_LT(posed.distance_to(posed.point(s)), 1e-9);
+  }
+  EXPECT_NEAR(posed.distance_to(c + Eigen::Vector2d(0, 27.5)), 20, 1e-9);  // an east centre
 }
 
 TEST(SimWorld, PlatformFollowsTheFigureEightOnSchedule) {
