@@ -24,7 +24,7 @@ struct DetectorConfig {
   int max_pyramid_level = 2;
   // Region of interest from the track prior: the predicted deck position's uncertainty radius
   // plus this margin, projected into the image.
-  double roi_margin_m = 1.5;  // [m]
+  double roi_margin_m = 0.5;  // [m]
 
   // Segments on the deck plane: pieces of one straight edge (the fisheye bends straight lines,
   // so EDLines cuts them) are merged when this close in direction, offset and gap.

@@ -236,7 +236,7 @@ platform:
     # ... at most this many times. (0 .. 4)
     max_pyramid_level: 2
     # Region of interest: the prediction's uncertainty radius plus this margin. [m] (>= 0)
-    roi_margin_m: 1.5
+    roi_margin_m: 0.5
     # Pieces of one edge: directions this close ... [deg] (> 0)
     merge_angle_deg: 4
     # ... ends this close to the line (plus a pixel) ... [m] (>= 0)

@@ -30,6 +30,7 @@ struct Drive {
 
 struct Result {
   double converged_after_s = -1;  // since the first detection
+  double settled_after_s = -1;    // ... until 0.95 of the weight drives the true way
   std::vector<double> errors;     // [m] after convergence
   double predicted_1s_error = -1;
   bool converged_at_end = false;
@@ -64,6 +65,9 @@ Result run(const Drive& d) {
     const PlatformEstimate e = f.estimate();
     if (e.converged && r.converged_after_s < 0 && first >= 0) r.converged_after_s = t - first;
     if (r.converged_after_s >= 0) r.errors.push_back((e.position - p).norm());
+    double forward = 0;
+    for (const Particle& q : f.particles()) forward += q.dir > 0 ? q.weight : 0;
+    if (first >= 0 && r.settled_after_s < 0 && forward >= 0.95) r.settled_after_s = t - first;
     r.converged_at_end = e.converged;
   }
   const auto traj = f.predict_trajectory(1.0, 0.1, 100, 1.5);
@@ -73,7 +77,7 @@ Result run(const Drive& d) {
 }
 
 TEST(PlatformFilter, ConvergesAndTracksAt15Kmh) {
-  std::vector<double> conv, med, p95;
+  std::vector<double> conv, settled, med, p95;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     Drive d;
     d.seed = seed;
@@ -85,15 +89,20 @@ TEST(PlatformFilter, ConvergesAndTracksAt15Kmh) {
     std::vector<double> e = r.errors;
     std::sort(e.begin(), e.end());
     conv.push_back(r.converged_after_s);
+    ASSERT_GE(r.settled_after_s, 0) << "seed " << seed;
+    EXPECT_LT(r.settled_after_s, 3.0) << "seed " << seed;
+    settled.push_back(r.settled_after_s);
     med.push_back(median(e));
     p95.push_back(e[e.size() * 95 / 100]);
     EXPECT_LT(median(e), 0.3) << "seed " << seed;
     EXPECT_LT(r.predicted_1s_error, 0.5) << "seed " << seed;
   }
   std::printf(
-      "15 km/h, sigma 0.15 m, 30 %% of frames, 10 drives: convergence after first "
-      "detection median %.2f s (max %.2f s); tracking error median %.3f m, p95 %.3f m\n",
-      median(conv), *std::max_element(conv.begin(), conv.end()), median(med), median(p95));
+      "15 km/h, sigma 0.15 m, 30 %% of frames, 10 drives: converged after the first detection "
+      "median %.2f s (max %.2f s), direction settled median %.2f s (max %.2f s); tracking error "
+      "median %.3f m, p95 %.3f m\n",
+      median(conv), *std::max_element(conv.begin(), conv.end()), median(settled),
+      *std::max_element(settled.begin(), settled.end()), median(med), median(p95));
 }
 
 TEST(PlatformFilter, CoastsThroughAGapAndRecovers) {
