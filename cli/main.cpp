@@ -210,7 +210,7 @@ int log_replay(const LogOptions& o) {
 
 struct CommandOptions {
   std::filesystem::path key;
-  std::filesystem::path fleet;
+  std::filesystem::path fleet_file;
   std::string bus = aerie::LcmBus::kDefaultUrl;
   std::optional<int> agent;
   bool fleet = false;
@@ -222,7 +222,7 @@ struct CommandOptions {
 // Exit codes: 0 accepted, 1 refused by the ground station, 2 bad input, 3 no answer in time.
 int operator_command(const CommandOptions& o) {
   constexpr std::int32_t kOperator = aerie_msgs::header_t::OPERATOR;
-  const aerie::Roster roster = aerie::Roster::load(o.fleet);
+  const aerie::Roster roster = aerie::Roster::load(o.fleet_file);
   aerie::PrivateKey key = aerie::PrivateKey::load(o.key);
   roster.check_own_key(kOperator, key.public_key(), o.key.string());
   const aerie::Signer signer(kOperator, std::move(key));
@@ -250,13 +250,13 @@ int operator_command(const CommandOptions& o) {
       fmt::print(stderr,
                  "aerie command: {} message(s) of the ground station could not be verified with "
                  "the keys of {}; the request may have been executed\n",
-                 client.unverified(), o.fleet.string());
+                 client.unverified(), o.fleet_file.string());
     }
     if (!client.heard_ground_station()) {
       fmt::print(stderr,
                  "aerie command: no signed heartbeat of the ground station on {} within {:.1f} s: "
                  "nothing sent (is aerie-gs running, with the fleet file of {}?)\n",
-                 o.bus, o.timeout_s, o.fleet.string());
+                 o.bus, o.timeout_s, o.fleet_file.string());
       return 3;
     }
     fmt::print(stderr,
@@ -382,7 +382,7 @@ int main(int argc, char** argv) {
                    "the operator's private key file (aerie keygen --role operator; mode 0600)")
       ->required();
   command_cmd
-      ->add_option("--fleet-file", co.fleet,
+      ->add_option("--fleet-file", co.fleet_file,
                    "fleet file: its nodes section (the operator's and the ground station's "
                    "public keys) is read")
       ->required();

@@ -98,10 +98,11 @@ TEST(MessageLengths, HugeArrayLengthIsRefusedBeforeAllocating) {
 }
 
 TEST(MessageLengths, NegativeStringLengthIsRefused) {
-  aerie_msgs::agent_status_t m{};  // its last field is a string
+  aerie_msgs::agent_status_t m{};  // its last field before the signature is a string
   m.detail = "ok";
   std::vector<std::uint8_t> bytes = encode(m);
-  const std::size_t at = bytes.size() - 3 - 4;  // the string's int32 length, before "ok\0"
+  const std::size_t sig = sizeof m.signature.ed25519;
+  const std::size_t at = bytes.size() - sig - 3 - 4;  // the string's int32 length, before "ok\0"
   bytes[at] = bytes[at + 1] = bytes[at + 2] = bytes[at + 3] = 0xFF;
   EXPECT_FALSE(decode<aerie_msgs::agent_status_t>(bytes).ok());
   bytes[at] = bytes[at + 1] = bytes[at + 2] = bytes[at + 3] = 0;
@@ -121,13 +122,14 @@ TEST(MessageEncode, ArrayShorterThanItsLengthFieldThrows) {
 }
 
 TEST(MessageLengths, StringWithoutTerminatorOrWithEmbeddedNulIsRefused) {
-  aerie_msgs::agent_status_t m{};  // its last field is a string
+  aerie_msgs::agent_status_t m{};  // its last field before the signature is a string
   m.detail = "ok";
   std::vector<std::uint8_t> bytes = encode(m);
-  bytes.back() = 'x';  // terminator overwritten
+  const std::size_t end = bytes.size() - sizeof m.signature.ed25519;  // after "ok\0"
+  bytes[end - 1] = 'x';  // terminator overwritten
   EXPECT_FALSE(decode<aerie_msgs::agent_status_t>(bytes).ok());
-  bytes.back() = 0;
-  bytes[bytes.size() - 2] = 0;  // "o\0\0"
+  bytes[end - 1] = 0;
+  bytes[end - 2] = 0;  // "o\0\0"
   EXPECT_FALSE(decode<aerie_msgs::agent_status_t>(bytes).ok());
 }
 
