@@ -60,7 +60,7 @@ GroundStation::GroundStation(Bus& bus, Executor& executor, RealtimeExecutor* io,
   }
   heartbeat_.emplace(bus, executor, signer_, aerie_msgs::heartbeat_t::ROLE_GROUND_STATION);
   if (options_.rtcm_source) {
-    rtcm_relay_ = std::make_unique<RtcmRelay>(bus, *io, signer_, *options_.rtcm_source);
+    rtcm_relay_ = std::make_unique<RtcmRelay>(bus, *io, signer_, *options_.rtcm_source, &executor);
     rtcm_health_ = std::make_unique<RtcmHealthPublisher>(
         bus, executor, [relay = rtcm_relay_.get()] { return relay->health(); });
   } else if (options_.rtcm_feed) {

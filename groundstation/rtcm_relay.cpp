@@ -21,14 +21,15 @@ RtcmRelayCoreOptions core_options(const RtcmRelayOptions& o) {
 }  // namespace
 
 RtcmRelay::RtcmRelay(Bus& bus, RealtimeExecutor& executor, const Signer& signer,
-                     RtcmRelayOptions options)
+                     RtcmRelayOptions options, const Executor* stamps)
     : executor_(executor),
       options_(std::move(options)),
       udp_out_(executor.io_context()),
       core_(bus, executor, signer, core_options(options_),
             options_.udp_enabled
                 ? RtcmDatagramSink([this](std::span<const std::uint8_t> d) { return send_udp(d); })
-                : RtcmDatagramSink{}),
+                : RtcmDatagramSink{},
+            stamps),
       backoff_(options_.backoff_initial) {
   if (options_.stall_timeout <= Duration::zero() || options_.backoff_initial <= Duration::zero() ||
       options_.backoff_max <= Duration::zero() || options_.file_tick <= Duration::zero() ||

@@ -70,9 +70,11 @@ class RtcmRelay {
   //         udp:// listen port cannot be set up. A TCP server that refuses or is not up yet, and
   //         every failure after the start (device gone, connection closed, stall), is logged
   //         and retried, never thrown.
-  // Every frame is signed by `signer` (the ground station). @pre bus, executor and signer
+  // Every frame is signed by `signer` (the ground station) and stamped with `stamps` (the
+  // nodes' clock, e.g. simulated; `executor` when null). @pre bus, executor, signer and stamps
   // outlive the relay.
-  RtcmRelay(Bus& bus, RealtimeExecutor& executor, const Signer& signer, RtcmRelayOptions options);
+  RtcmRelay(Bus& bus, RealtimeExecutor& executor, const Signer& signer, RtcmRelayOptions options,
+            const Executor* stamps = nullptr);
   ~RtcmRelay();
   RtcmRelay(const RtcmRelay&) = delete;
   RtcmRelay& operator=(const RtcmRelay&) = delete;

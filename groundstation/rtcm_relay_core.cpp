@@ -12,12 +12,14 @@
 namespace aerie {
 
 RtcmRelayCore::RtcmRelayCore(Bus& bus, Executor& executor, const Signer& signer,
-                             RtcmRelayCoreOptions options, RtcmDatagramSink second_link)
+                             RtcmRelayCoreOptions options, RtcmDatagramSink second_link,
+                             const Executor* stamps)
     : executor_(executor),
       signer_(signer),
       options_(std::move(options)),
       sink_(std::move(second_link)),
-      publisher_(bus, executor, std::string(channels::kRtcm), signer.node_id(), &signer) {
+      publisher_(bus, stamps != nullptr ? *stamps : executor, std::string(channels::kRtcm),
+                 signer.node_id(), &signer) {
   if (options_.rate_window <= Duration::zero()) {
     throw std::invalid_argument("rtcm relay: rate_window must be positive");
   }

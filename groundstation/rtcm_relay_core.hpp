@@ -90,9 +90,11 @@ struct RtcmRelayCoreOptions {
 class RtcmRelayCore {
  public:
   // @throws std::invalid_argument when options.rate_window is not positive.
-  // @pre bus, executor and signer outlive the core.
+  // `stamps`, if given, is the clock the frames are stamped with (header.utime) when it is not
+  // `executor`'s: the nodes' simulated clock, for a relay whose I/O runs on the wall clock.
+  // @pre bus, executor, signer and stamps outlive the core.
   RtcmRelayCore(Bus& bus, Executor& executor, const Signer& signer, RtcmRelayCoreOptions options,
-                RtcmDatagramSink second_link = {});
+                RtcmDatagramSink second_link = {}, const Executor* stamps = nullptr);
   RtcmRelayCore(const RtcmRelayCore&) = delete;
   RtcmRelayCore& operator=(const RtcmRelayCore&) = delete;
 
