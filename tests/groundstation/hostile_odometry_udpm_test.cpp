@@ -167,7 +167,9 @@ TEST(HostileOdometry, GroundStationReplansWithoutCrashOrAbsurdWaypoints) {
   EXPECT_NE(log.find("dropped an invalid odometry_t on AERIE_ODOMETRY: position.x = nan"),
             std::string::npos)
       << log;
-  EXPECT_NE(log.find("position.x = 1e+12 is outside"), std::string::npos) << log;
+  // The flood of invalid odometry is one warning a second, counting the ones in between.
+  EXPECT_NE(log.find("more dropped on this subscription since the last warning"), std::string::npos)
+      << log;
   EXPECT_NE(log.find("agent 3's odometry is not used as its re-plan start: (5000.0, 0.0) m lies "
                      "more than 50 m outside the arena"),
             std::string::npos)

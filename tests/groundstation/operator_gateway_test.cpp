@@ -117,18 +117,17 @@ TEST(OperatorCommand, UnsignedReplayedForgedAndBadRequestsAreRefusedLoggedAndAns
   EXPECT_TRUE(rig.logged("request 3 signed with key 1, not the operator's key 1002"));
   EXPECT_TRUE(rig.logged("request 4 from sender 1: only the operator (1002) sends these"));
   EXPECT_TRUE(rig.logged("request 5: LAND to agent 9: no such agent in the fleet"));
-  EXPECT_TRUE(rig.logged("request 6: UNKNOWN(42) is not a command"));
-  for (std::int64_t id : {5, 6}) {
-    ASSERT_NE(op.reply_to(id), nullptr) << id;
-    EXPECT_FALSE(op.reply_to(id)->accepted) << id;
-    EXPECT_EQ(op.reply_to(id)->command_id, 0) << id;
-  }
+  // Not a command kind: the content check drops it at reception, unanswered.
+  EXPECT_EQ(op.reply_to(6), nullptr);
+  ASSERT_NE(op.reply_to(5), nullptr);
+  EXPECT_FALSE(op.reply_to(5)->accepted);
+  EXPECT_EQ(op.reply_to(5)->command_id, 0);
   for (int a = 2; a <= 3; ++a) EXPECT_TRUE(rig.agent(a).kinds.empty()) << a;
   EXPECT_EQ(rig.agent(1).kinds.size(), 1u);
-  EXPECT_EQ(rig.manager.refused_messages(), 7u);
+  EXPECT_EQ(rig.manager.refused_messages(), 6u);
   // Agents never act on the operator channel: only the ground station's commands reach them.
   rig.view.rebuild();
-  EXPECT_EQ(rig.view.snapshot()->totals.refused_messages, 7u);
+  EXPECT_EQ(rig.view.snapshot()->totals.refused_messages, 6u);
 }
 
 }  // namespace
