@@ -62,7 +62,7 @@ expect 2 "valid here: .*truth_rate_hz" "$bin/aerie-sim" --bus memq:// --scenario
 expect 1 "/no/such/dir/semaphore.db" "$bin/aerie-gs" --bus memq:// --keys "$tmp/keys" --semaphore-db /no/such/dir/semaphore.db --duration 1
 
 # 0: a valid run ends by its duration.
-expect 0 "aerie-gs" "$bin/aerie-gs" --bus memq:// --keys "$tmp/keys" --arena "$arena" --fleet "$fleet" --duration 0.5
+expect 0 "planned" "$bin/aerie-gs" --bus memq:// --keys "$tmp/keys" --arena "$arena" --fleet "$fleet" --duration 0.5
 
 [ "$fail" -eq 0 ] && echo PASS
 exit $fail
