@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "aerie_msgs/header_t.hpp"
 #include "groundstation/rtcm_relay.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/child_process.hpp"
@@ -38,6 +39,7 @@
 #include "protocol/lcm_bus.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/rtcm3.hpp"
+#include "protocol/simulation_keys.hpp"
 #include "protocol/udpm_sandbox.hpp"
 
 namespace {
@@ -325,7 +327,9 @@ std::vector<Figures> relay(const std::vector<Bytes>& frames, bool udpm, bool iso
   o.source = aerie::RtcmSource::parse("tcp://127.0.0.1:" + std::to_string(base.port()));
   o.udp_address = isolated ? "127.255.255.255" : "127.0.0.1";
   o.udp_port = rx.local_endpoint().port();
-  aerie::RtcmRelay relay(*bus, ex, o);
+  const aerie::Signer signer(aerie_msgs::header_t::GROUND_STATION,
+                             aerie::simulation_key(aerie_msgs::header_t::GROUND_STATION));
+  aerie::RtcmRelay relay(*bus, ex, signer, o);
   std::optional<Clock::time_point> connected;
   base.gate = [&] {
     if (relay.health().source.state != aerie::RtcmSourceState::kConnected) return false;

@@ -9,8 +9,10 @@
 #include <memory>
 #include <vector>
 
+#include "aerie_msgs/header_t.hpp"
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
+#include "protocol/simulation_keys.hpp"
 #include "sim/camera.hpp"
 #include "sim/pilot.hpp"
 #include "sim/rtcm_base.hpp"
@@ -18,6 +20,13 @@
 #include "sim/world.hpp"
 
 namespace {
+
+// The simulator's signer of a simulated run (the world's clock and truth are signed).
+const aerie::Signer& simulator_signer() {
+  static const aerie::Signer s(aerie_msgs::header_t::SIMULATOR,
+                               aerie::simulation_key(aerie_msgs::header_t::SIMULATOR));
+  return s;
+}
 
 using namespace aerie;
 using namespace aerie::sim;
@@ -37,7 +46,7 @@ void BM_LockstepCh3ThreeMavs(benchmark::State& state) {
     World world(s);
     world.start(ex);
     std::unique_ptr<WorldPublisher> pub;
-    if (with_bus) pub = std::make_unique<WorldPublisher>(world, bus, ex, 0);
+    if (with_bus) pub = std::make_unique<WorldPublisher>(world, bus, ex, simulator_signer(), 0);
     RtcmBase base(s.base.position, s.base.station_id, 5, 1, 7);
     std::vector<std::unique_ptr<SimHal>> hals;
     std::vector<std::unique_ptr<Pilot>> pilots;

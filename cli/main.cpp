@@ -32,6 +32,7 @@
 #include "protocol/channels.hpp"
 #include "protocol/command_line.hpp"
 #include "protocol/config.hpp"
+#include "protocol/exit_codes.hpp"
 #include "protocol/lcm_bus.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/realtime_executor.hpp"
@@ -440,7 +441,7 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "aerie plan: {}\n", e.what());
         return 2;
       } catch (const aerie::coverage::PlanError& e) {
-        fmt::print(stderr, "aerie plan: {}\n", e.what());
+        fmt::print(stderr, "aerie plan: {}: {}\n", po.arena.string(), e.what());
         return 2;
       } catch (const aerie::ConfigError& e) {
         fmt::print(stderr, "aerie plan: {}\n", e.what());
@@ -504,7 +505,7 @@ int main(int argc, char** argv) {
     }
   } catch (const std::exception& e) {
     fmt::print(stderr, "aerie: {}\n", e.what());
-    return 1;
+    return aerie::exit_code_of(e);
   }
   return 0;
 }

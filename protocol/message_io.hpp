@@ -146,7 +146,7 @@ template <LcmMessage T, class Fn>
 }
 
 // As subscribe(), but only messages that `verifier` accepts reach the handler; the others are
-// logged with the verifier's reason and counted as unauthenticated.
+// counted as unauthenticated and logged with the verifier's reason (rate-limited, DropWarnings).
 // @pre verifier and executor (and drops, if given) outlive the subscription.
 template <SignedMessage T, class Fn>
 [[nodiscard]] Subscription subscribe_signed(Bus& bus, std::string pattern, Verifier& verifier,
@@ -154,12 +154,12 @@ template <SignedMessage T, class Fn>
                                             DropCounter* drops = nullptr) {
   return subscribe<T>(
       bus, std::move(pattern),
-      [handler = std::move(handler), &verifier, &executor, drops](
+      [handler = std::move(handler), &verifier, &executor, drops, warnings = DropWarnings()](
           const T& msg, std::string_view channel) mutable {
         const Verification v = verifier.verify(msg, channel, std::optional<Time>(executor.now()));
         if (!v.ok()) {
           if (drops != nullptr) ++drops->unauthenticated;
-          spdlog::warn("rejected {}", v.reason);
+          warnings.warn(channel, "an unauthenticated message", v.reason);
           return;
         }
         handler(msg, channel);

@@ -1,5 +1,7 @@
 #include "protocol/node_key.hpp"
 
+#include "protocol/input_error.hpp"
+
 #include <fcntl.h>
 #include <openssl/bio.h>
 #include <openssl/crypto.h>
@@ -36,40 +38,38 @@ std::string read_key_file(const std::filesystem::path& file) {
   const std::string name = file.string();
   const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK);
   if (fd < 0) {
-    throw std::runtime_error(name + ": cannot open the key file (" + std::strerror(errno) + ")");
+    throw InputError(name + ": cannot open the key file (" + std::strerror(errno) + ")");
   }
   struct Close {
     int fd;
     ~Close() { ::close(fd); }
   } closer{fd};
   struct stat st {};
-  if (::fstat(fd, &st) != 0) throw std::runtime_error(name + ": cannot stat the key file");
-  if (!S_ISREG(st.st_mode)) throw std::runtime_error(name + ": the key file is not a regular file");
+  if (::fstat(fd, &st) != 0) throw InputError(name + ": cannot stat the key file");
+  if (!S_ISREG(st.st_mode)) throw InputError(name + ": the key file is not a regular file");
   if ((st.st_mode & 077) != 0) {
     char mode[8];
     std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
-    throw std::runtime_error(name +
-                             ": the private key file is accessible by group or others (mode " +
-                             mode + "); refusing it: chmod 600 " + name);
+    throw InputError(name + ": the private key file is accessible by group or others (mode " +
+                     mode + "); refusing it: chmod 600 " + name);
   }
   if (static_cast<std::size_t>(st.st_size) > kMaxKeyFileBytes) {
-    throw std::runtime_error(name + ": the key file is " + std::to_string(st.st_size) +
-                             " bytes; a private key file has at most " +
-                             std::to_string(kMaxKeyFileBytes));
+    throw InputError(name + ": the key file is " + std::to_string(st.st_size) +
+                     " bytes; a private key file has at most " + std::to_string(kMaxKeyFileBytes));
   }
   std::string text(kMaxKeyFileBytes + 1, '\0');
   std::size_t got = 0;
   while (got < text.size()) {
     const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
     if (n < 0 && errno == EINTR) continue;
-    if (n < 0) throw std::runtime_error(name + ": cannot read the key file");
+    if (n < 0) throw InputError(name + ": cannot read the key file");
     if (n == 0) break;
     got += static_cast<std::size_t>(n);
   }
   if (got > kMaxKeyFileBytes) {
     OPENSSL_cleanse(text.data(), text.size());
-    throw std::runtime_error(name + ": the key file grew past " + std::to_string(kMaxKeyFileBytes) +
-                             " bytes while read");
+    throw InputError(name + ": the key file grew past " + std::to_string(kMaxKeyFileBytes) +
+                     " bytes while read");
   }
   text.resize(got);
   return text;
@@ -154,12 +154,11 @@ PrivateKey PrivateKey::load(const std::filesystem::path& file) {
   BIO_free(bio);
   OPENSSL_cleanse(text.data(), text.size());
   if (p == nullptr) {
-    throw std::runtime_error(file.string() +
-                             ": not a PEM private key (write one with aerie keygen)");
+    throw InputError(file.string() + ": not a PEM private key (write one with aerie keygen)");
   }
   if (EVP_PKEY_id(p) != EVP_PKEY_ED25519) {
     EVP_PKEY_free(p);
-    throw std::runtime_error(file.string() + ": not an Ed25519 key");
+    throw InputError(file.string() + ": not an Ed25519 key");
   }
   return PrivateKey(own(p));
 }

@@ -1,5 +1,7 @@
 #include "protocol/roster.hpp"
 
+#include "protocol/input_error.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <map>
@@ -155,13 +157,12 @@ std::string Roster::yaml() const {
 void Roster::check_own_key(std::int32_t id, const PublicKey& key, const std::string& where) const {
   const RosterNode* n = find(id);
   if (n == nullptr) {
-    throw std::runtime_error(where + ": node " + std::to_string(id) +
-                             " is not in the fleet file's nodes section");
+    throw InputError(where + ": node " + std::to_string(id) +
+                     " is not in the fleet file's nodes section");
   }
   if (!(n->key == key)) {
-    throw std::runtime_error(where + ": this private key is not the key of node " +
-                             std::to_string(id) +
-                             " in the fleet file (another node's key, or an outdated entry)");
+    throw InputError(where + ": this private key is not the key of node " + std::to_string(id) +
+                     " in the fleet file (another node's key, or an outdated entry)");
   }
 }
 

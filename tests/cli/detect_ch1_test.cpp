@@ -126,9 +126,8 @@ TEST(DetectCh1, RefusesBadInputAndWritesNothing) {
       aerie("--ch1" + cam + " --altitude 4 " + (d.path / "not_an_image.png").string() + tail, err),
       2);
   EXPECT_NE(slurp(err).find("not_an_image.png"), std::string::npos) << slurp(err);
-  // No altitude; no mode.
+  // No altitude. (Without --ch1 it is the Challenge 3 detector: tests/cli/detect_test.cpp.)
   EXPECT_EQ(aerie("--ch1" + cam + img + tail, err), 2);
-  EXPECT_EQ(aerie(cam.substr(1) + " --altitude 4" + img + tail, err), 2);
   EXPECT_FALSE(fs::exists(json));
 }
 

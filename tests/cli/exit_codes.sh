@@ -31,9 +31,11 @@ fleet="$tmp/fleet.yaml"
   cat "$src/deploy/fleets/mbzirc3.yaml"
   echo "nodes:"
   "$bin/aerie" keygen "$tmp/gs.key" --role ground_station 2>/dev/null
+  "$bin/aerie" keygen "$tmp/sim.key" --role simulator 2>/dev/null
   for id in 1 2 3; do "$bin/aerie" keygen "$tmp/agent-$id.key" --role agent --id $id 2>/dev/null; done
 } >"$fleet"
 gs_keys="--key $tmp/gs.key"
+sim_keys="--key $tmp/sim.key --fleet $fleet"
 
 # 0: help and printing options.
 expect 0 "Usage" "$bin/aerie-gs" --help
@@ -43,7 +45,7 @@ expect 0 "arena.size_m" "$bin/aerie-sim" --print-scenario-keys
 expect 2 "duration" "$bin/aerie-gs" --bus memq:// --duration nan
 expect 2 "duration" "$bin/aerie-gs" --bus memq:// --duration -1
 expect 2 "status-period" "$bin/aerie-gs" --bus memq:// --status-period inf
-expect 2 "no-such-option" "$bin/aerie-gs" --no-such-option
+expect 2 "no-such-option" "$bin/aerie-gs" $gs_keys --fleet "$fleet" --no-such-option
 expect 2 "duration" "$bin/aerie-agent" --id 1 --bus memq:// --duration nan
 expect 2 "fallback-after" "$bin/aerie-agent" --id 1 --bus memq:// --fallback-after nan
 expect 2 "duration" "$bin/aerie-sim" --bus memq:// --duration nan
@@ -58,11 +60,11 @@ expect 2 "/dev/zero: larger than" "$bin/aerie-agent" --id 1 --bus memq:// --para
 cat >"$tmp/negative.yaml" <<'YAML'
 arena: {size_m: [-90, 60]}
 YAML
-expect 2 "each side must be positive" "$bin/aerie-sim" --bus memq:// --scenario "$tmp/negative.yaml" --duration 1
+expect 2 "each side must be positive" "$bin/aerie-sim" $sim_keys --bus memq:// --scenario "$tmp/negative.yaml" --duration 1
 cat >"$tmp/typo.yaml" <<'YAML'
 physics: {rate_hz: 400, trth_rate_hz: 50}
 YAML
-expect 2 "valid here: .*truth_rate_hz" "$bin/aerie-sim" --bus memq:// --scenario "$tmp/typo.yaml" --duration 1
+expect 2 "valid here: .*truth_rate_hz" "$bin/aerie-sim" $sim_keys --bus memq:// --scenario "$tmp/typo.yaml" --duration 1
 
 # 1: a runtime failure (the semaphore database cannot be created).
 expect 1 "/no/such/dir/semaphore.db" "$bin/aerie-gs" --bus memq:// $gs_keys --fleet "$fleet" --semaphore-db /no/such/dir/semaphore.db --duration 1

@@ -155,6 +155,7 @@ TEST(FleetRegistry, NoPhantomMavFromUnsignedOrForgedMessages) {
   aerie_msgs::odometry_t o{};
   o.agent_id = 2;
   o.position.x = 1e3;
+  o.orientation[0] = 1;  // valid content: refused for who sent it, not for what it says
   unsigned_pub.publish(o);
   const Signer stranger(9, simulation_key(9));
   Publisher<aerie_msgs::heartbeat_t> hb_pub(rig.bus, rig.ex, std::string(channels::kHeartbeat), 9,

@@ -184,7 +184,10 @@ TEST(HostileOdometry, GroundStationReplansWithoutCrashOrAbsurdWaypoints) {
                      "more than 50 m outside the arena"),
             std::string::npos)
       << log;
-  EXPECT_NE(log.find("agent 42 is not in the fleet file: ignored"), std::string::npos) << log;
+  // Agent 42 signs with a key the fleet file does not list: refused before the fleet registry.
+  EXPECT_NE(log.find("from 42 on AERIE_HEARTBEAT: sender is not in the fleet file's nodes"),
+            std::string::npos)
+      << log;
   fs::remove_all(dir);
 }
 

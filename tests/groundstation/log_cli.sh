@@ -6,7 +6,11 @@ aerie=$1 gs=$2 dir=$3
 rm -rf "$dir" && mkdir -p "$dir" || exit 1
 fail() { echo "FAIL: $*"; exit 1; }
 
-"$gs" --http off --bus memq:// --record "$dir/t.db" --duration 1.5 >/dev/null 2>&1 || fail "aerie-gs --record"
+# The ground station's own key and a fleet file naming it (aerie keygen).
+{ echo "nodes:"; "$aerie" keygen "$dir/gs.key" --role ground_station 2>/dev/null; } \
+  >"$dir/fleet.yaml" || fail "aerie keygen"
+"$gs" --key "$dir/gs.key" --fleet "$dir/fleet.yaml" --http off --bus memq:// --record "$dir/t.db" \
+  --duration 1.5 >/dev/null 2>&1 || fail "aerie-gs --record"
 out=$("$aerie" log list "$dir/t.db") || fail "log list"
 echo "$out"
 echo "$out" | grep -Eq '^ +1 +aerie-gs .* [1-9][0-9]* +1 ' || fail "list: flight 1 with messages and 1 event"
@@ -33,7 +37,7 @@ cp "$dir/corrupt.db" "$dir/corrupt.orig"
 err=$("$aerie" log list "$dir/corrupt.db" 2>&1); rc=$?
 echo "$err"
 test $rc -eq 2 && echo "$err" | grep -q "corrupt.db" || fail "corrupt file: $rc"
-err=$("$gs" --http off --bus memq:// --record "$dir/corrupt.db" --duration 0.2 2>&1); rc=$?
+err=$("$gs" --key "$dir/gs.key" --fleet "$dir/fleet.yaml" --http off --bus memq:// --record "$dir/corrupt.db" --duration 0.2 2>&1); rc=$?
 echo "$err"
 test $rc -eq 1 && echo "$err" | grep -q "corrupt.db.*not a database" || fail "gs on corrupt file: $rc"
 cmp -s "$dir/corrupt.db" "$dir/corrupt.orig" || fail "corrupt file was changed"
@@ -42,7 +46,7 @@ cmp -s "$dir/corrupt.db" "$dir/corrupt.orig" || fail "corrupt file was changed"
 err=$("$aerie" log summary "$dir/missing.db" 2>&1); rc=$?
 test $rc -eq 2 && echo "$err" | grep -q "missing.db': no such file" || fail "missing: $rc $err"
 test ! -e "$dir/missing.db" || fail "reading created the file"
-err=$("$gs" --http off --bus memq:// --record /no/such/dir/t.db --duration 0.2 2>&1); rc=$?
+err=$("$gs" --key "$dir/gs.key" --fleet "$dir/fleet.yaml" --http off --bus memq:// --record /no/such/dir/t.db --duration 0.2 2>&1); rc=$?
 echo "$err"
 test $rc -eq 1 && echo "$err" | grep -q "/no/such/dir/t.db" || fail "unwritable: $rc"
 rm -rf "$dir"

@@ -1,6 +1,7 @@
 // Commands: a FLEET command reaches every agent and is re-sent to the one that did not ack; a
 // command to one agent; unsigned or tampered commands on the bus refused and logged.
 #include "groundstation/reliable_commands.hpp"
+#include "protocol/simulation_keys.hpp"
 
 #include "tests/groundstation/mission_test_rig.hpp"
 
@@ -18,7 +19,7 @@ TEST(MissionManager, UnsignedOrTamperedCommandIsIgnoredAndLogged) {
   Publisher<aerie_msgs::command_t> forger(rig.bus, rig.ex, std::string(channels::kCommand),
                                           aerie_msgs::header_t::OPERATOR);
   forger.publish(c);  // unsigned
-  Signer op(key(kGs));
+  Signer op(kGs, simulation_key(kGs));
   aerie_msgs::command_t t = c;
   t.header.utime = to_utime(rig.ex.now());
   t.header.sender = kGs;
@@ -33,7 +34,7 @@ TEST(MissionManager, UnsignedOrTamperedCommandIsIgnoredAndLogged) {
                  "unsigned"));
   EXPECT_TRUE(
       rig.logged("refused command on the bus: command_t from 1000 on AERIE_COMMAND: "
-                 "signature does not match"));
+                 "signature does not verify"));
   rig.view.rebuild();
   EXPECT_EQ(rig.view.snapshot()->totals.refused_messages, 2u);
 }

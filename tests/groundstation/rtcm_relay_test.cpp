@@ -8,7 +8,9 @@
 
 #include <filesystem>
 
+#include "aerie_msgs/header_t.hpp"
 #include "protocol/rtcm_dedup.hpp"
+#include "protocol/simulation_keys.hpp"
 #include "tests/groundstation/rtcm_relay_fixture.hpp"
 
 namespace aerie::rtcm_test {
@@ -131,13 +133,16 @@ TEST(RtcmRelayConfig, BadSourcesAndLinkAddressesAreRefusedWithAClearError) {
   };
   RealtimeExecutor ex;
   InProcessBus bus(ex);
+  const Signer signer(aerie_msgs::header_t::GROUND_STATION,
+                      simulation_key(aerie_msgs::header_t::GROUND_STATION));
   RtcmRelayOptions o;
   o.source = RtcmSource::parse("file:///no/such/capture.rtcm3");
   o.udp_address = "127.0.0.1";
-  EXPECT_NE(message([&] { RtcmRelay r(bus, ex, o); }).find("/no/such/capture.rtcm3"),
+  EXPECT_NE(message([&] { RtcmRelay r(bus, ex, signer, o); }).find("/no/such/capture.rtcm3"),
             std::string::npos);
   o.source = RtcmSource::parse("serial:///dev/no-such-tty");
-  EXPECT_NE(message([&] { RtcmRelay r(bus, ex, o); }).find("/dev/no-such-tty"), std::string::npos);
+  EXPECT_NE(message([&] { RtcmRelay r(bus, ex, signer, o); }).find("/dev/no-such-tty"),
+            std::string::npos);
   {
     // A writable regular file is no terminal.
     char not_a_tty[] = "/tmp/aerie-not-a-tty-XXXXXX";
@@ -145,17 +150,18 @@ TEST(RtcmRelayConfig, BadSourcesAndLinkAddressesAreRefusedWithAClearError) {
     ASSERT_GE(fd, 0);
     ::close(fd);
     o.source = RtcmSource::parse(std::string("serial://") + not_a_tty);
-    EXPECT_NE(message([&] { RtcmRelay r(bus, ex, o); }).find("is not a serial device"),
+    EXPECT_NE(message([&] { RtcmRelay r(bus, ex, signer, o); }).find("is not a serial device"),
               std::string::npos);
     std::filesystem::remove(not_a_tty);
   }
   o.source = RtcmSource::parse("file://" + capture_path("standard_examples.rtcm3"));
   o.udp_address = "192.168.1.256";
-  EXPECT_NE(message([&] { RtcmRelay r(bus, ex, o); }).find("192.168.1.256"), std::string::npos);
+  EXPECT_NE(message([&] { RtcmRelay r(bus, ex, signer, o); }).find("192.168.1.256"),
+            std::string::npos);
   o.udp_address = "127.0.0.1";
   o.source = RtcmSource::parse("udp://127.0.0.1:0");
   o.source.address = "not-an-ip";
-  EXPECT_NE(message([&] { RtcmRelay r(bus, ex, o); }).find("not-an-ip"), std::string::npos);
+  EXPECT_NE(message([&] { RtcmRelay r(bus, ex, signer, o); }).find("not-an-ip"), std::string::npos);
 }
 
 }  // namespace

@@ -2,12 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <chrono>
 #include <string>
 #include <vector>
 
 #include "aerie_msgs/odometry_t.hpp"
 #include "protocol/child_process.hpp"
+#include "protocol/message_checks.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/realtime_executor.hpp"
 #include "protocol/udpm_sandbox.hpp"
@@ -52,6 +55,21 @@ TEST(LcmBus, CarriesMessagesBetweenTwoProcesses) {
   for (int i = 0; i < kCount; ++i) {
     auto m = test::sample<aerie_msgs::odometry_t>(rng);
     m.header.seq = i + 1;
+    // Random bytes in every field, within what the typed subscription's content check admits.
+    m.agent_id = 1 + i % 3;
+    m.position = {std::fmod(m.position.x, 100), std::fmod(m.position.y, 100), 5};
+    double norm = 0;
+    for (double q : m.orientation) norm += q * q;
+    norm = std::sqrt(norm);
+    for (double& q : m.orientation) q = norm > 0 ? q / norm : 0;
+    if (norm == 0) m.orientation[0] = 1;
+    m.velocity = {std::fmod(m.velocity.x, 10), std::fmod(m.velocity.y, 10), 0};
+    m.angular_velocity = {std::fmod(m.angular_velocity.x, 1), 0, 0};
+    for (int k = 0; k < 6; ++k) {
+      m.pose_covariance[k * 7] = std::abs(m.pose_covariance[k * 7]);
+      m.twist_covariance[k * 7] = std::abs(m.twist_covariance[k * 7]);
+    }
+    ASSERT_EQ(check_message(m), "") << "sample " << i;
     sent.push_back(encode(m));
   }
   std::vector<std::vector<std::uint8_t>> first, second;

@@ -60,21 +60,40 @@ FleetKeys make_fleet_keys(const std::filesystem::path& dir, const std::vector<st
   return f;
 }
 
-Attacker::Attacker(const std::string& url, bool sim_clock) : bus_(url) {
+Attacker::Attacker(const std::string& url, bool sim_clock) : bus_(url), want_sim_(sim_clock) {
   bus_.attach(driver_);
-  if (sim_clock) sim_.emplace(driver_, bus_, std::string(channels::kSimClock));
+}
+
+void Attacker::follow_sim_clock(std::filesystem::path fleet_file) {
+  fleet_file_ = std::move(fleet_file);
+  try_follow();
+}
+
+void Attacker::try_follow() {
+  if (!want_sim_ || sim_ || fleet_file_.empty() || !std::filesystem::exists(fleet_file_)) return;
+  try {
+    roster_ = Roster::load(fleet_file_);
+  } catch (const std::exception&) {
+    return;  // still being written: the next round reads it
+  }
+  sim_.emplace(driver_, bus_, *roster_);
 }
 
 Time Attacker::now() const { return sim_ ? sim_->now() : driver_.now(); }
 
-bool Attacker::clock_synced() const { return !sim_ || sim_->synced(); }
+bool Attacker::clock_synced() const { return !want_sim_ || (sim_ && sim_->synced()); }
 
-void Attacker::run_for(std::chrono::milliseconds wall) { driver_.run_for(wall); }
+void Attacker::run_for(std::chrono::milliseconds wall) {
+  try_follow();
+  driver_.run_for(wall);
+}
 
 bool Attacker::run_until(const std::function<bool()>& done, std::chrono::milliseconds wall) {
   const auto deadline = std::chrono::steady_clock::now() + wall;
-  while (!done() && std::chrono::steady_clock::now() < deadline)
+  while (!done() && std::chrono::steady_clock::now() < deadline) {
+    try_follow();
     driver_.run_for(std::chrono::milliseconds(20));
+  }
   return done();
 }
 

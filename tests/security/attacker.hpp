@@ -26,6 +26,7 @@
 #include "protocol/lcm_bus.hpp"
 #include "protocol/node_key.hpp"
 #include "protocol/realtime_executor.hpp"
+#include "protocol/roster.hpp"
 #include "protocol/signing.hpp"
 #include "protocol/sim_clock_executor.hpp"
 
@@ -73,10 +74,13 @@ void sign_as(T& msg, const NodeKey& key) {
 
 class Attacker {
  public:
-  // Joins the bus at `url`. With `sim_clock`, its clock follows the simulator's sim_clock_t (as
-  // the nodes of a multi-process simulation do), so what it signs looks fresh to them; else the
-  // wall clock.
+  // Joins the bus at `url`. With `sim_clock`, its clock follows the simulator's signed
+  // sim_clock_t (as the nodes of a multi-process simulation do) once follow_sim_clock() named the
+  // fleet file to verify it with, so what it signs looks fresh to them; else the wall clock.
   Attacker(const std::string& url, bool sim_clock);
+  // The fleet file (with the simulator's public key) of the run whose clock to follow; read as
+  // soon as it exists (a demo writes it when it starts).
+  void follow_sim_clock(std::filesystem::path fleet_file);
   Attacker(const Attacker&) = delete;
   Attacker& operator=(const Attacker&) = delete;
 
@@ -115,8 +119,14 @@ class Attacker {
   std::int64_t next_seq() { return kForgedSeq + ++forged_; }
 
  private:
+  // Starts following the simulated clock once the fleet file can be read.
+  void try_follow();
+
   RealtimeExecutor driver_;
   LcmBus bus_;
+  bool want_sim_ = false;
+  std::filesystem::path fleet_file_;
+  std::optional<Roster> roster_;
   std::optional<SimClockExecutor> sim_;
   std::int64_t forged_ = 0;
 };

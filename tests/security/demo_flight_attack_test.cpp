@@ -117,6 +117,7 @@ void perform(FlightRun& r) {
   o.duration_s = 300;
   r.demo = std::make_unique<DemoRun>(o);
   DemoRun& demo = *r.demo;
+  a.follow_sim_clock(demo.out() / "fleet.yaml");
 
   if (!a.run_until([&] { return demo.started() && a.clock_synced(); }, 60s)) {
     r.setup_error = "the demo's agents or the simulator's clock did not come up in 60 s";

@@ -89,6 +89,7 @@ void perform(StartupRun& r) {
   o.duration_s = 300;
   r.demo = std::make_unique<DemoRun>(o);
   DemoRun& demo = *r.demo;
+  a.follow_sim_clock(demo.out() / "fleet.yaml");
 
   // 5. From the start until the ground station sends START: every MAV "idle, estimator OK",
   // ten times a second of wall time, unsigned (an outsider) and as MAV 1 (its key) for all.

@@ -180,12 +180,15 @@ TEST_F(InputAttack, NanDurationIsRefused) {
 
 TEST_F(InputAttack, EveryKindOfBadUsageExitsTwo) {
   // An unknown option, a value of the wrong type, a missing file: the same code everywhere.
-  expect_refused(run("aerie-gs", {"--no-such-option"}), "--no-such-option", "aerie-gs unknown");
+  expect_refused(run("aerie-gs", join({"--no-such-option"}, gs_keys())), "--no-such-option",
+                 "aerie-gs unknown");
   expect_refused(
       run("aerie-agent", join({"--id", "1", "--arena", kArena, "--no-such-option"}, agent_keys())),
       "--no-such-option", "aerie-agent unknown");
-  expect_refused(run("aerie-sim", {"--no-such-option"}), "--no-such-option", "aerie-sim unknown");
-  expect_refused(run("aerie", {"--no-such-option"}), "--no-such-option", "aerie unknown");
+  expect_refused(run("aerie-sim", join({"--no-such-option"}, sim_keys())), "--no-such-option",
+                 "aerie-sim unknown");
+  expect_refused(run("aerie", {"plan", kArena, "--no-such-option"}), "--no-such-option",
+                 "aerie unknown");
   expect_refused(run("aerie-gs", join({"--bus", "memq://", "--duration", "soon"}, gs_keys())),
                  "soon", "aerie-gs --duration soon");
   expect_refused(run("aerie-sim", join({"--bus", "memq://", "--rate", "fast"}, sim_keys())), "fast",

@@ -12,8 +12,9 @@ target_link_libraries(sim_test PRIVATE opencv_calib3d opencv_imgcodecs)  # camer
 
 # aerie-sim in real time: 1 s of wall time at 10x on an in-process LCM URL, RTCM on a free port.
 add_test(NAME aerie_sim_realtime_smoke
-         COMMAND aerie-sim --scenario ${PROJECT_SOURCE_DIR}/deploy/scenarios/ch3.yaml --rate 10
-                 --duration 1 --bus memq:// --rtcm-port 0)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/realtime_smoke.sh $<TARGET_FILE:aerie>
+                 $<TARGET_FILE:aerie-sim> ${PROJECT_SOURCE_DIR}/deploy/scenarios/ch3.yaml
+                 ${CMAKE_CURRENT_BINARY_DIR}/realtime_smoke_scratch)
 set_tests_properties(aerie_sim_realtime_smoke PROPERTIES TIMEOUT 30
                      PASS_REGULAR_EXPRESSION "simulated (9|10)\\.[0-9]+ s")
 

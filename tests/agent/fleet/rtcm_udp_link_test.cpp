@@ -28,8 +28,9 @@ TEST(RtcmUdpLink, PassesDecodedDatagramsAndCountsGarbage) {
     aerie_msgs::rtcm_t m{};
     m.relay_seq = i;
     m.link = aerie_msgs::rtcm_t::LINK_UDP_BROADCAST;
-    m.frame = {0xD3, 0x00, 0x00, static_cast<std::uint8_t>(i)};
-    m.length = 4;
+    // One whole RTCM 3 frame: preamble, a 1-byte payload, three (unchecked) CRC bytes.
+    m.frame = {0xD3, 0x00, 0x01, 0x42, 0x00, 0x00, static_cast<std::uint8_t>(i)};
+    m.length = 7;
     const std::vector<std::uint8_t> bytes = encode(m);
     tx.send_to(asio::buffer(bytes), to);
     if (i % 5 == 0) {
