@@ -50,9 +50,7 @@ void OperatorGateway::on_request(const aerie_msgs::command_t& req, std::string_v
   };
   const Verification v = verifier_.verify(req, channel, executor_.now());
   if (!v.ok()) {
-    // Not answered: a request nobody can vouch for gets no signed reply from the ground station.
-    ++refused_;
-    log(EventLevel::kWarning, "refused operator command: " + v.reason);
+    refuse(v.reason);
     return;
   }
   const auto key = std::make_pair(req.header.sender, req.command_id);

@@ -6,10 +6,10 @@
 // command_kind_t constant from START to RETURN_TO_LAUNCH. Each request is answered with a signed
 // operator_reply_t on channels::kOperatorReply carrying the request's command_id as request_id
 // and, when accepted, the id of the command sent to the agents (then re-sent until acked). A
-// request refused by verification is logged as an event and not answered (the ground station
-// signs no reply for a sender nobody can vouch for). The same request (sender, command_id) sent
-// again, freshly signed, is answered again with the first answer and not executed twice, so the
-// operator may re-send until answered; the newest kMemory answers are remembered.
+// request refused by verification is logged as an event and answered too (refused, with the
+// reason). The same request (sender, command_id) sent again, freshly signed, is answered again
+// with the first answer and not executed twice, so the operator may re-send until answered; the
+// newest kMemory answers are remembered.
 //
 // A node on the executor.
 #pragma once

@@ -147,11 +147,11 @@ TEST_F(CommandUdpmTest, OperatorCommandsThroughARealGroundStation) {
   EXPECT_NE(r.err.find("no such agent"), std::string::npos) << r.err;
 
   // A key the ground station does not know (the stranger's own fleet file lists it as the
-  // operator's): refused there (logged), no answer, exit 3.
+  // operator's): refused there (logged) and answered with the reason, exit 1.
   r = aerie({"command", "--key", stranger.string(), "--fleet-file", stranger_fleet.string(),
              "--bus", url, "--fleet", "abort", "--timeout", "1.5"});
-  EXPECT_EQ(r.rc, 3) << r.out << r.err;
-  EXPECT_NE(r.err.find("no answer from the ground station"), std::string::npos) << r.err;
+  EXPECT_EQ(r.rc, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("signature does not verify"), std::string::npos) << r.err;
 
   // Bad input: exit 2 with one clear line, nothing sent.
   const std::vector<std::string> keyed = {"command", "--key", op_key.string(), "--fleet-file",
