@@ -27,13 +27,7 @@ expect() {
 # A ground station's key and a fleet file with every node's public key (aerie keygen per node).
 arena="$src/deploy/arenas/mbzirc_ch3.yaml"
 fleet="$tmp/fleet.yaml"
-{
-  cat "$src/deploy/fleets/mbzirc3.yaml"
-  echo "nodes:"
-  "$bin/aerie" keygen "$tmp/gs.key" --role ground_station 2>/dev/null
-  "$bin/aerie" keygen "$tmp/sim.key" --role simulator 2>/dev/null
-  for id in 1 2 3; do "$bin/aerie" keygen "$tmp/agent-$id.key" --role agent --id $id 2>/dev/null; done
-} >"$fleet"
+"$src/tests/fleet_keys.sh" "$bin/aerie" "$tmp" "$src/deploy/fleets/mbzirc3.yaml" gs sim 1 2 3 || exit 1
 gs_keys="--key $tmp/gs.key"
 sim_keys="--key $tmp/sim.key --fleet $fleet"
 

@@ -7,8 +7,7 @@ rm -rf "$dir" && mkdir -p "$dir" || exit 1
 fail() { echo "FAIL: $*"; exit 1; }
 
 # The ground station's own key and a fleet file naming it (aerie keygen).
-{ echo "nodes:"; "$aerie" keygen "$dir/gs.key" --role ground_station 2>/dev/null; } \
-  >"$dir/fleet.yaml" || fail "aerie keygen"
+"$(dirname "$0")/../fleet_keys.sh" "$aerie" "$dir" - gs || fail "aerie keygen"
 "$gs" --key "$dir/gs.key" --fleet "$dir/fleet.yaml" --http off --bus memq:// --record "$dir/t.db" \
   --duration 1.5 >/dev/null 2>&1 || fail "aerie-gs --record"
 out=$("$aerie" log list "$dir/t.db") || fail "log list"

@@ -5,7 +5,6 @@
 set -u
 aerie=$1 sim=$2 scenario=$3 dir=$4
 rm -rf "$dir" && mkdir -p "$dir" || exit 1
-{ echo "nodes:"; "$aerie" keygen "$dir/sim.key" --role simulator 2>/dev/null; } >"$dir/fleet.yaml" ||
-  { echo "FAIL: aerie keygen"; exit 1; }
+"$(dirname "$0")/../fleet_keys.sh" "$aerie" "$dir" - sim || { echo "FAIL: aerie keygen"; exit 1; }
 exec "$sim" --key "$dir/sim.key" --fleet "$dir/fleet.yaml" --scenario "$scenario" --rate 10 \
   --duration 1 --bus memq:// --rtcm-port 0

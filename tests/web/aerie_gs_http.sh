@@ -8,8 +8,7 @@ gs=$1 dir=$2
 rm -rf "$dir" && mkdir -p "$dir"
 fail() { echo "FAIL: $*"; exit 1; }
 # The ground station's key and a fleet file naming it (aerie keygen).
-{ echo "nodes:"; "$(dirname "$gs")/aerie" keygen "$dir/gs.key" --role ground_station 2>/dev/null; } \
-  >"$dir/fleet.yaml" || fail "aerie keygen"
+"$(dirname "$0")/../fleet_keys.sh" "$(dirname "$gs")/aerie" "$dir" - gs || fail "aerie keygen"
 keys="--key $dir/gs.key --fleet $dir/fleet.yaml"
 
 "$gs" $keys --bus memq:// --http 127.0.0.1:0 --http-token-file "$dir/token" --duration 20 \
