@@ -50,3 +50,13 @@ add_subdirectory(sil)
 add_subdirectory(cli)
 add_subdirectory(tests)
 add_subdirectory(bench)
+
+# `cmake --install build` (default prefix /usr/local): the programs, the systemd units where
+# systemd looks for a local administrator's units, and the example configuration the units and
+# deploy/README.md refer to.
+install(TARGETS aerie aerie-gs aerie-agent aerie-sim RUNTIME DESTINATION bin)
+install(FILES deploy/systemd/aerie-gs.service deploy/systemd/aerie-agent.service
+        DESTINATION lib/systemd/system)
+install(FILES deploy/README.md DESTINATION share/aerie)
+install(DIRECTORY deploy/site deploy/agent deploy/arenas deploy/fleets deploy/scenarios
+        DESTINATION share/aerie)

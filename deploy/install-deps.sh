@@ -24,6 +24,8 @@ packages=(
   libopencv-contrib-dev
   # multicast route set-up for the udpm tests
   iproute2
+  # systemd-analyze: the deploy/systemd units are verified by the tests
+  systemd
   # the dashboard's browser test: Debian's Chromium, driven by playwright-core from npm
   chromium
 )

@@ -23,6 +23,7 @@ add_subdirectory(sil)
 add_subdirectory(agent)
 add_subdirectory(security)
 add_subdirectory(layout)
+add_subdirectory(deploy)
 # The HAL's backends, its own executable beside agent/'s tests.
 add_subdirectory(agent/hal)
 # Object detection on rendered frames, its own executable beside agent/'s tests.
