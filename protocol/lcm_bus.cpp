@@ -5,7 +5,9 @@
 #include <spdlog/spdlog.h>
 
 #include <boost/asio/posix/stream_descriptor.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <chrono>
+#include <climits>
 #include <regex>
 #include <stdexcept>
 #include <utility>
@@ -22,13 +24,17 @@ struct LcmBus::Sub {
 };
 
 struct LcmBus::Watch {
-  explicit Watch(boost::asio::io_context& io, int fd) : sd(io, fd) {}
+  explicit Watch(boost::asio::io_context& io, int fd) : sd(io, fd), more(io) {}
   ~Watch() {
     // The descriptor belongs to LCM: stop watching without closing it.
     sd.cancel();
     sd.release();
+    more.cancel();
   }
   boost::asio::posix::stream_descriptor sd;
+  // Expires at once when a wake-up left messages waiting: they are dispatched after what else is
+  // ready on the executor.
+  boost::asio::steady_timer more;
 };
 
 namespace {
@@ -130,10 +136,10 @@ void LcmBus::collect_dead() {
   dead_.clear();
 }
 
-int LcmBus::drain() {
+int LcmBus::drain(int limit) {
   int n = 0;
   ++dispatching_;
-  while (lcm_handle_timeout(lcm_, 0) > 0) ++n;
+  while (n < limit && lcm_handle_timeout(lcm_, 0) > 0) ++n;
   --dispatching_;
   collect_dead();
   return n;
@@ -141,14 +147,14 @@ int LcmBus::drain() {
 
 int LcmBus::handle(Duration timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  int n = drain();
+  int n = drain(INT_MAX);
   while (true) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
         deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) break;
     pollfd pfd{lcm_get_fileno(lcm_), POLLIN, 0};
     if (poll(&pfd, 1, static_cast<int>(left.count())) <= 0) break;
-    n += drain();
+    n += drain(INT_MAX);
   }
   return n;
 }
@@ -159,8 +165,12 @@ void LcmBus::attach(RealtimeExecutor& executor) {
     LcmBus* bus;
     void operator()(const boost::system::error_code& ec) const {
       if (ec) return;
-      bus->drain();
-      if (bus->watch_) {
+      const int n = bus->drain(kDispatchBatch);
+      if (!bus->watch_) return;
+      if (n >= kDispatchBatch) {
+        bus->watch_->more.expires_after(std::chrono::steady_clock::duration::zero());
+        bus->watch_->more.async_wait(*this);
+      } else {
         bus->watch_->sd.async_wait(boost::asio::posix::stream_descriptor::wait_read, *this);
       }
     }

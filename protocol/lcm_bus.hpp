@@ -31,6 +31,12 @@ class LcmBus final : public Bus {
   // net.core.rmem_max.
   static constexpr int kDefaultRecvBufBytes = 4 * 1024 * 1024;
 
+  // Messages dispatched per wake-up of an attached executor; more waiting are dispatched after the
+  // executor's other ready work (timers, sockets, signals). Without the bound, a process that
+  // receives faster than it handles would dispatch forever and starve all of that: no timer, no
+  // TCP connection, no SIGTERM handled.
+  static constexpr int kDispatchBatch = 64;
+
   // @throws std::runtime_error naming the URL when LCM cannot open it (bad URL; for udpm, no
   //         multicast route: see the README).
   explicit LcmBus(const std::string& url = kDefaultUrl);
@@ -45,7 +51,8 @@ class LcmBus final : public Bus {
   // Returns the number dispatched. For tools and tests that have no executor.
   int handle(Duration timeout);
 
-  // Dispatches messages on `executor` whenever they arrive. @pre executor outlives the bus.
+  // Dispatches messages on `executor` whenever they arrive, at most kDispatchBatch in one
+  // reaction. @pre executor outlives the bus.
   void attach(RealtimeExecutor& executor);
 
   const std::string& url() const { return url_; }
@@ -58,7 +65,7 @@ class LcmBus final : public Bus {
   struct Sub;
   struct Watch;
   static void dispatch(const void* rbuf, const char* channel, void* user);
-  int drain();  // handles what is readable now, without blocking
+  int drain(int limit);  // handles up to `limit` messages readable now, without blocking
   void collect_dead();
 
   std::string url_;

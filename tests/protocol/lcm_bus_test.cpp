@@ -127,6 +127,30 @@ TEST(LcmBus, OtherUrlsWork) {
   EXPECT_EQ(n, 100);
 }
 
+// A process that receives without pause (here a handler that publishes the next message each
+// time) still runs its timers, sockets and signal handlers: an attached bus dispatches a bounded
+// batch per reaction, so the timer below fires while the flood goes on, not after it.
+TEST(LcmBus, AFloodDoesNotStarveTheExecutor) {
+  RealtimeExecutor ex;
+  LcmBus bus("memq://");
+  bus.attach(ex);
+  constexpr int kFlood = 200000;
+  int handled = 0;
+  int handled_when_timer_fired = -1;
+  const std::uint8_t b = 0;
+  auto s = bus.subscribe("FLOOD", [&](const BusMessage&) {
+    if (++handled < kFlood) bus.publish("FLOOD", std::span(&b, 1));
+  });
+  const TimerHandle t = ex.after(1ms, [&] {
+    handled_when_timer_fired = handled;
+    ex.stop();
+  });
+  bus.publish("FLOOD", std::span(&b, 1));
+  ex.run_for(60s);
+  EXPECT_GE(handled_when_timer_fired, 0) << "the timer did not fire";
+  EXPECT_LT(handled_when_timer_fired, kFlood) << "the timer waited for the whole flood";
+}
+
 TEST(LcmBus, BadUrlIsAClearError) {
   try {
     LcmBus bus("nosuchprovider://x");
