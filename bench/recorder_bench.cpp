@@ -71,7 +71,7 @@ void BM_RecordMessageDirect(benchmark::State& state) {
     aerie::Recorder rec(bus, ex, o);
     std::size_t i = 0;
     for (auto _ : state) {
-      rec.record_message("AERIE_BENCH", msgs[i++ & 1023], ex.now());
+      rec.record_message("AERIE_BENCH", msgs[i++ & 1023]);
     }
     rec.flush();
   }

@@ -110,7 +110,7 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   mo.semaphore_db = lease_db;
   std::unique_ptr<Recorder> recorder;
   mo.on_gs_event = [&recorder](const aerie::Event& e) {
-    if (recorder) recorder->record_event(e.at, e.agent, name_of(e.level), e.text);
+    if (recorder) recorder->record_event(e.agent, name_of(e.level), e.text);
   };
   sil::LockstepMission mission(std::move(scenario), mo);
   const std::filesystem::path flight_db = o.out / "flight.db";
@@ -122,6 +122,8 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   ro.notes = fmt::format("aerie demo --lockstep, {} agents, seed {}", o.agents,
                          mission.world().scenario().seed);
   ro.checkpoint_pages = 0;  // no background thread: the lockstep run stays deterministic
+  // The whole run is on the simulated clock: each row's stamp is its simulated time.
+  ro.sim_time = [&mission]() -> std::optional<Time> { return mission.executor().now(); };
   recorder = std::make_unique<Recorder>(mission.bus(), mission.executor(), ro);
   mission.start_ground_station(std::move(arena), std::move(fleet));
 

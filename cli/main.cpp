@@ -171,6 +171,10 @@ int log_summary(const LogOptions& o) {
     fmt::print(", {} .. {} UTC ({:.3f} s)", utc(s.first_utime), utc(s.last_utime),
                static_cast<double>(s.last_utime - s.first_utime) * 1e-6);
   }
+  if (s.first_sim_utime) {
+    fmt::print(", simulated {:.3f} s",
+               static_cast<double>(*s.last_sim_utime - *s.first_sim_utime) * 1e-6);
+  }
   fmt::print("\n");
   const auto table = [](const char* what, const std::vector<aerie::ChannelCount>& rows) {
     fmt::print("  {:<24}  {:>10}  {:>12}  {:>10}  {:>10}\n", what, "messages", "bytes", "rate Hz",

@@ -103,6 +103,15 @@ FlightSummary summarize(const TelemetryDb& db, std::optional<std::int64_t> id) {
     s.last_utime = std::max(s.last_utime, c.last_utime);
     s.messages += c.messages;
   }
+  if (db.user_version() >= 2) {
+    sqlite::Statement q =
+        db.prepare("SELECT min(sim_utime), max(sim_utime) FROM messages WHERE (flight = ?1 OR ?2)");
+    q.bind(1, id.value_or(0)).bind(2, std::int64_t{id.has_value() ? 0 : 1});
+    if (q.step() && !q.is_null(0)) {
+      s.first_sim_utime = q.column_int64(0);
+      s.last_sim_utime = q.column_int64(1);
+    }
+  }
   sqlite::Statement e = db.prepare(
       "SELECT utime, agent, kind, text FROM events WHERE (flight = ?1 OR ?2) "
       "ORDER BY utime, id");

@@ -48,8 +48,11 @@ struct FlightSummary {
   std::vector<ChannelCount> senders;  // "none" for messages without a header
   std::vector<EventRow> events;
   std::uint64_t messages = 0;
-  std::int64_t first_utime = 0;
+  std::int64_t first_utime = 0;  // receive times [us] (the flight log's one time base)
   std::int64_t last_utime = 0;
+  // The simulated times of the messages that have one (sim_utime) [us]; unset when none has.
+  std::optional<std::int64_t> first_sim_utime;
+  std::optional<std::int64_t> last_sim_utime;
 };
 
 // Opens `file` read-only. @throws std::runtime_error naming the file (missing, not a telemetry

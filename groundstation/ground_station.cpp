@@ -50,7 +50,7 @@ GroundStation::GroundStation(Bus& bus, Executor& executor, RealtimeExecutor* io,
     recorder_ = std::make_unique<Recorder>(bus, executor, options_.record);
   // Every event reaches the flight log when there is one, and the caller's hook.
   events_.on_event = [this](const Event& e) {
-    if (recorder_) recorder_->record_event(e.at, e.agent, name_of(e.level), e.text);
+    if (recorder_) recorder_->record_event(e.agent, name_of(e.level), e.text);
     if (options_.on_event) options_.on_event(e);
   };
   if (options_.arena) {

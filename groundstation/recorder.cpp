@@ -38,7 +38,8 @@ CREATE TABLE messages(
   sender INTEGER,
   seq INTEGER,
   fingerprint INTEGER,
-  data BLOB NOT NULL);
+  data BLOB NOT NULL,
+  sim_utime INTEGER);
 CREATE INDEX messages_time ON messages(flight, recv_utime);
 CREATE INDEX messages_sender ON messages(sender, utime);
 CREATE TABLE events(
@@ -47,7 +48,8 @@ CREATE TABLE events(
   utime INTEGER NOT NULL,
   agent INTEGER NOT NULL,
   kind TEXT NOT NULL,
-  text TEXT NOT NULL);
+  text TEXT NOT NULL,
+  sim_utime INTEGER);
 CREATE INDEX events_time ON events(flight, utime);
 CREATE INDEX events_agent ON events(agent, utime);
 )sql";
@@ -147,9 +149,14 @@ TelemetryDb::TelemetryDb(const std::filesystem::path& file, Mode mode)
   db_.exec("PRAGMA cache_size=-65536");  // 64 MiB: the indexes' hot pages stay in memory
   if (version < kSchemaVersion) {
     sqlite::Transaction t(db_);
-    // Version 0 -> 1: the whole schema. Later versions add their steps here. PRAGMA takes no
+    // Version 0: the whole schema; 1 -> 2: the simulated time beside each row. PRAGMA takes no
     // bound values; both numbers are this program's constants.
-    db_.exec(kSchema);
+    if (version == 0) {
+      db_.exec(kSchema);
+    } else {
+      db_.exec("ALTER TABLE messages ADD COLUMN sim_utime INTEGER");
+      db_.exec("ALTER TABLE events ADD COLUMN sim_utime INTEGER");
+    }
     db_.exec("PRAGMA application_id=" + std::to_string(kApplicationId));
     db_.exec("PRAGMA user_version=" + std::to_string(kSchemaVersion));
     t.commit();
@@ -244,15 +251,16 @@ Recorder::Recorder(Bus& bus, Executor& executor, RecorderOptions options)
   {
     sqlite::Statement s =
         db_.prepare("INSERT INTO flights(name, notes, start_utime) VALUES (?1, ?2, ?3)");
-    s.bind(1, options_.flight_name).bind(2, options_.notes).bind(3, to_utime(executor_.now()));
+    s.bind(1, options_.flight_name).bind(2, options_.notes).bind(3, to_utime(stamp()));
     s.run();
     flight_id_ = db_.sql().last_insert_rowid();
   }
   insert_message_ = db_.prepare(
-      "INSERT INTO messages(flight, recv_utime, channel, utime, sender, seq, fingerprint, data) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+      "INSERT INTO messages(flight, recv_utime, channel, utime, sender, seq, fingerprint, data, "
+      "sim_utime) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
   insert_event_ = db_.prepare(
-      "INSERT INTO events(flight, utime, agent, kind, text) VALUES (?1, ?2, ?3, ?4, ?5)");
+      "INSERT INTO events(flight, utime, agent, kind, text, sim_utime) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
   begin_ = db_.prepare("BEGIN");
   commit_ = db_.prepare("COMMIT");
   if (options_.checkpoint_pages > 0) {
@@ -265,7 +273,7 @@ Recorder::Recorder(Bus& bus, Executor& executor, RecorderOptions options)
   // A database error (disk full, I/O error) must not stop the ground station: the handlers
   // count it, log it (the first and every 1000th), drop the open batch and carry on.
   sub_ = bus.subscribe(options_.pattern, [this](const BusMessage& m) {
-    guarded([&] { record_message(m.channel, m.data, executor_.now()); });
+    guarded([&] { record_message(m.channel, m.data); });
   });
   timer_ = executor_.every(options_.batch_period, [this] { guarded([this] { flush(); }); });
   spdlog::info("recording {} into {} (flight {})", options_.pattern, db_.file().string(),
@@ -279,7 +287,7 @@ Recorder::~Recorder() {
     flush();
     db_.prepare("UPDATE flights SET end_utime = ?2 WHERE id = ?1")
         .bind(1, flight_id_)
-        .bind(2, to_utime(executor_.now()))
+        .bind(2, to_utime(stamp()))
         .run();
   } catch (const std::exception& e) {
     spdlog::error("recorder: {}", e.what());
@@ -319,11 +327,18 @@ void Recorder::row_added() {
   if (open_rows_ >= options_.batch_rows) commit();
 }
 
-void Recorder::record_message(std::string_view channel, std::span<const std::uint8_t> data,
-                              Time received) {
+Time Recorder::stamp() const {
+  return options_.stamp_clock != nullptr ? options_.stamp_clock->now() : executor_.now();
+}
+
+std::optional<Time> Recorder::sim_time() const {
+  return options_.sim_time ? options_.sim_time() : std::nullopt;
+}
+
+void Recorder::record_message(std::string_view channel, std::span<const std::uint8_t> data) {
   begin_if_needed();
   sqlite::Statement& s = *insert_message_;
-  s.bind(2, to_utime(received));
+  s.bind(2, to_utime(stamp()));
   s.bind_static(3, channel);
   if (const auto h = parse_header(data)) {
     s.bind(4, h->utime).bind(5, h->sender).bind(6, h->seq);
@@ -336,6 +351,11 @@ void Recorder::record_message(std::string_view channel, std::span<const std::uin
     s.bind_null(7);
   }
   s.bind_blob_static(8, data);
+  if (const auto t = sim_time()) {
+    s.bind(9, to_utime(*t));
+  } else {
+    s.bind_null(9);
+  }
   try {
     s.run();
   } catch (const sqlite::Error& e) {
@@ -347,11 +367,15 @@ void Recorder::record_message(std::string_view channel, std::span<const std::uin
   row_added();
 }
 
-void Recorder::record_event(Time time, std::int32_t agent, std::string_view kind,
-                            std::string_view text) {
+void Recorder::record_event(std::int32_t agent, std::string_view kind, std::string_view text) {
   begin_if_needed();
   sqlite::Statement& s = *insert_event_;
-  s.bind(2, to_utime(time)).bind(3, agent).bind_static(4, kind).bind_static(5, text);
+  s.bind(2, to_utime(stamp())).bind(3, agent).bind_static(4, kind).bind_static(5, text);
+  if (const auto t = sim_time()) {
+    s.bind(6, to_utime(*t));
+  } else {
+    s.bind_null(6);
+  }
   s.run();
   ++stats_.events;
   ++open_events_;

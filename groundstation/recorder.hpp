@@ -1,6 +1,12 @@
 // The telemetry recorder: a node that stores every bus message (channel, receive time, the
-// header's utime/sender/seq, the LCM fingerprint and the raw bytes) and every ground-station
-// event in a SQLite file, one `flights` row per recording session.
+// simulated time where there is one, the header's utime/sender/seq, the LCM fingerprint and the
+// raw bytes) and every ground-station event in a SQLite file, one `flights` row per recording
+// session.
+//
+// Time: every row of a flight is stamped on one clock (RecorderOptions::stamp_clock): messages'
+// recv_utime, events' utime and the flight's start and end, so spans, replays and time sliders
+// over a flight hold. Beside it, sim_utime holds the simulated time of the row in a simulated
+// run (RecorderOptions::sim_time), NULL on a real flight and before the simulated time is known.
 //
 // Durability: WAL with synchronous=NORMAL; rows go in batched transactions committed every
 // `batch_rows` rows or every `batch_period` (an executor timer), whichever comes first. A crash
@@ -43,7 +49,8 @@ std::optional<RawHeader> parse_header(std::span<const std::uint8_t> data);
 // WAL, and the statements shared by the recorder and the `aerie log` tools. Move-only.
 class TelemetryDb {
  public:
-  static constexpr int kSchemaVersion = 1;
+  // 1: the first schema; 2: sim_utime on messages and events (NULL in rows of version 1).
+  static constexpr int kSchemaVersion = 2;
 
   enum class Mode { kReadOnly, kReadWrite };
 
@@ -89,6 +96,15 @@ struct RecorderOptions {
   // background thread with its own connection once the WAL holds this many pages, so the
   // executor never waits for the disk. 0: SQLite's default automatic checkpoints, inline.
   int checkpoint_pages = 4096;
+  // The clock of every row's stamp [Unix us] (recv_utime, events.utime, the flight's start and
+  // end); the executor's when null. A recorder on a simulated clock that runs before the
+  // simulator's first clock message (aerie-gs --sim-clock, whose simulated clock reads 0 until
+  // then) gives the host's wall clock here, so every row has a real time on one base.
+  // @pre outlives the recorder.
+  const Executor* stamp_clock = nullptr;
+  // The simulated time stored beside each row (sim_utime): what this returns when the row is
+  // stored; NULL when it returns nullopt (not known yet) or when it is unset (a real flight).
+  std::function<std::optional<Time>()> sim_time;
 };
 
 struct RecorderStats {
@@ -115,13 +131,15 @@ class Recorder {
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 
-  // Stores one message received at `received` (what the subscription calls; public for feeds
-  // that do not come through a Bus). @throws std::runtime_error on a database error.
-  void record_message(std::string_view channel, std::span<const std::uint8_t> data, Time received);
+  // Stores one message received now (what the subscription calls; public for feeds that do not
+  // come through a Bus), stamped as every row is (see the top). @throws std::runtime_error on a
+  // database error.
+  void record_message(std::string_view channel, std::span<const std::uint8_t> data);
 
-  // Stores one ground-station event: `agent` is the MAV it concerns (or a fixed header_t id),
-  // `kind` a short machine-readable word ("mission_sent", "link_lost"), `text` for people.
-  void record_event(Time time, std::int32_t agent, std::string_view kind, std::string_view text);
+  // Stores one ground-station event happening now: `agent` is the MAV it concerns (or a fixed
+  // header_t id), `kind` a short machine-readable word ("mission_sent", "link_lost"), `text` for
+  // people. @throws std::runtime_error on a database error.
+  void record_event(std::int32_t agent, std::string_view kind, std::string_view text);
 
   // Commits the open batch now (no-op if it is empty).
   void flush();
@@ -139,6 +157,9 @@ class Recorder {
   void begin_if_needed();
   void row_added();
   void commit();
+  // The stamp of a row stored now (on the stamp clock), and its simulated time (nullopt: NULL).
+  Time stamp() const;
+  std::optional<Time> sim_time() const;
 
   Executor& executor_;
   RecorderOptions options_;

@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
     held->gs = std::make_unique<aerie::GroundStation>(bus, ex, &io, std::move(o));
     aerie::GroundStation& gs = *held->gs;
     if (gs.recorder() != nullptr) {
-      gs.recorder()->record_event(ex.now(), aerie_msgs::header_t::GROUND_STATION, "gs_started",
+      gs.recorder()->record_event(aerie_msgs::header_t::GROUND_STATION, "gs_started",
                                   "aerie-gs started on " + options.bus_url);
     }
     if (http != "off" || http_fd >= 0) {
@@ -197,6 +197,13 @@ int main(int argc, char** argv) {
     return aerie::run_sim_node_process(
         options, roster,
         [&](aerie::Bus& bus, aerie::SimClockExecutor& ex, aerie::RealtimeExecutor& io) {
+          // The flight log's rows go on the wall clock, which runs from the start, with the
+          // simulated time beside them once the simulator's clock is heard.
+          record.stamp_clock = &io;
+          record.sim_time = [&ex]() -> std::optional<aerie::Time> {
+            if (!ex.synced()) return std::nullopt;
+            return ex.now();
+          };
           return setup(bus, ex, io);
         });
   }

@@ -16,14 +16,18 @@
 #include <string>
 #include <vector>
 
+#include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/heartbeat_t.hpp"
 #include "aerie_msgs/odometry_t.hpp"
+#include "aerie_msgs/sim_clock_t.hpp"
 #include "groundstation/flight_log.hpp"
 #include "protocol/child_process.hpp"
 #include "protocol/codec.hpp"
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/message_io.hpp"
+#include "protocol/sim_clock_executor.hpp"
+#include "protocol/simulation_keys.hpp"
 
 namespace aerie {
 namespace {
@@ -210,7 +214,7 @@ TEST_F(RecorderTest, FlightsEventsAndSummary) {
       hb.publish(h);
       ex.run_for(100ms);
     }
-    rec.record_event(ex.now(), 2, "link_lost", "no heartbeat from MAV 2 for 3 s");
+    rec.record_event(2, "link_lost", "no heartbeat from MAV 2 for 3 s");
     ex.run_for(1s);
   }
   ex.run_for(10s);
@@ -248,6 +252,74 @@ TEST_F(RecorderTest, FlightsEventsAndSummary) {
   EXPECT_EQ(all.messages, 12u);
   EXPECT_EQ(all.senders.size(), 2u);
   EXPECT_NE(error_of([&] { summarize(db, 42); }).find("no flight 42"), std::string::npos);
+}
+
+// A ground station on the simulator's clock (aerie-gs --sim-clock) records from its start, before
+// the simulator's first clock message: every row gets the wall clock's time (here a second
+// lockstep clock far from the simulated one), and its simulated time beside it once that is known.
+TEST_F(RecorderTest, EveryRowIsOnOneTimeBaseWithTheSimulatedTimeBesideIt) {
+  constexpr std::int32_t kSim = aerie_msgs::header_t::SIMULATOR;
+  const Time sim_start = kStart + 3h;
+  SimClockExecutor sim(ex, bus, simulation_roster({1}));
+  const Signer sim_signer(kSim, simulation_key(kSim));
+  Publisher<aerie_msgs::sim_clock_t> clock(bus, ex, "AERIE_SIM_CLOCK", kSim, &sim_signer);
+  Publisher<aerie_msgs::heartbeat_t> hb(bus, ex, "AERIE_HEARTBEAT", 1);
+  aerie_msgs::heartbeat_t beat{};
+  {
+    RecorderOptions o = options();
+    o.stamp_clock = &ex;
+    o.sim_time = [&sim]() -> std::optional<Time> {
+      if (!sim.synced()) return std::nullopt;
+      return sim.now();
+    };
+    Recorder rec(bus, sim, o);
+    ex.run_for(1s);
+    hb.publish(beat);  // before the simulated clock
+    rec.record_event(0, "gs_started", "before the simulated clock");
+    ex.run_for(1s);
+    for (int i = 0; i < 5; ++i) {
+      aerie_msgs::sim_clock_t c{};
+      c.sim_utime = to_utime(sim_start + i * 100ms);
+      c.rate = 5;
+      clock.publish_at(c, sim_start + i * 100ms);
+      ex.run_for(20ms);
+      hb.publish(beat);
+      ex.run_for(20ms);
+    }
+    rec.record_event(0, "mission_sent", "on the simulated clock");
+    ex.run_for(1s);
+  }
+  const TelemetryDb db = open_log(db_path);
+  const FlightInfo f = flight(db, 1);
+  EXPECT_EQ(f.start_utime, to_utime(kStart));
+  ASSERT_TRUE(f.end_utime.has_value());
+  const auto in_flight = [&](const std::string& t) {
+    return std::stoll(t) >= f.start_utime && std::stoll(t) <= *f.end_utime;
+  };
+  const auto messages = rows(db_path,
+                             "SELECT recv_utime, sim_utime, channel FROM messages "
+                             "WHERE channel = 'AERIE_HEARTBEAT' ORDER BY id");
+  ASSERT_EQ(messages.size(), 6u);
+  EXPECT_EQ(messages[0][1], "NULL");  // no simulated time yet
+  for (std::size_t i = 0; i < messages.size(); ++i) {
+    EXPECT_TRUE(in_flight(messages[i][0])) << i << ": " << messages[i][0];
+    if (i > 0) {
+      EXPECT_EQ(messages[i][1], std::to_string(to_utime(sim_start + (i - 1) * 100ms))) << i;
+    }
+  }
+  const auto events = rows(db_path, "SELECT utime, sim_utime FROM events ORDER BY id");
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_TRUE(in_flight(events[0][0]) && in_flight(events[1][0]));
+  EXPECT_EQ(events[0][1], "NULL");
+  EXPECT_EQ(events[1][1], std::to_string(to_utime(sim_start + 400ms)));
+  EXPECT_EQ(count(db_path, "SELECT count(*) FROM messages WHERE recv_utime < " +
+                               std::to_string(f.start_utime) + " OR recv_utime > " +
+                               std::to_string(*f.end_utime)),
+            0);
+  const FlightSummary s = summarize(db, 1);
+  EXPECT_LE(s.last_utime - s.first_utime, *f.end_utime - f.start_utime);
+  ASSERT_TRUE(s.first_sim_utime.has_value());
+  EXPECT_EQ(*s.last_sim_utime - *s.first_sim_utime, 400'000);
 }
 
 TEST_F(RecorderTest, BadFilesAreRefusedWithOneClearErrorAndLeftAlone) {
@@ -293,7 +365,7 @@ TEST_F(RecorderTest, BadFilesAreRefusedWithOneClearErrorAndLeftAlone) {
     sqlite3_close(db);
   }
   e = error_of([&] { Recorder r(bus, ex, options()); });
-  EXPECT_NE(e.find("schema version 99 is newer than this program's (1)"), std::string::npos) << e;
+  EXPECT_NE(e.find("schema version 99 is newer than this program's (2)"), std::string::npos) << e;
   e = error_of([&] { open_log(db_path); });
   EXPECT_NE(e.find("schema version 99"), std::string::npos) << e;
 
@@ -414,6 +486,36 @@ TEST_F(RecorderTest, ReplayPublishesWithTheOriginalTimingScaled) {
     const auto want = std::chrono::microseconds((recv[i] - recv[0]) / 2);
     EXPECT_LE(std::chrono::abs(at[i] - t0 - want), 1us) << i;
   }
+}
+
+// A database of schema version 1 (no sim_utime) is migrated when opened for writing: its rows
+// stay, with NULL simulated times.
+TEST_F(RecorderTest, VersionOneDatabaseIsMigrated) {
+  record_flight(bus, ex, options());
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(db_path.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db,
+                           "ALTER TABLE messages DROP COLUMN sim_utime; ALTER TABLE events DROP "
+                           "COLUMN sim_utime; PRAGMA user_version=1",
+                           nullptr, nullptr, nullptr),
+              SQLITE_OK)
+        << sqlite3_errmsg(db);
+    sqlite3_close(db);
+  }
+  const std::int64_t before = count(db_path, "SELECT count(*) FROM messages");
+  ASSERT_GT(before, 0);
+  EXPECT_FALSE(summarize(open_log(db_path), 1).first_sim_utime.has_value());  // read as it is
+  {
+    RecorderOptions o = options();
+    o.sim_time = [this]() -> std::optional<Time> { return ex.now(); };
+    Recorder rec(bus, ex, o);
+    EXPECT_EQ(rec.db().user_version(), 2);
+    rec.record_event(0, "resumed", "after the migration");
+  }
+  EXPECT_EQ(count(db_path, "SELECT count(*) FROM messages"), before);
+  EXPECT_EQ(count(db_path, "SELECT count(*) FROM messages WHERE sim_utime IS NOT NULL"), 0);
+  EXPECT_EQ(count(db_path, "SELECT count(*) FROM events WHERE sim_utime IS NOT NULL"), 1);
 }
 
 // A writer process records heavy traffic and reports each commit's count on a pipe; it is
