@@ -7,8 +7,10 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <boost/asio/signal_set.hpp>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstring>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -58,7 +60,21 @@ struct Outcome {
   bool all_landed = false;
   double planned_makespan_s = 0;
   std::optional<double> killed_at_s;
+  std::optional<int> interrupted_by;  // the signal that ended the run early
 };
+
+std::string signal_name(int signo) {
+  switch (signo) {
+    case SIGINT:
+      return "SIGINT";
+    case SIGTERM:
+      return "SIGTERM";
+    case SIGHUP:
+      return "SIGHUP";
+    default:
+      return "signal " + std::to_string(signo);
+  }
+}
 
 nlohmann::json summary_json(const DemoOptions& o, std::uint64_t seed, const Outcome& r) {
   nlohmann::json j;
@@ -76,6 +92,9 @@ nlohmann::json summary_json(const DemoOptions& o, std::uint64_t seed, const Outc
   j["all_landed"] = r.all_landed;
   j["ground_station_killed_at_s"] =
       r.killed_at_s ? nlohmann::json(*r.killed_at_s) : nlohmann::json(nullptr);
+  j["interrupted"] = r.interrupted_by.has_value();
+  j["interrupted_by"] =
+      r.interrupted_by ? nlohmann::json(signal_name(*r.interrupted_by)) : nlohmann::json(nullptr);
   nlohmann::json agents = nlohmann::json::array();
   for (const sil::AgentScore& a : r.score.agents) {
     agents.push_back({{"id", a.id},
@@ -175,8 +194,10 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   return r.all_landed && r.collisions == 0 && r.crashes == 0 ? 0 : 1;
 }
 
-// A process of the demo, its output in `log`; it dies with the demo, and SIGTERM then SIGKILL
-// (after 5 s) end it when it is destroyed.
+// A process of the demo, its output in `log`; SIGTERM then SIGKILL (after 5 s) end it when it
+// is destroyed, and the kernel sends it SIGKILL when the demo dies without doing so (kill -9).
+// SIGINT, SIGTERM and SIGHUP of the demo are handled (run_processes), so they reach the children
+// only this way: stopped in order, the summary written.
 std::unique_ptr<ChildProcess> launch(std::vector<std::string> argv,
                                      const std::filesystem::path& log) {
   ChildOptions o;
@@ -327,6 +348,16 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
 
   // The scorer listens on the bus (it publishes nothing) and follows the simulated clock.
   RealtimeExecutor driver;
+  // From here on SIGINT, SIGTERM and SIGHUP (Ctrl-C, timeout, systemd, a CI runner, a closed
+  // terminal) end the run as its end would: every process stopped in order, the summary written
+  // and marked interrupted. They are caught before the first process starts.
+  Outcome r;
+  boost::asio::signal_set signals(driver.io_context(), SIGINT, SIGTERM, SIGHUP);
+  signals.async_wait([&](const boost::system::error_code& ec, int signo) {
+    if (ec) return;
+    r.interrupted_by = signo;
+    driver.stop();
+  });
   LcmBus bus(o.bus_url);
   bus.attach(driver);
   SimClockExecutor clock(driver, bus, roster);
@@ -397,7 +428,6 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
                o.out / fmt::format("aerie-agent-{}.log", id)));
   }
 
-  Outcome r;
   try {
     const coverage::Plan plan =
         coverage::plan_coverage(arena, agent_specs(fleet, arena), fleet.params);
@@ -408,6 +438,11 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   const auto wall_limit = std::chrono::duration<double>(o.duration_s / o.rate + 60);
   while (std::chrono::steady_clock::now() - wall_start < wall_limit) {
     driver.run_for(std::chrono::milliseconds(100));
+    if (r.interrupted_by) {
+      fmt::print(stderr, "aerie demo: {}: stopping every process and writing the summary\n",
+                 signal_name(*r.interrupted_by));
+      break;
+    }
     if (!sim_proc->running()) {
       fmt::print(stderr, "aerie demo: aerie-sim ended early (see {})\n",
                  (o.out / "aerie-sim.log").string());

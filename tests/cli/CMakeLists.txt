@@ -57,8 +57,8 @@ set_tests_properties(cli.aerie.demo_lockstep PROPERTIES PASS_REGULAR_EXPRESSION 
 add_executable(demo_udpm_test demo_udpm_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_main.cpp
  )
-target_link_libraries(demo_udpm_test PRIVATE aerie_udpm_sandbox GTest::gtest nlohmann_json::nlohmann_json
-                      aerie_warnings)
+target_link_libraries(demo_udpm_test PRIVATE aerie_udpm_sandbox aerie_groundstation GTest::gtest
+                      nlohmann_json::nlohmann_json aerie_warnings)
 target_include_directories(demo_udpm_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(demo_udpm_test PRIVATE
   AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
