@@ -271,16 +271,9 @@ YamlPoints yaml_points(const Config& cfg, bool ring) {
   return out;
 }
 
-}  // namespace
-
-Arena load_arena_yaml(const std::filesystem::path& file) {
-  const Config cfg = Config::load(file);
-  if (cfg.has("geojson")) {
-    std::filesystem::path g = cfg.get<std::string>("geojson");
-    if (g.is_relative()) g = file.parent_path() / g;
-    cfg.reject_unknown();
-    return load_arena_geojson(g);
-  }
+// The arena of an arena YAML document given by its parts (no "geojson" key); `source` names it
+// in errors.
+Arena arena_from_yaml(const Config& cfg, const std::string& source) {
   const Config arena_cfg = cfg.child("arena");
   struct Named {
     std::string name;
@@ -339,7 +332,7 @@ Arena load_arena_yaml(const std::filesystem::path& file) {
         continue;
       }
       if (!(std::abs(p.y()) <= 90 && std::abs(p.x()) <= 180)) {
-        throw ArenaError(file.string() + ": WGS84 point [" + std::to_string(p.x()) + ", " +
+        throw ArenaError(source + ": WGS84 point [" + std::to_string(p.x()) + ", " +
                          std::to_string(p.y()) + "] is out of range ([longitude, latitude])");
       }
       r.push_back(frame.to_enu(Geodetic{p.y(), p.x(), 0}).head<2>());
@@ -359,6 +352,28 @@ Arena load_arena_yaml(const std::filesystem::path& file) {
   if (dropbox) out.dropbox = to_xy(*dropbox).front();
   for (const auto& [agent, p] : launches) out.launches[agent] = to_xy(p).front();
   return out;
+}
+
+}  // namespace
+
+Arena load_arena_yaml(const std::filesystem::path& file) {
+  const Config cfg = Config::load(file);
+  if (cfg.has("geojson")) {
+    std::filesystem::path g = cfg.get<std::string>("geojson");
+    if (g.is_relative()) g = file.parent_path() / g;
+    cfg.reject_unknown();
+    return load_arena_geojson(g);
+  }
+  return arena_from_yaml(cfg, file.string());
+}
+
+Arena parse_arena_yaml(const std::string& text, const std::string& source) {
+  const Config cfg = Config::parse(text, source);
+  if (cfg.has("geojson")) {
+    throw cfg.error("geojson",
+                    "an arena given as text cannot name a file; give the GeoJSON itself");
+  }
+  return arena_from_yaml(cfg, source);
 }
 
 Arena load_arena(const std::filesystem::path& file) {

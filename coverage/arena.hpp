@@ -71,6 +71,11 @@ Arena load_arena_geojson(const std::filesystem::path& file);
 // @throws aerie::ConfigError (file:line:column, key) or ArenaError.
 Arena load_arena_yaml(const std::filesystem::path& file);
 
+// As load_arena_yaml, from text (a request body): the same keys but `geojson`, which would name
+// a file and is refused. @param source names the input in errors.
+// @throws aerie::ConfigError (source:line:column, key) or ArenaError.
+Arena parse_arena_yaml(const std::string& text, const std::string& source);
+
 // load_arena_yaml for .yaml/.yml files, load_arena_geojson otherwise.
 Arena load_arena(const std::filesystem::path& file);
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 namespace aerie::coverage {
 namespace {
@@ -162,6 +163,38 @@ TEST_F(ArenaYaml, BadYamlNamesFileLineAndKey) {
                "launches: [{agent: 1, enu: [1, 1]}, {agent: 1, enu: [2, 2]}]\n")
           .find("a second launch point for agent 1"),
       std::string::npos);
+}
+
+TEST(ArenaYamlText, ReadsTheShippedYamlFromTextAndRefusesAFileReference) {
+  std::ifstream in(std::string(AERIE_SOURCE_DIR) + "/deploy/arenas/mbzirc_ch3.yaml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const Arena t = parse_arena_yaml(text, "body");
+  const Arena f = load_arena(std::string(AERIE_SOURCE_DIR) + "/deploy/arenas/mbzirc_ch3.yaml");
+  EXPECT_NEAR(area(t.boundary), area(f.boundary), 1e-9);
+  ASSERT_EQ(t.keepouts.size(), 2u);
+  EXPECT_EQ(t.keepouts[1].name, "LZ");
+  // JSON in the YAML's keys is YAML.
+  const Arena j = parse_arena_yaml(
+      R"({"origin": {"latitude": 24.4672, "longitude": 54.6031},
+          "arena": {"enu": [[-45, -30], [45, -30], [45, 30], [-45, 30]]},
+          "keepouts": [{"name": "DZ", "enu": [[-5, -5], [9, -5], [9, 5], [-5, 5]]}]})",
+      "body");
+  EXPECT_NEAR(std::abs(signed_area(j.keepouts[0].ring)), 14.0 * 10.0, 1e-9);
+  try {
+    parse_arena_yaml("geojson: /etc/passwd\n", "body");
+    ADD_FAILURE() << "a file reference in text was read";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("body:1:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cannot name a file"), std::string::npos) << e.what();
+  }
+  try {
+    parse_arena_yaml("origin: {latitude: 1, longitude: 2}\narena:\n  enu: [[0, 0], [1, 0]]\n",
+                     "body");
+    ADD_FAILURE() << "a two-point ring was taken";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("body:3:8: key 'arena.enu'"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
