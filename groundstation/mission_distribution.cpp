@@ -5,6 +5,7 @@
 
 #include <exception>
 #include <limits>
+#include <stdexcept>
 
 #include "aerie_msgs/header_t.hpp"
 #include "protocol/channels.hpp"
@@ -105,6 +106,37 @@ void MissionDistribution::start() {
           plan_->area.area_m2, plan_->agents.size(), plan_->makespan_s, plan_->imbalance,
           plan_->planning_ms));
   for (const std::string& w : plan_->warnings) log(EventLevel::kWarning, 0, "planner: " + w);
+  for (const coverage::AgentPlan& p : plan_->agents) send(p);
+}
+
+void MissionDistribution::replace_plan(coverage::Arena arena, const coverage::PlanParams& params,
+                                       coverage::Plan plan) {
+  std::map<int, int> count;
+  for (const coverage::AgentPlan& p : plan.agents) {
+    if (tracks_.count(p.id) == 0)
+      throw std::invalid_argument(fmt::format("MAV {} of the plan is not in the fleet", p.id));
+    ++count[p.id];
+  }
+  for (const auto& [id, t] : tracks_) {
+    if (count[id] != 1)
+      throw std::invalid_argument(fmt::format(
+          "the plan gives MAV {} of the fleet {} missions; each needs one", id, count[id]));
+  }
+  arena_ = std::move(arena);
+  arena_msg_ = to_message(arena_);
+  fleet_.params = params;
+  for (const coverage::AgentPlan& p : plan.agents) {
+    MissionTrack& t = tracks_.at(p.id);
+    t.spec.altitude_m = p.altitude_m;
+    t.spec.launch = p.launch;
+    t.spec.start.reset();
+    t.flown_before.clear();
+  }
+  plan_ = std::move(plan);
+  log(EventLevel::kInfo, 0,
+      fmt::format("new plan from the operator: {:.0f} m^2 among {} agents: makespan {:.0f} s, "
+                  "imbalance {:.3f}",
+                  plan_->area.area_m2, plan_->agents.size(), plan_->makespan_s, plan_->imbalance));
   for (const coverage::AgentPlan& p : plan_->agents) send(p);
 }
 

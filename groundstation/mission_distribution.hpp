@@ -59,6 +59,12 @@ class MissionDistribution {
   void start();
   // Sends `plan` as a new mission to MAV plan.id (a fleet MAV), replacing its current one.
   void send(const coverage::AgentPlan& plan);
+  // An operator's new set-up: `plan` (planned over `arena` with `params`) becomes the initial
+  // plan, `arena` and `params` the ones every later mission and re-plan uses, and each MAV gets
+  // its mission from it (what it flew before is forgotten: the new plan covers the whole arena).
+  // @throws std::invalid_argument, changing nothing, unless `plan` gives every fleet MAV exactly
+  //         one mission.
+  void replace_plan(coverage::Arena arena, const coverage::PlanParams& params, coverage::Plan plan);
   // A verified ack of SUBJECT_MISSION from a fleet MAV (header.sender == agent_id).
   void on_ack(const aerie_msgs::ack_t& ack);
 

@@ -62,6 +62,13 @@ class MissionManager {
   // @throws coverage::PlanError / ArenaError when the planner refuses the arena (also logged).
   void start() { missions_.start(); }
 
+  // MissionDistribution::replace_plan: the operator's arena and plan, sent to every MAV.
+  // @throws std::invalid_argument unless the plan gives every fleet MAV one mission.
+  void replace_plan(coverage::Arena arena, const coverage::PlanParams& params,
+                    coverage::Plan plan) {
+    missions_.replace_plan(std::move(arena), params, std::move(plan));
+  }
+
   // ReliableCommands::command: `kind` to agent `target` or command_t::FLEET; the command id, 0
   // when there is no target (logged).
   std::int64_t command(std::int32_t target, std::int8_t kind) {
