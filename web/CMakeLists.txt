@@ -17,6 +17,8 @@ add_custom_command(
 
 add_library(aerie_web
   access_token.cpp
+  arena_setup.cpp
+  background_planner.cpp
   dashboard.cpp
   embedded_assets.cpp
   fleet_json.cpp

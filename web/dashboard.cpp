@@ -5,10 +5,13 @@
 #include <charconv>
 #include <stdexcept>
 #include <string_view>
+#include <variant>
 
 #include "aerie_msgs/command_t.hpp"
 #include "aerie_msgs/header_t.hpp"
+#include "protocol/input_error.hpp"
 #include "web/access_token.hpp"
+#include "web/arena_setup.hpp"
 #include "web/embedded_assets.hpp"
 #include "web/fleet_json.hpp"
 
@@ -76,6 +79,7 @@ Dashboard::Dashboard(GroundStation& gs, Bus& bus, Executor& executor, RealtimeEx
     : gs_(gs),
       io_(io),
       options_(std::move(options)),
+      planner_(io.io_context()),
       server_(
           io.io_context(), options_.listen, "/ws",
           [this](const Request& request, HttpServer::Reply reply) {
@@ -129,13 +133,21 @@ void Dashboard::handle(const Request& request, HttpServer::Reply reply) {
   const std::string_view query = q == std::string_view::npos ? "" : target.substr(q + 1);
   if (!clean_path(path)) return reply(error(http::status::bad_request, "bad path"));
 
-  if (path == "/api/command") {
+  if (path == "/api/command" || path == "/api/arena" || path == "/api/plan" ||
+      path == "/api/missions") {
     if (request.method() != http::verb::post) {
       Response res = error(http::status::method_not_allowed, "use POST");
       res.set(http::field::allow, "POST");
       return reply(std::move(res));
     }
-    return command(request, std::move(reply));
+    if (!authorized(request, reply)) return;
+    if (path == "/api/command") return command(request, std::move(reply));
+    if (gs_.missions() == nullptr)
+      return reply(error(http::status::service_unavailable,
+                         "this ground station runs no missions (no --arena): nothing to set up"));
+    if (path == "/api/arena") return post_arena(request, std::move(reply));
+    if (path == "/api/plan") return post_plan(request, std::move(reply));
+    return post_missions(std::move(reply));
   }
 
   const bool get = request.method() == http::verb::get;
@@ -158,6 +170,13 @@ void Dashboard::handle(const Request& request, HttpServer::Reply reply) {
     doc["plan"] = plan_;
     return reply(json_response(http::status::ok, doc));
   }
+  if (path == "/api/setup") {
+    if (!get) return reply(not_get());
+    if (gs_.missions() == nullptr)
+      return reply(error(http::status::service_unavailable,
+                         "this ground station runs no missions (no --arena): nothing to set up"));
+    return reply(json_response(http::status::ok, setup_json()));
+  }
   if (path == "/api/events") {
     if (!get) return reply(not_get());
     std::uint64_t since = 0;
@@ -171,16 +190,105 @@ void Dashboard::handle(const Request& request, HttpServer::Reply reply) {
   return reply(error(http::status::not_found, "no such route"));
 }
 
-void Dashboard::command(const Request& request, HttpServer::Reply reply) {
+bool Dashboard::authorized(const Request& request, HttpServer::Reply& reply) {
   const auto auth = request.find(http::field::authorization);
-  if (auth == request.end() ||
-      !bearer_matches(std::string_view(auth->value().data(), auth->value().size()),
-                      options_.token)) {
-    ++unauthorized_;
-    Response res = error(http::status::unauthorized, "missing or wrong token");
-    res.set(http::field::www_authenticate, "Bearer");
-    return reply(std::move(res));
+  if (auth != request.end() &&
+      bearer_matches(std::string_view(auth->value().data(), auth->value().size()), options_.token))
+    return true;
+  ++unauthorized_;
+  Response res = error(http::status::unauthorized, "missing or wrong token");
+  res.set(http::field::www_authenticate, "Bearer");
+  reply(std::move(res));
+  return false;
+}
+
+const coverage::Arena& Dashboard::setup_arena() const {
+  return setup_arena_ ? *setup_arena_ : gs_.missions()->arena();
+}
+
+json Dashboard::setup_json() const {
+  const MissionManager& m = *gs_.missions();
+  return {{"arena", arena_json(setup_arena())},
+          {"arena_version", setup_version_},
+          {"plan", setup_plan_ ? setup_plan_->doc : json(nullptr)},
+          {"planning", planner_.busy()},
+          {"defaults", plan_request_defaults(m.fleet(), setup_arena())}};
+}
+
+void Dashboard::post_arena(const Request& request, HttpServer::Reply reply) {
+  try {
+    setup_arena_ = parse_arena_body(request.body(), "POST /api/arena");
+  } catch (const InputError& e) {
+    return reply(error(http::status::bad_request, e.what()));
+  } catch (const std::exception& e) {
+    // The readers' own libraries (YAML, JSON) may throw for input they cannot take either.
+    return reply(error(http::status::bad_request,
+                       std::string("POST /api/arena: cannot read the arena: ") + e.what()));
   }
+  ++setup_version_;
+  setup_plan_.reset();
+  reply(json_response(http::status::ok, setup_json()));
+}
+
+void Dashboard::post_plan(const Request& request, HttpServer::Reply reply) {
+  if (planner_.busy())
+    return reply(error(http::status::conflict, "a plan is being made; ask again when it is done"));
+  const std::string& text = request.body();
+  const json body = text.empty() ? json::object() : json::parse(text, nullptr, false);
+  PlanRequest plan_request;
+  try {
+    plan_request = parse_plan_request(body, setup_arena(), gs_.missions()->fleet());
+  } catch (const std::invalid_argument& e) {
+    return reply(error(http::status::bad_request, std::string("POST /api/plan: ") + e.what()));
+  }
+  json asked = {{"fov_deg", plan_request.params.fov_deg},
+                {"overlap", plan_request.params.overlap},
+                {"aspect", plan_request.params.aspect},
+                {"mavs", plan_request.agents.size()}};
+  for (const coverage::AgentSpec& a : plan_request.agents)
+    asked["altitudes"].push_back(a.altitude_m);
+  coverage::Arena arena = setup_arena();
+  const std::uint64_t version = setup_version_;
+  const coverage::PlanParams params = plan_request.params;
+  planner_.plan(
+      arena, std::move(plan_request.agents), params,
+      [this, arena, version, params, asked = std::move(asked),
+       reply = std::move(reply)](BackgroundPlanner::Outcome outcome) mutable {
+        if (auto* refusal = std::get_if<std::string>(&outcome))
+          return reply(
+              error(http::status::unprocessable_entity, "the planner refused: " + *refusal));
+        auto& plan = std::get<coverage::Plan>(outcome);
+        json doc = planned_json(plan);
+        doc["arena_version"] = version;
+        doc["request"] = std::move(asked);
+        // Kept for POST /api/missions unless the arena changed while planning.
+        if (version == setup_version_)
+          setup_plan_ = SetupPlan{version, std::move(arena), params, std::move(plan), doc};
+        reply(json_response(http::status::ok, doc));
+      });
+}
+
+void Dashboard::post_missions(HttpServer::Reply reply) {
+  if (!setup_plan_)
+    return reply(error(http::status::conflict,
+                       "no plan of the arena being set up to send: POST /api/plan first"));
+  MissionManager& m = *gs_.missions();
+  try {
+    m.replace_plan(setup_plan_->arena, setup_plan_->params, setup_plan_->plan);
+  } catch (const std::invalid_argument& e) {
+    return reply(error(http::status::conflict, e.what()));
+  }
+  json sent = json::array();
+  for (const auto& [id, track] : m.missions())
+    sent.push_back({{"id", id}, {"mission_id", track.mission_id}});
+  // The missions' arena is now the running one: the set-up goes on from it.
+  setup_arena_.reset();
+  ++setup_version_;
+  setup_plan_.reset();
+  reply(json_response(http::status::ok, json{{"sent", std::move(sent)}}));
+}
+
+void Dashboard::command(const Request& request, HttpServer::Reply reply) {
   const json body = json::parse(request.body(), nullptr, false);
   if (body.is_discarded() || !body.is_object())
     return reply(error(http::status::bad_request, "the body must be a JSON object"));

@@ -7,8 +7,15 @@
 //   GET  /api/state             plan + fleet state (FleetView snapshot)
 //   GET  /api/events?since=SEQ  events after SEQ
 //   POST /api/command           {"target": "fleet" | id, "command": "start" | ... | "return"}
+//   GET  /api/setup             the arena being set up, its last plan, the planning defaults
+//   POST /api/arena             an arena (GeoJSON or arena YAML) to set up
+//   POST /api/plan              plan it (web/arena_setup.hpp), off the ground station's thread
+//   POST /api/missions          send the last plan's missions (signed by the ground station)
 //   GET  /ws                    WebSocket: {"type": "plan"} when the plan changes, then
 //                               {"type": "state"} every push_period
+//
+// The set-up is one for the whole dashboard (every client sees and edits the same); it starts as
+// the running arena, and nothing reaches the fleet before POST /api/missions.
 //
 // Reading is open; POST needs `Authorization: Bearer <token>` (401 otherwise, and nothing is
 // sent). A command goes through an OperatorClient, signed like `aerie command`, to the ground
@@ -36,6 +43,7 @@
 #include "protocol/realtime_executor.hpp"
 #include "protocol/roster.hpp"
 #include "protocol/signing.hpp"
+#include "web/background_planner.hpp"
 #include "web/http_server.hpp"
 
 namespace aerie::web {
@@ -70,6 +78,13 @@ class Dashboard {
  private:
   void handle(const Request& request, HttpServer::Reply reply);
   void command(const Request& request, HttpServer::Reply reply);
+  void post_arena(const Request& request, HttpServer::Reply reply);
+  void post_plan(const Request& request, HttpServer::Reply reply);
+  void post_missions(HttpServer::Reply reply);
+  // False (and 401 answered) unless the request carries the control token.
+  bool authorized(const Request& request, HttpServer::Reply& reply);
+  nlohmann::json setup_json() const;
+  const coverage::Arena& setup_arena() const;
   // Brings the cached plan and state documents up to date; true when the plan changed.
   bool refresh();
   void push();
@@ -89,6 +104,19 @@ class Dashboard {
   std::uint64_t state_version_ = 0;
   nlohmann::json state_;
   std::shared_ptr<const std::string> state_message_;
+
+  // The arena set-up: the arena being edited (unset: the running one), and its last plan.
+  struct SetupPlan {
+    std::uint64_t arena_version = 0;  // of the arena it was planned over
+    coverage::Arena arena;
+    coverage::PlanParams params;
+    coverage::Plan plan;
+    nlohmann::json doc;  // planned_json + the request's parameters
+  };
+  std::optional<coverage::Arena> setup_arena_;
+  std::uint64_t setup_version_ = 0;
+  std::optional<SetupPlan> setup_plan_;
+  BackgroundPlanner planner_;
 
   HttpServer server_;
   TimerHandle push_timer_;

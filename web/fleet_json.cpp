@@ -78,6 +78,19 @@ json mav_json(const MavView& m) {
           {"detail", m.detail}};
 }
 
+json figures_json(const coverage::Plan& plan) {
+  return {{"makespan_s", plan.makespan_s},
+          {"imbalance", plan.imbalance},
+          {"total_length_m", plan.total_length_m},
+          {"area_m2", plan.area.area_m2},
+          {"sweep_makespan_s", plan.sweep_makespan_s},
+          {"total_sweep_length_m", plan.total_sweep_length_m},
+          {"planning_ms", plan.planning_ms},
+          {"strategy", plan.strategy},
+          {"decomposition", plan.decomposition},
+          {"warnings", plan.warnings}};
+}
+
 }  // namespace
 
 json event_json(const Event& e) {
@@ -118,9 +131,7 @@ json fleet_state_json(const FleetSnapshot& s, std::size_t max_events) {
           {"events_total", s.events_total}};
 }
 
-json plan_json(const MissionManager* manager) {
-  if (manager == nullptr) return nullptr;
-  const coverage::Arena& a = manager->arena();
+json arena_json(const coverage::Arena& a) {
   json holes = json::array();
   for (const auto& h : a.boundary.holes) holes.push_back(ring_json(h));
   json keepouts = json::array();
@@ -128,6 +139,37 @@ json plan_json(const MissionManager* manager) {
     keepouts.push_back({{"name", k.name}, {"ring", ring_json(k.ring)}});
   json launches = json::object();
   for (const auto& [id, p] : a.launches) launches[std::to_string(id)] = point_json(p);
+  return {{"boundary", ring_json(a.boundary.outer)},
+          {"holes", std::move(holes)},
+          {"keepouts", std::move(keepouts)},
+          {"dropbox", a.dropbox ? point_json(*a.dropbox) : json(nullptr)},
+          {"launches", std::move(launches)},
+          {"origin",
+           {{"latitude_deg", a.origin.latitude_deg},
+            {"longitude_deg", a.origin.longitude_deg},
+            {"height_m", a.origin.height_m}}}};
+}
+
+json planned_json(const coverage::Plan& plan) {
+  json missions = json::array();
+  for (const coverage::AgentPlan& p : plan.agents) {
+    json regions = json::array();
+    for (const auto& r : p.regions) regions.push_back(ring_json(r));
+    missions.push_back({{"id", p.id},
+                        {"altitude_m", p.altitude_m},
+                        {"swath_m", p.swath_m},
+                        {"regions", std::move(regions)},
+                        {"path", ring_json(p.path)},
+                        {"launch", point_json(p.launch)},
+                        {"area_m2", p.area_m2},
+                        {"length_m", p.length_m},
+                        {"time_s", p.time_s}});
+  }
+  return {{"figures", figures_json(plan)}, {"missions", std::move(missions)}};
+}
+
+json plan_json(const MissionManager* manager) {
+  if (manager == nullptr) return nullptr;
   json missions = json::array();
   for (const auto& [id, track] : manager->missions()) {
     json m = {{"id", id}, {"mission_id", track.mission_id}, {"acked", track.mission_acked}};
@@ -142,24 +184,11 @@ json plan_json(const MissionManager* manager) {
     }
     missions.push_back(std::move(m));
   }
-  json plan = {{"arena",
-                {{"boundary", ring_json(a.boundary.outer)},
-                 {"holes", std::move(holes)},
-                 {"keepouts", std::move(keepouts)},
-                 {"dropbox", a.dropbox ? point_json(*a.dropbox) : json(nullptr)},
-                 {"launches", std::move(launches)},
-                 {"origin",
-                  {{"latitude_deg", a.origin.latitude_deg},
-                   {"longitude_deg", a.origin.longitude_deg},
-                   {"height_m", a.origin.height_m}}}}},
+  json plan = {{"arena", arena_json(manager->arena())},
                {"missions", std::move(missions)},
                {"replans", manager->replans()}};
   if (const auto& p = manager->initial_plan()) {
-    plan["figures"] = {{"makespan_s", p->makespan_s},
-                       {"imbalance", p->imbalance},
-                       {"total_length_m", p->total_length_m},
-                       {"strategy", p->strategy},
-                       {"decomposition", p->decomposition}};
+    plan["figures"] = figures_json(*p);
   }
   return plan;
 }

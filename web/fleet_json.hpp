@@ -21,6 +21,15 @@ nlohmann::json event_json(const Event& event);
 // and the newest `max_events` events of the snapshot (newest last).
 nlohmann::json fleet_state_json(const FleetSnapshot& snapshot, std::size_t max_events);
 
+// The arena: {"boundary" [[e, n]...], "holes", "keepouts" [{"name", "ring"}], "dropbox",
+// "launches" {"id": [e, n]}, "origin" {"latitude_deg", "longitude_deg", "height_m"}}.
+nlohmann::json arena_json(const coverage::Arena& arena);
+
+// The planner's answer: "figures" (makespan_s, imbalance, total_length_m, area_m2, ...,
+// strategy, decomposition, warnings) and "missions" [{"id", "altitude_m", "swath_m", "regions",
+// "path", "launch", "area_m2", "length_m", "time_s"}].
+nlohmann::json planned_json(const coverage::Plan& plan);
+
 // The plan: arena boundary, keep-outs, drop box, launch points and per MAV its current mission
 // (id, altitude, regions, path). `manager` null (a ground station without missions): null.
 nlohmann::json plan_json(const MissionManager* manager);

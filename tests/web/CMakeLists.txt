@@ -2,6 +2,8 @@
 # both over real sockets on 127.0.0.1 (raw_http: a client that sends malformed bytes too).
 aerie_test(web_test
   SOURCES
+    arena_setup_test.cpp
+    background_planner_test.cpp
     dashboard_test.cpp
     http_server_test.cpp
     raw_http.cpp

@@ -2,7 +2,8 @@
 # The dashboard in a real browser over a real mission: `aerie demo` as separate processes in
 # real time (simulator, ground station with --http, three agents; not started automatically),
 # then dashboard_browser.mjs in Debian's Chromium through playwright-core (installed by the
-# web.browser.setup fixture into NODE_DIR). Screenshots and the demo's logs stay in OUT. Exit 0
+# web.browser.setup fixture into NODE_DIR), which also sets up the arena from
+# deploy/arenas/mbzirc_ch3.yaml before the start. Screenshots and the demo's logs stay in OUT. Exit 0
 # when every check passed, 77 (skipped) when LCM multicast cannot be kept on this host.
 # usage: dashboard_browser.sh AERIE NODE_DIR OUT
 set -eu
@@ -28,4 +29,5 @@ for _ in $(seq 1 300); do
 done
 [ -n "$url" ] || { echo "no dashboard address from aerie demo"; cat "$out/demo.out"; exit 1; }
 echo "dashboard at $url"
-node "$here/dashboard_browser.mjs" "$node_dir" "$url" "$out/demo/http-token" "$out"
+node "$here/dashboard_browser.mjs" "$node_dir" "$url" "$out/demo/http-token" "$out" \
+  "$here/../../deploy/arenas/mbzirc_ch3.yaml"

@@ -11,19 +11,12 @@
 #include <boost/beast/core/buffers_to_string.hpp>
 #include <boost/beast/core/flat_buffer.hpp>
 #include <boost/beast/websocket.hpp>
-#include <future>
+#include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
-#include <thread>
 
-#include "aerie_msgs/header_t.hpp"
-#include "coverage/arena.hpp"
-#include "groundstation/fleet_config.hpp"
-#include "protocol/channels.hpp"
-#include "protocol/inprocess_bus.hpp"
-#include "protocol/realtime_executor.hpp"
-#include "protocol/simulation_keys.hpp"
+#include "tests/web/dashboard_station.hpp"
 #include "tests/web/raw_http.hpp"
-#include "web/access_token.hpp"
 
 namespace aerie::web {
 namespace {
@@ -34,67 +27,7 @@ using nlohmann::json;
 using tcp = asio::ip::tcp;
 using test::http_request;
 using test::raw_exchange;
-
-// aerie-gs's composition on a real-time executor in a thread of its own; the test is the client.
-class Station {
- public:
-  Station() : bus_(ex_) {
-    GroundStationOptions o;
-    o.key = simulation_key(aerie_msgs::header_t::GROUND_STATION);
-    o.roster = simulation_roster({1, 2, 3});
-    o.arena = coverage::load_arena_geojson(std::string(AERIE_SOURCE_DIR) +
-                                           "/deploy/arenas/mbzirc_ch3.geojson");
-    o.fleet = load_fleet(std::string(AERIE_SOURCE_DIR) + "/deploy/fleets/mbzirc3.yaml");
-    o.status_period = Duration::zero();
-    gs_ = std::make_unique<GroundStation>(bus_, ex_, &ex_, std::move(o));
-    requests_on_bus_ = bus_.subscribe(std::string(channels::kOperatorCommand),
-                                      [this](const BusMessage&) { ++operator_messages_; });
-    DashboardOptions d;
-    d.listen.endpoint = tcp::endpoint(asio::ip::make_address("127.0.0.1"), 0);
-    d.token = token_;
-    dashboard_ = std::make_unique<Dashboard>(*gs_, bus_, ex_, ex_, simulation_roster({1, 2, 3}),
-                                             simulation_key(aerie_msgs::header_t::OPERATOR), d);
-    port_ = dashboard_->local_endpoint().port();
-    thread_ = std::thread([this] { ex_.run(); });
-  }
-  ~Station() {
-    ex_.stop();
-    thread_.join();
-    dashboard_.reset();
-    gs_.reset();
-  }
-
-  std::uint16_t port() const { return port_; }
-  const std::string& token() const { return token_; }
-
-  template <class F>
-  auto on_station(F f) {
-    std::promise<decltype(f())> done;
-    auto result = done.get_future();
-    ex_.post([&] { done.set_value(f()); });
-    return result.get();
-  }
-  std::uint64_t operator_messages() {
-    return on_station([this] { return operator_messages_; });
-  }
-  std::uint64_t operator_requests() {
-    return on_station([this] { return gs_->missions()->operator_requests(); });
-  }
-  std::uint64_t unauthorized() {
-    return on_station([this] { return dashboard_->unauthorized(); });
-  }
-
- private:
-  RealtimeExecutor ex_;
-  InProcessBus bus_;
-  std::string token_ = make_access_token();
-  std::unique_ptr<GroundStation> gs_;
-  std::unique_ptr<Dashboard> dashboard_;
-  Subscription requests_on_bus_;
-  std::uint64_t operator_messages_ = 0;
-  std::uint16_t port_ = 0;
-  std::thread thread_;
-};
+using test::Station;
 
 json body_json(const test::RawAnswer& a) { return json::parse(a.body(), nullptr, false); }
 
@@ -231,6 +164,128 @@ TEST(Dashboard, BadRequestsGet4xxWithAJsonErrorAndTheServerKeepsServing) {
                     431, "huge");
   EXPECT_EQ(s.operator_requests(), 0u);
   EXPECT_EQ(raw_exchange(s.port(), http_request("GET", "/api/state")).status(), 200);
+}
+
+std::string read_source(const std::string& relative) {
+  std::ifstream in(std::string(AERIE_SOURCE_DIR) + "/" + relative);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The MBZIRC arena in the arena YAML's keys, written as JSON (what the page sends), with the
+// dropping zone's north-east corner at (dz_east, dz_north).
+std::string mbzirc_arena_json(double dz_east, double dz_north) {
+  return json{{"origin", {{"latitude", 24.4672}, {"longitude", 54.6031}, {"height", 0}}},
+              {"arena", {{"enu", {{-45, -30}, {45, -30}, {45, 30}, {-45, 30}}}}},
+              {"keepouts",
+               {{{"name", "DZ"}, {"enu", {{-5, -5}, {5, -5}, {dz_east, dz_north}, {-5, 5}}}},
+                {{"name", "LZ"}, {"enu", {{-45, -5}, {-37, -5}, {-37, 5}, {-45, 5}}}}}},
+              {"dropbox", {{"enu", {0, 0}}}},
+              {"launches",
+               {{{"agent", 1}, {"enu", {-41, -3}}},
+                {{"agent", 2}, {"enu", {-41, 0}}},
+                {{"agent", 3}, {"enu", {-41, 3}}}}}}
+      .dump();
+}
+
+TEST(Dashboard, ArenaSetUpLoadsMovesPlansAndSends) {
+  Station s;
+  const std::string auth = bearer(s.token());
+  const json setup0 = body_json(raw_exchange(s.port(), http_request("GET", "/api/setup")));
+  ASSERT_TRUE(setup0.is_object());
+  EXPECT_TRUE(setup0["plan"].is_null());
+  EXPECT_EQ(setup0["defaults"]["mavs"], 3);
+  const json state0 = body_json(raw_exchange(s.port(), http_request("GET", "/api/state")));
+  const auto mission_ids = [](const json& state) {
+    std::vector<std::int64_t> ids;
+    for (const json& m : state["plan"]["missions"]) ids.push_back(m["mission_id"]);
+    return ids;
+  };
+
+  // Every set-up call is state-changing: without the token, 401 and nothing changes.
+  const std::string yaml = read_source("deploy/arenas/mbzirc_ch3.yaml");
+  for (const char* route : {"/api/arena", "/api/plan", "/api/missions"})
+    expect_json_error(raw_exchange(s.port(), http_request("POST", route, yaml, bearer("nope"))),
+                      401, route);
+  EXPECT_EQ(body_json(raw_exchange(s.port(), http_request("GET", "/api/setup")))["arena_version"],
+            setup0["arena_version"]);
+
+  // Load the arena YAML and plan it.
+  const auto loaded = raw_exchange(s.port(), http_request("POST", "/api/arena", yaml, auth));
+  ASSERT_EQ(loaded.status(), 200) << loaded.bytes;
+  EXPECT_EQ(body_json(loaded)["arena"]["keepouts"].size(), 2u);
+  expect_json_error(raw_exchange(s.port(), http_request("POST", "/api/missions", "", auth)), 409,
+                    "nothing planned");
+  const auto planned = raw_exchange(s.port(), http_request("POST", "/api/plan", "{}", auth), 60);
+  ASSERT_EQ(planned.status(), 200) << planned.bytes;
+  const json plan_a = body_json(planned);
+  ASSERT_EQ(plan_a["missions"].size(), 3u);
+  EXPECT_GT(plan_a["figures"]["makespan_s"].get<double>(), 0);
+
+  // Move one corner of the dropping zone, plan again: other figures and regions.
+  const auto moved =
+      raw_exchange(s.port(), http_request("POST", "/api/arena", mbzirc_arena_json(15, 12), auth));
+  ASSERT_EQ(moved.status(), 200) << moved.bytes;
+  EXPECT_TRUE(body_json(moved)["plan"].is_null());
+  const auto replanned = raw_exchange(
+      s.port(), http_request("POST", "/api/plan", R"({"overlap": 0.25, "mavs": 3})", auth), 60);
+  ASSERT_EQ(replanned.status(), 200) << replanned.bytes;
+  const json plan_b = body_json(replanned);
+  EXPECT_NE(plan_b["figures"]["area_m2"], plan_a["figures"]["area_m2"]);
+  EXPECT_NE(plan_b["figures"]["makespan_s"], plan_a["figures"]["makespan_s"]);
+  EXPECT_NE(plan_b["missions"][0]["regions"], plan_a["missions"][0]["regions"]);
+  EXPECT_EQ(plan_b["request"]["overlap"], 0.25);
+  // The running plan is untouched until sent.
+  EXPECT_EQ(mission_ids(body_json(raw_exchange(s.port(), http_request("GET", "/api/state")))),
+            mission_ids(state0));
+
+  const auto sent = raw_exchange(s.port(), http_request("POST", "/api/missions", "{}", auth));
+  ASSERT_EQ(sent.status(), 200) << sent.bytes;
+  EXPECT_EQ(body_json(sent)["sent"].size(), 3u);
+  const json state1 = body_json(raw_exchange(s.port(), http_request("GET", "/api/state")));
+  EXPECT_EQ(state1["plan"]["figures"]["makespan_s"], plan_b["figures"]["makespan_s"]);
+  const auto before = mission_ids(state0), after = mission_ids(state1);
+  ASSERT_EQ(after.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_GT(after[i], before[i]);
+  EXPECT_EQ(state1["plan"]["arena"]["keepouts"][0]["ring"],
+            body_json(moved)["arena"]["keepouts"][0]["ring"]);
+  EXPECT_EQ(s.operator_requests(), 0u);  // missions go out signed by the ground station itself
+}
+
+TEST(Dashboard, BadArenaAndPlanRequestsAreNamedAndChangeNothing) {
+  Station s;
+  const std::string auth = bearer(s.token());
+  const auto bad_ring = raw_exchange(
+      s.port(), http_request("POST", "/api/arena",
+                             "origin: {latitude: 24, longitude: 54}\narena:\n  enu: [[0, 0], "
+                             "[1, 0]]\n",
+                             auth));
+  expect_json_error(bad_ring, 400, "two-point ring");
+  EXPECT_NE(body_json(bad_ring)["error"].get<std::string>().find("POST /api/arena:3:8"),
+            std::string::npos)
+      << bad_ring.bytes;
+  for (const char* body : {"", "{", "[1, 2]", "geojson: /etc/passwd\n",
+                           R"({"type": "FeatureCollection", "features": [{"type": 3}]})"})
+    expect_json_error(raw_exchange(s.port(), http_request("POST", "/api/arena", body, auth)), 400,
+                      body);
+  for (const char* body :
+       {"[", "[]", R"({"mavs": 9})", R"({"fov_deg": "x"})", R"({"overlap": 2})", R"({"wind": 1})"})
+    expect_json_error(raw_exchange(s.port(), http_request("POST", "/api/plan", body, auth)), 400,
+                      body);
+  EXPECT_EQ(body_json(raw_exchange(s.port(), http_request("GET", "/api/setup")))["arena_version"],
+            0);
+  // An arena the readers take but the planner refuses (a self-crossing keep-out): 422, named.
+  json bowtie = json::parse(mbzirc_arena_json(5, 5));
+  bowtie["keepouts"][0]["enu"] = {{-5, -5}, {5, 5}, {5, -5}, {-5, 5}};
+  ASSERT_EQ(
+      raw_exchange(s.port(), http_request("POST", "/api/arena", bowtie.dump(), auth)).status(),
+      200);
+  const auto refused = raw_exchange(s.port(), http_request("POST", "/api/plan", "", auth), 60);
+  expect_json_error(refused, 422, "bow-tie");
+  EXPECT_NE(refused.body().find("the planner refused"), std::string::npos) << refused.bytes;
+  for (const char* route : {"/api/arena", "/api/plan", "/api/missions"})
+    expect_json_error(raw_exchange(s.port(), http_request("GET", route)), 405, route);
+  expect_json_error(raw_exchange(s.port(), http_request("POST", "/api/setup", "", auth)), 405,
+                    "POST setup");
 }
 
 TEST(Dashboard, TheWebSocketSendsThePlanThenTheState) {

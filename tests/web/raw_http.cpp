@@ -21,7 +21,8 @@ std::string RawAnswer::body() const {
   return end == std::string::npos ? "" : bytes.substr(end + 4);
 }
 
-RawAnswer raw_exchange(std::uint16_t port, const std::string& request, double timeout_s) {
+RawAnswer raw_exchange(std::uint16_t port, const std::string& request, double timeout_s,
+                       bool half_close) {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
   if (fd < 0) throw std::runtime_error("socket failed");
   timeval tv{};
@@ -43,6 +44,7 @@ RawAnswer raw_exchange(std::uint16_t port, const std::string& request, double ti
     if (n <= 0) break;  // the server may answer and close before taking everything
     sent += static_cast<std::size_t>(n);
   }
+  if (half_close) ::shutdown(fd, SHUT_WR);
   RawAnswer answer;
   char buf[4096];
   for (;;) {

@@ -17,7 +17,10 @@ struct RawAnswer {
 };
 
 // Connects to 127.0.0.1:port, sends `request`, reads until the server closes (or `timeout_s`).
-RawAnswer raw_exchange(std::uint16_t port, const std::string& request, double timeout_s = 5);
+// `half_close`: then shuts down the sending side, so a request left unfinished meets the end of
+// the stream at once instead of the server's idle time-out.
+RawAnswer raw_exchange(std::uint16_t port, const std::string& request, double timeout_s = 5,
+                       bool half_close = false);
 
 // A well-formed request with "Connection: close".
 std::string http_request(const std::string& method, const std::string& target,

@@ -1,6 +1,8 @@
 // The Aerie dashboard page: the plan and fleet state from /api/state and the /ws WebSocket,
 // drawn on a map in arena (enu) coordinates, a fleet table, the RTK relay's health and the event
-// log; mission commands POSTed to /api/command with the control token (web/README.md).
+// log; mission commands POSTed to /api/command with the control token; the arena set-up (load an
+// arena, drag its corners and keep-outs, plan, send) through /api/arena, /api/plan and
+// /api/missions (web/README.md).
 'use strict';
 
 const COMMANDS = ['start', 'pause', 'resume', 'abort', 'land', 'return'];
@@ -20,6 +22,8 @@ const view = {
   trails: new Map(),         // id -> [[east, north], ...]
   events: new Map(),         // seq -> event
   socket: null,
+  // The arena set-up (GET /api/setup): the arena being edited, its last plan, the defaults.
+  setup: { arena: null, arenaVersion: 0, plan: null, defaults: null, show: false },
 };
 window.aerieDashboard = view;
 
@@ -291,9 +295,23 @@ function renderEvents() {
 
 // --- map ----------------------------------------------------------------------------------------
 
+// What the map shows: the arena being set up with its last plan (no progress), or the running
+// plan.
+function shownPlan() {
+  const s = view.setup;
+  if (s.show && s.arena) return { arena: s.arena, missions: s.plan ? s.plan.missions : [], live: false };
+  return view.plan ? { arena: view.plan.arena, missions: view.plan.missions, live: true } : null;
+}
+
+let mapTransform = null;     // {b, scale, ox, oy} of the last drawing
+let frozenBounds = null;     // the bounds kept while a corner is dragged
+let dragging = null;         // {ring: [[e, n]...], index, moved}
+
 function bounds() {
+  if (frozenBounds) return frozenBounds;
   const pts = [];
-  if (view.plan) pts.push(...view.plan.arena.boundary);
+  const shown = shownPlan();
+  if (shown) pts.push(...shown.arena.boundary);
   if (view.state) for (const m of view.state.mavs) if (m.has_odometry) pts.push(m.position);
   if (!pts.length) return null;
   let [x0, y0, x1, y1] = [Infinity, Infinity, -Infinity, -Infinity];
@@ -314,6 +332,7 @@ function drawMap() {
   const scale = Math.min(canvas.width / (b[2] - b[0]), canvas.height / (b[3] - b[1]));
   const ox = (canvas.width - scale * (b[2] - b[0])) / 2;
   const oy = (canvas.height - scale * (b[3] - b[1])) / 2;
+  mapTransform = { b, scale, ox, oy };
   const px = (p) => [ox + scale * (p[0] - b[0]), canvas.height - oy - scale * (p[1] - b[1])];
   const ring = (pts) => {
     g.beginPath();
@@ -325,7 +344,8 @@ function drawMap() {
     pts.forEach((p, i) => { const [x, y] = px(p); if (i) g.lineTo(x, y); else g.moveTo(x, y); });
   };
 
-  const p = view.plan;
+  const p = shownPlan();
+  const handles = [];
   if (p) {
     ring(p.arena.boundary);
     g.fillStyle = '#fbfcf8'; g.fill();
@@ -344,7 +364,7 @@ function drawMap() {
     }
     for (const m of p.missions) {
       if (!m.path || m.path.length < 2) continue;
-      const row = view.state && view.state.mavs.find((v) => v.id === m.id);
+      const row = p.live && view.state && view.state.mavs.find((v) => v.id === m.id);
       const done = row && row.mission_id === m.mission_id ? Math.min(row.waypoint_index, m.path.length - 1) : 0;
       line(m.path);
       g.strokeStyle = colour(m.id) + '77'; g.lineWidth = 1; g.setLineDash([4, 3]); g.stroke();
@@ -364,7 +384,22 @@ function drawMap() {
       g.strokeStyle = colour(Number(id)); g.lineWidth = 1.5;
       g.beginPath(); g.arc(x, y, 5, 0, 2 * Math.PI); g.stroke();
     }
+    if (!p.live) {
+      // The corners the operator may drag: the boundary's and every keep-out's.
+      const rings = [['arena', 'arena', p.arena.boundary],
+                     ...p.arena.keepouts.map((k) => ['keepout', k.name, k.ring])];
+      for (const [kind, name, r] of rings) {
+        r.forEach((q, index) => {
+          const [x, y] = px(q);
+          g.fillStyle = '#fff'; g.strokeStyle = kind === 'arena' ? '#333' : '#c62828'; g.lineWidth = 1.5;
+          g.fillRect(x - 4, y - 4, 8, 8); g.strokeRect(x - 4, y - 4, 8, 8);
+          handles.push({ kind, name, index, x: Math.round(x * 10) / 10, y: Math.round(y * 10) / 10 });
+        });
+      }
+    }
   }
+  // The corners that can be dragged (canvas pixels), for scripts and tests.
+  canvas.dataset.handles = JSON.stringify(handles);
 
   const drawn = [];
   if (view.state) {
@@ -401,6 +436,221 @@ function drawMap() {
   }));
 }
 
+// --- arena set-up -------------------------------------------------------------------------------
+
+async function api(method, path, body, contentType = 'application/json') {
+  const token = $('#token').value.trim();
+  const headers = {};
+  if (body !== undefined) headers['Content-Type'] = contentType;
+  if (token) headers.Authorization = `Bearer ${token}`;
+  const res = await fetch(path, { method, headers, body, cache: 'no-store' });
+  let doc = null;
+  try { doc = await res.json(); } catch (err) { doc = { error: res.statusText }; }
+  return { ok: res.ok, status: res.status, doc };
+}
+
+function setupReply(text, cls) {
+  const r = $('#setup-reply');
+  r.className = `reply ${cls || ''}`;
+  r.textContent = text;
+}
+
+function takeSetup(doc) {
+  const s = view.setup;
+  s.arena = doc.arena;
+  s.arenaVersion = doc.arena_version;
+  s.plan = doc.plan;
+  if (!s.defaults) {
+    s.defaults = doc.defaults;
+    const d = doc.defaults;
+    $('#setup-mavs').value = d.mavs;
+    $('#setup-mavs').max = d.fleet_ids.length;
+    $('#setup-altitude').value = d.altitudes[0];
+    $('#setup-step').value = d.altitudes.length > 1 ? d.altitudes[1] - d.altitudes[0] : 1;
+    $('#setup-fov').value = d.fov_deg;
+    $('#setup-overlap').value = d.overlap;
+  }
+  renderSetup();
+}
+
+function renderSetup() {
+  const box = $('#setup-body');
+  box.replaceChildren();
+  const s = view.setup;
+  if (!s.arena) {
+    box.textContent = 'no missions on this ground station';
+    return;
+  }
+  const a = s.arena;
+  const header = `arena ${a.boundary.length} corners, ${a.keepouts.length} keep-outs (${a.keepouts.map((k) => k.name).join(', ')})`;
+  if (!s.plan) {
+    box.textContent = `${header}; not planned yet`;
+  } else {
+    const f = s.plan.figures;
+    box.appendChild(el('div', {}, header));
+    box.appendChild(dl([
+      ['MAVs', String(s.plan.missions.length)],
+      ['area', `${fmt(f.area_m2, 0)} m²`],
+      ['makespan', `${fmt(f.makespan_s, 0)} s`],
+      ['imbalance', fmt(f.imbalance, 3)],
+      ['path length', `${fmt(f.total_length_m, 0)} m`],
+      ['sharing', `${f.strategy} (${f.decomposition})`],
+      ['planned in', `${fmt(f.planning_ms, 0)} ms`],
+      ...s.plan.missions.map((m) => [`MAV ${m.id}`,
+        `${fmt(m.altitude_m, 1)} m up, ${fmt(m.area_m2, 0)} m², ${fmt(m.time_s, 0)} s`]),
+      ...f.warnings.map((w) => ['warning', w, 'warn']),
+    ]));
+  }
+  $('#map').classList.toggle('editing', s.show);
+  drawMap();
+}
+
+// The arena in the keys of Aerie's arena YAML (JSON is YAML), as POST /api/arena reads it.
+function arenaDocument(a) {
+  const doc = {
+    origin: { latitude: a.origin.latitude_deg, longitude: a.origin.longitude_deg, height: a.origin.height_m },
+    arena: { enu: a.boundary },
+  };
+  if (a.holes.length) doc.arena.holes = a.holes.map((h) => ({ enu: h }));
+  if (a.keepouts.length) doc.keepouts = a.keepouts.map((k) => ({ name: k.name, enu: k.ring }));
+  if (a.dropbox) doc.dropbox = { enu: a.dropbox };
+  const launches = Object.entries(a.launches);
+  if (launches.length) doc.launches = launches.map(([id, p]) => ({ agent: Number(id), enu: p }));
+  return JSON.stringify(doc);
+}
+
+async function postArena(text, what) {
+  setupReply(`${what}: sending…`);
+  try {
+    const r = await api('POST', '/api/arena', text, 'application/yaml');
+    if (!r.ok) {
+      setupReply(`${what}: ${r.status} ${r.doc.error}`, 'refused');
+      await loadSetup();  // back to what the ground station holds
+      return;
+    }
+    view.setup.show = true;
+    $('#setup-show').checked = true;
+    takeSetup(r.doc);
+    setupReply(`${what}: arena set`, 'accepted');
+  } catch (err) {
+    setupReply(`${what}: no answer (${err.message})`, 'refused');
+  }
+}
+
+async function planSetup() {
+  const num = (sel) => Number($(sel).value);
+  const body = {
+    mavs: num('#setup-mavs'), altitude_m: num('#setup-altitude'), altitude_step_m: num('#setup-step'),
+    fov_deg: num('#setup-fov'), overlap: num('#setup-overlap'),
+  };
+  setupReply('plan: planning…');
+  try {
+    const r = await api('POST', '/api/plan', JSON.stringify(body));
+    if (!r.ok) {
+      setupReply(`plan: ${r.status} ${r.doc.error}`, 'refused');
+      return;
+    }
+    view.setup.plan = r.doc;
+    view.setup.show = true;
+    $('#setup-show').checked = true;
+    renderSetup();
+    setupReply(`plan: makespan ${fmt(r.doc.figures.makespan_s, 0)} s among ${r.doc.missions.length} MAVs`, 'accepted');
+  } catch (err) {
+    setupReply(`plan: no answer (${err.message})`, 'refused');
+  }
+}
+
+async function sendSetup() {
+  setupReply('send: sending…');
+  try {
+    const r = await api('POST', '/api/missions', '{}');
+    if (!r.ok) {
+      setupReply(`send: ${r.status} ${r.doc.error}`, 'refused');
+      return;
+    }
+    setupReply(`send: missions ${r.doc.sent.map((m) => `${m.mission_id} to MAV ${m.id}`).join(', ')}`, 'accepted');
+    view.setup.show = false;
+    $('#setup-show').checked = false;
+    await loadSetup();
+  } catch (err) {
+    setupReply(`send: no answer (${err.message})`, 'refused');
+  }
+}
+
+async function loadSetup() {
+  const r = await api('GET', '/api/setup');
+  if (r.ok) takeSetup(r.doc);
+  else renderSetup();
+}
+
+// Canvas pixels of a mouse event.
+function canvasPoint(ev) {
+  const canvas = $('#map');
+  const rect = canvas.getBoundingClientRect();
+  return [(ev.clientX - rect.left) * canvas.width / rect.width,
+          (ev.clientY - rect.top) * canvas.height / rect.height];
+}
+
+function toEnu([x, y]) {
+  const { b, scale, ox, oy } = mapTransform;
+  const canvas = $('#map');
+  return [Math.round(100 * (b[0] + (x - ox) / scale)) / 100,
+          Math.round(100 * (b[1] + (canvas.height - oy - y) / scale)) / 100];
+}
+
+function setupMapEditing() {
+  const canvas = $('#map');
+  canvas.addEventListener('mousedown', (ev) => {
+    const s = view.setup;
+    if (!s.show || !s.arena || !mapTransform) return;
+    const [x, y] = canvasPoint(ev);
+    let best = null;
+    for (const h of JSON.parse(canvas.dataset.handles || '[]')) {
+      const d = Math.hypot(h.x - x, h.y - y);
+      if (d <= 10 && (!best || d < best.d)) best = { ...h, d };
+    }
+    if (!best) return;
+    const ring = best.kind === 'arena' ? s.arena.boundary : s.arena.keepouts.find((k) => k.name === best.name).ring;
+    dragging = { ring, index: best.index, moved: false };
+    frozenBounds = mapTransform.b;
+    ev.preventDefault();
+  });
+  canvas.addEventListener('mousemove', (ev) => {
+    if (!dragging) return;
+    dragging.ring[dragging.index] = toEnu(canvasPoint(ev));
+    dragging.moved = true;
+    view.setup.plan = null;  // the plan was of the arena before the move
+    drawMap();
+  });
+  const drop = () => {
+    if (!dragging) return;
+    const moved = dragging.moved;
+    dragging = null;
+    frozenBounds = null;
+    if (moved) postArena(arenaDocument(view.setup.arena), 'corner moved');
+  };
+  canvas.addEventListener('mouseup', drop);
+  canvas.addEventListener('mouseleave', drop);
+}
+
+function setupArenaPanel() {
+  $('#arena-file').addEventListener('change', async (ev) => {
+    const file = ev.target.files[0];
+    if (file) await postArena(await file.text(), file.name);
+  });
+  $('#setup-show').addEventListener('change', (ev) => {
+    view.setup.show = ev.target.checked;
+    renderSetup();
+  });
+  $('#setup-plan').addEventListener('click', planSetup);
+  $('#setup-send').addEventListener('click', sendSetup);
+  $('#setup-running').addEventListener('click', async () => {
+    const running = view.plan && view.plan.arena;
+    if (running) await postArena(arenaDocument(running), 'running arena');
+  });
+  setupMapEditing();
+}
+
 // --- start --------------------------------------------------------------------------------------
 
 $('#token').value = sessionStorage.getItem('aerie-token') || '';
@@ -408,4 +658,6 @@ $('#token').addEventListener('change', () => sessionStorage.setItem('aerie-token
 $('#event-filter').addEventListener('input', renderEvents);
 $('#event-level').addEventListener('change', renderEvents);
 setupFleetControls();
+setupArenaPanel();
+loadSetup().catch(() => setupReply('no set-up', 'refused'));
 loadState().catch(() => setLink('no state', 'fault')).finally(connect);
