@@ -4,6 +4,7 @@ aerie_test(web_test
   SOURCES
     arena_setup_test.cpp
     background_planner_test.cpp
+    dashboard_fuzz_test.cpp
     dashboard_test.cpp
     http_server_test.cpp
     raw_http.cpp
