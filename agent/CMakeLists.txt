@@ -13,10 +13,16 @@ add_library(aerie_agent
   fleet/ground_link.cpp
   fleet/rtcm_udp_link.cpp
   mission/mission_machine.cpp
-  navigation/navigator.cpp)
+  navigation/navigator.cpp
+  pickup/object_search.cpp
+  pickup/servo.cpp
+  pickup/target_choice.cpp)
 target_include_directories(aerie_agent PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(aerie_agent PUBLIC aerie_protocol aerie_hal Eigen3::Eigen
-                      PRIVATE aerie_warnings)
+# Challenge 3 looks through the camera: detection (OpenCV core + imgproc) and tracking run on
+# board; still nothing of the simulator or the ground station.
+find_package(Threads REQUIRED)
+target_link_libraries(aerie_agent PUBLIC aerie_protocol aerie_hal aerie_perception aerie_tracking
+                      Eigen3::Eigen Threads::Threads PRIVATE aerie_warnings)
 
 # Challenge 1 perception and tracking (agent/landing/README.md): OpenCV core, imgproc and the
 # contrib module ximgproc (EDLines), Eigen; nothing of the simulator.

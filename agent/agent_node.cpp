@@ -10,6 +10,7 @@
 #include "aerie_msgs/estimator_health_t.hpp"
 #include "aerie_msgs/heartbeat_t.hpp"
 #include "aerie_msgs/mission_state_t.hpp"
+#include "aerie_msgs/object_report_t.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/enum_names.hpp"
 
@@ -36,6 +37,8 @@ aerie_msgs::vec3_t msg_vec(const Eigen::Vector3d& v) {
   return m;
 }
 
+Time time_of(double seconds) { return Time{} + from_seconds(seconds); }
+
 double yaw_of(const Eigen::Quaterniond& q) {
   const Eigen::Matrix3d r = q.toRotationMatrix();
   return std::atan2(r(1, 0), r(0, 0));
@@ -56,7 +59,10 @@ AgentNode::AgentNode(hal::Hal& hal, Bus& bus, Executor& executor, LocalFrame fra
       link_(bus, executor, hal, config_.id, signer, verifier, config_.link),
       heartbeat_(bus, executor, signer, aerie_msgs::heartbeat_t::ROLE_AGENT),
       odometry_pub_(bus, executor, std::string(channels::kOdometry), config_.id, &signer),
-      status_pub_(bus, executor, std::string(channels::kAgentStatus), config_.id, &signer) {
+      status_pub_(bus, executor, std::string(channels::kAgentStatus), config_.id, &signer),
+      search_(hal, bus, executor, config_.id, signer, verifier, config_.perception, config_.objects,
+              [this] { return estimator_.latest(); }) {
+  search_.on_tracks = [this] { tracks_changed_ = true; };
   estimator_.on_gnss = [this](const hal::GnssFix& g) { last_fix_ = g; };
   estimator_.on_imu = [this](const hal::ImuSample& s) { last_imu_ = s; };
   hal_.on_battery([this](const hal::BatterySample& b) { battery(b); });
@@ -187,6 +193,11 @@ void AgentNode::enter(mission::State from, mission::State to, Event e) {
   const estimation::Estimate& est = *estimator_.latest();
   const Eigen::Vector3d p = est.position;
   const double yaw = yaw_of(est.orientation);
+  if (from == S::PICKUP && to != S::PICKUP) end_pick(to);
+  // Frames are looked at while exploring (full resolution) and picking (quarter).
+  search_.set_active(to == S::EXPLORE || to == S::PICKUP, to == S::PICKUP
+                                                              ? perception::Resolution::kQuarter
+                                                              : perception::Resolution::kFull);
   switch (to) {
     case S::TAKEOFF:
       if (from == S::IDLE || from == S::LANDED) {
@@ -203,8 +214,11 @@ void AgentNode::enter(mission::State from, mission::State to, Event e) {
       if (!explore_started_) explore_started_ = now;
       fly_mission_path(est, from != S::TAKEOFF);
       break;
-    case S::PAUSE:
     case S::PICKUP:
+      navigator_.hold(now, p);
+      start_pick(est);
+      break;
+    case S::PAUSE:
     case S::DROPOFF:
       navigator_.hold(now, p);
       break;
@@ -265,8 +279,11 @@ void AgentNode::control_step() {
   check_progress(*est);
   if (!airborne(state()) || !hal_.armed()) return;
   // The reference at now and at every step of the controller's horizon.
-  const std::vector<navigation::Setpoint> planned = navigator_.horizon(
-      now, from_seconds(config_.control.horizon_step_s), controller_.steps() + 1);
+  const std::vector<navigation::Setpoint> planned =
+      state() == S::PICKUP && servo_ && !servo_->horizon().empty()
+          ? servo_->horizon()
+          : navigator_.horizon(now, from_seconds(config_.control.horizon_step_s),
+                               controller_.steps() + 1);
   const std::vector<navigation::Setpoint> reference =
       avoidance_.adjust(now, est->position, est->velocity, planned);
   last_setpoint_ = reference.front();
@@ -292,6 +309,10 @@ void AgentNode::check_progress(const estimation::Estimate& e) {
         explore_finished_ = now;
         fire(Event::kPathDone);
       }
+      if (state() == S::EXPLORE) look_for_target(e);
+      break;
+    case S::PICKUP:
+      pick_step(e);
       break;
     case S::RETURN:
       if (navigator_.done()) fire(Event::kArrivedHome);
@@ -323,6 +344,75 @@ void AgentNode::check_progress(const estimation::Estimate& e) {
     spdlog::warn("agent {}: battery low ({:.2f} V), returning", config_.id, battery_voltage_);
     fire(Event::kLowBattery);
   }
+}
+
+void AgentNode::look_for_target(const estimation::Estimate& e) {
+  if (!mission_ || !tracks_changed_) return;
+  tracks_changed_ = false;
+  pickup::TargetArea area;
+  area.regions = mission_->regions;
+  area.dropping_zone = mission_->arena.dropping_zone;
+  area.dropbox = {mission_->arena.dropbox.x, mission_->arena.dropbox.y};
+  const std::optional<int> id = pickup::choose_target(search_.tracks(), e.position, area, attempts_,
+                                                      search_.taken(), config_.targets);
+  if (!id) return;
+  target_ = id;
+  fire(Event::kObjectSeen);
+}
+
+void AgentNode::start_pick(const estimation::Estimate& e) {
+  const tracking::Track* t = target_ ? search_.track(*target_) : nullptr;
+  if (t == nullptr) return;  // pick_step gives up at once
+  ++attempts_[*target_];
+  ++picks_.attempts;
+  target_track_ = *t;
+  servo_.emplace(config_.servo, mission_->altitude, executor_.now(), e);
+  search_.report(aerie_msgs::object_report_t::PICKUP_ATTEMPT, *t);
+  spdlog::info("agent {}: picking track {} ({}) at ({:.2f}, {:.2f}), attempt {}", config_.id, t->id,
+               t->moving ? "moving" : "static", t->position().x(), t->position().y(),
+               attempts_[*target_]);
+}
+
+void AgentNode::pick_step(const estimation::Estimate& e) {
+  if (!servo_) {
+    detail_ = "pick: no target track";
+    fire(Event::kPickFailed);
+    return;
+  }
+  const Time now = executor_.now();
+  std::optional<pickup::ServoTarget> target;
+  if (const tracking::Track* t = search_.track(*target_)) {
+    target_track_ = *t;
+    target =
+        pickup::ServoTarget{t->position(), t->velocity(), time_of(t->stamp_s), time_of(t->seen_s)};
+  }
+  servo_->update(now, e, target, gripper_contact_, from_seconds(config_.control.horizon_step_s),
+                 controller_.steps() + 1);
+  command_magnet(servo_->magnet());
+  using R = aerie_msgs::object_report_t;
+  if (servo_->phase() == pickup::ServoPhase::kPicked) {
+    ++picks_.picked;
+    search_.report(R::PICKED, target_track_);
+    fire(Event::kPicked);
+  } else if (servo_->phase() == pickup::ServoPhase::kFailed) {
+    ++picks_.failed;
+    detail_ = "pick failed: " + servo_->reason();
+    spdlog::info("agent {}: {} (track {})", config_.id, detail_, target_track_.id);
+    search_.report(R::LOST, target_track_);
+    fire(Event::kPickFailed);
+  }
+}
+
+void AgentNode::end_pick(mission::State to) {
+  if (servo_ && servo_->touched()) ++picks_.touched;
+  // Whatever ends the pick, a disc not held is let go; a held one stays (DROPOFF, or home).
+  if (to != S::DROPOFF && !carrying()) command_magnet(false);
+  servo_.reset();
+  target_.reset();
+}
+
+void AgentNode::command_magnet(bool on) {
+  if (on != magnet_on_) hal_.set_magnet(on);
 }
 
 void AgentNode::battery(const hal::BatterySample& b) {

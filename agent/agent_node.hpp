@@ -27,6 +27,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -42,6 +43,10 @@
 #include "agent/landing/platform_config.hpp"
 #include "agent/mission/mission_machine.hpp"
 #include "agent/navigation/navigator.hpp"
+#include "agent/perception/perception_params.hpp"
+#include "agent/pickup/object_search.hpp"
+#include "agent/pickup/servo.hpp"
+#include "agent/pickup/target_choice.hpp"
 #include "protocol/bus.hpp"
 #include "protocol/executor.hpp"
 #include "protocol/geodesy.hpp"
@@ -91,6 +96,21 @@ struct AgentConfig {
   LandingConfig landing;
   fleet::GroundLinkOptions link;
   ::aerie::landing::PlatformConfig platform;  // Challenge 1: track, detectors, tracker
+  // Challenge 3: the object search (tracker, reports), target choice and the servo of the pick.
+  pickup::SearchConfig objects;
+  pickup::TargetRules targets;
+  pickup::ServoConfig servo;
+  // The detector's own parameters: from the perception file (aerie-agent --perception,
+  // deploy/agent/perception.yaml), not from this table.
+  perception::PerceptionConfig perception;
+};
+
+// What the agent's picks came to so far (each PICKUP is one attempt).
+struct PickCounts {
+  int attempts = 0;  // PICKUP entered
+  int touched = 0;   // the Hall sensors saw the disc during the attempt
+  int picked = 0;    // held after the lift (PICKED)
+  int failed = 0;    // PICK_FAILED (time-out, lost track, not held)
 };
 
 class AgentNode {
@@ -119,6 +139,14 @@ class AgentNode {
   const control::CollisionAvoidance& avoidance() const { return avoidance_; }
   // The setpoint handed to the controller at the last control step.
   const std::optional<navigation::Setpoint>& last_setpoint() const { return last_setpoint_; }
+  // Challenge 3: the object tracks and the fleet's reports; the target of the pick in progress
+  // (a track id of objects()), its servo, the picks so far, and whether a disc is held (magnet
+  // on and contact).
+  const pickup::ObjectSearch& objects() const { return search_; }
+  std::optional<int> target() const { return target_; }
+  const pickup::Servo* servo() const { return servo_ ? &*servo_ : nullptr; }
+  const PickCounts& picks() const { return picks_; }
+  bool carrying() const { return magnet_on_ && gripper_contact_; }
 
  private:
   std::string accept_mission(const aerie_msgs::mission_t& m);
@@ -132,6 +160,12 @@ class AgentNode {
   void publish_odometry();
   void publish_status();
   void battery(const hal::BatterySample& b);
+  // Challenge 3: EXPLORE looks for a target; PICKUP servos onto it.
+  void look_for_target(const estimation::Estimate& e);
+  void pick_step(const estimation::Estimate& e);
+  void start_pick(const estimation::Estimate& e);
+  void end_pick(mission::State to);
+  void command_magnet(bool on);
 
   hal::Hal& hal_;
   Executor& executor_;
@@ -161,6 +195,13 @@ class AgentNode {
   bool land_here_ = false;      // operator LAND: descend where it is
   bool preflight_passed_ = false;
   bool gripper_contact_ = false, magnet_on_ = false;
+  pickup::ObjectSearch search_;
+  std::optional<pickup::Servo> servo_;
+  std::optional<int> target_;
+  std::map<int, int> attempts_;  // track id -> PICKUPs
+  PickCounts picks_;
+  tracking::Track target_track_;  // the target as last tracked
+  bool tracks_changed_ = false;   // the tracker took a frame since the last target search
   Subscription odometry_sub_;
   TimerHandle control_timer_, odometry_timer_, status_timer_;
 };

@@ -55,6 +55,10 @@ using PC = landing::PlatformConfig;
 using TS = landing::TrackShape;
 using DC = landing::DetectorConfig;
 using FC = landing::FilterConfig;
+using SC = pickup::SearchConfig;
+using TC = tracking::TrackerConfig;
+using TR = pickup::TargetRules;
+using SV = pickup::ServoConfig;
 
 params::Table<AgentConfig> build() {
   params::Table<AgentConfig> t;
@@ -408,6 +412,85 @@ params::Table<AgentConfig> build() {
       &FC::reseed_gate_sigma);
   trk("reseed_fraction", "-", fraction, "... this share of the particles at it.",
       &FC::reseed_fraction);
+
+  // Challenge 3: the object search (agent/pickup/object_search.hpp) and its tracker
+  // (agent/tracking/object_tracker.hpp).
+  t.add("objects.worker_thread", "-", Range::any(),
+        "Detection runs off the control thread, frames arriving while it is busy are dropped "
+        "(off: in the camera reaction, as lockstep runs do).",
+        &A::objects, &SC::worker_thread);
+  t.add("objects.measurement_std_m", "m", pos, "Error of a located detection, per axis.",
+        &A::objects, &SC::measurement_std_m);
+  t.add("objects.ground_height_m", "m", Range::between(-100, 100),
+        "Height in enu of the ground the objects lie on.", &A::objects, &SC::ground_height_m);
+  t.add("objects.report_period_s", "s", pos,
+        "A confirmed track is reported DETECTED again at most this often.", &A::objects,
+        &SC::report_period);
+  t.add("objects.taken_memory_s", "s", pos,
+        "Objects other agents report carried or delivered are skipped for this long.", &A::objects,
+        &SC::taken_memory);
+  auto tk = [&](const char* name, const char* unit, Range r, const char* what, auto member) {
+    t.add(std::string("objects.tracker.") + name, unit, r, what, &A::objects, &SC::tracker, member);
+  };
+  tk("gate_m", "m", pos, "Largest distance of a detection from a track's prediction.", &TC::gate_m);
+  tk("static_position_walk", "m^2/s", pos, "Position random walk of a static object.",
+     &TC::static_position_walk);
+  tk("moving_acceleration", "m^2/s^3", pos, "White acceleration noise of a moving object.",
+     &TC::moving_acceleration);
+  tk("moving_speed_std_mps", "m/s", nonneg, "Initial velocity uncertainty of a moving object.",
+     &TC::moving_speed_std_mps);
+  tk("forget_after_s", "s", pos, "A track not detected for this long ends.", &TC::forget_after_s);
+  tk("confirm_after", "-", Range::between(1, 1000), "Detections before a track is confirmed.",
+     &TC::confirm_after);
+
+  // Challenge 3: target choice (agent/pickup/target_choice.hpp).
+  t.add("pickup.max_attempts", "-", Range::between(1, 100),
+        "An object attempted this many times is not chosen again.", &A::targets, &TR::max_attempts);
+  t.add("pickup.dropbox_clearance_m", "m", nonneg,
+        "Objects this close to the drop box centre are not targets.", &A::targets,
+        &TR::dropbox_clearance_m);
+  t.add("pickup.skip_radius_m", "m", nonneg,
+        "A track this close to an object another agent carries or delivered is skipped.",
+        &A::targets, &TR::skip_radius_m);
+
+  // Challenge 3: the servo of the pick (agent/pickup/servo.hpp).
+  auto sv = [&](const char* name, const char* unit, Range r, const char* what, auto member) {
+    t.add(std::string("pickup.servo.") + name, unit, r, what, &A::servo, member);
+  };
+  sv("pad_offset_m", "m", Range::between(0, 5),
+     "The gripper's magnet pad below the body origin (body -z).", &SV::pad_offset_m);
+  sv("cone_half_angle_deg", "deg", Range::between(1, 80),
+     "The pad descends only inside this cone above the target (it stays in view).",
+     &SV::cone_half_angle_deg);
+  sv("ball_radius_m", "m", pos, "Centred: the pad's horizontal offset below this ...",
+     &SV::ball_radius_m);
+  sv("ball_height_m", "m", pos, "... the pad this high over the target ...", &SV::ball_height_m);
+  sv("ball_height_tolerance_m", "m", pos, "... to within this ...", &SV::ball_height_tolerance_m);
+  sv("max_relative_speed_mps", "m/s", pos,
+     "... and slower than this against it: magnet on, last descent.", &SV::max_relative_speed_mps);
+  sv("abort_radius_m", "m", pos, "Last descent: back up into the cone beyond this offset.",
+     &SV::abort_radius_m);
+  sv("approach_speed_mps", "m/s", pos,
+     "The reference closes the horizontal gap at most this much faster than the target moves.",
+     &SV::approach_speed_mps);
+  sv("descent_speed_mps", "m/s", pos, "Descent inside the cone.", &SV::descent_speed_mps);
+  sv("contact_speed_mps", "m/s", pos, "The last descent towards the disc, magnet on.",
+     &SV::contact_speed_mps);
+  sv("press_m", "m", nonneg, "The last descent aims this far under the target's top.",
+     &SV::press_m);
+  sv("lift_speed_mps", "m/s", pos, "Climb back to the exploration altitude.", &SV::lift_speed_mps);
+  sv("lift_on_stalled_descent", "-", Range::any(),
+     "A descent that stalls without Hall contact lifts too (else it waits for the time-out).",
+     &SV::lift_on_stalled_descent);
+  sv("stall_speed_mps", "m/s", pos, "Stalled: vertical speed below this ...", &SV::stall_speed_mps);
+  sv("stall_for_s", "s", nonneg, "... for this long.", &SV::stall_for);
+  sv("timeout_s", "s", pos, "A pick not done in this long fails.", &SV::timeout);
+  sv("lost_after_s", "s", pos, "The pick fails when the target is not detected for this long.",
+     &SV::lost_after);
+  sv("retries", "-", Range::between(0, 10), "Lifts without the disc before the pick fails.",
+     &SV::retries);
+  sv("altitude_tolerance_m", "m", pos, "The lift ends this close to the exploration altitude.",
+     &SV::altitude_tolerance_m);
 
   // Ground link.
   t.add("link.fallback_after_s", "s", pos,

@@ -5,7 +5,8 @@
 // the bus and follows the simulator's clock. The enu frame is the site's: the origin
 // of the arena file (--arena) or --origin, and missions whose arena has another origin are
 // refused. The tuning constants come from a parameter file (--params FILE; agent/agent_params.hpp,
-// every one listed by --print-params); the command-line options below override it.
+// every one listed by --print-params); the command-line options below override it. The object
+// detector's parameters, the ones tuned on the field, are a file of their own (--perception).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -22,6 +23,7 @@
 #include "agent/agent_params.hpp"
 #include "agent/fleet/rtcm_udp_link.hpp"
 #include "agent/hal/hal_factory.hpp"
+#include "agent/perception/perception_params.hpp"
 #include "protocol/command_line.hpp"
 #include "protocol/config.hpp"
 #include "protocol/constants.hpp"
@@ -55,7 +57,7 @@ int main(int argc, char** argv) {
   aerie::NodeProcessOptions options;
   aerie::AgentConfig config;
   std::string hal = "sim";
-  std::filesystem::path key_file, fleet_file, arena_file, params_file;
+  std::filesystem::path key_file, fleet_file, arena_file, params_file, perception_file;
   std::vector<double> origin;
   std::string udp_address = "0.0.0.0";
   int udp_port = aerie::kRtcmUdpPort;
@@ -84,6 +86,11 @@ int main(int argc, char** argv) {
   app.add_option("--params", params_file,
                  "parameter file (YAML; --print-params lists the keys); the options below "
                  "override it")
+      ->check(CLI::ExistingFile);
+  app.add_option("--perception", perception_file,
+                 "the object detector's parameter file (YAML: white balance, colour boxes, shape "
+                 "thresholds; aerie detect --print-params-yaml); without it the defaults, which "
+                 "are deploy/agent/perception.yaml")
       ->check(CLI::ExistingFile);
   app.add_option("--id", config.id, "agent id")
       ->required()
@@ -134,10 +141,13 @@ int main(int argc, char** argv) {
     key = aerie::PrivateKey::load(key_file);
     roster.check_own_key(config.id, key->public_key(), key_file.string());
     if (!params_file.empty()) config = aerie::load_agent_params(params_file, config);
+    if (!perception_file.empty())
+      config.perception = aerie::perception::load_perception_params(perception_file);
     if (fallback_opt->count() > 0) config.link.fallback_after = aerie::from_seconds(fallback_s);
     if (no_preflight) config.require_preflight = false;
-    spdlog::info("aerie-agent {}: parameters from {}; fallback after {:.1f} s", config.id,
-                 params_file.empty() ? "the defaults" : params_file.string(),
+    spdlog::info("aerie-agent {}: parameters from {}, perception from {}; fallback after {:.1f} s",
+                 config.id, params_file.empty() ? "the defaults" : params_file.string(),
+                 perception_file.empty() ? "the defaults" : perception_file.string(),
                  aerie::to_seconds(config.link.fallback_after));
     if (!arena_file.empty())
       frame_origin = origin_of(arena_file);

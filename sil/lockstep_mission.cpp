@@ -24,6 +24,8 @@ LockstepMission::LockstepMission(sim::Scenario scenario, LockstepMissionOptions 
   for (const sim::MavStart& m : rig_.world().scenario().mavs) {
     AgentConfig c = options_.agent;
     c.id = m.id;
+    // Lockstep is deterministic: frames are located in the camera reaction, none dropped.
+    c.objects.worker_thread = false;
     Agent& a = agents_[m.id];
     a.signer = std::make_unique<Signer>(m.id, simulation_key(m.id));
     a.verifier = std::make_unique<Verifier>(roster_);

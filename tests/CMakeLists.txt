@@ -29,3 +29,4 @@ add_subdirectory(agent/hal)
 add_subdirectory(agent/perception)
 # Multi-target tracking of the objects.
 add_subdirectory(agent/tracking)
+add_subdirectory(agent/pickup)

@@ -1,5 +1,5 @@
-# Object detection and its inverse projection (OpenCV core + imgproc, Eigen). Not linked by
-# aerie-agent yet; the agent binary may link OpenCV, never the simulator's renderer or world.
+# Object detection and its inverse projection (OpenCV core + imgproc, Eigen). The agent links it
+# (agent/pickup/); the agent binary may link OpenCV, never the simulator's renderer or world.
 find_package(OpenCV REQUIRED core imgproc)
 add_library(aerie_perception
   colour_table.cpp

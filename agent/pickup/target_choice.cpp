@@ -1,0 +1,64 @@
+#include "agent/pickup/target_choice.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace aerie::pickup {
+
+bool contains(const aerie_msgs::polygon_t& polygon, const Eigen::Vector2d& p) {
+  const std::size_t n = std::min(polygon.east.size(), polygon.north.size());
+  if (n < 3) return false;
+  bool in = false;
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const double xi = polygon.east[i], yi = polygon.north[i];
+    const double xj = polygon.east[j], yj = polygon.north[j];
+    if ((yi > p.y()) != (yj > p.y()) && p.x() < (xj - xi) * (p.y() - yi) / (yj - yi) + xi) in = !in;
+  }
+  return in;
+}
+
+bool contains(const aerie_msgs::region_t& region, const Eigen::Vector2d& p) {
+  if (!contains(region.outer, p)) return false;
+  for (const aerie_msgs::polygon_t& h : region.holes)
+    if (contains(h, p)) return false;
+  return true;
+}
+
+TargetVerdict judge(const tracking::Track& track, const TargetArea& area,
+                    const std::map<int, int>& attempts, const std::vector<Eigen::Vector2d>& taken,
+                    const TargetRules& rules) {
+  if (!track.confirmed()) return TargetVerdict::kUnconfirmed;
+  if (track.large) return TargetVerdict::kLarge;
+  const Eigen::Vector2d p = track.position().head<2>();
+  bool inside = false;
+  for (const aerie_msgs::region_t& r : area.regions) inside = inside || contains(r, p);
+  if (!inside) return TargetVerdict::kOutsideRegion;
+  if (contains(area.dropping_zone, p)) return TargetVerdict::kInDroppingZone;
+  if ((p - area.dropbox).norm() < rules.dropbox_clearance_m) return TargetVerdict::kNearDropbox;
+  if (const auto it = attempts.find(track.id);
+      it != attempts.end() && it->second >= rules.max_attempts)
+    return TargetVerdict::kTooManyAttempts;
+  for (const Eigen::Vector2d& q : taken)
+    if ((p - q).norm() < rules.skip_radius_m) return TargetVerdict::kTakenByOther;
+  return TargetVerdict::kValid;
+}
+
+std::optional<int> choose_target(const std::vector<tracking::Track>& tracks,
+                                 const Eigen::Vector3d& mav, const TargetArea& area,
+                                 const std::map<int, int>& attempts,
+                                 const std::vector<Eigen::Vector2d>& taken,
+                                 const TargetRules& rules) {
+  std::optional<int> best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (const tracking::Track& t : tracks) {
+    if (judge(t, area, attempts, taken, rules) != TargetVerdict::kValid) continue;
+    const double d = (t.position().head<2>() - mav.head<2>()).norm();
+    if (d < best_d) {
+      best_d = d;
+      best = t.id;
+    }
+  }
+  return best;
+}
+
+}  // namespace aerie::pickup

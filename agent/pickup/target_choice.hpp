@@ -1,0 +1,55 @@
+// Which tracked object to pick next (paper: "Object Detection, Tracking, and Servoing", the
+// Challenge 3 state machine): the closest valid small disc inside the MAV's own region(s) of the
+// mission, outside the dropping zone and away from the drop box, not attempted too often, and not
+// one another MAV reports carried or delivered. Pure logic over the tracker's tracks; all
+// positions in `enu` [m], horizontal distances only.
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "aerie_msgs/polygon_t.hpp"
+#include "aerie_msgs/region_t.hpp"
+#include "agent/tracking/object_tracker.hpp"
+#include "protocol/enum_names.hpp"
+
+namespace aerie::pickup {
+
+struct TargetRules {
+  int max_attempts = 3;              // a track attempted this many times is never chosen again
+  double dropbox_clearance_m = 2.0;  // [m] nothing within this of the drop box centre
+  double skip_radius_m = 0.6;        // [m] a track this close to a taken object is skipped
+};
+
+// Where the MAV may pick.
+struct TargetArea {
+  std::vector<aerie_msgs::region_t> regions;  // the mission's own regions (empty: nowhere)
+  aerie_msgs::polygon_t dropping_zone{};      // empty polygon: none
+  Eigen::Vector2d dropbox = Eigen::Vector2d::Zero();
+};
+
+// Point in a simple polygon (even-odd rule; a polygon of fewer than 3 points contains nothing).
+bool contains(const aerie_msgs::polygon_t& polygon, const Eigen::Vector2d& p);
+// Inside the outer ring and in none of the holes.
+bool contains(const aerie_msgs::region_t& region, const Eigen::Vector2d& p);
+
+// Why a track is or is not a target (for logs and tests).
+AERIE_ENUM(TargetVerdict, std::int8_t, kValid, kUnconfirmed, kLarge, kOutsideRegion,
+           kInDroppingZone, kNearDropbox, kTooManyAttempts, kTakenByOther);
+
+// `attempts`: track id -> pick attempts so far. `taken`: horizontal positions of objects other
+// MAVs report carried (PICKED) or delivered.
+TargetVerdict judge(const tracking::Track& track, const TargetArea& area,
+                    const std::map<int, int>& attempts, const std::vector<Eigen::Vector2d>& taken,
+                    const TargetRules& rules);
+
+// The id of the valid track closest (horizontally) to `mav`, if any.
+std::optional<int> choose_target(const std::vector<tracking::Track>& tracks,
+                                 const Eigen::Vector3d& mav, const TargetArea& area,
+                                 const std::map<int, int>& attempts,
+                                 const std::vector<Eigen::Vector2d>& taken,
+                                 const TargetRules& rules);
+
+}  // namespace aerie::pickup

@@ -1,0 +1,92 @@
+// Target choice: region, holes, dropping zone, drop box, attempts, other agents' objects, class
+// and confirmation, and the closest of the valid ones.
+#include "agent/pickup/target_choice.hpp"
+
+#include <gtest/gtest.h>
+
+namespace aerie::pickup {
+namespace {
+
+aerie_msgs::polygon_t rect(double x0, double y0, double x1, double y1, bool clockwise = false) {
+  aerie_msgs::polygon_t p{};
+  p.east = {x0, x1, x1, x0};
+  p.north = {y0, y0, y1, y1};
+  if (clockwise) {
+    std::swap(p.east[1], p.east[3]);
+    std::swap(p.north[1], p.north[3]);
+  }
+  p.num_points = 4;
+  return p;
+}
+
+tracking::Track disc(int id, double x, double y, bool confirmed = true) {
+  tracking::Track t;
+  t.id = id;
+  t.colour = 1;
+  t.x.head<3>() = Eigen::Vector3d(x, y, 0);
+  t.confirm_needed = 3;
+  t.hits = confirmed ? 3 : 2;
+  return t;
+}
+
+TargetArea area() {
+  TargetArea a;
+  aerie_msgs::region_t r{};
+  r.outer = rect(0, 0, 40, 20);
+  r.holes = {rect(30, 10, 35, 15, true)};
+  r.num_holes = 1;
+  a.regions = {r};
+  a.dropping_zone = rect(0, 0, 5, 5);
+  a.dropbox = {20, 10};
+  return a;
+}
+
+TEST(TargetChoice, PolygonContainment) {
+  const aerie_msgs::polygon_t p = rect(0, 0, 2, 1);
+  EXPECT_TRUE(contains(p, {1, 0.5}));
+  EXPECT_FALSE(contains(p, {2.5, 0.5}));
+  EXPECT_FALSE(contains(p, {1, -0.1}));
+  EXPECT_FALSE(contains(aerie_msgs::polygon_t{}, {0, 0}));  // empty: contains nothing
+  const TargetArea a = area();
+  EXPECT_TRUE(contains(a.regions[0], {10, 10}));
+  EXPECT_FALSE(contains(a.regions[0], {32, 12}));  // in the hole
+}
+
+TEST(TargetChoice, JudgesEveryRule) {
+  const TargetArea a = area();
+  const TargetRules rules;
+  const std::map<int, int> none;
+  EXPECT_EQ(judge(disc(1, 10, 10), a, none, {}, rules), TargetVerdict::kValid);
+  EXPECT_EQ(judge(disc(1, 10, 10, false), a, none, {}, rules), TargetVerdict::kUnconfirmed);
+  tracking::Track large = disc(1, 10, 10);
+  large.large = true;
+  EXPECT_EQ(judge(large, a, none, {}, rules), TargetVerdict::kLarge);
+  EXPECT_EQ(judge(disc(1, 50, 10), a, none, {}, rules), TargetVerdict::kOutsideRegion);
+  EXPECT_EQ(judge(disc(1, 32, 12), a, none, {}, rules), TargetVerdict::kOutsideRegion);
+  EXPECT_EQ(judge(disc(1, 2, 2), a, none, {}, rules), TargetVerdict::kInDroppingZone);
+  EXPECT_EQ(judge(disc(1, 21, 10.5), a, none, {}, rules), TargetVerdict::kNearDropbox);
+  EXPECT_EQ(judge(disc(1, 23, 10), a, none, {}, rules), TargetVerdict::kValid);
+  EXPECT_EQ(judge(disc(7, 10, 10), a, {{7, 3}}, {}, rules), TargetVerdict::kTooManyAttempts);
+  EXPECT_EQ(judge(disc(7, 10, 10), a, {{7, 2}}, {}, rules), TargetVerdict::kValid);
+  EXPECT_EQ(judge(disc(1, 10, 10), a, none, {{10.3, 10.2}}, rules), TargetVerdict::kTakenByOther);
+  EXPECT_EQ(judge(disc(1, 10, 10), a, none, {{11, 10}}, rules), TargetVerdict::kValid);
+  TargetArea nowhere = a;
+  nowhere.regions.clear();
+  EXPECT_EQ(judge(disc(1, 10, 10), nowhere, none, {}, rules), TargetVerdict::kOutsideRegion);
+}
+
+TEST(TargetChoice, ClosestValidTrack) {
+  const TargetArea a = area();
+  const TargetRules rules;
+  const std::vector<tracking::Track> tracks = {disc(1, 15, 10), disc(2, 11, 10, false),
+                                               disc(3, 8, 14), disc(4, 2, 2), disc(5, 25, 10)};
+  const Eigen::Vector3d mav(10, 10, 5);
+  EXPECT_EQ(choose_target(tracks, mav, a, {}, {}, rules), 3);  // 2 unconfirmed, 4 in the zone
+  EXPECT_EQ(choose_target(tracks, mav, a, {{3, 3}}, {}, rules), 1);
+  EXPECT_EQ(choose_target(tracks, mav, a, {{3, 3}}, {{15, 10}}, rules), 5);
+  EXPECT_EQ(choose_target(tracks, mav, a, {{3, 3}, {5, 9}}, {{15, 10}}, rules), std::nullopt);
+  EXPECT_EQ(choose_target({}, mav, a, {}, {}, rules), std::nullopt);
+}
+
+}  // namespace
+}  // namespace aerie::pickup
