@@ -347,7 +347,7 @@ void AgentNode::check_progress(const estimation::Estimate& e) {
 }
 
 void AgentNode::look_for_target(const estimation::Estimate& e) {
-  if (!mission_ || !tracks_changed_) return;
+  if (!config_.targets.enabled || !mission_ || !tracks_changed_) return;
   tracks_changed_ = false;
   pickup::TargetArea area;
   area.regions = mission_->regions;
@@ -381,6 +381,14 @@ void AgentNode::pick_step(const estimation::Estimate& e) {
   }
   const Time now = executor_.now();
   std::optional<pickup::ServoTarget> target;
+  // A moving disc's track can end and start again under a new id (a jump beyond the tracker's
+  // gate): the pick carries on with its successor.
+  if (const std::optional<int> next = pickup::reacquire(
+          search_.tracks(), target_track_, to_seconds(now.time_since_epoch()), config_.targets)) {
+    spdlog::info("agent {}: target track {} carries on as track {}", config_.id, target_track_.id,
+                 *next);
+    target_ = next;
+  }
   if (const tracking::Track* t = search_.track(*target_)) {
     target_track_ = *t;
     target =

@@ -9,6 +9,12 @@
 //   TAKEOFF   arm, climb at the launch point to the mission altitude.
 //   EXPLORE   fly the mission's waypoints from its start_index (or, after an interruption, from
 //             the waypoint it was flying to); a newer mission replaces the path in flight.
+//             While exploring, the camera's frames are searched for objects (agent/pickup/
+//             ObjectSearch: detector, tracker, object reports); with pickup.enabled the closest
+//             valid disc (pickup/target_choice.hpp) fires OBJECT_SEEN.
+//   PICKUP    servo onto the target and grip it (pickup/servo.hpp): the servo's reference
+//             replaces the navigator's; PICKED when held after the lift, PICK_FAILED (back to
+//             EXPLORE at the remembered waypoint) on a time-out, a lost track or no hold.
 //   PAUSE     hold where it is; RESUME returns to the state before the pause.
 //   ABORT     climb to `safe_altitude_m` (or stay higher), hold; leaves by LAND or RETURN.
 //   RETURN    fly at the current altitude to above the launch point, then LAND.

@@ -444,6 +444,8 @@ params::Table<AgentConfig> build() {
      &TC::confirm_after);
 
   // Challenge 3: target choice (agent/pickup/target_choice.hpp).
+  t.add("pickup.enabled", "-", Range::any(),
+        "Pick the objects found (off: look, track and report only).", &A::targets, &TR::enabled);
   t.add("pickup.max_attempts", "-", Range::between(1, 100),
         "An object attempted this many times is not chosen again.", &A::targets, &TR::max_attempts);
   t.add("pickup.dropbox_clearance_m", "m", nonneg,
@@ -452,6 +454,12 @@ params::Table<AgentConfig> build() {
   t.add("pickup.skip_radius_m", "m", nonneg,
         "A track this close to an object another agent carries or delivered is skipped.",
         &A::targets, &TR::skip_radius_m);
+
+  t.add("pickup.reacquire_radius_m", "m", pos,
+        "A lost target's successor track lies this close to its predicted position ...",
+        &A::targets, &TR::reacquire_radius_m);
+  t.add("pickup.reacquire_after_s", "s", pos, "... once the target is not detected for this long.",
+        &A::targets, &TR::reacquire_after);
 
   // Challenge 3: the servo of the pick (agent/pickup/servo.hpp).
   auto sv = [&](const char* name, const char* unit, Range r, const char* what, auto member) {

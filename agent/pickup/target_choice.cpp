@@ -61,4 +61,28 @@ std::optional<int> choose_target(const std::vector<tracking::Track>& tracks,
   return best;
 }
 
+std::optional<int> reacquire(const std::vector<tracking::Track>& tracks,
+                             const tracking::Track& target, double now_s,
+                             const TargetRules& rules) {
+  bool live = false;
+  for (const tracking::Track& t : tracks)
+    if (t.id == target.id && now_s - t.seen_s < to_seconds(rules.reacquire_after)) live = true;
+  if (live) return std::nullopt;
+  std::optional<int> best;
+  double best_d = rules.reacquire_radius_m;
+  for (const tracking::Track& t : tracks) {
+    if (t.id == target.id || t.colour != target.colour || t.large != target.large ||
+        t.seen_s <= target.seen_s)
+      continue;
+    const Eigen::Vector2d predicted =
+        target.position().head<2>() + target.velocity() * (t.seen_s - target.stamp_s);
+    const double d = (t.position().head<2>() - predicted).norm();
+    if (d <= best_d) {
+      best_d = d;
+      best = t.id;
+    }
+  }
+  return best;
+}
+
 }  // namespace aerie::pickup

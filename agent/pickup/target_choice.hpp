@@ -14,13 +14,19 @@
 #include "aerie_msgs/region_t.hpp"
 #include "agent/tracking/object_tracker.hpp"
 #include "protocol/enum_names.hpp"
+#include "protocol/time.hpp"
 
 namespace aerie::pickup {
 
 struct TargetRules {
+  // Pick at all: off, the agent only looks, tracks and reports (DROPOFF must deliver what it
+  // picks before a whole mission can pick; see agent/pickup/README.md).
+  bool enabled = false;
   int max_attempts = 3;              // a track attempted this many times is never chosen again
   double dropbox_clearance_m = 2.0;  // [m] nothing within this of the drop box centre
   double skip_radius_m = 0.6;        // [m] a track this close to a taken object is skipped
+  double reacquire_radius_m = 1.0;   // [m] a lost target's successor lies this close to it
+  Duration reacquire_after = std::chrono::milliseconds(400);  // the target unseen this long
 };
 
 // Where the MAV may pick.
@@ -51,5 +57,12 @@ std::optional<int> choose_target(const std::vector<tracking::Track>& tracks,
                                  const std::map<int, int>& attempts,
                                  const std::vector<Eigen::Vector2d>& taken,
                                  const TargetRules& rules);
+
+// When the target's track has ended or not been detected for reacquire_after at `now_s` [s]
+// (the tracker's clock), the track that carries on from it: same colour and class, detected
+// after it, within reacquire_radius_m of its position predicted to that detection; the closest
+// one. `target` is the target as last tracked. std::nullopt: keep the target as it is.
+std::optional<int> reacquire(const std::vector<tracking::Track>& tracks,
+                             const tracking::Track& target, double now_s, const TargetRules& rules);
 
 }  // namespace aerie::pickup

@@ -304,6 +304,82 @@ platform:
     reseed_gate_sigma: 6
     # ... this share of the particles at it. (0 .. 1)
     reseed_fraction: 0.3
+objects:
+  # Detection runs off the control thread, frames arriving while it is busy are dropped (off: in the camera reaction, as lockstep runs do).
+  worker_thread: true
+  # Error of a located detection, per axis. [m] (> 0)
+  measurement_std_m: 0.05
+  # Height in enu of the ground the objects lie on. [m] (-100 .. 100)
+  ground_height_m: 0
+  # A confirmed track is reported DETECTED again at most this often. [s] (> 0)
+  report_period_s: 2
+  # Objects other agents report carried or delivered are skipped for this long. [s] (> 0)
+  taken_memory_s: 300
+  tracker:
+    # Largest distance of a detection from a track's prediction. [m] (> 0)
+    gate_m: 1
+    # Position random walk of a static object. [m^2/s] (> 0)
+    static_position_walk: 1e-04
+    # White acceleration noise of a moving object. [m^2/s^3] (> 0)
+    moving_acceleration: 0.03
+    # Initial velocity uncertainty of a moving object. [m/s] (>= 0)
+    moving_speed_std_mps: 1
+    # A track not detected for this long ends. [s] (> 0)
+    forget_after_s: 3
+    # Detections before a track is confirmed. (1 .. 1000)
+    confirm_after: 3
+pickup:
+  # Pick the objects found (off: look, track and report only).
+  enabled: false
+  # An object attempted this many times is not chosen again. (1 .. 100)
+  max_attempts: 3
+  # Objects this close to the drop box centre are not targets. [m] (>= 0)
+  dropbox_clearance_m: 2
+  # A track this close to an object another agent carries or delivered is skipped. [m] (>= 0)
+  skip_radius_m: 0.6
+  # A lost target's successor track lies this close to its predicted position ... [m] (> 0)
+  reacquire_radius_m: 1
+  # ... once the target is not detected for this long. [s] (> 0)
+  reacquire_after_s: 0.4
+  servo:
+    # The gripper's magnet pad below the body origin (body -z). [m] (0 .. 5)
+    pad_offset_m: 0.3
+    # The pad descends only inside this cone above the target (it stays in view). [deg] (1 .. 80)
+    cone_half_angle_deg: 35
+    # Centred: the pad's horizontal offset below this ... [m] (> 0)
+    ball_radius_m: 0.04
+    # ... the pad this high over the target ... [m] (> 0)
+    ball_height_m: 0.6
+    # ... to within this ... [m] (> 0)
+    ball_height_tolerance_m: 0.1
+    # ... and slower than this against it: magnet on, last descent. [m/s] (> 0)
+    max_relative_speed_mps: 0.12
+    # Last descent: back up into the cone beyond this offset. [m] (> 0)
+    abort_radius_m: 0.1
+    # The reference closes the horizontal gap at most this much faster than the target moves. [m/s] (> 0)
+    approach_speed_mps: 1.5
+    # Descent inside the cone. [m/s] (> 0)
+    descent_speed_mps: 0.6
+    # The last descent towards the disc, magnet on. [m/s] (> 0)
+    contact_speed_mps: 0.2
+    # The last descent aims this far under the target's top. [m] (>= 0)
+    press_m: 0.15
+    # Climb back to the exploration altitude. [m/s] (> 0)
+    lift_speed_mps: 1
+    # A descent that stalls without Hall contact lifts too (else it waits for the time-out).
+    lift_on_stalled_descent: true
+    # Stalled: vertical speed below this ... [m/s] (> 0)
+    stall_speed_mps: 0.05
+    # ... for this long. [s] (>= 0)
+    stall_for_s: 0.5
+    # A pick not done in this long fails. [s] (> 0)
+    timeout_s: 45
+    # The pick fails when the target is not detected for this long. [s] (> 0)
+    lost_after_s: 1.5
+    # Lifts without the disc before the pick fails. (0 .. 10)
+    retries: 1
+    # The lift ends this close to the exploration altitude. [m] (> 0)
+    altitude_tolerance_m: 0.3
 link:
   # Without the ground station's heartbeat for this long the agent flies on alone. [s] (> 0)
   fallback_after_s: 3

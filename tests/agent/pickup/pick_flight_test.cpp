@@ -52,7 +52,9 @@ Outcome fly_attempt(std::uint64_t seed, bool moving) {
   // The scenario's wind (2.2 m/s, gusts 1 m/s) from a random direction.
   const double wind = s.wind.mean_mps.head<2>().norm(), wind_dir = angle(rng);
   s.wind.mean_mps = Eigen::Vector3d(wind * std::cos(wind_dir), wind * std::sin(wind_dir), 0);
-  sil::LockstepMission fleet(s);
+  sil::LockstepMissionOptions options;
+  options.agent.targets.enabled = true;
+  sil::LockstepMission fleet(s, options);
   FleetConfig cfg = load_fleet(kFleet);
   cfg.agents.resize(1);
   cfg.agents[0].altitude_m = 5;

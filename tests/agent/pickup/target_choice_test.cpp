@@ -88,5 +88,29 @@ TEST(TargetChoice, ClosestValidTrack) {
   EXPECT_EQ(choose_target({}, mav, a, {}, {}, rules), std::nullopt);
 }
 
+TEST(TargetChoice, ReacquiresAMovingTargetUnderANewId) {
+  const TargetRules rules;
+  tracking::Track target = disc(4, 10, 10);
+  target.colour = 4;
+  target.x(3) = 1.0;  // 1 m/s east
+  target.stamp_s = target.seen_s = 100.0;
+  tracking::Track successor = disc(9, 11.1, 10.1, false);
+  successor.colour = 4;
+  successor.seen_s = 101.0;
+  tracking::Track other_colour = disc(10, 11.0, 10.0);
+  other_colour.seen_s = 101.0;
+  tracking::Track far = disc(11, 13, 10);
+  far.colour = 4;
+  far.seen_s = 101.0;
+  // Still detected: keep it.
+  tracking::Track live = target;
+  live.seen_s = 100.9;
+  EXPECT_EQ(reacquire({live, successor}, target, 101.0, rules), std::nullopt);
+  // Ended (or unseen for longer than reacquire_after): the successor near its prediction.
+  EXPECT_EQ(reacquire({successor, other_colour, far}, target, 101.0, rules), 9);
+  EXPECT_EQ(reacquire({target, successor}, target, 101.0, rules), 9);
+  EXPECT_EQ(reacquire({other_colour, far}, target, 101.0, rules), std::nullopt);
+}
+
 }  // namespace
 }  // namespace aerie::pickup
