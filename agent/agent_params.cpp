@@ -455,6 +455,12 @@ params::Table<AgentConfig> build() {
         "A track this close to an object another agent carries or delivered is skipped.",
         &A::targets, &TR::skip_radius_m);
 
+  t.add("pickup.max_distance_m", "m", pos,
+        "Objects are chosen only this close to the MAV (well inside the view) ...", &A::targets,
+        &TR::max_distance_m);
+  t.add("pickup.moving_min_hits", "-", Range::between(1, 1000),
+        "... and moving ones after this many detections (a settled velocity).", &A::targets,
+        &TR::moving_min_hits);
   t.add("pickup.reacquire_radius_m", "m", pos,
         "A lost target's successor track lies this close to its predicted position ...",
         &A::targets, &TR::reacquire_radius_m);
@@ -487,6 +493,9 @@ params::Table<AgentConfig> build() {
   sv("press_m", "m", nonneg, "The last descent aims this far under the target's top.",
      &SV::press_m);
   sv("lift_speed_mps", "m/s", pos, "Climb back to the exploration altitude.", &SV::lift_speed_mps);
+  sv("hold_check_height_m", "m", pos,
+     "Lifted this far over the touch without contact: not held, another try from there.",
+     &SV::hold_check_height_m);
   sv("lift_on_stalled_descent", "-", Range::any(),
      "A descent that stalls without Hall contact lifts too (else it waits for the time-out).",
      &SV::lift_on_stalled_descent);

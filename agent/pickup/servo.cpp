@@ -142,6 +142,8 @@ ServoPhase Servo::update(Time now, const estimation::Estimate& est,
       xy_velocity = tv;
     }
   }
+  if (phase_ == P::kLift && !lifting_) lift_from_z_ = pad.z();
+  lifting_ = phase_ == P::kLift;
   if (phase_ == P::kLift) {
     if (contact && !touched_) {
       touched_ = true;
@@ -149,10 +151,12 @@ ServoPhase Servo::update(Time now, const estimation::Estimate& est,
     }
     z_goal = pad_altitude;
     z_rate = c_.lift_speed_mps;
-    if (std::abs(est.position.z() - altitude_m_) < c_.altitude_tolerance_m) {
-      if (contact) {
-        fire(E::kHeld);
-      } else if (++lifts_ > c_.retries) {
+    const bool up = std::abs(est.position.z() - altitude_m_) < c_.altitude_tolerance_m;
+    const bool clear = pad.z() - lift_from_z_ > c_.hold_check_height_m;
+    if (up && contact) {
+      fire(E::kHeld);
+    } else if (!contact && (up || clear)) {
+      if (++lifts_ > c_.retries) {
         fire(E::kGiveUp, "not held after the lift");
       } else {
         fire(E::kEmpty);

@@ -16,7 +16,9 @@
 //   DESCEND -STALLED->   LIFT      ... or (lift_on_stalled_descent) the descent at contact_speed
 //                                  towards press_m under the target stalled for stall_for.
 //   LIFT    -HELD->      PICKED    climbed to the exploration altitude with the contact holding.
-//   LIFT    -EMPTY->     ALIGN     no contact up there: another try (retries), magnet off.
+//   LIFT    -EMPTY->     ALIGN     no contact once the pad is hold_check_height over where it
+//                                  touched (or at the altitude): another try from there, inside
+//                                  the cone close above the disc (retries), magnet off.
 //   ALIGN/DESCEND/LIFT -GIVE_UP-> FAILED   time-out, the target's track lost (ALIGN, DESCEND),
 //                                  or no retries left; magnet off.
 //
@@ -50,6 +52,7 @@ struct ServoConfig {
   double contact_speed_mps = 0.2;        // [m/s] the last descent, magnet on
   double press_m = 0.15;                 // [m] the last descent aims this far under the target
   double lift_speed_mps = 1.0;           // [m/s]
+  double hold_check_height_m = 0.5;      // [m] lifted this far without contact: not held
   bool lift_on_stalled_descent = true;   // a stalled descent without contact lifts too
   double stall_speed_mps = 0.05;         // [m/s] stalled: slower than this ...
   Duration stall_for = std::chrono::milliseconds(500);    // ... for this long
@@ -118,6 +121,8 @@ class Servo {
   std::string reason_;
   Eigen::Vector2d ref_xy_ = Eigen::Vector2d::Zero();  // [m] pad reference, horizontal
   double ref_z_ = 0;                                  // [m] pad reference, height
+  double lift_from_z_ = 0;                            // [m] the pad's height when LIFT began
+  bool lifting_ = false;                              // LIFT at the previous update
   std::optional<Time> stalled_since_;
   std::vector<navigation::Setpoint> horizon_;
 };

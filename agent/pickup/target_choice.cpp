@@ -52,7 +52,9 @@ std::optional<int> choose_target(const std::vector<tracking::Track>& tracks,
   double best_d = std::numeric_limits<double>::infinity();
   for (const tracking::Track& t : tracks) {
     if (judge(t, area, attempts, taken, rules) != TargetVerdict::kValid) continue;
+    if (t.moving && t.hits < rules.moving_min_hits) continue;
     const double d = (t.position().head<2>() - mav.head<2>()).norm();
+    if (d > rules.max_distance_m) continue;
     if (d < best_d) {
       best_d = d;
       best = t.id;

@@ -25,7 +25,11 @@ struct TargetRules {
   int max_attempts = 3;              // a track attempted this many times is never chosen again
   double dropbox_clearance_m = 2.0;  // [m] nothing within this of the drop box centre
   double skip_radius_m = 0.6;        // [m] a track this close to a taken object is skipped
-  double reacquire_radius_m = 1.0;   // [m] a lost target's successor lies this close to it
+  // Chosen only this close to the MAV (horizontally), well inside the view, so the braking and
+  // the tilt of the approach do not push it out of the image ...
+  double max_distance_m = 3.5;  // [m]
+  int moving_min_hits = 6;      // ... and a moving one after this many detections (its velocity)
+  double reacquire_radius_m = 1.0;  // [m] a lost target's successor lies this close to it
   Duration reacquire_after = std::chrono::milliseconds(400);  // the target unseen this long
 };
 
@@ -51,7 +55,8 @@ TargetVerdict judge(const tracking::Track& track, const TargetArea& area,
                     const std::map<int, int>& attempts, const std::vector<Eigen::Vector2d>& taken,
                     const TargetRules& rules);
 
-// The id of the valid track closest (horizontally) to `mav`, if any.
+// The id of the valid track closest (horizontally) to `mav`, if any, within max_distance_m of
+// it (moving ones with moving_min_hits detections).
 std::optional<int> choose_target(const std::vector<tracking::Track>& tracks,
                                  const Eigen::Vector3d& mav, const TargetArea& area,
                                  const std::map<int, int>& attempts,

@@ -337,6 +337,10 @@ pickup:
   dropbox_clearance_m: 2
   # A track this close to an object another agent carries or delivered is skipped. [m] (>= 0)
   skip_radius_m: 0.6
+  # Objects are chosen only this close to the MAV (well inside the view) ... [m] (> 0)
+  max_distance_m: 3.5
+  # ... and moving ones after this many detections (a settled velocity). (1 .. 1000)
+  moving_min_hits: 6
   # A lost target's successor track lies this close to its predicted position ... [m] (> 0)
   reacquire_radius_m: 1
   # ... once the target is not detected for this long. [s] (> 0)
@@ -367,19 +371,19 @@ pickup:
     # Climb back to the exploration altitude. [m/s] (> 0)
     lift_speed_mps: 1
     # A descent that stalls without Hall contact lifts too (else it waits for the time-out).
-    lift_on_stalled_descent: true
+    lift_on_stalled_descent: false
     # Stalled: vertical speed below this ... [m/s] (> 0)
-    stall_speed_mps: 0.05
+    stall_speed_mps: 6.9526359198179e-310
     # ... for this long. [s] (>= 0)
-    stall_for_s: 0.5
+    stall_for_s: 4587366580.439588
     # A pick not done in this long fails. [s] (> 0)
-    timeout_s: 45
+    timeout_s: 0.5
     # The pick fails when the target is not detected for this long. [s] (> 0)
-    lost_after_s: 1.5
+    lost_after_s: 45
     # Lifts without the disc before the pick fails. (0 .. 10)
-    retries: 1
+    retries: 1500000000
     # The lift ends this close to the exploration altitude. [m] (> 0)
-    altitude_tolerance_m: 0.3
+    altitude_tolerance_m: 4.651626973375e-310
 link:
   # Without the ground station's heartbeat for this long the agent flies on alone. [s] (> 0)
   fallback_after_s: 3

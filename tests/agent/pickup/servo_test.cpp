@@ -111,7 +111,10 @@ TEST(Servo, EmptyLiftsRetryThenGiveUp) {
   EXPECT_FALSE(s.magnet());
   EXPECT_EQ(step(ball, false), ServoPhase::kDescend);
   EXPECT_EQ(step(ball, true), ServoPhase::kLift);
-  EXPECT_EQ(step({0, 0, kAltitude}, false), ServoPhase::kFailed);
+  // Not yet hold_check_height over the touch: still lifting; above it without contact: empty,
+  // without climbing to the altitude first.
+  EXPECT_EQ(step(ball + Eigen::Vector3d(0, 0, 0.4), false), ServoPhase::kLift);
+  EXPECT_EQ(step(ball + Eigen::Vector3d(0, 0, 0.6), false), ServoPhase::kFailed);
   EXPECT_EQ(s.reason(), "not held after the lift");
   EXPECT_FALSE(s.magnet());
   EXPECT_EQ(s.lifts(), 2);

@@ -81,11 +81,23 @@ TEST(TargetChoice, ClosestValidTrack) {
   const std::vector<tracking::Track> tracks = {disc(1, 15, 10), disc(2, 11, 10, false),
                                                disc(3, 8, 14), disc(4, 2, 2), disc(5, 25, 10)};
   const Eigen::Vector3d mav(10, 10, 5);
-  EXPECT_EQ(choose_target(tracks, mav, a, {}, {}, rules), 3);  // 2 unconfirmed, 4 in the zone
-  EXPECT_EQ(choose_target(tracks, mav, a, {{3, 3}}, {}, rules), 1);
-  EXPECT_EQ(choose_target(tracks, mav, a, {{3, 3}}, {{15, 10}}, rules), 5);
-  EXPECT_EQ(choose_target(tracks, mav, a, {{3, 3}, {5, 9}}, {{15, 10}}, rules), std::nullopt);
+  TargetRules rules_far = rules;
+  rules_far.max_distance_m = 100;
+  EXPECT_EQ(choose_target(tracks, mav, a, {}, {}, rules_far), 3);  // 2 unconfirmed, 4 in the zone
+  EXPECT_EQ(choose_target(tracks, mav, a, {{3, 3}}, {}, rules_far), 1);
+  EXPECT_EQ(choose_target(tracks, mav, a, {{3, 3}}, {{15, 10}}, rules_far), 5);
+  EXPECT_EQ(choose_target(tracks, mav, a, {{3, 3}, {5, 9}}, {{15, 10}}, rules_far), std::nullopt);
   EXPECT_EQ(choose_target({}, mav, a, {}, {}, rules), std::nullopt);
+  // Too far from the MAV (beyond max_distance_m): not yet.
+  EXPECT_EQ(choose_target({disc(6, 15, 10)}, Eigen::Vector3d(10, 10, 5), a, {}, {}, rules),
+            std::nullopt);
+  EXPECT_EQ(choose_target({disc(6, 13, 10)}, Eigen::Vector3d(10, 10, 5), a, {}, {}, rules), 6);
+  // A moving disc only once its velocity had time to settle.
+  tracking::Track moving = disc(8, 11, 10);
+  moving.moving = true;
+  EXPECT_EQ(choose_target({moving}, mav, a, {}, {}, rules), std::nullopt);
+  moving.hits = rules.moving_min_hits;
+  EXPECT_EQ(choose_target({moving}, mav, a, {}, {}, rules), 8);
 }
 
 TEST(TargetChoice, ReacquiresAMovingTargetUnderANewId) {
