@@ -370,20 +370,22 @@ pickup:
     press_m: 0.15
     # Climb back to the exploration altitude. [m/s] (> 0)
     lift_speed_mps: 1
+    # Lifted this far over the touch without contact: not held, another try from there. [m] (> 0)
+    hold_check_height_m: 0.5
     # A descent that stalls without Hall contact lifts too (else it waits for the time-out).
-    lift_on_stalled_descent: false
+    lift_on_stalled_descent: true
     # Stalled: vertical speed below this ... [m/s] (> 0)
-    stall_speed_mps: 6.9526359198179e-310
+    stall_speed_mps: 0.05
     # ... for this long. [s] (>= 0)
-    stall_for_s: 4587366580.439588
+    stall_for_s: 0.5
     # A pick not done in this long fails. [s] (> 0)
-    timeout_s: 0.5
+    timeout_s: 45
     # The pick fails when the target is not detected for this long. [s] (> 0)
-    lost_after_s: 45
+    lost_after_s: 1.5
     # Lifts without the disc before the pick fails. (0 .. 10)
-    retries: 1500000000
+    retries: 1
     # The lift ends this close to the exploration altitude. [m] (> 0)
-    altitude_tolerance_m: 4.651626973375e-310
+    altitude_tolerance_m: 0.3
 link:
   # Without the ground station's heartbeat for this long the agent flies on alone. [s] (> 0)
   fallback_after_s: 3
