@@ -9,17 +9,24 @@
 //     resampling when due, estimate); baseline: the paper's process model, which maps each
 //     particle's position to its nearest track point with a KD-tree (nanoflann) query first;
 //   * the nearest-track-point lookup itself for 2500 positions: the precomputed grid against the
-//     KD-tree over the same samples.
+//     KD-tree over the same samples;
+//   * one replan of the interception planner while following (the filter's 8 s prediction of the
+//     converged track, then Dijkstra over the graph of primitives with the recursive feasibility
+//     tests); baseline: the same graph enumerated with every primitive checked by dense sampling
+//     (every 2 ms: thrust, tilt, body rates, speed, altitude).
 // Run pinned: taskset -c 1 build/bin/landing_bench --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <limits>
 #include <nanoflann.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ximgproc/edge_drawing.hpp>
 #include <random>
 
 #include "aerie_msgs/body_state_t.hpp"
+#include "agent/landing/interception_planner.hpp"
 #include "agent/landing/platform_detector.hpp"
 #include "agent/landing/platform_filter.hpp"
 #include "agent/landing/track.hpp"
@@ -250,6 +257,104 @@ void BM_Nearest2500KdTree(benchmark::State& state) {
     for (const auto& p : q) benchmark::DoNotOptimize(kd_nearest(tree, p));
 }
 BENCHMARK(BM_Nearest2500KdTree)->Unit(benchmark::kMicrosecond);
+
+// --- planning --------------------------------------------------------------------------------
+
+// A converged filter on the deck driving at 15 km/h, the MAV 10 m up and 8 m beside it (the
+// moment the search turns into following: the planner's largest problem).
+struct ReplanSetup {
+  PlatformFilter filter{track(), FilterConfig{}, 1};
+  PlanRequest request;
+  ReplanSetup() {
+    const double v = 15 / 3.6;
+    double s = 50;
+    for (int k = 0; k < 100; ++k, s += v * 0.02) {
+      filter.predict(0.02);
+      filter.update(track().point(s));
+    }
+    const PlatformEstimate e = filter.estimate();
+    request.mode = PlannerMode::kFollow;
+    request.mav.position = {e.position.x() - 8, e.position.y() + 2, 10};
+    request.platform_position = e.position;
+    request.platform_velocity = e.velocity;
+    request.deck_z_m = kDeckZ;
+  }
+};
+
+std::vector<PredictedPoint> predict(const PlatformFilter& f) {
+  return f.predict_trajectory(8, 0.1, 100, kDeckZ);
+}
+
+void BM_Replan(benchmark::State& state) {
+  ReplanSetup setup;
+  const InterceptionPlanner planner;
+  Plan last;
+  for (auto _ : state) {
+    const auto future = predict(setup.filter);
+    setup.request.platform = future;
+    last = planner.plan(setup.request);
+    benchmark::DoNotOptimize(last);
+  }
+  state.counters["feasible"] = last.feasible;
+  state.counters["intercept_s"] = last.intercept_s;
+  state.counters["edges"] = last.edges_evaluated;
+}
+BENCHMARK(BM_Replan)->Unit(benchmark::kMicrosecond);
+
+// Baseline feasibility: every 2 ms along the primitive.
+bool sampled_feasible(const MotionPrimitive& m, const InputLimits& l, const StateLimits& s,
+                      bool state_too) {
+  const int n = static_cast<int>(std::ceil(m.duration() / 0.002));
+  for (int k = 0; k <= n; ++k) {
+    const double t = m.duration() * k / n;
+    const Eigen::Vector3d f = m.acceleration(t) + Eigen::Vector3d(0, 0, 9.81);
+    const double fn = f.norm();
+    if (fn < l.thrust_min_mps2 || fn > l.thrust_max_mps2) return false;
+    if (std::atan2(f.head<2>().norm(), f.z()) > l.tilt_max_rad) return false;
+    if (m.jerk(t).norm() > l.body_rate_max_rps * fn) return false;
+    if (state_too &&
+        (m.velocity(t).norm() > s.speed_max_mps || m.position(t).z() < s.altitude_min_m))
+      return false;
+  }
+  return true;
+}
+
+void BM_ReplanSampledBaseline(benchmark::State& state) {
+  ReplanSetup setup;
+  const InterceptionPlanner planner;
+  const PlannerConfig& c = planner.config();
+  double best_t = 0;
+  for (auto _ : state) {
+    const auto future = predict(setup.filter);
+    setup.request.platform = future;
+    const auto nodes = planner.targets(setup.request);
+    StateLimits limits;
+    limits.speed_max_mps = c.speed_max_mps;
+    limits.altitude_min_m = setup.request.deck_z_m + c.clearance_m;
+    // Ride-along costs from each node to the last, then every interception.
+    std::vector<double> suffix(nodes.size() + 1, 0);
+    for (std::size_t k = nodes.size() - 1; k-- > 0;) {
+      const double dt = nodes[k + 1].first - nodes[k].first;
+      const MotionPrimitive m(nodes[k].second, nodes[k + 1].second, dt);
+      suffix[k] = suffix[k + 1] + m.cost() * dt +
+                  (sampled_feasible(m, c.input, limits, false) ? 0.0 : c.infeasible_cost);
+    }
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < nodes.size(); ++k) {
+      const double t = nodes[k].first;
+      const MotionPrimitive m(setup.request.mav, nodes[k].second, t);
+      if (!sampled_feasible(m, c.input, limits, true)) continue;
+      const double cost = m.cost() * t + c.time_weight * t + suffix[k];
+      if (cost < best) {
+        best = cost;
+        best_t = t;
+      }
+    }
+    benchmark::DoNotOptimize(best);
+  }
+  state.counters["intercept_s"] = best_t;
+}
+BENCHMARK(BM_ReplanSampledBaseline)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace aerie::landing
