@@ -151,8 +151,11 @@ PlatformEstimate PlatformFilter::estimate() const {
     e.velocity += p.weight * p.dir * p.v * track_.tangent_unnormalised(p.s);
   }
   const double r2 = config_.convergence_radius_m * config_.convergence_radius_m;
-  for (std::size_t i = 0; i < particles_.size(); ++i)
-    if ((pos[i] - e.position).squaredNorm() <= r2) e.mass_within += particles_[i].weight;
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    const Eigen::Vector2d r = pos[i] - e.position;
+    e.covariance += particles_[i].weight * r * r.transpose();
+    if (r.squaredNorm() <= r2) e.mass_within += particles_[i].weight;
+  }
   e.converged = e.mass_within >= config_.convergence_mass;
   return e;
 }

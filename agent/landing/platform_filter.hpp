@@ -58,8 +58,9 @@ struct Particle {
 };
 
 struct PlatformEstimate {
-  Eigen::Vector2d position = Eigen::Vector2d::Zero();  // [m] [enu] weighted mean
-  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // [m/s] [enu] weighted mean
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();    // [m] [enu] weighted mean
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();    // [m/s] [enu] weighted mean
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  // [m^2] weighted, of the position
   double mass_within = 0;  // [-] weight within convergence_radius_m of the mean
   bool converged = false;
 };

@@ -156,5 +156,21 @@ TEST(PlatformFilter, RefusesBadConfigurations) {
   EXPECT_THROW(PlatformFilter(track, c, 1), std::invalid_argument);
 }
 
+TEST(PlatformFilter, CovarianceShrinksFromThePriorToTheDetections) {
+  const Track track = Track::figure_eight({});
+  PlatformFilter f(track, FilterConfig{}, 3);
+  const Eigen::Matrix2d prior = f.estimate().covariance;
+  EXPECT_GT(prior.trace(), 100);  // spread over the whole eight
+  const double v = 15 / 3.6;
+  for (int k = 0; k < 100; ++k) {
+    f.predict(0.02);
+    f.update(track.point(30 + v * 0.02 * (k + 1)));
+  }
+  const PlatformEstimate e = f.estimate();
+  EXPECT_LT(e.covariance.trace(), 0.2);
+  EXPECT_NEAR(e.covariance(0, 1), e.covariance(1, 0), 1e-12);
+  EXPECT_GE(e.covariance.determinant(), 0);
+}
+
 }  // namespace
 }  // namespace aerie::landing
