@@ -26,7 +26,11 @@ add_library(aerie_landing
   landing/cross_detector.cpp
   landing/deck_plane.cpp
   landing/deck_segments.cpp
+  landing/interception_planner.cpp
+  landing/landing_machine.cpp
+  landing/lidar_safety.cpp
   landing/line_segments.cpp
+  landing/motion_primitive.cpp
   landing/outlier_rejection.cpp
   landing/platform_detector.cpp
   landing/platform_filter.cpp

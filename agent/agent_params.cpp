@@ -409,6 +409,63 @@ params::Table<AgentConfig> build() {
   trk("reseed_fraction", "-", fraction, "... this share of the particles at it.",
       &FC::reseed_fraction);
 
+  auto pln = [&](const char* name, const char* unit, Range r, const char* what, auto member) {
+    t.add(std::string("platform.planner.") + name, unit, r, what, &A::platform, &PC::planner,
+          member);
+  };
+  using PL = landing::PlannerConfig;
+  using IL = landing::InputLimits;
+  pln("search_altitude_m", "m", nonneg, "Search: hover this high (enu z) over the track centre.",
+      &PL::search_altitude_m);
+  pln("follow_height_m", "m", nonneg, "Follow: ride this high above the deck.",
+      &PL::follow_height_m);
+  pln("descent_speed_mps", "m/s", pos, "Final approach: descent speed relative to the deck.",
+      &PL::descent_speed_mps);
+  pln("max_descent_speed_mps", "m/s", pos, "Final approach: the descent speed's limit.",
+      &PL::max_descent_speed_mps);
+  pln("descent_ramp_s", "s", pos,
+      "Final approach: time constant from the present vertical speed to the descent speed.",
+      &PL::descent_ramp_s);
+  pln("node_step_s", "s", pos, "Interception candidates every this long ...", &PL::node_step_s);
+  pln("horizon_s", "s", pos, "... up to this far ahead (follow, final approach).", &PL::horizon_s);
+  pln("search_horizon_s", "s", pos, "... up to this far ahead (search).", &PL::search_horizon_s);
+  pln("time_weight", "m^2/s^6", nonneg,
+      "Cost per second until interception, against the jerk integral.", &PL::time_weight);
+  pln("infeasible_cost", "m^2/s^5", nonneg,
+      "Cost of a ride-along primitive that fails the input test.", &PL::infeasible_cost);
+  pln("speed_max_mps", "m/s", pos, "State limit: speed of every primitive.", &PL::speed_max_mps);
+  pln("clearance_m", "m", nonneg, "State limit: search and follow stay this high above the deck.",
+      &PL::clearance_m);
+  t.add("platform.planner.thrust_min_mps2", "m/s^2", nonneg,
+        "Input limit: least mass-normalised thrust.", &A::platform, &PC::planner, &PL::input,
+        &IL::thrust_min_mps2);
+  t.add("platform.planner.thrust_max_mps2", "m/s^2", pos,
+        "Input limit: most mass-normalised thrust.", &A::platform, &PC::planner, &PL::input,
+        &IL::thrust_max_mps2);
+  t.add("platform.planner.tilt_max_rad", "rad", Range::between(0.01, 1.5),
+        "Input limit: tilt of the thrust vector.", &A::platform, &PC::planner, &PL::input,
+        &IL::tilt_max_rad);
+  t.add("platform.planner.body_rate_max_rps", "rad/s", pos, "Input limit: roll/pitch rate.",
+        &A::platform, &PC::planner, &PL::input, &IL::body_rate_max_rps);
+  t.add("platform.planner.min_section_s", "s", pos,
+        "The feasibility recursion gives up (infeasible) on sections shorter than this.",
+        &A::platform, &PC::planner, &PL::input, &IL::min_section_s);
+  auto saf = [&](const char* name, const char* unit, Range r, const char* what, auto member) {
+    t.add(std::string("platform.safety.") + name, unit, r, what, &A::platform, &PC::safety, member);
+  };
+  using SC = landing::SafetyConfig;
+  saf("over_deck_threshold", "-", pos,
+      "Descent check: Mahalanobis distance of the MAV from the deck (2-D) at most this.",
+      &SC::over_deck_threshold);
+  saf("beam_threshold", "-", pos,
+      "Descent check: Mahalanobis distance of the lidar's contact point from the deck (3-D).",
+      &SC::beam_threshold);
+  saf("deck_half_size_m", "m", pos, "Half the deck's side (its extent in both tests).",
+      &SC::deck_half_size_m);
+  saf("deck_height_sigma_m", "m", pos, "Uncertainty of the deck plane's height.",
+      &SC::deck_height_sigma_m);
+  saf("range_sigma_m", "m", pos, "Lidar range noise.", &SC::range_sigma_m);
+
   // Ground link.
   t.add("link.fallback_after_s", "s", pos,
         "Without the ground station's heartbeat for this long the agent flies on alone.", &A::link,
