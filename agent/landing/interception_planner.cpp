@@ -96,6 +96,8 @@ std::vector<std::pair<double, KinematicState>> InterceptionPlanner::targets(
     }
     out.emplace_back(t, s);
   }
+  if (out.empty())
+    throw std::invalid_argument("planner: no predicted point within the horizon has a successor");
   return out;
 }
 

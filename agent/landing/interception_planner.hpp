@@ -94,7 +94,8 @@ class InterceptionPlanner {
   // The targets of a request (nodes 1..N): times [s] and states, as the graph uses them.
   // Follow and final approach take every round(node_step_s / prediction step)-th predicted point
   // up to horizon_s that has a point after it (central differences). @throws std::invalid_argument
-  // when follow or final approach get fewer than two predicted points or non-ascending times.
+  // when follow or final approach get fewer than two predicted points, non-ascending times, or
+  // no point within the horizon that has one after it.
   std::vector<std::pair<double, KinematicState>> targets(const PlanRequest& request) const;
 
   // The cheapest path through the graph. @throws as targets(), and for a non-finite state.

@@ -177,6 +177,9 @@ TEST(InterceptionPlanner, RefusesBadConfigurationsAndRequests) {
   PlanRequest r;
   r.mode = PlannerMode::kFollow;  // without a prediction
   EXPECT_THROW(planner.plan(r), std::invalid_argument);
+  const std::vector<PredictedPoint> far = {{9, {0, 0, kDeck}}, {10, {1, 0, kDeck}}};
+  r.platform = far;  // nothing within the 8 s horizon
+  EXPECT_THROW(planner.plan(r), std::invalid_argument);
   r.mode = PlannerMode::kSearch;
   r.mav.position.x() = std::nan("");
   EXPECT_THROW(planner.plan(r), std::invalid_argument);
