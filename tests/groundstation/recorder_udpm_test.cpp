@@ -116,7 +116,7 @@ TEST_F(RecorderUdpmTest, RecordsExportsAndReplaysEveryMessageByteForByte) {
                               << sent.size();
   }
 
-  // 3. `aerie log replay` at 4x: every message, byte for byte, in about a quarter of the time.
+  // 3. `aerie log replay` at 4x: every message, byte for byte, spaced by a quarter of the time.
   {
     std::int64_t first = 0, last = 0;
     {
@@ -138,8 +138,9 @@ TEST_F(RecorderUdpmTest, RecordsExportsAndReplaysEveryMessageByteForByte) {
     EXPECT_EQ(rc, 0);
     EXPECT_EQ(sink.got, sent) << "aerie log replay delivered " << sink.got.size() << " of "
                               << sent.size();
+    // Never faster than asked. (How close to a quarter is the lockstep replay test's business:
+    // here `took` includes starting a process, seconds on a busy machine.)
     EXPECT_GT(took, span_s / 4 * 0.9) << "recorded span " << span_s << " s";
-    EXPECT_LT(took, span_s / 4 + 2.0) << "recorded span " << span_s << " s";
   }
 }
 
