@@ -389,11 +389,11 @@ void AgentNode::pick_step(const estimation::Estimate& e) {
                  *next);
     target_ = next;
   }
-  if (const tracking::Track* t = search_.track(*target_)) {
-    target_track_ = *t;
-    target =
-        pickup::ServoTarget{t->position(), t->velocity(), time_of(t->stamp_s), time_of(t->seen_s)};
-  }
+  // A track that ended is followed on its last state until the servo's lost_after.
+  if (const tracking::Track* t = search_.track(*target_)) target_track_ = *t;
+  if (target_track_.id == *target_)
+    target = pickup::ServoTarget{target_track_.position(), target_track_.velocity(),
+                                 time_of(target_track_.stamp_s), time_of(target_track_.seen_s)};
   servo_->update(now, e, target, gripper_contact_, from_seconds(config_.control.horizon_step_s),
                  controller_.steps() + 1);
   command_magnet(servo_->magnet());

@@ -71,15 +71,18 @@ std::optional<int> reacquire(const std::vector<tracking::Track>& tracks,
     if (t.id == target.id && now_s - t.seen_s < to_seconds(rules.reacquire_after)) live = true;
   if (live) return std::nullopt;
   std::optional<int> best;
-  double best_d = rules.reacquire_radius_m;
+  double best_d = std::numeric_limits<double>::infinity();
   for (const tracking::Track& t : tracks) {
     if (t.id == target.id || t.colour != target.colour || t.large != target.large ||
         t.seen_s <= target.seen_s)
       continue;
-    const Eigen::Vector2d predicted =
-        target.position().head<2>() + target.velocity() * (t.seen_s - target.stamp_s);
-    const double d = (t.position().head<2>() - predicted).norm();
-    if (d <= best_d) {
+    // Near where the target was predicted to be, or where it was last seen: a disc that turned
+    // (at the arena's edge) leaves its prediction, at most at its own speed.
+    const double dt = t.seen_s - target.stamp_s;
+    const Eigen::Vector2d predicted = target.position().head<2>() + target.velocity() * dt;
+    const double d = std::min((t.position().head<2>() - predicted).norm(),
+                              (t.position().head<2>() - target.position().head<2>()).norm());
+    if (d <= rules.reacquire_radius_m + target.velocity().norm() * dt && d < best_d) {
       best_d = d;
       best = t.id;
     }

@@ -65,8 +65,9 @@ std::optional<int> choose_target(const std::vector<tracking::Track>& tracks,
 
 // When the target's track has ended or not been detected for reacquire_after at `now_s` [s]
 // (the tracker's clock), the track that carries on from it: same colour and class, detected
-// after it, within reacquire_radius_m of its position predicted to that detection; the closest
-// one. `target` is the target as last tracked. std::nullopt: keep the target as it is.
+// after it, within reacquire_radius_m plus its speed times the time since of its position
+// predicted to that detection or of where it was (a disc that turned leaves its prediction);
+// the closest one. `target` is the target as last tracked. std::nullopt: keep the target as it is.
 std::optional<int> reacquire(const std::vector<tracking::Track>& tracks,
                              const tracking::Track& target, double now_s, const TargetRules& rules);
 

@@ -1,10 +1,10 @@
 // Picks flown on the real World and SimHal in lockstep: one agent (camera, detector, tracker,
 // target choice, servo, gripper) on a simulated MAV with the scenario's wind and gusts, sent by
 // the real ground station; a single small disc, static or moving at 5 km/h on a random heading,
-// is put a few metres ahead of the exploring MAV. Each attempt runs until the agent leaves PICKUP.
-// Servoing: the magnet touched the disc (the simulator's PICKUP / PICKUP_FAILED events); gripping:
-// the disc held after the lift (the agent in DROPOFF with the world's MAV carrying it). Only the
-// test reads ground truth.
+// is put a few metres ahead of the exploring MAV once it is well inside the arena. Each attempt
+// runs until the agent leaves PICKUP. Servoing: the magnet touched the disc (the simulator's PICKUP
+// / PICKUP_FAILED events); gripping: the disc held after the lift (the agent in DROPOFF with the
+// world's MAV carrying it). Only the test reads ground truth.
 //
 // ctest runs 10 attempts; the 100 of the figures:
 //   build/bin/pick_flight_test --gtest_also_run_disabled_tests --gtest_filter='*Hundred*'
@@ -13,6 +13,8 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+
+#include <fmt/format.h>
 
 #include "aerie_msgs/body_state_t.hpp"
 #include "aerie_msgs/mission_state_t.hpp"
@@ -38,6 +40,7 @@ struct Outcome {
   bool held = false;       // the disc held after the lift
   double offset_m = -1;    // [m] pad to disc centre at the first touch (world truth)
   std::string detail;
+  std::string trace;  // the pick's last state seen while it ran
 };
 
 Outcome fly_attempt(std::uint64_t seed, bool moving) {
@@ -67,10 +70,21 @@ Outcome fly_attempt(std::uint64_t seed, bool moving) {
     out.detail = "never explored";
     return out;
   }
-  fleet.executor().run_for(3s);
-  // The disc 4-6 m ahead of the MAV, up to 1.5 m to either side.
+  // Where discs lie in a trial: at least 10 m inside the arena's edges (a moving disc turns
+  // there) and clear of the landing zone and the dropping zone.
   sim::World& world = fleet.world();
   const sim::MavState& mav = world.mavs()[0];
+  auto clear = [&] {
+    const Eigen::Vector2d p = mav.position.head<2>();
+    return std::abs(p.x()) < 33 && std::abs(p.y()) < 18 && p.norm() > 10 &&
+           mav.velocity.head<2>().norm() > 1;
+  };
+  for (int i = 0; i < 600 && !clear(); ++i) fleet.executor().run_for(200ms);
+  if (!clear()) {
+    out.detail = "never inside the arena";
+    return out;
+  }
+  // The disc 4-6 m ahead of the MAV, up to 1.5 m to either side.
   Eigen::Vector2d ahead = mav.velocity.head<2>();
   ahead = ahead.norm() > 0.3 ? Eigen::Vector2d(ahead.normalized()) : Eigen::Vector2d(1, 0);
   const Eigen::Vector2d side(-ahead.y(), ahead.x());
@@ -92,7 +106,21 @@ Outcome fly_attempt(std::uint64_t seed, bool moving) {
   bool picking = false;
   for (int i = 0; i < 1200; ++i) {
     fleet.executor().run_for(100ms);
-    if (agent.state() == mission_state_t::PICKUP) picking = true;
+    if (agent.state() == mission_state_t::PICKUP) {
+      picking = true;
+      // Where the pick stood, for the report of a failure.
+      const pickup::Servo* servo = agent.servo();
+      const tracking::Track* t = agent.target() ? agent.objects().track(*agent.target()) : nullptr;
+      out.trace = fmt::format(
+          "{} target {} unseen {:.1f} s, MAV {:.1f} m over the disc, {:.2f} m beside it, disc "
+          "{:.2f} m from its track",
+          servo != nullptr ? std::string(name_of(servo->phase())) : "-",
+          agent.target() ? *agent.target() : -1,
+          t != nullptr ? to_seconds(fleet.executor().now().time_since_epoch()) - t->seen_s : -1.0,
+          mav.position.z() - disc->position.z(),
+          (mav.position.head<2>() - disc->position.head<2>()).norm(),
+          t != nullptr ? (t->position().head<2>() - disc->position.head<2>()).norm() : -1.0);
+    }
     if (!out.touched) {
       for (std::size_t e = events_before; e < world.events().size(); ++e) {
         const sim::Event& ev = world.events()[e];
@@ -131,9 +159,9 @@ Tally fly(int attempts, std::uint64_t first_seed) {
     (mv ? moving : still).add(o);
     all.add(o);
     if (!o.held)
-      std::printf("  seed %llu %s: attempted %d touched %d held %d (%s)\n",
+      std::printf("  seed %llu %s: attempted %d touched %d held %d (%s; last: %s)\n",
                   static_cast<unsigned long long>(first_seed + i), mv ? "moving" : "static",
-                  o.attempted, o.touched, o.held, o.detail.c_str());
+                  o.attempted, o.touched, o.held, o.detail.c_str(), o.trace.c_str());
   }
   auto line = [](const char* what, const Tally& t) {
     std::printf(

@@ -111,7 +111,7 @@ TEST(TargetChoice, ReacquiresAMovingTargetUnderANewId) {
   successor.seen_s = 101.0;
   tracking::Track other_colour = disc(10, 11.0, 10.0);
   other_colour.seen_s = 101.0;
-  tracking::Track far = disc(11, 13, 10);
+  tracking::Track far = disc(11, 14, 10);
   far.colour = 4;
   far.seen_s = 101.0;
   // Still detected: keep it.
@@ -122,6 +122,11 @@ TEST(TargetChoice, ReacquiresAMovingTargetUnderANewId) {
   EXPECT_EQ(reacquire({successor, other_colour, far}, target, 101.0, rules), 9);
   EXPECT_EQ(reacquire({target, successor}, target, 101.0, rules), 9);
   EXPECT_EQ(reacquire({other_colour, far}, target, 101.0, rules), std::nullopt);
+  // Turned back at the arena's edge: near where it was, not where it was predicted.
+  tracking::Track turned = disc(12, 9.7, 10.2, false);
+  turned.colour = 4;
+  turned.seen_s = 101.0;
+  EXPECT_EQ(reacquire({turned}, target, 101.0, rules), 12);
 }
 
 }  // namespace
