@@ -8,6 +8,7 @@ add_library(aerie_agent
   agent_params.cpp
   control/collision_avoidance.cpp
   control/tracking_controller.cpp
+  delivery/delivery.cpp
   estimation/eskf.cpp
   estimation/estimator_node.cpp
   fleet/ground_link.cpp
@@ -15,7 +16,7 @@ add_library(aerie_agent
   mission/mission_machine.cpp
   navigation/navigator.cpp)
 target_include_directories(aerie_agent PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(aerie_agent PUBLIC aerie_protocol aerie_hal Eigen3::Eigen
+target_link_libraries(aerie_agent PUBLIC aerie_protocol aerie_hal aerie_semaphore Eigen3::Eigen
                       PRIVATE aerie_warnings)
 
 # Challenge 1 perception and tracking (agent/landing/README.md): OpenCV core, imgproc and the

@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "aerie_msgs/agent_status_t.hpp"
 #include "aerie_msgs/command_kind_t.hpp"
 #include "aerie_msgs/estimator_health_t.hpp"
 #include "aerie_msgs/heartbeat_t.hpp"
 #include "aerie_msgs/mission_state_t.hpp"
+#include "aerie_msgs/object_color_t.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/enum_names.hpp"
 
@@ -41,6 +43,14 @@ double yaw_of(const Eigen::Quaterniond& q) {
   return std::atan2(r(1, 0), r(0, 0));
 }
 
+// The delivery's time estimates use the navigator's speed and acceleration.
+delivery::DeliveryConfig with_navigation(delivery::DeliveryConfig d,
+                                         const navigation::NavigatorConfig& n) {
+  d.speed_mps = n.speed;
+  d.acceleration_mps2 = n.acceleration;
+  return d;
+}
+
 }  // namespace
 
 AgentNode::AgentNode(hal::Hal& hal, Bus& bus, Executor& executor, LocalFrame frame,
@@ -56,7 +66,14 @@ AgentNode::AgentNode(hal::Hal& hal, Bus& bus, Executor& executor, LocalFrame fra
       link_(bus, executor, hal, config_.id, signer, verifier, config_.link),
       heartbeat_(bus, executor, signer, aerie_msgs::heartbeat_t::ROLE_AGENT),
       odometry_pub_(bus, executor, std::string(channels::kOdometry), config_.id, &signer),
-      status_pub_(bus, executor, std::string(channels::kAgentStatus), config_.id, &signer) {
+      status_pub_(bus, executor, std::string(channels::kAgentStatus), config_.id, &signer),
+      lease_(bus, executor, config_.id, signer, verifier, config_.lease),
+      delivery_(with_navigation(config_.delivery, config_.navigation), config_.id, lease_,
+                navigator_),
+      drop_report_pub_(bus, executor, std::string(channels::kObjectReport), config_.id, &signer) {
+  if (!(config_.trial.duration > Duration::zero()) || config_.trial.max_passes < 0)
+    throw std::invalid_argument("agent: trial duration must be positive, max passes >= 0");
+  delivery_.release = [this] { hal_.set_magnet(false); };
   estimator_.on_gnss = [this](const hal::GnssFix& g) { last_fix_ = g; };
   estimator_.on_imu = [this](const hal::ImuSample& s) { last_imu_ = s; };
   hal_.on_battery([this](const hal::BatterySample& b) { battery(b); });
@@ -187,9 +204,13 @@ void AgentNode::enter(mission::State from, mission::State to, Event e) {
   const estimation::Estimate& est = *estimator_.latest();
   const Eigen::Vector3d p = est.position;
   const double yaw = yaw_of(est.orientation);
+  if (from == S::DROPOFF) delivery_.stop();
+  if (from == S::EXPLORE && to != S::EXPLORE) left_path_at_ = p;
   switch (to) {
     case S::TAKEOFF:
       if (from == S::IDLE || from == S::LANDED) {
+        trial_started_ = now;
+        passes_ = 0;
         takeoff_z_ = p.z();
         controller_.reset();
         if (!hal_.arm(true)) {
@@ -201,19 +222,27 @@ void AgentNode::enter(mission::State from, mission::State to, Event e) {
       break;
     case S::EXPLORE:
       if (!explore_started_) explore_started_ = now;
+      if (e == Event::kPassDone) {
+        fly_next_pass(est);
+        break;
+      }
+      if (from == S::TAKEOFF) passes_ = 1;
       fly_mission_path(est, from != S::TAKEOFF);
+      break;
+    case S::DROPOFF:
+      start_delivery(est);
       break;
     case S::PAUSE:
     case S::PICKUP:
-    case S::DROPOFF:
       navigator_.hold(now, p);
       break;
     case S::ABORT:
       navigator_.go_to(now, p, {p.x(), p.y(), std::max(p.z(), config_.safe_altitude_m)});
       break;
     case S::RETURN: {
+      // At the exploration altitude at least: a MAV low over the drop box climbs first.
       const Eigen::Vector3d home = vec(mission_->launch);
-      navigator_.go_to(now, p, {home.x(), home.y(), p.z()});
+      navigator_.go_to(now, p, {home.x(), home.y(), std::max(p.z(), mission_->altitude)});
       break;
     }
     case S::LAND: {
@@ -248,6 +277,7 @@ void AgentNode::fly_mission_path(const estimation::Estimate& e, bool resume) {
   navigator_.fly_path(now, e.position, std::move(path),
                       static_cast<std::size_t>(mission_->start_index));
   path_stale_ = false;
+  reversed_ = false;
 }
 
 void AgentNode::control_step() {
@@ -288,10 +318,10 @@ void AgentNode::check_progress(const estimation::Estimate& e) {
       if (navigator_.done()) fire(Event::kTakeoffDone);
       break;
     case S::EXPLORE:
-      if (navigator_.done()) {
-        explore_finished_ = now;
-        fire(Event::kPathDone);
-      }
+      if (navigator_.done()) end_of_pass();
+      break;
+    case S::DROPOFF:
+      delivery_step(e);
       break;
     case S::RETURN:
       if (navigator_.done()) fire(Event::kArrivedHome);
@@ -323,6 +353,8 @@ void AgentNode::check_progress(const estimation::Estimate& e) {
     spdlog::warn("agent {}: battery low ({:.2f} V), returning", config_.id, battery_voltage_);
     fire(Event::kLowBattery);
   }
+  watch_held_disc(now);
+  watch_trial_time(e);
 }
 
 void AgentNode::battery(const hal::BatterySample& b) {
@@ -377,16 +409,145 @@ void AgentNode::publish_status() {
     s.estimator_health.value = H::OK;
   else
     s.estimator_health.value = H::DEGRADED;
+  // The first pass's progress (what the ground station re-plans from); later passes count as
+  // the region covered.
   if (mission_)
     s.waypoint_index = static_cast<std::int32_t>(
-        explore_started_ ? navigator_.waypoint_index()
-                         : static_cast<std::size_t>(mission_->start_index));
+        passes_ > 1        ? static_cast<std::size_t>(mission_->num_waypoints)
+        : explore_started_ ? navigator_.waypoint_index()
+                           : static_cast<std::size_t>(mission_->start_index));
   s.waypoint_count = mission_ ? mission_->num_waypoints : 0;
   s.objects_carried = static_cast<std::int16_t>(magnet_on_ && gripper_contact_ ? 1 : 0);
-  s.objects_delivered = 0;
+  s.objects_delivered = static_cast<std::int16_t>(delivered_box_ + dropped_zone_);
   s.autonomous_fallback = link_.fallback() && link_.ever_heard();
   s.detail = detail_;
   status_pub_.publish(s);
+}
+
+// Delivery and the trial's end -------------------------------------------------------------
+
+void AgentNode::start_delivery(const estimation::Estimate& e) {
+  const Time now = executor_.now();
+  // Back to where the exploration path was left; EXPLORE resumes from there towards the
+  // waypoint the navigator remembers, so no part of the sweep is skipped.
+  Eigen::Vector3d resume_to = left_path_at_ ? *left_path_at_ : e.position;
+  resume_to.z() = std::max(resume_to.z(), mission_->altitude);
+  held_in_dropoff_ = false;
+  unheld_since_.reset();
+  try {
+    delivery::DropSite site = delivery::drop_site(mission_->arena);
+    site.ground_z = mission_->launch.z;  // the ground of the arena
+    delivery_.start(now, e.position, site, std::max(e.position.z(), mission_->altitude), resume_to);
+  } catch (const std::invalid_argument& x) {
+    detail_ = std::string("cannot deliver: ") + x.what();
+    spdlog::error("agent {}: {}", config_.id, detail_);
+    navigator_.hold(now, e.position);
+  }
+}
+
+void AgentNode::delivery_step(const estimation::Estimate& e) {
+  const Time now = executor_.now();
+  // A disc lost in transport: the Hall sensors saw it during this delivery, then stopped (the
+  // sensors can miss a disc held off centre, so a delivery that never saw contact goes on).
+  if (!delivery_.released()) {
+    if (held_since_) {
+      held_in_dropoff_ = true;
+      unheld_since_.reset();
+    } else if (held_in_dropoff_) {
+      if (!unheld_since_) unheld_since_ = now;
+      if (now - *unheld_since_ >= config_.held_confirm) {
+        spdlog::warn("agent {}: the disc was lost on the way to the drop", config_.id);
+        delivery_.stop();
+        publish_drop_report(aerie_msgs::object_report_t::LOST, e.position);
+        fire(Event::kDropped);
+        return;
+      }
+    }
+  }
+  const std::optional<delivery::Dropped> d =
+      delivery_.update(now, e.position, e.velocity, link_.fallback());
+  if (!d) return;
+  report_drop(*d);
+  fire(Event::kDropped);
+}
+
+void AgentNode::report_drop(const delivery::Dropped& d) {
+  using R = aerie_msgs::object_report_t;
+  const bool box = d.target == delivery::Target::kDropBox;
+  (box ? delivered_box_ : dropped_zone_) += 1;
+  spdlog::info("agent {}: disc released {} at ({:.2f}, {:.2f}){}", config_.id,
+               box ? "into the drop box" : "in the dropping zone", d.position.x(), d.position.y(),
+               box ? fmt::format(" under lease {}", d.fencing_token) : std::string());
+  publish_drop_report(box ? R::DELIVERED : R::DROPPED_IN_ZONE, d.position);
+}
+
+void AgentNode::publish_drop_report(std::int8_t event, const Eigen::Vector3d& at) {
+  aerie_msgs::object_report_t r{};
+  r.agent_id = config_.id;
+  r.event = event;
+  r.track_id = 0;  // the carried disc's track and colour are perception's
+  r.color.value = aerie_msgs::object_color_t::UNKNOWN;
+  r.position = msg_vec(at);
+  r.position_variance = 0;
+  r.confidence = 1;
+  drop_report_pub_.publish(r);
+}
+
+void AgentNode::watch_held_disc(Time now) {
+  if (!(magnet_on_ && gripper_contact_)) {
+    held_since_.reset();
+    return;
+  }
+  if (!held_since_) held_since_ = now;
+  if (state() == S::EXPLORE && now - *held_since_ >= config_.held_confirm) {
+    spdlog::info("agent {}: a disc is held while exploring: delivering it", config_.id);
+    fire(Event::kPicked);
+  }
+}
+
+void AgentNode::end_of_pass() {
+  const Time now = executor_.now();
+  if (!explore_finished_) explore_finished_ = now;
+  if (config_.trial.max_passes > 0 && passes_ >= config_.trial.max_passes) {
+    fire(Event::kPathDone);
+    return;
+  }
+  fire(Event::kPassDone);
+}
+
+void AgentNode::fly_next_pass(const estimation::Estimate& e) {
+  ++passes_;
+  reversed_ = !reversed_;
+  std::vector<navigation::PathWaypoint> path;
+  path.reserve(mission_->waypoints.size());
+  for (const aerie_msgs::waypoint_t& w : mission_->waypoints)
+    path.push_back({vec(w.position), w.yaw, w.speed});
+  if (reversed_) std::reverse(path.begin(), path.end());
+  spdlog::info("agent {}: pass {} over the region{}", config_.id, passes_,
+               reversed_ ? " (backwards)" : "");
+  navigator_.fly_path(executor_.now(), e.position, std::move(path), 0);
+}
+
+double AgentNode::return_time_s(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d home = vec(mission_->launch);
+  const double cruise_z = std::max(p.z(), mission_->altitude);
+  const delivery::DeliveryConfig d = with_navigation(config_.delivery, config_.navigation);
+  const double home_leg =
+      delivery::leg_time_s(std::hypot((home - p).head<2>().norm(), cruise_z - p.z()), d);
+  const double descent = std::max(cruise_z - takeoff_z_, 0.0) / config_.navigation.descent_speed;
+  return home_leg + descent + to_seconds(config_.landing.touchdown_for) +
+         to_seconds(config_.trial.return_margin);
+}
+
+void AgentNode::watch_trial_time(const estimation::Estimate& e) {
+  const mission::State s = state();
+  if (!trial_started_ || !mission_ || !airborne(s) || s == S::RETURN || s == S::LAND) return;
+  const Time now = executor_.now();
+  const double home_s = return_time_s(e.position);
+  if (now + from_seconds(home_s) < *trial_started_ + config_.trial.duration) return;
+  spdlog::info("agent {}: {:.0f} s of the trial left, {:.0f} s needed to be home: returning",
+               config_.id, to_seconds(*trial_started_ + config_.trial.duration - now), home_s);
+  fire(Event::kTimeUp);
 }
 
 }  // namespace aerie

@@ -9,9 +9,19 @@
 //   TAKEOFF   arm, climb at the launch point to the mission altitude.
 //   EXPLORE   fly the mission's waypoints from its start_index (or, after an interruption, from
 //             the waypoint it was flying to); a newer mission replaces the path in flight.
+//             The path's end starts another pass over the region, in the other
+//             direction, while the trial lasts (trial.max_passes: at most that many, then LAND);
+//             a disc held outside PICKUP (magnet on and Hall contact for held_confirm) is
+//             delivered (PICKED -> DROPOFF).
 //   PAUSE     hold where it is; RESUME returns to the state before the pause.
 //   ABORT     climb to `safe_altitude_m` (or stay higher), hold; leaves by LAND or RETURN.
-//   RETURN    fly at the current altitude to above the launch point, then LAND.
+//   DROPOFF   deliver the held disc (delivery::Delivery): the drop box under the semaphore, or
+//             the dropping zone by time slot without it; then DROPPED resumes EXPLORE at the
+//             remembered waypoint. An object_report_t DELIVERED / DROPPED_IN_ZONE goes out.
+//   RETURN    fly to above the launch point (climbing to the exploration altitude if lower),
+//             then LAND. Trial time: TIME_UP -> RETURN as soon as the way home (distance /
+//             speed, the descent, touchdown and trial.return_margin) would end after
+//             trial.duration from START.
 //   LAND      after the path ended (or RETURN): descend onto the launch point; after an
 //             operator LAND: descend where it is. Touchdown -> LANDED, disarmed.
 // Low battery -> RETURN. Every refused transition is logged and shown in the status' detail.
@@ -33,9 +43,11 @@
 #include <vector>
 
 #include "aerie_msgs/mission_t.hpp"
+#include "aerie_msgs/object_report_t.hpp"
 #include "aerie_msgs/odometry_t.hpp"
 #include "agent/control/collision_avoidance.hpp"
 #include "agent/control/tracking_controller.hpp"
+#include "agent/delivery/delivery.hpp"
 #include "agent/estimation/estimator_node.hpp"
 #include "agent/fleet/ground_link.hpp"
 #include "agent/hal/hal.hpp"
@@ -48,6 +60,7 @@
 #include "protocol/heartbeat.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/signing.hpp"
+#include "semaphore/lease_client.hpp"
 
 namespace aerie {
 
@@ -62,6 +75,14 @@ struct LandingConfig {
   double touchdown_push_m = 0.3;     // [m]
   double touchdown_speed_mps = 0.1;  // [m/s]
   Duration touchdown_for = std::chrono::milliseconds(1500);
+};
+
+// The trial's end, the way a team's MAV does it: it keeps searching (pass after pass over its
+// region) and is back on the ground at its launch point `duration` after START.
+struct TrialConfig {
+  Duration duration = std::chrono::minutes(20);  // from START to on the ground, > 0
+  int max_passes = 0;  // passes over the region, then LAND at launch; 0: while time lasts
+  Duration return_margin = std::chrono::seconds(30);  // added to the way home's estimate
 };
 
 // Every field is a parameter of aerie-agent (agent/agent_params.hpp declares them: name, unit,
@@ -91,6 +112,12 @@ struct AgentConfig {
   LandingConfig landing;
   fleet::GroundLinkOptions link;
   ::aerie::landing::PlatformConfig platform;  // Challenge 1: track, detectors, tracker
+  // Delivery; its speed and acceleration are the navigator's (set by the node).
+  delivery::DeliveryConfig delivery;
+  LeaseClientOptions lease;  // the drop-box semaphore client
+  TrialConfig trial;
+  // Magnet on and Hall contact this long outside PICKUP: a disc is held (delivered).
+  Duration held_confirm = std::chrono::milliseconds(500);
 };
 
 class AgentNode {
@@ -119,6 +146,14 @@ class AgentNode {
   const control::CollisionAvoidance& avoidance() const { return avoidance_; }
   // The setpoint handed to the controller at the last control step.
   const std::optional<navigation::Setpoint>& last_setpoint() const { return last_setpoint_; }
+  // Delivery and the trial: the drop under way, discs released into the box and into the
+  // dropping zone, passes over the region begun, when the trial started (START).
+  const delivery::Delivery& delivery() const { return delivery_; }
+  const LeaseClient& lease() const { return lease_; }
+  int delivered_to_box() const { return delivered_box_; }
+  int dropped_in_zone() const { return dropped_zone_; }
+  int passes() const { return passes_; }
+  std::optional<Time> trial_started() const { return trial_started_; }
 
  private:
   std::string accept_mission(const aerie_msgs::mission_t& m);
@@ -132,6 +167,16 @@ class AgentNode {
   void publish_odometry();
   void publish_status();
   void battery(const hal::BatterySample& b);
+  // Delivery (DROPOFF) and the trial's end.
+  void start_delivery(const estimation::Estimate& e);
+  void delivery_step(const estimation::Estimate& e);
+  void report_drop(const delivery::Dropped& d);
+  void publish_drop_report(std::int8_t event, const Eigen::Vector3d& at);
+  void watch_held_disc(Time now);
+  void end_of_pass();
+  void fly_next_pass(const estimation::Estimate& e);
+  void watch_trial_time(const estimation::Estimate& e);
+  double return_time_s(const Eigen::Vector3d& p) const;
 
   hal::Hal& hal_;
   Executor& executor_;
@@ -146,6 +191,9 @@ class AgentNode {
   HeartbeatNode heartbeat_;
   Publisher<aerie_msgs::odometry_t> odometry_pub_;
   Publisher<aerie_msgs::agent_status_t> status_pub_;
+  LeaseClient lease_;
+  delivery::Delivery delivery_;
+  Publisher<aerie_msgs::object_report_t> drop_report_pub_;
 
   std::optional<aerie_msgs::mission_t> mission_;
   bool path_stale_ = false;  // a new mission arrived since the path was last given
@@ -161,6 +209,14 @@ class AgentNode {
   bool land_here_ = false;      // operator LAND: descend where it is
   bool preflight_passed_ = false;
   bool gripper_contact_ = false, magnet_on_ = false;
+  std::optional<Time> held_since_;    // magnet on and Hall contact since
+  bool held_in_dropoff_ = false;      // ... seen during this delivery
+  std::optional<Time> unheld_since_;  // ... and missing since
+  std::optional<Time> trial_started_;
+  std::optional<Eigen::Vector3d> left_path_at_;  // [m] [enu] where EXPLORE was last left
+  int passes_ = 0;                               // passes over the region begun since START
+  bool reversed_ = false;                        // the current pass flies the waypoints backwards
+  int delivered_box_ = 0, dropped_zone_ = 0;
   Subscription odometry_sub_;
   TimerHandle control_timer_, odometry_timer_, status_timer_;
 };

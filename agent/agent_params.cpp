@@ -55,6 +55,9 @@ using PC = landing::PlatformConfig;
 using TS = landing::TrackShape;
 using DC = landing::DetectorConfig;
 using FC = landing::FilterConfig;
+using D = delivery::DeliveryConfig;
+using LC = LeaseClientOptions;
+using T = TrialConfig;
 
 params::Table<AgentConfig> build() {
   params::Table<AgentConfig> t;
@@ -415,6 +418,85 @@ params::Table<AgentConfig> build() {
         &G::fallback_after);
   t.add("link.check_period_s", "s", Range::between(0.001, 10), "Period of the heartbeat-age check.",
         &A::link, &G::check_period);
+
+  // Delivery (agent/delivery/README.md).
+  t.add("delivery.slots", "-", Range::between(1, 99),
+        "Waiting points, zone drop points and zone time slots; agent id's slot is (id - 1) mod "
+        "this (at least the fleet's size).",
+        &A::delivery, &D::slots);
+  t.add("delivery.first_angle_deg", "deg", Range::between(-360, 360),
+        "Direction of slot 0's waiting point from the drop box (enu, from east, "
+        "counter-clockwise); the others follow every 360 / slots.",
+        &A::delivery, &D::first_angle_deg);
+  t.add("delivery.wait_radius_m", "m", Range::between(0.5, 100),
+        "Waiting points this far from the drop box centre (outside its airspace).", &A::delivery,
+        &D::wait_radius_m);
+  t.add("delivery.transit_radius_m", "m", Range::between(1, 200),
+        "MAVs move around the box on a ring this far from it (more than the waiting radius).",
+        &A::delivery, &D::transit_radius_m);
+  t.add("delivery.ring_step_deg", "deg", Range::between(1, 90),
+        "Longest chord of the transit ring, as the angle it spans.", &A::delivery,
+        &D::ring_step_deg);
+  t.add("delivery.drop_height_m", "m", Range::between(0.3, 20),
+        "Height of the MAV over the box top (or the zone's ground) when it releases the disc.",
+        &A::delivery, &D::drop_height_m);
+  t.add("delivery.drop_tolerance_m", "m", pos,
+        "The disc is released within this horizontal distance of the drop point ...", &A::delivery,
+        &D::drop_tolerance_m);
+  t.add("delivery.drop_speed_mps", "m/s", pos, "... while the MAV is slower than this.",
+        &A::delivery, &D::drop_speed_mps);
+  t.add("delivery.release_time_s", "s", Range::between(0, 30),
+        "After the magnet goes off the MAV stays over the drop point this long.", &A::delivery,
+        &D::release_time);
+  t.add("delivery.settle_timeout_s", "s", pos,
+        "Not settled over the drop point after this long: climb out with the disc and retry.",
+        &A::delivery, &D::settle_timeout);
+  t.add("delivery.grant_timeout_s", "s", pos,
+        "Waiting this long at the waiting point without a grant: drop in the dropping zone.",
+        &A::delivery, &D::grant_timeout);
+  t.add("delivery.lease_reserve_s", "s", nonneg,
+        "Lease (or zone slot) time required beyond the estimated drop leg.", &A::delivery,
+        &D::lease_reserve);
+  t.add("delivery.rerequest_after_s", "s", nonneg,
+        "A lease too short for the drop is released and asked for again after this long.",
+        &A::delivery, &D::rerequest_after);
+  t.add("delivery.zone.drop_radius_m", "m", Range::between(0, 100),
+        "Each slot's drop point in the dropping zone lies this far from the zone's centre.",
+        &A::delivery, &D::zone_drop_radius_m);
+  t.add("delivery.zone.slot_s", "s", pos,
+        "Length of one slot on the shared clock; a MAV is over the zone only in its own slot.",
+        &A::delivery, &D::zone_slot);
+  t.add("delivery.zone.guard_s", "s", nonneg,
+        "Clock disagreement the slots allow for: no start before slot start + this, done by its "
+        "end - this.",
+        &A::delivery, &D::zone_guard);
+  t.add("delivery.held_confirm_s", "s", nonneg,
+        "Magnet on and Hall contact this long outside PICKUP means a disc is held: deliver it.",
+        &A::held_confirm);
+
+  // Drop-box semaphore client.
+  t.add("semaphore.retry_interval_s", "s", pos,
+        "A pending lease request is re-sent this often (its keep-alive).", &A::lease,
+        &LC::retry_interval);
+  t.add("semaphore.unreachable_after_s", "s", pos,
+        "No answer from the semaphore server for this long: unreachable (the dropping zone).",
+        &A::lease, &LC::unreachable_after);
+  t.add("semaphore.safety_margin_s", "s", nonneg,
+        "The lease counts as held until this long before the server's expiry (clock offset plus "
+        "the time to stop).",
+        &A::lease, &LC::safety_margin);
+
+  // The trial's end.
+  t.add("trial.duration_s", "s", pos,
+        "From START the MAV is back on the ground at its launch point within this long.", &A::trial,
+        &T::duration);
+  t.add("trial.max_passes", "-", Range::between(0, 1000),
+        "Passes over the region, then land at launch; 0: pass after pass while time lasts.",
+        &A::trial, &T::max_passes);
+  t.add("trial.return_margin_s", "s", nonneg,
+        "Added to the estimated way home (distance / speed, descent, touchdown) when deciding to "
+        "leave.",
+        &A::trial, &T::return_margin);
   return t;
 }
 

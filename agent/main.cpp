@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
   std::string udp_address = "0.0.0.0";
   int udp_port = aerie::kRtcmUdpPort;
   double fallback_s = aerie::to_seconds(config.link.fallback_after);
+  double trial_s = aerie::to_seconds(config.trial.duration);
   app.add_flag_callback(
          "--print-params",
          [] {
@@ -121,6 +122,12 @@ int main(int argc, char** argv) {
                      "fly on alone after this long without the ground station's heartbeat [s]")
           ->check(aerie::kFinitePositive)
           ->capture_default_str();
+  auto* trial_opt =
+      app.add_option("--trial-duration", trial_s,
+                     "be back on the ground at the launch point this long after START [s] "
+                     "(trial.duration_s)")
+          ->check(aerie::kFinitePositive)
+          ->capture_default_str();
   bool no_preflight = false;
   app.add_flag("--no-preflight", no_preflight,
                "take off without the estimator's pre-flight check (bench tests only)");
@@ -135,6 +142,7 @@ int main(int argc, char** argv) {
     roster.check_own_key(config.id, key->public_key(), key_file.string());
     if (!params_file.empty()) config = aerie::load_agent_params(params_file, config);
     if (fallback_opt->count() > 0) config.link.fallback_after = aerie::from_seconds(fallback_s);
+    if (trial_opt->count() > 0) config.trial.duration = aerie::from_seconds(trial_s);
     if (no_preflight) config.require_preflight = false;
     spdlog::info("aerie-agent {}: parameters from {}; fallback after {:.1f} s", config.id,
                  params_file.empty() ? "the defaults" : params_file.string(),

@@ -100,6 +100,14 @@ void print_summary(const Outcome& r) {
                a.id, a.final_state, a.distance_m, 100 * a.rtk_fix_fraction, a.position_rmse_m);
 }
 
+// The agents' trial (trial.duration_s, from the fleet's START): the run's duration less the time
+// before START (pre-flight checks, 10-30 s), so they search while it lasts and are on the ground
+// at their launch points before it ends.
+double agent_trial_s(const DemoOptions& o) {
+  constexpr double kBeforeStartS = 45;
+  return std::max(o.duration_s - kBeforeStartS, o.duration_s / 2);
+}
+
 int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena arena,
                  FleetConfig fleet) {
   std::filesystem::create_directories(o.out);
@@ -108,6 +116,7 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   const std::filesystem::path lease_db = o.out / "semaphore.db";
   std::filesystem::remove(lease_db);
   mo.semaphore_db = lease_db;
+  mo.agent.trial.duration = from_seconds(agent_trial_s(o));
   std::unique_ptr<Recorder> recorder;
   mo.on_gs_event = [&recorder](const aerie::Event& e) {
     if (recorder) recorder->record_event(e.at, e.agent, name_of(e.level), e.text);
@@ -387,12 +396,12 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
     ::close(http_fd);
   }
   for (int id = 1; id <= o.agents; ++id) {
-    agents.push_back(
-        launch(std::vector<std::string>{(bin / "aerie-agent").string(), "--id", std::to_string(id),
-                                        "--bus", o.bus_url, "--key", agent_keys[id].string(),
-                                        "--fleet", fleet_used.string(), "--arena",
-                                        arena_file.string(), "--rtcm-udp-port", "0"},
-               o.out / fmt::format("aerie-agent-{}.log", id)));
+    agents.push_back(launch(
+        std::vector<std::string>{
+            (bin / "aerie-agent").string(), "--id", std::to_string(id), "--bus", o.bus_url, "--key",
+            agent_keys[id].string(), "--fleet", fleet_used.string(), "--arena", arena_file.string(),
+            "--rtcm-udp-port", "0", "--trial-duration", fmt::format("{}", agent_trial_s(o))},
+        o.out / fmt::format("aerie-agent-{}.log", id)));
   }
 
   Outcome r;

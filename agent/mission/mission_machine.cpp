@@ -17,7 +17,7 @@ constexpr State kIdle = M::IDLE, kTakeoff = M::TAKEOFF, kExplore = M::EXPLORE, k
 constexpr std::array<State, 8> kAirborne = {kTakeoff, kExplore, kPickup, kDropoff,
                                             kLand,    kPause,   kAbort,  kReturn};
 
-constexpr std::size_t kRows = 10 + 5 + 1 + 7 + 7 + 7 + 6;
+constexpr std::size_t kRows = 12 + 5 + 1 + 7 + 7 + 7 + 6 + 6;
 
 // Built from the rules (so "from every airborne state" is written once), still a plain table.
 constexpr std::array<Transition, kRows> make_table() {
@@ -29,8 +29,10 @@ constexpr std::array<Transition, kRows> make_table() {
   row(kLanded, Event::kStart, kTakeoff);  // a new mission after landing
   row(kTakeoff, Event::kTakeoffDone, kExplore);
   row(kExplore, Event::kPathDone, kLand);
+  row(kExplore, Event::kPassDone, kExplore);  // another pass over the region
   row(kExplore, Event::kObjectSeen, kPickup);
   row(kPickup, Event::kPicked, kDropoff);
+  row(kExplore, Event::kPicked, kDropoff);  // holding a disc while exploring: deliver it
   row(kPickup, Event::kPickFailed, kExplore);
   row(kDropoff, Event::kDropped, kExplore);
   row(kReturn, Event::kArrivedHome, kLand);
@@ -50,6 +52,9 @@ constexpr std::array<Transition, kRows> make_table() {
   // Low battery: return from every airborne state not already returning or landing.
   for (State s : kAirborne)
     if (s != kReturn && s != kLand) row(s, Event::kLowBattery, kReturn);
+  // The trial's end: home in time, from every airborne state not already returning or landing.
+  for (State s : kAirborne)
+    if (s != kReturn && s != kLand) row(s, Event::kTimeUp, kReturn);
   if (n != kRows) throw "kRows does not match the rows written";  // compile-time error
   return t;
 }

@@ -8,7 +8,8 @@ aerie_test(agent_test
     ${PROJECT_SOURCE_DIR}/coverage/flight_time.cpp
     control/tracking_controller_test.cpp
     control/collision_avoidance_test.cpp
-  LIBS aerie_agent aerie_sim
+    delivery/delivery_test.cpp
+  LIBS aerie_agent aerie_sim aerie_semaphore_server
   PROPERTIES TIMEOUT 300)
 # The agent node and whole missions in lockstep: real agents on the simulator rig, the real
 # ground-station mission manager (this test binary links ground-station libraries; the agent
@@ -16,6 +17,7 @@ aerie_test(agent_test
 aerie_test(agent_sil_test
   SOURCES
     agent_node_test.cpp
+    delivery/delivery_flight_test.cpp
     fleet_flight_test.cpp
     fleet/rtcm_udp_link_test.cpp
   LIBS aerie_sil

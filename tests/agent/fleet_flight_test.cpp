@@ -20,6 +20,14 @@ using aerie_msgs::mission_state_t;
 const char* const kArena = AERIE_SOURCE_DIR "/deploy/arenas/mbzirc_ch3.yaml";
 const char* const kFleet = AERIE_SOURCE_DIR "/deploy/fleets/mbzirc3.yaml";
 
+// These missions fly the region once and land (trial.max_passes 1); the trial's end is
+// tests/agent/delivery/delivery_flight_test.cpp's.
+sil::LockstepMissionOptions one_pass() {
+  sil::LockstepMissionOptions o;
+  o.agent.trial.max_passes = 1;
+  return o;
+}
+
 sim::Scenario scenario(int mavs) {
   sim::Scenario s = sim::Scenario::load(AERIE_SOURCE_DIR "/deploy/scenarios/ch3.yaml");
   s.mavs.resize(static_cast<std::size_t>(mavs));
@@ -44,7 +52,7 @@ double expect_landed_at_launch(sil::LockstepMission& fleet, int id, double toler
 }
 
 TEST(FleetFlight, OneMavFliesTheWholeMbzircArena) {
-  sil::LockstepMission fleet(scenario(1));
+  sil::LockstepMission fleet(scenario(1), one_pass());
   FleetConfig cfg = load_fleet(kFleet);
   cfg.agents.resize(1);
   cfg.agents[0].altitude_m = 5;
@@ -80,7 +88,7 @@ TEST(FleetFlight, OneMavFliesTheWholeMbzircArena) {
 }
 
 TEST(FleetFlight, ThreeMavsFinishTheirRegionsWhenTheGroundStationDies) {
-  sil::LockstepMission fleet(scenario(3));
+  sil::LockstepMission fleet(scenario(3), one_pass());
   fleet.start_ground_station(coverage::load_arena(kArena), load_fleet(kFleet));
   while (!fleet.started_at() && fleet.executor().now() < Time{} + 5min)
     fleet.executor().run_for(1s);

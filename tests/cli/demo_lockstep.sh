@@ -6,9 +6,11 @@ set -eu
 AERIE=$1
 OUT=$2
 rm -rf "$OUT"
-"$AERIE" demo --lockstep --agents 3 --out "$OUT/a" > "$OUT.a.txt"
-"$AERIE" demo --lockstep --agents 3 --out "$OUT/b" > /dev/null
-"$AERIE" demo --lockstep --agents 2 --seed 7 --kill-gs-at 30 --out "$OUT/c" > "$OUT.c.txt"
+# 400 s: the first pass over every region, part of a second, home and landed (the agents' trial
+# is the run less 45 s for the start).
+"$AERIE" demo --lockstep --agents 3 --duration 400 --out "$OUT/a" > "$OUT.a.txt"
+"$AERIE" demo --lockstep --agents 3 --duration 400 --out "$OUT/b" > /dev/null
+"$AERIE" demo --lockstep --agents 2 --duration 400 --seed 7 --kill-gs-at 30 --out "$OUT/c" > "$OUT.c.txt"
 cmp "$OUT/a/events.log" "$OUT/b/events.log"
 if cmp -s "$OUT/a/events.log" "$OUT/c/events.log"; then echo "seeds 1 and 7 gave one log"; exit 1; fi
 python3 - "$OUT" <<'PY'

@@ -72,6 +72,7 @@ TEST(LockstepMission, ThreeAgentsExploreLandAndTakeTurnsAtTheBox) {
   std::filesystem::remove(db);
   LockstepMissionOptions o;
   o.semaphore_db = db;
+  o.agent.trial.max_passes = 1;  // explore once and land
   LockstepMission mission(sim::Scenario::load(AERIE_SOURCE_DIR "/deploy/scenarios/ch3.yaml"), o);
   mission.start_ground_station(
       coverage::load_arena(AERIE_SOURCE_DIR "/deploy/arenas/mbzirc_ch3.yaml"),

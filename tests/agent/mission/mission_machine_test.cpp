@@ -17,11 +17,12 @@ namespace {
 
 using M = aerie_msgs::mission_state_t;
 
-const std::vector<Event> kAllEvents = {
-    Event::kStart,      Event::kTakeoffDone, Event::kPathDone,   Event::kObjectSeen,
-    Event::kPicked,     Event::kPickFailed,  Event::kDropped,    Event::kPause,
-    Event::kResume,     Event::kAbort,       Event::kLand,       Event::kReturn,
-    Event::kLowBattery, Event::kLanded,      Event::kArrivedHome};
+const std::vector<Event> kAllEvents = {Event::kStart,      Event::kTakeoffDone, Event::kPathDone,
+                                       Event::kObjectSeen, Event::kPicked,      Event::kPickFailed,
+                                       Event::kDropped,    Event::kPause,       Event::kResume,
+                                       Event::kAbort,      Event::kLand,        Event::kReturn,
+                                       Event::kLowBattery, Event::kLanded,      Event::kArrivedHome,
+                                       Event::kPassDone,   Event::kTimeUp};
 
 const std::set<State> kAirborne = {M::TAKEOFF, M::EXPLORE, M::PICKUP, M::DROPOFF,
                                    M::LAND,    M::PAUSE,   M::ABORT,  M::RETURN};
@@ -106,8 +107,10 @@ TEST(MissionMachine, NominalMission) {
       {Event::kStart, M::TAKEOFF},     {Event::kTakeoffDone, M::EXPLORE},
       {Event::kObjectSeen, M::PICKUP}, {Event::kPickFailed, M::EXPLORE},
       {Event::kObjectSeen, M::PICKUP}, {Event::kPicked, M::DROPOFF},
-      {Event::kDropped, M::EXPLORE},   {Event::kPathDone, M::LAND},
-      {Event::kLanded, M::LANDED},     {Event::kStart, M::TAKEOFF}};
+      {Event::kDropped, M::EXPLORE},   {Event::kPassDone, M::EXPLORE},
+      {Event::kPicked, M::DROPOFF},    {Event::kDropped, M::EXPLORE},
+      {Event::kPathDone, M::LAND},     {Event::kLanded, M::LANDED},
+      {Event::kStart, M::TAKEOFF}};
   for (const auto& [e, s] : steps) {
     EXPECT_EQ(m.handle(e), std::optional<State>(s)) << name_of(e) << ": " << m.refusal();
   }
@@ -176,7 +179,7 @@ TEST(MissionMachine, AbortLeavesOnlyByLandOrReturn) {
     const auto next = m.handle(e);
     if (e == Event::kLand) {
       EXPECT_EQ(next, std::optional<State>(M::LAND));
-    } else if (e == Event::kReturn || e == Event::kLowBattery) {
+    } else if (e == Event::kReturn || e == Event::kLowBattery || e == Event::kTimeUp) {
       EXPECT_EQ(next, std::optional<State>(M::RETURN));
     } else {
       EXPECT_FALSE(next) << "ABORT took " << name_of(e);
@@ -218,6 +221,47 @@ TEST(MissionMachine, OperatorCommandsAndLowBatteryFromAirborneStates) {
   EXPECT_EQ(m.handle(Event::kLanded), std::optional<State>(M::LANDED));
 }
 
+TEST(MissionMachine, TrialEndSendsEveryFlyingStateHomeExceptThoseAlreadyGoingDown) {
+  const auto paths = reachable();
+  for (State s : kAirborne) {
+    MissionMachine m = replay(paths.at(s));
+    const auto next = m.handle(Event::kTimeUp);
+    if (s == M::RETURN || s == M::LAND) {
+      EXPECT_FALSE(next) << state_name(s);
+      EXPECT_EQ(m.refusal(), "refused TIME_UP in " + state_name(s));
+    } else {
+      EXPECT_EQ(next, std::optional<State>(M::RETURN)) << state_name(s);
+    }
+  }
+  for (State s : {M::IDLE, M::LANDED}) {
+    MissionMachine m = replay(paths.at(s));
+    EXPECT_FALSE(m.handle(Event::kTimeUp)) << state_name(s);
+  }
+}
+
+TEST(MissionMachine, PassesRepeatOnlyFromExploreAndADiscHeldThereIsDelivered) {
+  const auto paths = reachable();
+  for (const auto& [s, path] : paths) {
+    MissionMachine m = replay(path);
+    std::vector<std::tuple<State, State, Event>> entered;
+    m.on_enter = [&](State from, State to, Event e) { entered.emplace_back(from, to, e); };
+    const auto next = m.handle(Event::kPassDone);
+    if (s == M::EXPLORE) {
+      // A self-transition still enters the state, so the agent starts the next pass.
+      EXPECT_EQ(next, std::optional<State>(M::EXPLORE));
+      ASSERT_EQ(entered.size(), 1u);
+      EXPECT_EQ(entered[0], std::make_tuple(M::EXPLORE, M::EXPLORE, Event::kPassDone));
+    } else {
+      EXPECT_FALSE(next) << state_name(s);
+      EXPECT_TRUE(entered.empty());
+    }
+  }
+  MissionMachine m = replay(paths.at(M::EXPLORE));
+  EXPECT_EQ(m.handle(Event::kPicked), std::optional<State>(M::DROPOFF));
+  EXPECT_FALSE(m.handle(Event::kPicked));
+  EXPECT_EQ(m.refusal(), "refused PICKED in DROPOFF");
+}
+
 TEST(MissionMachine, NamesComeFromTheProtocol) {
   EXPECT_EQ(state_name(M::EXPLORE), "EXPLORE");
   EXPECT_EQ(state_name(M::PLATFORM_LAND), "PLATFORM_LAND");
@@ -228,6 +272,8 @@ TEST(MissionMachine, NamesComeFromTheProtocol) {
     EXPECT_TRUE(names.insert(std::string(name_of(e))).second) << name_of(e);
   EXPECT_EQ(name_of(Event::kArrivedHome), "ARRIVED_HOME");
   EXPECT_EQ(name_of(Event::kTakeoffDone), "TAKEOFF_DONE");
+  EXPECT_EQ(name_of(Event::kPassDone), "PASS_DONE");
+  EXPECT_EQ(name_of(Event::kTimeUp), "TIME_UP");
   EXPECT_EQ(enum_names(Event{}).size(), kAllEvents.size());
 }
 
