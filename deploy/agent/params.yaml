@@ -309,3 +309,53 @@ link:
   fallback_after_s: 3
   # Period of the heartbeat-age check. [s] (0.001 .. 10)
   check_period_s: 0.1
+delivery:
+  # Waiting points, zone drop points and zone time slots; agent id's slot is (id - 1) mod this (at least the fleet's size). (1 .. 99)
+  slots: 3
+  # Direction of slot 0's waiting point from the drop box (enu, from east, counter-clockwise); the others follow every 360 / slots. [deg] (-360 .. 360)
+  first_angle_deg: 180
+  # Waiting points this far from the drop box centre (outside its airspace). [m] (0.5 .. 100)
+  wait_radius_m: 4
+  # MAVs move around the box on a ring this far from it (more than the waiting radius). [m] (1 .. 200)
+  transit_radius_m: 7
+  # Longest chord of the transit ring, as the angle it spans. [deg] (1 .. 90)
+  ring_step_deg: 45
+  # Height of the MAV over the box top (or the zone's ground) when it releases the disc. [m] (0.3 .. 20)
+  drop_height_m: 1
+  # The disc is released within this horizontal distance of the drop point ... [m] (> 0)
+  drop_tolerance_m: 0.15
+  # ... while the MAV is slower than this. [m/s] (> 0)
+  drop_speed_mps: 0.2
+  # After the magnet goes off the MAV stays over the drop point this long. [s] (0 .. 30)
+  release_time_s: 1
+  # Not settled over the drop point after this long: climb out with the disc and retry. [s] (> 0)
+  settle_timeout_s: 10
+  # Waiting this long at the waiting point without a grant: drop in the dropping zone. [s] (> 0)
+  grant_timeout_s: 60
+  # Lease (or zone slot) time required beyond the estimated drop leg. [s] (>= 0)
+  lease_reserve_s: 3
+  # A lease too short for the drop is released and asked for again after this long. [s] (>= 0)
+  rerequest_after_s: 2
+  zone:
+    # Each slot's drop point in the dropping zone lies this far from the zone's centre. [m] (0 .. 100)
+    drop_radius_m: 3
+    # Length of one slot on the shared clock; a MAV is over the zone only in its own slot. [s] (> 0)
+    slot_s: 25
+    # Clock disagreement the slots allow for: no start before slot start + this, done by its end - this. [s] (>= 0)
+    guard_s: 2
+  # Magnet on and Hall contact this long outside PICKUP means a disc is held: deliver it. [s] (>= 0)
+  held_confirm_s: 0.5
+semaphore:
+  # A pending lease request is re-sent this often (its keep-alive). [s] (> 0)
+  retry_interval_s: 1
+  # No answer from the semaphore server for this long: unreachable (the dropping zone). [s] (> 0)
+  unreachable_after_s: 5
+  # The lease counts as held until this long before the server's expiry (clock offset plus the time to stop). [s] (>= 0)
+  safety_margin_s: 2
+trial:
+  # From START the MAV is back on the ground at its launch point within this long. [s] (> 0)
+  duration_s: 1200
+  # Passes over the region, then land at launch; 0: pass after pass while time lasts. (0 .. 1000)
+  max_passes: 0
+  # Added to the estimated way home (distance / speed, descent, touchdown) when deciding to leave. [s] (>= 0)
+  return_margin_s: 30
