@@ -143,6 +143,7 @@ int main(int argc, char** argv) {
     if (!params_file.empty()) config = aerie::load_agent_params(params_file, config);
     if (fallback_opt->count() > 0) config.link.fallback_after = aerie::from_seconds(fallback_s);
     if (trial_opt->count() > 0) config.trial.duration = aerie::from_seconds(trial_s);
+    aerie::delivery::check_config(config.delivery);
     if (no_preflight) config.require_preflight = false;
     spdlog::info("aerie-agent {}: parameters from {}; fallback after {:.1f} s", config.id,
                  params_file.empty() ? "the defaults" : params_file.string(),

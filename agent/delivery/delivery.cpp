@@ -43,7 +43,9 @@ bool inside(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) 
 
 bool finite(double x) { return std::isfinite(x); }
 
-void check(const DeliveryConfig& c) {
+}  // namespace
+
+void check_config(const DeliveryConfig& c) {
   const auto positive = [](Duration d) { return d > Duration::zero(); };
   if (c.slots < 1 || !finite(c.first_angle_deg) || !(c.wait_radius_m > 0) ||
       !(c.transit_radius_m > c.wait_radius_m) || !finite(c.transit_radius_m) ||
@@ -60,8 +62,6 @@ void check(const DeliveryConfig& c) {
         "drop height, tolerance, speeds, settle time-out, grant time-out and zone slot, "
         "non-negative release time, reserve, re-request delay, zone radius and guard");
 }
-
-}  // namespace
 
 DropSite drop_site(const aerie_msgs::arena_t& arena) {
   DropSite s;
@@ -167,7 +167,7 @@ double leg_time_s(double length, const DeliveryConfig& c) {
 
 Delivery::Delivery(DeliveryConfig config, std::int32_t agent_id, LeaseClient& lease,
                    navigation::Navigator& navigator)
-    : config_((check(config), config)),
+    : config_((check_config(config), config)),
       agent_id_(agent_id),
       slot_(slot_of(agent_id, config_)),
       lease_(lease),

@@ -75,6 +75,10 @@ struct DeliveryConfig {
   double acceleration_mps2 = 4.0;   // [m/s^2] the navigator's acceleration (ditto)
 };
 
+// @throws std::invalid_argument naming what is out of range (the ranges of the fields above;
+// the transit radius must exceed the waiting radius).
+void check_config(const DeliveryConfig& c);
+
 // The drop site of an arena: the box centre (z = the box top) and the dropping zone.
 struct DropSite {
   Eigen::Vector3d box = Eigen::Vector3d::Zero();          // [m] [enu]

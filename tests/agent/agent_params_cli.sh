@@ -72,6 +72,16 @@ expect_refusal "wrongly typed value" \
 expect_refusal "unknown section" "1:1: key 'contol': unknown key (valid here:" \
   $'contol: {}\n'
 
+# Values each in range that do not fit together: refused before the agent starts.
+printf 'delivery:\n  wait_radius_m: 8\n  transit_radius_m: 5\n' >"$tmp/ring.yaml"
+run --params "$tmp/ring.yaml" --duration 0.5 >"$tmp/out" 2>&1
+rc=$?
+if [ "$rc" -eq 2 ] && grep -q "wait radius < transit radius" "$tmp/out"; then
+  echo "ok   a transit ring inside the waiting points is refused"
+else
+  echo "FAIL transit ring inside the waiting points: exit $rc"; cat "$tmp/out"; fail=1
+fi
+
 # A command-line option overrides the file.
 printf 'link:\n  fallback_after_s: 9\n' >"$tmp/fallback.yaml"
 if run --params "$tmp/fallback.yaml" --fallback-after 2 --duration 0.2 >"$tmp/out" 2>&1 &&
