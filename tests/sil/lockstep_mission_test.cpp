@@ -1,8 +1,7 @@
 // The ground station, the simulator and three agents run a mission in lockstep with the
-// correction relay and the drop-box semaphore in the loop. Until perception lands, a box client
-// per agent (the real LeaseClient with that agent's key) plays the agent's part at the box: while
-// its agent explores it asks for the box at seeded random moments, holds it for a few seconds
-// and releases it. The test checks that nobody ever holds the box together with another, that
+// correction relay and the drop-box semaphore in the loop. Each agent is given a disc on its pad
+// (world state, as after a pick) at a seeded moment while it explores and delivers it with its
+// own lease client. The test checks that nobody ever holds the box together with another, that
 // every request is served, that the relay carried every correction on both links, and that the
 // mission still completes.
 #include "sil/lockstep_mission.hpp"
@@ -12,10 +11,10 @@
 #include <map>
 #include <random>
 
+#include "aerie_msgs/body_state_t.hpp"
 #include "aerie_msgs/mission_state_t.hpp"
 #include "coverage/arena.hpp"
 #include "groundstation/fleet_config.hpp"
-#include "protocol/simulation_keys.hpp"
 #include "semaphore/lease_client.hpp"
 
 namespace aerie::sil {
@@ -24,46 +23,31 @@ namespace {
 using namespace std::chrono_literals;
 using aerie_msgs::mission_state_t;
 
-struct BoxPlayer {
-  BoxPlayer(LockstepMission& m, int id, std::uint64_t seed)
-      : mission(m),
-        agent(id),
-        signer(id, simulation_key(id)),
-        verifier(m.roster()),
-        client(m.bus(), m.executor(), id, signer, verifier),
-        rng(seed) {
-    client.on_state_change([this](LeaseState s) {
-      if (s == LeaseState::kHolding) {
-        ++grants;
-        std::uniform_real_distribution<double> hold(2.0, 6.0);
-        release_timer = mission.executor().after(from_seconds(hold(rng)), [this] {
-          client.release();
-          schedule();
-        });
-      }
-      if (s == LeaseState::kQueued) ++queued;
-      if (s == LeaseState::kUnreachable) ++unreachable;
-    });
-    schedule();
+// Puts a small disc on agent `id`'s pad with the magnet on, at a seeded moment while it explores.
+struct DiscGiver {
+  DiscGiver(LockstepMission& m, int id, std::uint64_t seed) : mission(m), agent(id), rng(seed) {
+    std::uniform_real_distribution<double> wait(20.0, 30.0);
+    timer = mission.executor().after(from_seconds(wait(rng)), [this] { give(); });
   }
-  void schedule() {
-    std::uniform_real_distribution<double> wait(5.0, 25.0);
-    request_timer = mission.executor().after(from_seconds(wait(rng)), [this] {
-      if (mission.agent(agent).state() == mission_state_t::EXPLORE && client.request())
-        ++requests;
-      else
-        schedule();
-    });
+  void give() {
+    sim::World& w = mission.world();
+    sim::MavState* m = w.mav(agent);
+    int taken = 0;
+    for (std::size_t i = 0; i < w.objects().size(); ++i) {
+      sim::ObjectState& o = w.objects()[i];
+      if (o.kind != aerie_msgs::body_state_t::KIND_SMALL_OBJECT || o.carried_by != 0) continue;
+      if (taken++ < agent - 1) continue;  // a different disc for each agent
+      o.carried_by = agent;
+      o.moving = false;
+      m->carrying = static_cast<int>(i);
+      m->magnet_on = true;
+      return;
+    }
   }
-
   LockstepMission& mission;
   int agent;
-  Signer signer;
-  Verifier verifier;
-  LeaseClient client;
   std::mt19937_64 rng;
-  int requests = 0, grants = 0, queued = 0, unreachable = 0;
-  TimerHandle request_timer, release_timer;
+  TimerHandle timer;
 };
 
 TEST(LockstepMission, ThreeAgentsExploreLandAndTakeTurnsAtTheBox) {
@@ -77,15 +61,19 @@ TEST(LockstepMission, ThreeAgentsExploreLandAndTakeTurnsAtTheBox) {
   mission.start_ground_station(
       coverage::load_arena(AERIE_SOURCE_DIR "/deploy/arenas/mbzirc_ch3.yaml"),
       load_fleet(AERIE_SOURCE_DIR "/deploy/fleets/mbzirc3.yaml"));
-  std::map<int, std::unique_ptr<BoxPlayer>> players;
+  std::map<int, std::unique_ptr<DiscGiver>> givers;
   for (int id : mission.agent_ids())
-    players[id] = std::make_unique<BoxPlayer>(mission, id, sim::derive_seed(1, 900, id));
-  int max_holders = 0;
+    givers[id] = std::make_unique<DiscGiver>(mission, id, sim::derive_seed(1, 900, id));
+  int max_holders = 0, queued = 0;
   long holding_samples = 0;
   TimerHandle watch = mission.executor().every(10ms, [&] {
-    int holders = 0;
-    for (auto& [id, p] : players) holders += p->client.holding();
+    int holders = 0, waiting = 0;
+    for (int id : mission.agent_ids()) {
+      holders += mission.agent(id).lease().holding();
+      waiting += mission.agent(id).lease().state() == LeaseState::kQueued;
+    }
     max_holders = std::max(max_holders, holders);
+    queued = std::max(queued, waiting);
     holding_samples += holders > 0;
   });
   ASSERT_TRUE(mission.run_until_landed(10min));
@@ -105,14 +93,11 @@ TEST(LockstepMission, ThreeAgentsExploreLandAndTakeTurnsAtTheBox) {
   }
   const MissionScore score = mission.score();
   EXPECT_EQ(max_holders, 1);
-  int grants = 0, queued = 0;
-  for (auto& [id, p] : players) {
-    queued += p->queued;
-    EXPECT_GE(p->requests, 2) << "agent " << id;
-    EXPECT_EQ(p->unreachable, 0) << "agent " << id;
-    // Every request was granted, except one still waiting when its agent left EXPLORE.
-    EXPECT_GE(p->grants, p->requests - 1) << "agent " << id;
-    grants += p->grants;
+  int grants = 0;
+  for (int id : mission.agent_ids()) {
+    EXPECT_EQ(mission.agent(id).delivered_to_box(), 1) << "agent " << id;
+    EXPECT_EQ(mission.agent(id).dropped_in_zone(), 0) << "agent " << id;
+    grants += mission.agent(id).delivered_to_box();
   }
   EXPECT_GT(queued, 0);  // some asked while another held the box, and waited their turn
   ASSERT_NE(mission.lease_server(), nullptr);
