@@ -8,6 +8,7 @@ add_library(aerie_agent
   agent_params.cpp
   control/collision_avoidance.cpp
   control/tracking_controller.cpp
+  delivery/delivery.cpp
   estimation/eskf.cpp
   estimation/estimator_node.cpp
   fleet/ground_link.cpp
@@ -19,10 +20,11 @@ add_library(aerie_agent
   pickup/target_choice.cpp)
 target_include_directories(aerie_agent PUBLIC ${PROJECT_SOURCE_DIR})
 # Challenge 3 looks through the camera: detection (OpenCV core + imgproc) and tracking run on
-# board; still nothing of the simulator or the ground station.
+# board, and delivery asks the drop-box semaphore; still nothing of the simulator or the ground
+# station.
 find_package(Threads REQUIRED)
-target_link_libraries(aerie_agent PUBLIC aerie_protocol aerie_hal aerie_perception aerie_tracking
-                      Eigen3::Eigen Threads::Threads PRIVATE aerie_warnings)
+target_link_libraries(aerie_agent PUBLIC aerie_protocol aerie_hal aerie_semaphore aerie_perception
+                      aerie_tracking Eigen3::Eigen Threads::Threads PRIVATE aerie_warnings)
 
 # Challenge 1 perception and tracking (agent/landing/README.md): OpenCV core, imgproc and the
 # contrib module ximgproc (EDLines), Eigen; nothing of the simulator.
