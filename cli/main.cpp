@@ -28,6 +28,7 @@
 #include "coverage/planner.hpp"
 #include "coverage/polygon.hpp"
 #include "groundstation/flight_log.hpp"
+#include "groundstation/ntrip_sourcetable.hpp"
 #include "groundstation/operator_client.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/command_line.hpp"
@@ -418,6 +419,18 @@ int main(int argc, char** argv) {
       ->check(aerie::kFinitePositive)
       ->capture_default_str();
 
+  std::string caster_url;
+  double caster_timeout_s = 10;
+  auto* rtk_cmd = app.add_subcommand("rtk", "RTK correction services");
+  rtk_cmd->require_subcommand(1);
+  auto* sourcetable_cmd = rtk_cmd->add_subcommand(
+      "sourcetable",
+      "list an NTRIP caster's mount points: name, format, position, whether it wants GGA (VRS)");
+  sourcetable_cmd->add_option("URL", caster_url, "ntrip://[USER[:PASSWORD]@]HOST:PORT")->required();
+  sourcetable_cmd->add_option("--timeout", caster_timeout_s, "give up after this long [s]")
+      ->check(aerie::kFinitePositive)
+      ->capture_default_str();
+
   try {
     app.parse(argc, argv);
 
@@ -465,6 +478,27 @@ int main(int argc, char** argv) {
       } catch (const std::exception& e) {
         fmt::print(stderr, "aerie command: {}\n", e.what());
         return 2;
+      }
+    }
+    if (sourcetable_cmd->parsed()) {
+      try {
+        const auto table = aerie::ntrip::fetch_sourcetable(
+            caster_url, std::chrono::milliseconds(static_cast<long>(caster_timeout_s * 1000)));
+        fmt::print("{:<20} {:<14} {:<28} {:>10} {:>11}  {:<4} {}\n", "MOUNT", "FORMAT", "DETAILS",
+                   "LATITUDE", "LONGITUDE", "GGA", "AUTH");
+        for (const auto& m : table.streams) {
+          fmt::print("{:<20} {:<14} {:<28} {:>10.4f} {:>11.4f}  {:<4} {}\n", m.mount, m.format,
+                     m.format_details.substr(0, 28), m.latitude_deg, m.longitude_deg,
+                     m.nmea ? "yes" : "no", m.authentication.empty() ? "?" : m.authentication);
+        }
+        fmt::print(stderr, "aerie rtk sourcetable: {} mount points\n", table.streams.size());
+        return 0;
+      } catch (const std::invalid_argument& e) {
+        fmt::print(stderr, "aerie rtk sourcetable: {}\n", e.what());
+        return aerie::kExitBadInput;
+      } catch (const std::exception& e) {
+        fmt::print(stderr, "aerie rtk sourcetable: {}\n", e.what());
+        return aerie::kExitFailure;
       }
     }
     if (demo_cmd->parsed()) return aerie::cli::run_demo(demo);

@@ -8,12 +8,17 @@ add_library(aerie_groundstation
   ground_station.cpp
   mission_distribution.cpp
   mission_manager.cpp
+  ntrip_caster.cpp
+  ntrip_gga.cpp
+  ntrip_protocol.cpp
+  ntrip_sourcetable.cpp
   operator_client.cpp
   operator_gateway.cpp
   recorder.cpp
   reliable_commands.cpp
   replanner.cpp
   rtcm_file_transport.cpp
+  rtcm_ntrip_transport.cpp
   rtcm_relay.cpp
   rtcm_relay_core.cpp
   rtcm_serial_transport.cpp
@@ -24,7 +29,7 @@ add_library(aerie_groundstation
 target_include_directories(aerie_groundstation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerie_groundstation
   PUBLIC aerie_protocol aerie_coverage aerie_semaphore aerie_semaphore_server aerie_sqlite
-  PRIVATE aerie_warnings)
+  PRIVATE PkgConfig::GEOGRAPHICLIB aerie_warnings)
 
 add_executable(aerie-gs daemon/main.cpp)
 target_link_libraries(aerie-gs PRIVATE aerie_groundstation aerie_web CLI11::CLI11 aerie_warnings)

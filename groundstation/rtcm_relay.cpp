@@ -12,10 +12,11 @@ namespace asio = boost::asio;
 using boost::system::error_code;
 
 namespace {
-RtcmRelayCoreOptions core_options(const RtcmRelayOptions& o) {
+RtcmRelayCoreOptions core_options(const RtcmRelayOptions& o, RtcmFrameObserver on_frame) {
   RtcmRelayCoreOptions c;
   c.source_name = o.source.url();
   c.rate_window = o.rate_window;
+  c.on_frame = std::move(on_frame);
   return c;
 }
 }  // namespace
@@ -25,7 +26,11 @@ RtcmRelay::RtcmRelay(Bus& bus, RealtimeExecutor& executor, const Signer& signer,
     : executor_(executor),
       options_(std::move(options)),
       udp_out_(executor.io_context()),
-      core_(bus, executor, signer, core_options(options_),
+      core_(bus, executor, signer,
+            core_options(options_,
+                         [this](std::span<const std::uint8_t> f) {
+                           if (caster_) caster_->send(f);
+                         }),
             options_.udp_enabled
                 ? RtcmDatagramSink([this](std::span<const std::uint8_t> d) { return send_udp(d); })
                 : RtcmDatagramSink{},
@@ -57,11 +62,17 @@ RtcmRelay::RtcmRelay(Bus& bus, RealtimeExecutor& executor, const Signer& signer,
     }
   }
 
+  if (options_.serve) {
+    caster_ = std::make_unique<NtripCaster>(executor_, *options_.serve);
+    spdlog::info("rtcm relay: serving the corrections as NTRIP caster {} (port {})",
+                 options_.serve->url(), caster_->port());
+  }
   transport_ = make_rtcm_transport(executor_, src, options_.file_tick);
   open();
   // A udp://, serial:// or file:// source that cannot be set up on the first try is a
   // configuration error (a TCP server that is not up yet is not: it is retried).
-  if (state_ == RtcmSourceState::kWaitingToReconnect && src.kind != RtcmSource::Kind::kTcpClient) {
+  if (state_ == RtcmSourceState::kWaitingToReconnect && src.kind != RtcmSource::Kind::kTcpClient &&
+      src.kind != RtcmSource::Kind::kNtrip) {
     const std::string why = last_error_;
     reopen_timer_.reset();
     close();
@@ -91,7 +102,8 @@ void RtcmRelay::on_connected() {
   state_ = RtcmSourceState::kConnected;
   last_rx_ = executor_.now();
   udp_in_port_ = transport_->local_port();
-  if (options_.source.kind == RtcmSource::Kind::kTcpClient)
+  if (options_.source.kind == RtcmSource::Kind::kTcpClient ||
+      options_.source.kind == RtcmSource::Kind::kNtrip)
     spdlog::info("rtcm relay: connected to {}", options_.source.url());
 }
 

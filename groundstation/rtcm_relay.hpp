@@ -15,7 +15,7 @@
 //   - RtcmRelay: the real-time relay built on the core: its source (rtcm_source.hpp) read by one
 //     RtcmTransport (tcp/udp/serial/file, rtcm_transport.hpp) on the RealtimeExecutor's
 //     io_context, the UDP broadcast socket as the core's sink, reconnection and the stall
-//     watchdog.
+//     watchdog, and optionally an NTRIP caster serving every valid frame (ntrip_caster.hpp).
 //
 // A source that errs, closes or stays silent for `stall_timeout` is closed and opened again
 // after a backoff (doubling from `backoff_initial` up to `backoff_max`, back to the initial
@@ -30,10 +30,12 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 
 #include "aerie_msgs/header_t.hpp"
+#include "groundstation/ntrip_caster.hpp"
 #include "groundstation/rtcm_relay_core.hpp"
 #include "groundstation/rtcm_source.hpp"
 #include "groundstation/rtcm_transport.hpp"
@@ -56,6 +58,8 @@ struct RtcmRelayOptions {
   Duration backoff_max = std::chrono::seconds(10);
   Duration file_tick = std::chrono::milliseconds(10);  // file replay: one read per tick
   Duration rate_window = std::chrono::seconds(5);      // rates are averaged over this long
+  // Also serve every valid frame as an NTRIP caster (ntrip_caster.hpp); unset: none.
+  std::optional<NtripCasterOptions> serve;
 };
 
 // The real-time relay: an RtcmRelayCore fed from the source of options.source, with a UDP socket
@@ -67,9 +71,9 @@ class RtcmRelay {
   //         address is not a numeric IP address, or when a timeout/backoff option is not
   //         positive; std::runtime_error naming the path or address when the file or serial
   //         device cannot be opened (or is not a terminal), or the UDP link socket or the
-  //         udp:// listen port cannot be set up. A TCP server that refuses or is not up yet, and
-  //         every failure after the start (device gone, connection closed, stall), is logged
-  //         and retried, never thrown.
+  //         udp:// listen port cannot be set up, or the caster of options.serve cannot listen. A
+  //         TCP server that refuses or is not up yet, and every failure after the start (device
+  //         gone, connection closed, stall), is logged and retried, never thrown.
   // Every frame is signed by `signer` (the ground station) and stamped with `stamps` (the
   // nodes' clock, e.g. simulated; `executor` when null). @pre bus, executor, signer and stamps
   // outlive the relay.
@@ -81,6 +85,9 @@ class RtcmRelay {
 
   // The core's counters, with this source's url, state, last error and reconnects.
   RtcmRelayHealth health() const;
+
+  // The NTRIP caster of options.serve; null without one.
+  const NtripCaster* caster() const { return caster_.get(); }
 
   // The local port of a udp:// source (useful when it was given as 0); 0 otherwise.
   std::uint16_t udp_port() const { return udp_in_port_; }
@@ -102,6 +109,7 @@ class RtcmRelay {
   boost::asio::ip::udp::socket udp_out_;
   std::unique_ptr<RtcmTransport> transport_;
   std::uint16_t udp_in_port_ = 0;
+  std::unique_ptr<NtripCaster> caster_;
 
   RtcmRelayCore core_;
 

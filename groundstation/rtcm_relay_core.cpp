@@ -65,6 +65,7 @@ void RtcmRelayCore::on_frame(std::span<const std::uint8_t> frame) {
     ++lcm_failures_;
   }
 
+  if (options_.on_frame) options_.on_frame(frame);
   if (!sink_) return;
   msg_.link = aerie_msgs::rtcm_t::LINK_UDP_BROADCAST;  // header as stamped for LCM
   signer_.sign(msg_);

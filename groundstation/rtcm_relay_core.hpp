@@ -66,9 +66,14 @@ struct RtcmRelayHealth {
 // only; it must not call back into the core.
 using RtcmDatagramSink = std::function<bool(std::span<const std::uint8_t> datagram)>;
 
+// Sees every valid frame once, after its LCM publish and before the second link; the view is valid
+// during the call only; it must not call back into the core.
+using RtcmFrameObserver = std::function<void(std::span<const std::uint8_t> frame)>;
+
 struct RtcmRelayCoreOptions {
   std::string source_name = "feed";                // the source as shown in health().source.url
   Duration rate_window = std::chrono::seconds(5);  // rates are averaged over this long
+  RtcmFrameObserver on_frame;                      // e.g. an NTRIP caster; empty: none
 };
 
 // Framing, sequencing, two-link fan-out and health counters of the relay, on any Executor.

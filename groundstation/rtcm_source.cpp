@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 namespace aerie {
 namespace asio = boost::asio;
@@ -13,8 +15,20 @@ using boost::system::error_code;
 
 namespace {
 
+// `url` with the password of "SCHEME://USER:PASSWORD@..." as "***": errors never show it.
+std::string redacted(std::string_view url) {
+  std::string u(url);
+  const auto sep = u.find("://");
+  if (sep == std::string::npos) return u;
+  const auto at = u.find('@', sep + 3);
+  if (at == std::string::npos) return u;
+  const auto colon = u.find(':', sep + 3);
+  if (colon == std::string::npos || colon > at) return u;
+  return u.replace(colon + 1, at - colon - 1, "***");
+}
+
 [[noreturn]] void bad_url(std::string_view url, const std::string& why) {
-  throw std::invalid_argument("rtcm source '" + std::string(url) + "': " + why);
+  throw std::invalid_argument("rtcm source '" + redacted(url) + "': " + why);
 }
 
 // "HOST:PORT" or "[V6]:PORT"; host may be empty.
@@ -40,6 +54,24 @@ std::pair<std::string, std::uint16_t> host_port(std::string_view url, std::strin
     bad_url(url, "'" + std::string(port) + "' is not a port number (0..65535)");
   }
   return {std::string(host), static_cast<std::uint16_t>(value)};
+}
+
+std::string percent_decode(std::string_view url, std::string_view s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] != '%') {
+      out += s[i];
+      continue;
+    }
+    unsigned v = 0;
+    if (i + 2 >= s.size() ||
+        std::from_chars(s.data() + i + 1, s.data() + i + 3, v, 16).ptr != s.data() + i + 3) {
+      bad_url(url, "a '%' in the user or password is not followed by two hex digits");
+    }
+    out += static_cast<char>(v);
+    i += 2;
+  }
+  return out;
 }
 
 std::map<std::string, std::string> query(std::string_view url, std::string_view q) {
@@ -75,12 +107,53 @@ asio::ip::address parse_ip(std::string_view url, const std::string& host) {
   return ip;
 }
 
+// "LAT,LON,HEIGHT" [deg, deg, m].
+Geodetic parse_position(std::string_view url, const std::string& text) {
+  std::vector<double> v;
+  std::string_view rest = text;
+  while (true) {
+    const auto comma = rest.find(',');
+    v.push_back(number<double>(url, "gga", std::string(rest.substr(0, comma))));
+    if (comma == std::string_view::npos) break;
+    rest = rest.substr(comma + 1);
+  }
+  if (v.size() != 3) bad_url(url, "gga='" + text + "' is not LAT,LON,HEIGHT");
+  if (!std::isfinite(v[0]) || std::abs(v[0]) > 90 || !std::isfinite(v[1]) || std::abs(v[1]) > 180 ||
+      !std::isfinite(v[2]) || std::abs(v[2]) > 1e5) {
+    bad_url(url, "gga='" + text +
+                     "' is out of range (latitude -90..90, longitude -180..180 [deg], height "
+                     "within 100 km [m])");
+  }
+  return Geodetic{v[0], v[1], v[2]};
+}
+
 }  // namespace
+
+NtripUrl parse_ntrip_url(std::string_view url, std::string_view rest) {
+  NtripUrl n;
+  const auto slash = rest.find('/');
+  std::string_view authority = rest.substr(0, slash);
+  if (slash != std::string_view::npos) n.mount = std::string(rest.substr(slash + 1));
+  if (n.mount.find('/') != std::string::npos) bad_url(url, "a mount point has no '/'");
+  if (const auto at = authority.rfind('@'); at != std::string_view::npos) {
+    const std::string_view cred = authority.substr(0, at);
+    const auto colon = cred.find(':');
+    n.user = percent_decode(url, cred.substr(0, colon));
+    if (colon != std::string_view::npos) n.password = percent_decode(url, cred.substr(colon + 1));
+    authority = authority.substr(at + 1);
+  }
+  auto [host, port] = host_port(url, authority);
+  n.host = host;
+  n.port = port;
+  return n;
+}
 
 RtcmSource RtcmSource::parse(std::string_view url) {
   const auto sep = url.find("://");
   if (sep == std::string_view::npos) {
-    bad_url(url, "expected tcp://IP:PORT, udp://[IP]:PORT, serial://DEVICE or file://PATH");
+    bad_url(url,
+            "expected tcp://IP:PORT, udp://[IP]:PORT, serial://DEVICE, file://PATH or "
+            "ntrip://[USER[:PASSWORD]@]HOST:PORT/MOUNT");
   }
   const std::string_view scheme = url.substr(0, sep);
   std::string_view rest = url.substr(sep + 3);
@@ -129,8 +202,28 @@ RtcmSource RtcmSource::parse(std::string_view url) {
     if (auto r = take("rate")) s.rate_bytes_per_s = number<double>(url, "rate", *r);
     if (s.rate_bytes_per_s < 0) bad_url(url, "rate must be >= 0 [bytes/s]");
     if (auto l = take("loop")) s.loop = *l == "1" || *l == "true";
+  } else if (scheme == "ntrip") {
+    s.kind = Kind::kNtrip;
+    const NtripUrl n = parse_ntrip_url(url, rest);
+    if (n.host.empty()) bad_url(url, "an NTRIP source needs the caster's host");
+    if (n.port == 0) bad_url(url, "an NTRIP caster needs a port other than 0 (2101 is usual)");
+    if (n.mount.empty()) {
+      bad_url(url,
+              "no mount point (ntrip://HOST:PORT/MOUNT; aerie rtk sourcetable ntrip://HOST:PORT "
+              "lists them)");
+    }
+    s.address = n.host;
+    s.port = n.port;
+    s.user = n.user;
+    s.password = n.password;
+    s.mount = n.mount;
+    if (auto v = take("version")) {
+      if (*v != "1" && *v != "2") bad_url(url, "version='" + *v + "' is not 1 or 2");
+      s.ntrip_version = *v == "1" ? 1 : 2;
+    }
+    if (auto g = take("gga")) s.gga_position = parse_position(url, *g);
   } else {
-    bad_url(url, "unknown scheme '" + std::string(scheme) + "' (tcp, udp, serial, file)");
+    bad_url(url, "unknown scheme '" + std::string(scheme) + "' (tcp, udp, serial, file, ntrip)");
   }
   if (!q.empty()) bad_url(url, "unknown option '" + q.begin()->first + "'");
   return s;
@@ -148,6 +241,13 @@ std::string RtcmSource::url() const {
       return "udp://" + hp();
     case Kind::kSerial:
       return "serial://" + path + "?baud=" + std::to_string(baud);
+    case Kind::kNtrip: {
+      std::string u = "ntrip://";
+      if (!user.empty()) u += user + (password.empty() ? "" : ":***") + "@";
+      u += hp() + "/" + mount;
+      if (ntrip_version != 2) u += "?version=1";
+      return u;
+    }
     case Kind::kFile: {
       std::string u = "file://" + path;
       if (rate_bytes_per_s > 0) u += "?rate=" + std::to_string(rate_bytes_per_s);

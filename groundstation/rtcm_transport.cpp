@@ -1,6 +1,7 @@
 #include "groundstation/rtcm_transport.hpp"
 
 #include "groundstation/rtcm_file_transport.hpp"
+#include "groundstation/rtcm_ntrip_transport.hpp"
 #include "groundstation/rtcm_serial_transport.hpp"
 #include "groundstation/rtcm_tcp_transport.hpp"
 #include "groundstation/rtcm_udp_transport.hpp"
@@ -20,6 +21,8 @@ std::unique_ptr<RtcmTransport> make_rtcm_transport(RealtimeExecutor& executor,
       return std::make_unique<RtcmSerialTransport>(executor, source);
     case RtcmSource::Kind::kFile:
       return std::make_unique<RtcmFileTransport>(executor, source, file_tick);
+    case RtcmSource::Kind::kNtrip:
+      return std::make_unique<RtcmNtripTransport>(executor, source);
   }
   throw std::invalid_argument("rtcm source " + source.url() + ": unknown kind");
 }

@@ -1,6 +1,6 @@
-// One way of reading an RTCM source's bytes (tcp, udp, serial, file), as the relay sees it: open,
-// bytes as they come, and the end (an error, the other end closing, or the end of a file). The
-// relay (RtcmRelay) owns the reconnection, the stall watchdog and the framing; a transport only
+// One way of reading an RTCM source's bytes (tcp, udp, serial, file, ntrip), as the relay sees it:
+// open, bytes as they come, and the end (an error, the other end closing, or the end of a file).
+// The relay (RtcmRelay) owns the reconnection, the stall watchdog and the framing; a transport only
 // moves bytes. Every transport runs on the RealtimeExecutor's io_context: no threads, no
 // blocking calls.
 #pragma once

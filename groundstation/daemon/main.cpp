@@ -53,7 +53,13 @@ int main(int argc, char** argv) {
   bool no_udp = false;
   app.add_option("--rtcm-source", rtcm_source,
                  "relay RTCM 3 corrections from tcp://IP:PORT, udp://[IP]:PORT, "
-                 "serial://DEVICE[?baud=N] or file://PATH[?rate=BYTES_PER_S][&loop=1]");
+                 "serial://DEVICE[?baud=N], file://PATH[?rate=BYTES_PER_S][&loop=1] or "
+                 "ntrip://[USER[:PASSWORD]@]HOST:PORT/MOUNT[?version=1][&gga=LAT,LON,HEIGHT]");
+  std::string rtcm_serve;
+  app.add_option("--rtcm-serve", rtcm_serve,
+                 "also serve the relayed corrections as an NTRIP caster: "
+                 "ntrip://[USER:PASSWORD@][IP]:PORT/MOUNT, e.g. ntrip://:2101/AERIE (needs "
+                 "--rtcm-source)");
   app.add_option("--rtcm-udp-address", rtcm.udp_address,
                  "IPv4 (broadcast) address of the RTK second link")
       ->capture_default_str();
@@ -136,6 +142,9 @@ int main(int argc, char** argv) {
   const auto setup = [&](aerie::Bus& bus, aerie::Executor& ex,
                          aerie::RealtimeExecutor& io) -> std::shared_ptr<void> {
     if (auto_start && arena_file.empty()) throw aerie::InputError("--auto-start needs --arena");
+    if (!rtcm_serve.empty() && rtcm_source.empty()) {
+      throw aerie::InputError("--rtcm-serve needs --rtcm-source (it serves the relayed frames)");
+    }
     aerie::GroundStationOptions o;
     o.key = *key;
     o.roster = roster;
@@ -148,6 +157,7 @@ int main(int argc, char** argv) {
       rtcm.source = aerie::RtcmSource::parse(rtcm_source);
       rtcm.stall_timeout = aerie::from_seconds(stall_s);
       rtcm.udp_enabled = !no_udp;
+      if (!rtcm_serve.empty()) rtcm.serve = aerie::NtripCasterOptions::parse(rtcm_serve);
       o.rtcm_source = rtcm;
     }
     if (!arena_file.empty()) {

@@ -4,7 +4,12 @@
 find_program(STR2STR str2str)
 aerie_test(groundstation_test
   SOURCES
+    ntrip_caster_test.cpp
+    ntrip_gga_test.cpp
+    ntrip_protocol_test.cpp
+    ntrip_sourcetable_test.cpp
     rtcm_file_transport_test.cpp
+    rtcm_ntrip_transport_test.cpp
     rtcm_relay_core_test.cpp
     rtcm_relay_test.cpp
     rtcm_serial_transport_test.cpp
@@ -88,3 +93,15 @@ gtest_discover_tests(hostile_odometry_udpm_test DISCOVERY_MODE PRE_TEST PROPERTI
 aerie_test(relay_sim_test
   SOURCES relay_sim_test.cpp
   LIBS aerie_groundstation aerie_sim)
+
+# The relay's fan-out counted on the wire: a real aerie-gs over real LCM udpm with three agents
+# up, one LCM message and one second-link datagram per frame (private network namespace).
+add_executable(rtcm_fanout_udpm_test rtcm_fanout_udpm_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_main.cpp
+ )
+target_link_libraries(rtcm_fanout_udpm_test PRIVATE aerie_groundstation aerie_udpm_sandbox GTest::gtest aerie_warnings)
+target_include_directories(rtcm_fanout_udpm_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(rtcm_fanout_udpm_test PRIVATE
+  AERIE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(rtcm_fanout_udpm_test aerie-gs)
+gtest_discover_tests(rtcm_fanout_udpm_test DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)
