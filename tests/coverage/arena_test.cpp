@@ -1,4 +1,5 @@
 #include "coverage/arena.hpp"
+#include "protocol/config.hpp"
 
 #include <gtest/gtest.h>
 
