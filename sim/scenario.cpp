@@ -301,6 +301,24 @@ Scenario Scenario::from_config(const Config& cfg) {
     read(*o, "margin_m", v.margin_m);
     v.dropbox = vec2(*o, "dropbox", v.dropbox);
     read(*o, "dropbox_size_m", v.dropbox_size_m);
+    read(*o, "dropping_zone_size_m", v.dropping_zone_size_m);
+    read(*o, "dropbox_airspace_margin_m", v.dropbox_airspace_margin_m);
+    read(*o, "dropbox_airspace_height_m", v.dropbox_airspace_height_m);
+    read(*o, "plate_diameter_m", v.plate_diameter_m);
+    positive(*o, "plate_diameter_m", v.plate_diameter_m);
+    read(*o, "plate_tolerance_m", v.plate_tolerance_m);
+    read(*o, "paint_min_m", v.paint_min_m);
+    read(*o, "paint_max_m", v.paint_max_m);
+    if (!(v.plate_tolerance_m >= 0)) throw o->error("plate_tolerance_m", "must not be negative");
+    if (!(v.paint_min_m >= 0)) throw o->error("paint_min_m", "must not be negative");
+    if (!(v.paint_max_m >= v.paint_min_m) || !std::isfinite(v.paint_max_m))
+      throw o->error("paint_max_m", "must be finite and >= paint_min_m");
+    positive(*o, "dropbox_size_m", v.dropbox_size_m);
+    if (!(v.dropping_zone_size_m >= v.dropbox_size_m) || !std::isfinite(v.dropping_zone_size_m))
+      throw o->error("dropping_zone_size_m", "must be finite and >= dropbox_size_m");
+    if (!(v.dropbox_airspace_margin_m >= 0) || !std::isfinite(v.dropbox_airspace_margin_m))
+      throw o->error("dropbox_airspace_margin_m", "must be finite and >= 0");
+    positive(*o, "dropbox_airspace_height_m", v.dropbox_airspace_height_m);
     if (v.static_count < 0 || v.moving_count < 0 || v.large_count < 0)
       throw o->error("", "object counts must not be negative");
   } else {
@@ -383,14 +401,21 @@ Scenario Scenario::from_config(const Config& cfg) {
       GripperParams& v = s.gripper;
       rate(*c, v.rate_hz);
       read(*c, "pad_offset_m", v.pad_offset_m);
-      read(*c, "contact_distance_m", v.contact_distance_m);
-      read(*c, "pickup_prob", v.pickup_prob);
-      read(*c, "misalignment_scale_m", v.misalignment_scale_m);
-      positive(*c, "misalignment_scale_m", v.misalignment_scale_m);
-      read(*c, "descent_scale_mps", v.descent_scale_mps);
-      positive(*c, "descent_scale_mps", v.descent_scale_mps);
-      read(*c, "weak_magnet_rate", v.weak_magnet_rate);
-      read(*c, "false_contact_prob", v.false_contact_prob);
+      for (auto [key, value] :
+           {std::pair<const char*, double*>{"shaft_stroke_m", &v.shaft_stroke_m},
+            {"shaft_stiffness_npm", &v.shaft_stiffness_npm},
+            {"magnet_diameter_m", &v.magnet_diameter_m},
+            {"holding_force_n", &v.holding_force_n},
+            {"gap_decay_m", &v.gap_decay_m},
+            {"max_offset_m", &v.max_offset_m},
+            {"max_slip_speed_mps", &v.max_slip_speed_mps},
+            {"max_tilt_deg", &v.max_tilt_deg},
+            {"max_contact_force_n", &v.max_contact_force_n},
+            {"hall_range_m", &v.hall_range_m},
+            {"hall_max_offset_m", &v.hall_max_offset_m}}) {
+        read(*c, key, *value);
+        positive(*c, key, *value);
+      }
     }
   }
   if (auto b = cfg.child_if("base")) {

@@ -115,6 +115,22 @@ struct Objects {
   double margin_m = 3.0;  // placement keeps this far from the arena edge and the drop box
   Eigen::Vector2d dropbox = Eigen::Vector2d::Zero();  // [m] [enu] centre of the drop box
   double dropbox_size_m = 1.0;                        // side of the square box opening
+  // The dropping zone: a square of this side centred on the drop box (the arena's DZ keepout);
+  // an object landing in it outside the box counts as dropped in the zone.
+  double dropping_zone_size_m = 10.0;
+  // The box's airspace (dropbox_violations): the box's footprint grown by this margin on every
+  // side, from the ground up to this height. Two MAVs inside it at once is a violation.
+  double dropbox_airspace_margin_m = 1.0;  // [m]
+  double dropbox_airspace_height_m = 4.0;  // [m] above the ground (below the fleet's 5-7 m)
+  // The ferromagnetic plate on top of every object (what the EPM holds and the Hall sensors
+  // see): a disc of this diameter, its centre off the object's centre by a seeded tolerance
+  // (uniform in a disc of radius plate_tolerance_m, per object), under a paint layer of seeded
+  // thickness (uniform in [paint_min_m, paint_max_m], per object): the air gap the magnet
+  // works across (paper: "paint layers thicker than our test objects").
+  double plate_diameter_m = 0.16;   // [m] small discs; a large object's whole top is steel
+  double plate_tolerance_m = 0.01;  // [m]
+  double paint_min_m = 0.00005;     // [m] 0.05 mm
+  double paint_max_m = 0.0004;      // [m] 0.4 mm
   bool enabled = true;
 };
 
@@ -177,15 +193,54 @@ struct BatterySensorParams {
   double rate_hz = 10, noise_std = 0.02;
 };
 
+// The electro-permanent magnet (EPM) gripper on its compliant, passively retractable shaft with
+// four Hall sensors around the magnet (paper, "Gripper"). No probability anywhere: a pick-up,
+// a missed contact and a disc lost in flight follow from the geometry and forces below.
+//
+// Geometry: the shaft's mount (the pad) is pad_offset_m below the body origin along body -z; at
+// rest the shaft holds the magnet face shaft_stroke_m lower and retracts by up to that much
+// when pressed (0.3 + 0.05 m: the face is level with the leg tips, 0.35 m). A held object hangs
+// with its top at the pad, where it let go of the magnet's axis.
+//
+// Contact: the face reaches an object's top while over it (a small disc within its radius, a
+// large object within its footprint). At that step the contact force is
+//   F = v_down * sqrt(shaft_stiffness * m) + max(0, m g - T_z)
+// (the MAV of mass m meeting the spring at the relative downward speed v_down, plus the weight
+// the thrust does not carry). With the magnet on (at the touch, or switched on while touching)
+// the EPM latches only if every threshold holds, checked in this order, else the contact is a
+// touch without a hold (PICKUP_FAILED with the failed condition as its detail):
+//   too_hard    F > max_contact_force_n: the pad bounces off before the EPM latches
+//   offset      the magnet's axis more than max_offset_m from the plate's centre
+//   slip        relative horizontal speed pad-object > max_slip_speed_mps (it shears off)
+//   tilt        the pad's tilt (body z from vertical) > max_tilt_deg (the ball joint's range)
+//   too_heavy   the holding force below the object's weight
+// Holding force: holding_force_n * exp(-paint / gap_decay_m) * (part of the magnet's face over
+// the plate) * cos(tilt). Held, the object is lost (LOST, "overload") in any step where the
+// force it needs, mass * |a + g| (a: the MAV's acceleration), exceeds the holding force.
+//
+// Hall sensors: contact is reported while the plate is within hall_range_m of the face (paint
+// included) and its centre within hall_max_offset_m of the magnet's axis, whether the object
+// is held or not; so a touch at the disc's edge is not seen, and a disc held off-centre is not
+// seen either.
+//
+// With the defaults, a contact within 0.05 m of the disc's centre, below 0.3 m/s downwards and
+// 0.2 m/s sideways, tilted less than 10 deg, holds every disc (plate tolerance and paint
+// included) and the Hall sensors see it; large objects are never lifted (2 kg: 19.6 N against
+// at most 18 N).
 struct GripperParams {
   double rate_hz = 50;
-  double pad_offset_m = 0.3;           // [m] magnet pad below the body origin
-  double contact_distance_m = 0.05;    // [m] pad-to-object-top distance that counts as contact
-  double pickup_prob = 0.9;            // [-] at perfect alignment and slow descent
-  double misalignment_scale_m = 0.08;  // [m] probability falls as exp(-(d/scale)^2)
-  double descent_scale_mps = 0.5;      // [m/s] and as exp(-(v/scale)^2)
-  double weak_magnet_rate = 0.0;       // [1/s] chance per second of losing a held object
-  double false_contact_prob = 0.0;     // [-] per sample, contact reported with nothing there
+  double pad_offset_m = 0.3;         // [m] shaft mount below the body origin
+  double shaft_stroke_m = 0.05;      // [m] face below the mount at rest; retraction range
+  double shaft_stiffness_npm = 300;  // [N/m] of the retracting shaft
+  double magnet_diameter_m = 0.04;   // [m] the EPM's face
+  double holding_force_n = 18;       // [N] on the objects' plates at zero gap, centred
+  double gap_decay_m = 0.001;        // [m] the force falls as exp(-gap / gap_decay_m)
+  double max_offset_m = 0.07;        // [m] magnet axis to plate centre, at the latch
+  double max_slip_speed_mps = 0.35;  // [m/s] relative horizontal speed at the latch
+  double max_tilt_deg = 15;          // [deg] pad tilt at the latch
+  double max_contact_force_n = 15;   // [N] contact force at the touch
+  double hall_range_m = 0.005;       // [m] face-to-plate distance the Hall sensors see
+  double hall_max_offset_m = 0.065;  // [m] plate centre to magnet axis they see
 };
 
 struct BaseStation {

@@ -17,7 +17,7 @@ namespace aerie::sim {
 namespace {
 
 // Sensor component numbers for derive_seed (world components use 1..3).
-enum : std::uint64_t { kImu = 10, kVio, kGnss, kLidar, kBattery, kGripper };
+enum : std::uint64_t { kImu = 10, kVio, kGnss, kLidar, kBattery };
 
 bool in_outage(const std::vector<Outage>& outages, double t) {
   for (const Outage& o : outages)
@@ -52,7 +52,6 @@ SimHal::SimHal(World& world, Executor& ex, int mav_id)
   gnss_rng_.seed(derive_seed(s.seed, kGnss, id));
   lidar_rng_.seed(derive_seed(s.seed, kLidar, id));
   battery_rng_.seed(derive_seed(s.seed, kBattery, id));
-  gripper_rng_.seed(derive_seed(s.seed, kGripper, id));
   accel_bias_ = normal3(imu_rng_) * s.imu.accel_bias_std;
   gyro_bias_ = normal3(imu_rng_) * s.imu.gyro_bias_std;
   gnss_bias_ = normal3(gnss_rng_);
@@ -236,11 +235,9 @@ void SimHal::sample_battery() {
 }
 
 void SimHal::sample_gripper() {
-  std::bernoulli_distribution false_contact(world_.scenario().gripper.false_contact_prob);
-  const bool spurious = false_contact(gripper_rng_);
   if (!gripper_handler_) return;
   const MavState& m = mav();
-  gripper_handler_({stamp(), m.magnet_on, world_.pad_contact(id_) || spurious});
+  gripper_handler_({stamp(), m.magnet_on, world_.pad_contact(id_)});
 }
 
 // --- ground truth and clock on the bus -----------------------------------------------------

@@ -75,7 +75,7 @@ class SimHal final : public hal::Hal {
   std::size_t index_;
   Time start_;
   Time world_epoch_;  // executor time of the world's simulated time zero
-  std::mt19937_64 imu_rng_, vio_rng_, gnss_rng_, lidar_rng_, battery_rng_, gripper_rng_;
+  std::mt19937_64 imu_rng_, vio_rng_, gnss_rng_, lidar_rng_, battery_rng_;
   Eigen::Vector3d accel_bias_, gyro_bias_;
   Eigen::Vector3d vio_offset_ = Eigen::Vector3d::Zero();  // odom position - true position
   Eigen::Vector3d vio_position_, vio_last_true_;

@@ -121,8 +121,7 @@ World::World(Scenario scenario)
       figure_eight_(scenario_.platform.radius_m, scenario_.platform.centre_distance_m,
                     scenario_.platform.centre_m, scenario_.platform.heading_deg * kPi / 180),
       wind_rng_(derive_seed(scenario_.seed, 1)),
-      object_rng_(derive_seed(scenario_.seed, 2)),
-      gripper_rng_(derive_seed(scenario_.seed, 3)) {
+      object_rng_(derive_seed(scenario_.seed, 2)) {
   period_ = from_seconds(1.0 / scenario_.physics_rate_hz);
   const MavModel& mm = scenario_.mav;
   for (const MavStart& st : scenario_.mavs) {
@@ -137,7 +136,8 @@ World::World(Scenario scenario)
     mavs_.push_back(m);
   }
   in_contact_.assign(mavs_.size(), std::vector<bool>(mavs_.size(), false));
-  pad_touching_.assign(mavs_.size(), false);
+  contact_.assign(mavs_.size(), Contact{});
+  hall_.assign(mavs_.size(), false);
   if (scenario_.objects.enabled) place_objects();
   if (scenario_.platform.enabled) {
     platform_ = PlatformState{};
@@ -214,6 +214,17 @@ void World::place_objects() {
     s.mass_kg = o.large_mass_kg;
     objects_.push_back(s);
   }
+  // Plates and paint from a generator of their own, so the layout does not depend on them.
+  std::mt19937_64 plate_rng(derive_seed(scenario_.seed, 3));
+  std::uniform_real_distribution<double> unit(0, 1), paint(o.paint_min_m, o.paint_max_m);
+  for (ObjectState& s : objects_) {
+    if (s.kind == B::KIND_DROPBOX) continue;
+    const double r = o.plate_tolerance_m * std::sqrt(unit(plate_rng));
+    const double a = 2 * kPi * unit(plate_rng);
+    if (s.kind == B::KIND_SMALL_OBJECT)
+      s.plate_offset = r * Eigen::Vector2d(std::cos(a), std::sin(a));
+    s.paint_m = paint(plate_rng);
+  }
 }
 
 double World::ground_height(const Eigen::Vector2d& p) const {
@@ -262,18 +273,43 @@ void World::set_magnet(int mav_id, bool on) {
     ObjectState& o = objects_[static_cast<std::size_t>(m->carrying)];
     o.carried_by = 0;
     o.falling = true;
+    o.hold_force_n = 0;
     m->carrying = -1;
     log({t_, K::DROP, m->id, o.id, m->position.z(), ""});
   }
+}
+
+bool in_dropbox_airspace(const Objects& objects, const Eigen::Vector3d& p) {
+  const double half = objects.dropbox_size_m / 2 + objects.dropbox_airspace_margin_m;
+  const Eigen::Vector2d rel = p.head<2>() - objects.dropbox;
+  return std::abs(rel.x()) <= half && std::abs(rel.y()) <= half &&
+         p.z() <= objects.dropbox_airspace_height_m;
+}
+
+double circle_overlap_fraction(double r, double R, double d) {
+  d = std::abs(d);
+  if (d >= r + R) return 0;
+  if (d <= R - r) return 1;
+  if (d <= r - R) return (R * R) / (r * r);  // the plate is smaller than the face
+  const double a = r * r * std::acos(std::clamp((d * d + r * r - R * R) / (2 * d * r), -1.0, 1.0));
+  const double b = R * R * std::acos(std::clamp((d * d + R * R - r * r) / (2 * d * R), -1.0, 1.0));
+  const double c =
+      0.5 * std::sqrt(std::max(0.0, (-d + r + R) * (d + r - R) * (d - r + R) * (d + r + R)));
+  return std::clamp((a + b - c) / (kPi * r * r), 0.0, 1.0);
 }
 
 Eigen::Vector3d World::pad_position(const MavState& m) const {
   return m.position - m.orientation() * Eigen::Vector3d(0, 0, scenario_.gripper.pad_offset_m);
 }
 
+Eigen::Vector3d World::magnet_face(const MavState& m) const {
+  const GripperParams& g = scenario_.gripper;
+  return m.position - m.orientation() * Eigen::Vector3d(0, 0, g.pad_offset_m + g.shaft_stroke_m);
+}
+
 bool World::pad_contact(int mav_id) const {
   for (std::size_t i = 0; i < mavs_.size(); ++i)
-    if (mavs_[i].id == mav_id) return mavs_[i].carrying >= 0 || pad_touching_[i];
+    if (mavs_[i].id == mav_id) return hall_[i];
   return false;
 }
 
@@ -314,6 +350,7 @@ void World::step(double dt) {
   for (MavState& m : mavs_) step_mav(m, dt);
   for (MavState& m : mavs_) step_gripper(m, dt);
   check_collisions();
+  check_dropbox_airspace();
 }
 
 void World::step_mav(MavState& m, double dt) {
@@ -404,7 +441,7 @@ void World::step_objects(double dt) {
   for (ObjectState& o : objects_) {
     if (o.carried_by != 0) {
       const MavState* m = mav(o.carried_by);
-      o.position = pad_position(*m);
+      o.position = pad_position(*m) + m->orientation() * o.held_offset_body;
       o.velocity = m->velocity;
     } else if (o.falling) {
       o.velocity.z() -= kG * dt;
@@ -416,14 +453,17 @@ void World::step_objects(double dt) {
         o.position.z() = floor;
         o.velocity.setZero();
         o.falling = false;
-        const Objects& cfg = scenario_.objects;
-        const Eigen::Vector2d rel = o.position.head<2>() - cfg.dropbox;
-        const bool in_box = scenario_.objects.enabled &&
-                            std::abs(rel.x()) <= cfg.dropbox_size_m / 2 &&
-                            std::abs(rel.y()) <= cfg.dropbox_size_m / 2;
-        o.delivered = in_box;
         o.moving = false;
-        log({t_, K::LANDED_OBJECT, 0, o.id, 0, in_box ? "in_box" : "outside"});
+        const std::optional<std::string> place = landing_place(o);
+        o.delivered = place.has_value();
+        log({t_, K::LANDED_OBJECT, o.last_carrier, o.id, 0, place.value_or("outside")});
+        if (place && o.kind == aerie_msgs::body_state_t::KIND_SMALL_OBJECT) {
+          const Eigen::Vector2d rel = o.position.head<2>() - scenario_.objects.dropbox;
+          std::string colour = constant_name<aerie_msgs::object_color_t>(o.color);
+          for (char& ch : colour)
+            ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+          log({t_, K::DELIVERED, o.last_carrier, o.id, rel.norm(), *place + " " + colour});
+        }
       }
     } else if (o.moving && !o.delivered) {
       o.velocity = Eigen::Vector3d(std::cos(o.heading), std::sin(o.heading), 0) * o.speed;
@@ -451,61 +491,151 @@ void World::step_objects(double dt) {
   }
 }
 
-void World::step_gripper(MavState& m, double dt) {
+std::optional<std::string> World::landing_place(const ObjectState& o) const {
+  const Objects& cfg = scenario_.objects;
+  if (!cfg.enabled) return std::nullopt;
+  const Eigen::Vector2d rel = o.position.head<2>() - cfg.dropbox;
+  const double box = cfg.dropbox_size_m / 2, zone = cfg.dropping_zone_size_m / 2;
+  if (std::abs(rel.x()) <= box && std::abs(rel.y()) <= box) return "in_box";
+  if (std::abs(rel.x()) <= zone && std::abs(rel.y()) <= zone) return "dropping_zone";
+  return std::nullopt;
+}
+
+void World::step_gripper(MavState& m, double /*dt*/) {
+  using B = aerie_msgs::body_state_t;
   const GripperParams& g = scenario_.gripper;
   const std::size_t mi = static_cast<std::size_t>(&m - mavs_.data());
+  const Eigen::Quaterniond q = m.orientation();
+  const Eigen::Vector3d face = magnet_face(m);
+  // Where the plate of `o` is relative to the magnet's axis, horizontally [m].
+  const auto plate_offset = [&](const ObjectState& o) {
+    return (o.position.head<2>() + o.plate_offset - face.head<2>()).norm();
+  };
+  const auto hall_sees = [&](const ObjectState& o, double face_gap) {
+    const double offset = o.kind == B::KIND_SMALL_OBJECT ? plate_offset(o) : 0.0;
+    return face_gap + o.paint_m <= g.hall_range_m && offset <= g.hall_max_offset_m;
+  };
+
   if (m.carrying >= 0) {
-    if (g.weak_magnet_rate > 0) {
-      std::bernoulli_distribution lose(std::min(1.0, g.weak_magnet_rate * dt));
-      if (lose(gripper_rng_)) {
-        ObjectState& o = objects_[static_cast<std::size_t>(m.carrying)];
-        o.carried_by = 0;
-        o.falling = true;
-        m.carrying = -1;
-        log({t_, K::LOST, m.id, o.id, m.position.z(), "weak_magnet"});
-      }
+    ObjectState& o = objects_[static_cast<std::size_t>(m.carrying)];
+    const double load = o.mass_kg * (m.accel + Eigen::Vector3d(0, 0, kG)).norm();
+    if (load > o.hold_force_n) {
+      log({t_, K::LOST, m.id, o.id, m.position.z(),
+           fmt::format("overload {:.2f} N > {:.2f} N", load, o.hold_force_n)});
+      o.carried_by = 0;
+      o.falling = true;
+      o.hold_force_n = 0;
+      m.carrying = -1;
+      hall_[mi] = false;
+    } else {
+      const double offset = o.kind == B::KIND_SMALL_OBJECT
+                                ? (o.plate_offset + (q * o.held_offset_body).head<2>()).norm()
+                                : 0.0;
+      hall_[mi] = o.paint_m <= g.hall_range_m && offset <= g.hall_max_offset_m;
     }
+    contact_[mi] = Contact{};
     return;
   }
-  const Eigen::Vector3d pad = pad_position(m);
+
+  // The object under the face, if the face is at or below its top (touching: the shaft takes
+  // up the rest), or the nearest within the Hall sensors' range above it.
   int touched = -1;
-  double misalignment = 0;
+  bool hall = false;
   for (std::size_t i = 0; i < objects_.size(); ++i) {
     const ObjectState& o = objects_[i];
-    if (o.kind == aerie_msgs::body_state_t::KIND_DROPBOX || o.carried_by != 0 || o.falling)
-      continue;
-    const double radius = o.kind == aerie_msgs::body_state_t::KIND_LARGE_OBJECT
-                              ? 0.3
-                              : scenario_.objects.small_diameter_m / 2;
-    const double horiz = (pad.head<2>() - o.position.head<2>()).norm();
-    const double above = pad.z() - o.position.z();
-    if (horiz <= radius && above <= g.contact_distance_m && above >= -0.1) {
-      touched = static_cast<int>(i);
-      misalignment = horiz;
-      break;
+    if (o.kind == B::KIND_DROPBOX || o.carried_by != 0 || o.falling || o.delivered) continue;
+    const Eigen::Vector2d rel = face.head<2>() - o.position.head<2>();
+    bool over = false;
+    if (o.kind == B::KIND_LARGE_OBJECT) {
+      const double c = std::cos(o.heading), sn = std::sin(o.heading);
+      over = std::abs(c * rel.x() + sn * rel.y()) <= 1.0 &&
+             std::abs(-sn * rel.x() + c * rel.y()) <= 0.075;  // 2 m x 0.15 m
+    } else {
+      over = rel.norm() <= scenario_.objects.small_diameter_m / 2;
     }
+    if (!over) continue;
+    const double above = face.z() - o.position.z();  // < 0: pressed, the shaft retracts
+    if (above > g.hall_range_m || above < -(g.shaft_stroke_m + 0.1)) continue;
+    hall = hall || hall_sees(o, std::max(above, 0.0));
+    if (above <= 0 && touched < 0) touched = static_cast<int>(i);
   }
-  const bool was = pad_touching_[mi];
-  pad_touching_[mi] = touched >= 0;
-  if (touched < 0 || !m.magnet_on || was) return;
-  ObjectState& o = objects_[static_cast<std::size_t>(touched)];
-  if (o.kind == aerie_msgs::body_state_t::KIND_LARGE_OBJECT) {
-    log({t_, K::PICKUP_FAILED, m.id, o.id, 0, "large_object"});
+  hall_[mi] = hall;
+
+  Contact& c = contact_[mi];
+  if (touched < 0) {
+    c = Contact{};
     return;
   }
-  const double descent = std::max(0.0, -(m.velocity.z() - o.velocity.z()));
-  const double p = g.pickup_prob * std::exp(-std::pow(misalignment / g.misalignment_scale_m, 2)) *
-                   std::exp(-std::pow(descent / g.descent_scale_mps, 2));
-  std::bernoulli_distribution pick(std::clamp(p, 0.0, 1.0));
-  if (pick(gripper_rng_)) {
-    m.carrying = touched;
-    o.carried_by = m.id;
-    o.moving = false;
-    o.delivered = false;
-    log({t_, K::PICKUP, m.id, o.id, misalignment, fmt::format("p={:.3f}", p)});
-  } else {
-    log({t_, K::PICKUP_FAILED, m.id, o.id, misalignment, fmt::format("p={:.3f}", p)});
+  if (c.object != touched) {
+    // The touch: the MAV meets the shaft's spring at the relative downward speed, and presses
+    // with the weight its thrust does not carry.
+    const ObjectState& o = objects_[static_cast<std::size_t>(touched)];
+    const double mass = total_mass(m);
+    const double v_down = std::max(0.0, o.velocity.z() - m.velocity.z());
+    const double thrust_z = m.thrust_force_n * (q * Eigen::Vector3d::UnitZ()).z();
+    c = Contact{
+        touched,
+        v_down * std::sqrt(g.shaft_stiffness_npm * mass) + std::max(0.0, mass * kG - thrust_z),
+        false};
   }
+  if (!c.decided && m.magnet_on) decide_latch(m, c);
+}
+
+void World::decide_latch(MavState& m, Contact& c) {
+  using B = aerie_msgs::body_state_t;
+  const GripperParams& g = scenario_.gripper;
+  c.decided = true;
+  ObjectState& o = objects_[static_cast<std::size_t>(c.object)];
+  const Eigen::Quaterniond q = m.orientation();
+  const double tilt = std::acos(std::clamp((q * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
+  const Eigen::Vector3d face = magnet_face(m);
+  const Eigen::Vector2d from_centre = face.head<2>() - o.position.head<2>();
+  const bool small = o.kind == B::KIND_SMALL_OBJECT;
+  const double offset = small ? (from_centre - o.plate_offset).norm() : 0.0;
+  const double slip = (m.velocity - o.velocity).head<2>().norm();
+  const double weight = o.mass_kg * kG;
+  const double overlap =
+      small ? circle_overlap_fraction(g.magnet_diameter_m / 2,
+                                      scenario_.objects.plate_diameter_m / 2, offset)
+            : 1.0;
+  const double hold =
+      g.holding_force_n * std::exp(-o.paint_m / g.gap_decay_m) * overlap * std::cos(tilt);
+  std::string failed;
+  if (c.force_n > g.max_contact_force_n)
+    failed = fmt::format("too_hard {:.2f} N > {:.2f} N", c.force_n, g.max_contact_force_n);
+  else if (offset > g.max_offset_m)
+    failed = fmt::format("offset {:.3f} m > {:.3f} m", offset, g.max_offset_m);
+  else if (slip > g.max_slip_speed_mps)
+    failed = fmt::format("slip {:.3f} m/s > {:.3f} m/s", slip, g.max_slip_speed_mps);
+  else if (tilt > g.max_tilt_deg * kPi / 180)
+    failed = fmt::format("tilt {:.1f} deg > {:.1f} deg", tilt * 180 / kPi, g.max_tilt_deg);
+  else if (hold < weight)
+    failed = fmt::format("too_heavy {:.2f} N < {:.2f} N", hold, weight);
+  const double misalignment = from_centre.norm();
+  if (!failed.empty()) {
+    log({t_, K::PICKUP_FAILED, m.id, o.id, misalignment, failed});
+    return;
+  }
+  m.carrying = c.object;
+  o.carried_by = m.id;
+  o.last_carrier = m.id;
+  o.moving = false;
+  o.delivered = false;
+  o.velocity = m.velocity;
+  o.hold_force_n = hold;
+  o.held_offset_body = q.conjugate() * Eigen::Vector3d(-from_centre.x(), -from_centre.y(), 0);
+  log({t_, K::PICKUP, m.id, o.id, misalignment, fmt::format("hold {:.2f} N", hold)});
+}
+
+void World::check_dropbox_airspace() {
+  if (!scenario_.objects.enabled) return;
+  std::vector<int> inside;
+  for (const MavState& m : mavs_)
+    if (in_dropbox_airspace(scenario_.objects, m.position)) inside.push_back(m.id);
+  const bool shared = inside.size() >= 2;
+  if (shared && !airspace_shared_)
+    log({t_, K::DROPBOX_VIOLATION, inside[0], inside[1], static_cast<double>(inside.size()), ""});
+  airspace_shared_ = shared;
 }
 
 void World::check_collisions() {

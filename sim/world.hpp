@@ -72,9 +72,26 @@ struct ObjectState {
   bool moving = false;
   int carried_by = 0;  // MAV id, 0 if none
   bool falling = false;
-  bool delivered = false;
+  bool delivered = false;  // landed in the drop box or the dropping zone
   double mass_kg = 0.5;
+  // The ferromagnetic plate (seeded per object, Objects): its centre's offset from the object's
+  // centre [m] [enu] and the paint over it [m].
+  Eigen::Vector2d plate_offset = Eigen::Vector2d::Zero();
+  double paint_m = 0;
+  // While held: the force the magnet holds it with [N], and where it hangs relative to the pad
+  // [m] [body]. The last MAV that held it (0: none yet), to whom a delivery is credited.
+  double hold_force_n = 0;
+  Eigen::Vector3d held_offset_body = Eigen::Vector3d::Zero();
+  int last_carrier = 0;
 };
+
+// The drop box's airspace (Objects: footprint plus dropbox_airspace_margin_m on every side, up
+// to dropbox_airspace_height_m above the ground).
+bool in_dropbox_airspace(const Objects& objects, const Eigen::Vector3d& p);
+
+// Part of a circle of radius `r` whose centre is `d` from the centre of a circle of radius `R`
+// that lies inside the latter (0..1): the magnet's face over the plate.
+double circle_overlap_fraction(double r, double R, double d);
 
 struct PlatformState {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // [m] [enu] deck centre
@@ -145,8 +162,11 @@ class World {
   void command(int mav_id, const hal::AttitudeThrustCommand& cmd);
   bool arm(int mav_id, bool armed);
   void set_magnet(int mav_id, bool on);
-  // Whether the Hall sensors of `mav_id` see an object at the pad (truth; the sensor adds noise).
+  // Whether the Hall sensors of `mav_id` see a plate at the magnet (GripperParams: within
+  // hall_range_m of the face and hall_max_offset_m of its axis), as of the last step.
   bool pad_contact(int mav_id) const;
+  // Where the magnet's face of a MAV is with its shaft extended [m] [enu].
+  Eigen::Vector3d magnet_face(const MavState& m) const;
 
   void log(Event e);
   const std::vector<Event>& events() const { return events_; }
@@ -175,9 +195,22 @@ class World {
   std::vector<ObjectState> objects_;
   std::optional<PlatformState> platform_;
   Eigen::Vector3d gust_ = Eigen::Vector3d::Zero();
-  std::mt19937_64 wind_rng_, object_rng_, gripper_rng_;
+  // One contact of a magnet face with an object: its force at the touch, and whether the
+  // latch was decided (once per contact).
+  struct Contact {
+    int object = -1;
+    double force_n = 0;
+    bool decided = false;
+  };
+  void decide_latch(MavState& m, Contact& c);
+  void check_dropbox_airspace();
+  std::optional<std::string> landing_place(const ObjectState& o) const;
+
+  std::mt19937_64 wind_rng_, object_rng_;
   std::vector<std::vector<bool>> in_contact_;  // MAV pair currently closer than the radius
-  std::vector<bool> pad_touching_;             // per MAV: pad touched an object last step
+  std::vector<Contact> contact_;               // per MAV: the face on an object, if any
+  std::vector<bool> hall_;                     // per MAV: what the Hall sensors see
+  bool airspace_shared_ = false;               // two MAVs in the box's airspace last step
   std::vector<Event> events_;
   std::map<EventKind, int> event_counts_;
   TimerHandle timer_;

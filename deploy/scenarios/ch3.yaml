@@ -41,7 +41,14 @@ objects:
   large_mass_kg: 2.0
   margin_m: 3.0
   dropbox: [0, 0]            # [m] enu centre of the drop box (the DZ at the arena centre)
-  dropbox_size_m: 1.0
+  dropbox_size_m: 1.0        # objects landing inside the box's footprint are delivered
+  dropping_zone_size_m: 10.0 # square around the box (the arena's DZ): landing here counts too
+  dropbox_airspace_margin_m: 1.0   # the box's airspace: its footprint grown by 1 m a side,
+  dropbox_airspace_height_m: 4.0   # up to 4 m; two MAVs in it at once: dropbox_violations
+  plate_diameter_m: 0.16     # ferromagnetic plate on each disc's top, under a layer of paint;
+  plate_tolerance_m: 0.01    # its centre within 1 cm of the disc's (seeded per object)
+  paint_min_m: 0.00005       # paint thickness, uniform in [0.05, 0.4] mm (seeded per object):
+  paint_max_m: 0.0004        # the air gap the magnet holds across
 camera:                      # the nadir camera of every MAV (rendered only where an agent takes frames)
   enabled: true
   preset: ch3                # ch3: the values below; ch1: 752x480 equidistant fisheye at 50 Hz.
@@ -83,8 +90,22 @@ sensors:
     outages: []              # e.g. [{start_s: 120, duration_s: 30}]: no fix at all
   lidar: {rate_hz: 100, noise_std: 0.02, max_range_m: 40, dropout_prob: 0.0}
   battery: {rate_hz: 10, noise_std: 0.02}
-  gripper: {rate_hz: 50, pad_offset_m: 0.3, contact_distance_m: 0.05, pickup_prob: 0.9,
-            misalignment_scale_m: 0.08, descent_scale_mps: 0.5, weak_magnet_rate: 0.002,
-            false_contact_prob: 0.001}
+  # The EPM gripper (sim/scenario.hpp GripperParams): a pick-up latches at the touch when the
+  # magnet is on and offset, slip, tilt and contact force are within the thresholds and the
+  # holding force exceeds the weight; held, a disc is lost when mass * |a + g| exceeds it.
+  gripper:
+    rate_hz: 50
+    pad_offset_m: 0.3          # shaft mount below the body origin (a held disc's top)
+    shaft_stroke_m: 0.05       # face 0.05 m lower at rest (level with the legs); retracts 0.05 m
+    shaft_stiffness_npm: 300   # contact force = v_down * sqrt(k * mass) + unsupported weight
+    magnet_diameter_m: 0.04
+    holding_force_n: 18        # on the objects' plates at zero gap (150 N on thick plain steel)
+    gap_decay_m: 0.001         # holding force * exp(-paint / 1 mm) * face over plate * cos(tilt)
+    max_offset_m: 0.07         # magnet axis to plate centre
+    max_slip_speed_mps: 0.35   # relative horizontal speed pad-disc
+    max_tilt_deg: 15           # the ball joint's range
+    max_contact_force_n: 15    # 0.46 m/s onto the disc with the thrust carrying the weight
+    hall_range_m: 0.005        # Hall sensors: plate within 5 mm of the face (paint included)
+    hall_max_offset_m: 0.065   # ... and its centre within 6.5 cm of the magnet's axis
 base: {station_id: 17, arp_period_s: 5, observation_period_s: 1,
        position: {latitude_deg: 24.4670, longitude_deg: 54.6029, height_m: 2.0}}

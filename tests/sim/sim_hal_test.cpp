@@ -237,7 +237,6 @@ TEST(SimHal, VioDriftsInFlightAndIsLocallyAccurate) {
 TEST(SimHal, LidarBatteryGripper) {
   Scenario s = resting();
   s.mavs[0].position = {0, 0, 5};
-  s.gripper.false_contact_prob = 0.1;
   LockstepExecutor ex;
   World world(s);
   world.start(ex);
@@ -270,7 +269,7 @@ TEST(SimHal, LidarBatteryGripper) {
   EXPECT_EQ(batteries, 100);
   EXPECT_LT(last_v, 16.8);
   EXPECT_EQ(gripper, 500);
-  EXPECT_NEAR(contacts, 50, 25);  // only false contacts: nothing under the pad
+  EXPECT_EQ(contacts, 0);  // nothing under the pad: the Hall sensors see nothing
 }
 
 TEST(SimHal, PublishesGroundTruthAndClock) {

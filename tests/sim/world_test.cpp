@@ -181,12 +181,10 @@ TEST(SimWorld, GripperPicksCarriesAndDrops) {
   s.objects.static_count = 1;
   s.objects.moving_count = 0;
   s.objects.large_count = 0;
-  s.gripper.pickup_prob = 1.0;
-  s.gripper.descent_scale_mps = 100;
   World w(s);
   // Put the MAV right over the one disc.
   const ObjectState& disc = w.objects()[1];
-  w.mavs()[0].position = disc.position + Eigen::Vector3d(0, 0, 0.6);
+  w.mavs()[0].position = disc.position + Eigen::Vector3d(0, 0, 0.45);
   ASSERT_TRUE(w.arm(1, true));
   w.set_magnet(1, true);
   w.command(1, thrust(kG - 0.5));
@@ -209,7 +207,292 @@ TEST(SimWorld, GripperPicksCarriesAndDrops) {
   const Event* landed = find(w, K::LANDED_OBJECT);
   ASSERT_NE(landed, nullptr);
   EXPECT_EQ(landed->detail, "outside");
+  EXPECT_EQ(landed->body, 1);
   EXPECT_NEAR(w.objects()[1].position.z(), 0.05, 1e-9);
+  EXPECT_EQ(find(w, K::DELIVERED), nullptr);
+}
+
+// --- the gripper's contact geometry, one failure mode at a time ---------------------------
+
+// One static disc (its plate centred and 0.2 mm of paint unless a test changes them), no wind.
+Scenario one_disc() {
+  Scenario s = bare({0, 0, 5});
+  s.objects.enabled = true;
+  s.objects.static_count = 1;
+  s.objects.moving_count = 0;
+  s.objects.large_count = 0;
+  s.objects.plate_tolerance_m = 0;
+  s.objects.paint_min_m = s.objects.paint_max_m = 0.0002;
+  return s;
+}
+
+// Brings MAV 1 over object `index` with its magnet on, the face 1 cm above the object's top and
+// `offset` [m] [enu] from its centre, moving at `velocity` (relative to the object), tilted by
+// `roll` [rad]; the thrust carries the weight, so it meets the object at that speed. Runs 0.5 s.
+void touch(World& w, std::size_t index, const Eigen::Vector2d& offset,
+           const Eigen::Vector3d& velocity, double roll = 0) {
+  MavState& m = w.mavs()[0];
+  const ObjectState& o = w.objects()[index];
+  ASSERT_TRUE(w.arm(1, true));
+  m.on_ground = false;
+  m.roll = roll;
+  const double descent_s = 0.01 / std::max(-velocity.z(), 1e-3);
+  const Eigen::Vector3d goal =
+      o.position + Eigen::Vector3d(offset.x(), offset.y(), 0.01) - velocity * descent_s;
+  m.position += goal - w.magnet_face(m);
+  m.velocity = o.velocity + velocity;
+  w.set_magnet(1, true);
+  w.command(
+      1, thrust(w.total_mass(m) * kG / (3.5 * std::cos(roll)), roll / w.scenario().mav.roll_gain));
+  run(w, 0.5);
+}
+
+const Event* failed_because(const World& w, const std::string& reason) {
+  const Event* e = find(w, K::PICKUP_FAILED);
+  if (e == nullptr || e->detail.rfind(reason, 0) != 0) return nullptr;
+  return e;
+}
+
+TEST(SimGripper, WellCentredSlowContactHoldsEveryDiscAndIsSeen) {
+  // The servo's envelope: within 5 cm of the disc's centre, 0.3 m/s down, 0.2 m/s sideways,
+  // 10 deg of tilt, with the plate's tolerance and the paint of 50 seeded discs (the plate's
+  // offset pointing away from the magnet: the worst case).
+  for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+    Scenario s = one_disc();
+    s.seed = seed;
+    s.objects.plate_tolerance_m = Objects{}.plate_tolerance_m;
+    s.objects.paint_min_m = Objects{}.paint_min_m;
+    s.objects.paint_max_m = Objects{}.paint_max_m;
+    World w(s);
+    const ObjectState& disc = w.objects()[1];
+    Eigen::Vector2d away = -disc.plate_offset;
+    away = away.norm() > 0 ? away.normalized() : Eigen::Vector2d::UnitX();
+    touch(w, 1, 0.05 * away, {0.2 * away.y(), -0.2 * away.x(), -0.3}, 10 * std::numbers::pi / 180);
+    std::ostringstream log;
+    w.write_log(log);
+    ASSERT_NE(find(w, K::PICKUP), nullptr) << "seed " << seed << "\n" << log.str();
+    EXPECT_TRUE(w.pad_contact(1)) << seed;
+    // Lifted at 2 m/s^2 upwards and carried: still held, still seen.
+    w.command(1, thrust(4.0 * (kG + 2) / 3.5));
+    run(w, 2);
+    EXPECT_EQ(w.mavs()[0].carrying, 1) << seed;
+    EXPECT_TRUE(w.pad_contact(1)) << seed;
+    EXPECT_EQ(find(w, K::LOST), nullptr) << seed;
+  }
+}
+
+TEST(SimGripper, OffsetTooBigTouchesWithoutHolding) {
+  World w(one_disc());
+  touch(w, 1, {0.08, 0}, {0, 0, -0.2});
+  EXPECT_EQ(find(w, K::PICKUP), nullptr);
+  const Event* e = failed_because(w, "offset");
+  ASSERT_NE(e, nullptr);
+  EXPECT_NEAR(e->value, 0.08, 0.01);
+  EXPECT_EQ(w.mavs()[0].carrying, -1);
+  EXPECT_FALSE(w.pad_contact(1)) << "the edge is beyond the Hall sensors too";
+}
+
+TEST(SimGripper, TooFastSidewaysSlips) {
+  World w(one_disc());
+  touch(w, 1, {0, 0}, {0.5, 0, -0.2});
+  EXPECT_EQ(find(w, K::PICKUP), nullptr);
+  EXPECT_NE(failed_because(w, "slip"), nullptr);
+}
+
+TEST(SimGripper, TooHardBouncesOff) {
+  World w(one_disc());
+  touch(w, 1, {0, 0}, {0, 0, -0.6});  // 0.6 * sqrt(300 * 3.5) = 19 N
+  EXPECT_EQ(find(w, K::PICKUP), nullptr);
+  EXPECT_NE(failed_because(w, "too_hard"), nullptr);
+}
+
+TEST(SimGripper, TooMuchTiltDoesNotLatch) {
+  World w(one_disc());
+  touch(w, 1, {0, 0}, {0, 0, -0.2}, 20 * std::numbers::pi / 180);
+  EXPECT_EQ(find(w, K::PICKUP), nullptr);
+  EXPECT_NE(failed_because(w, "tilt"), nullptr);
+}
+
+TEST(SimGripper, HallSensorsMissAHoldAtTheDiscsEdge) {
+  // 6.8 cm off the plate's centre: inside the latch's 7 cm, outside the Hall sensors' 6.5 cm.
+  World w(one_disc());
+  touch(w, 1, {0, 0.068}, {0, 0, -0.2});
+  ASSERT_NE(find(w, K::PICKUP), nullptr);
+  EXPECT_EQ(w.mavs()[0].carrying, 1);
+  EXPECT_FALSE(w.pad_contact(1));
+  // Centred, the same touch is seen.
+  World c(one_disc());
+  touch(c, 1, {0, 0.03}, {0, 0, -0.2});
+  ASSERT_NE(find(c, K::PICKUP), nullptr);
+  EXPECT_TRUE(c.pad_contact(1));
+}
+
+TEST(SimGripper, NoContactWithTheMagnetOffAndNoneSeenInTheAir) {
+  World w(one_disc());
+  EXPECT_FALSE(w.pad_contact(1));
+  touch(w, 1, {0, 0}, {0, 0, -0.2});
+  ASSERT_NE(find(w, K::PICKUP), nullptr);
+  World off(one_disc());
+  MavState& m = off.mavs()[0];
+  ASSERT_TRUE(off.arm(1, true));
+  m.on_ground = false;
+  const ObjectState& o = off.objects()[1];
+  m.position += o.position + Eigen::Vector3d(0, 0, 0.02) - off.magnet_face(m);
+  m.velocity = {0, 0, -0.2};
+  off.command(1, thrust(kG));
+  run(off, 0.5);
+  EXPECT_EQ(find(off, K::PICKUP), nullptr);
+  EXPECT_EQ(find(off, K::PICKUP_FAILED), nullptr) << "no attempt without the magnet";
+  EXPECT_TRUE(off.pad_contact(1)) << "the plate is there all the same";
+}
+
+TEST(SimGripper, DiscLostUnderHardAcceleration) {
+  // A weak grip: 12 N * exp(-0.4 mm / 1 mm) = 8.0 N against 4.9 N of weight.
+  Scenario s = one_disc();
+  s.gripper.holding_force_n = 12;
+  s.objects.paint_min_m = s.objects.paint_max_m = 0.0004;
+  World w(s);
+  touch(w, 1, {0, 0}, {0, 0, -0.2});
+  ASSERT_NE(find(w, K::PICKUP), nullptr);
+  // A gentle climb (1 m/s^2: 5.4 N) holds ...
+  w.command(1, thrust(4.0 * (kG + 1) / 3.5));
+  run(w, 2);
+  ASSERT_EQ(w.mavs()[0].carrying, 1);
+  EXPECT_EQ(find(w, K::LOST), nullptr);
+  // ... full thrust (70 N on 4 kg: 7.7 m/s^2 up, 8.75 N) tears it off.
+  w.command(1, thrust(20));
+  run(w, 0.5);
+  const Event* lost = find(w, K::LOST);
+  ASSERT_NE(lost, nullptr);
+  EXPECT_EQ(lost->detail.rfind("overload", 0), 0u) << lost->detail;
+  EXPECT_EQ(w.mavs()[0].carrying, -1);
+  EXPECT_TRUE(w.objects()[1].falling);
+  EXPECT_NEAR(w.total_mass(w.mavs()[0]), 3.5, 1e-12);
+  run(w, 5);
+  ASSERT_NE(find(w, K::LANDED_OBJECT), nullptr);
+  EXPECT_NEAR(w.objects()[1].position.z(), 0.05, 1e-9);
+}
+
+TEST(SimGripper, LargeObjectIsNotLifted) {
+  Scenario s = one_disc();
+  s.objects.static_count = 0;
+  s.objects.large_count = 1;
+  World w(s);
+  ASSERT_EQ(w.objects()[1].kind, aerie_msgs::body_state_t::KIND_LARGE_OBJECT);
+  touch(w, 1, {0, 0}, {0, 0, -0.2});
+  EXPECT_EQ(find(w, K::PICKUP), nullptr);
+  EXPECT_NE(failed_because(w, "too_heavy"), nullptr);  // 19.6 N against at most 18 N
+}
+
+TEST(SimGripper, MovingDiscMovesUntilPickedAndFallsWhenReleased) {
+  Scenario s = one_disc();
+  s.objects.static_count = 0;
+  s.objects.moving_count = 1;
+  World w(s);
+  const ObjectState& disc = w.objects()[1];
+  ASSERT_TRUE(disc.moving);
+  const auto hover = [](World& world) {
+    ASSERT_TRUE(world.arm(1, true));
+    world.command(1, thrust(kG));
+    run(world, 1);
+  };
+  hover(w);
+  const Eigen::Vector3d v = disc.velocity;
+  ASSERT_GT(v.norm(), 0.2);
+  // A touch at the edge fails; the disc drives on.
+  touch(w, 1, {0.09, 0}, {0, 0, -0.2});
+  ASSERT_NE(failed_because(w, "offset"), nullptr);
+  const Eigen::Vector3d before = disc.position;
+  run(w, 1);
+  EXPECT_GT((disc.position - before).norm(), 0.2);
+  EXPECT_TRUE(disc.moving);
+  // A MAV flying along with it picks it.
+  World p(s);
+  hover(p);
+  touch(p, 1, {0, 0}, {0, 0, -0.2});
+  ASSERT_NE(find(p, K::PICKUP), nullptr);
+  EXPECT_FALSE(p.objects()[1].moving);
+  p.command(1, thrust(4.0 * (kG + 1) / 3.5));
+  run(p, 2);
+  p.set_magnet(1, false);
+  EXPECT_TRUE(p.objects()[1].falling);
+  run(p, 3);
+  EXPECT_FALSE(p.objects()[1].falling);
+  EXPECT_NEAR(p.objects()[1].position.z(), 0.05, 1e-9);
+  EXPECT_FALSE(p.objects()[1].moving);
+}
+
+TEST(SimGripper, CircleOverlap) {
+  EXPECT_DOUBLE_EQ(circle_overlap_fraction(0.02, 0.08, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(circle_overlap_fraction(0.02, 0.08, 0.06), 1.0);
+  EXPECT_DOUBLE_EQ(circle_overlap_fraction(0.02, 0.08, 0.10), 0.0);
+  EXPECT_NEAR(circle_overlap_fraction(0.02, 0.08, 0.08), 0.5, 0.03);  // about half, bent edge
+  EXPECT_NEAR(circle_overlap_fraction(1, 1, 0), 1.0, 1e-12);
+}
+
+// --- the drop box --------------------------------------------------------------------------
+
+TEST(SimDropBox, CountsWhatLandsInTheBoxAndTheZone) {
+  Scenario s = one_disc();
+  s.objects.static_count = 3;
+  World w(s);
+  const Eigen::Vector2d at[] = {{0.3, -0.2}, {3.0, 4.0}, {6.0, 0}};  // box, zone, outside
+  for (int i = 0; i < 3; ++i) {
+    ObjectState& o = w.objects()[static_cast<std::size_t>(i + 1)];
+    o.position << at[i], 2.0;
+    o.falling = true;
+    o.last_carrier = i + 1;
+  }
+  run(w, 2);
+  std::vector<const Event*> delivered;
+  for (const Event& e : w.events())
+    if (e.kind == K::DELIVERED) delivered.push_back(&e);
+  ASSERT_EQ(delivered.size(), 2u);
+  EXPECT_EQ(delivered[0]->detail, "in_box red");
+  EXPECT_EQ(delivered[0]->body, 1);
+  EXPECT_EQ(delivered[0]->other, w.objects()[1].id);
+  EXPECT_EQ(delivered[1]->detail, "dropping_zone green");
+  EXPECT_EQ(delivered[1]->body, 2);
+  EXPECT_NEAR(delivered[1]->value, 5.0, 1e-9);
+  EXPECT_TRUE(w.objects()[1].delivered);
+  EXPECT_TRUE(w.objects()[2].delivered);
+  EXPECT_FALSE(w.objects()[3].delivered);
+  EXPECT_EQ(w.event_count(K::LANDED_OBJECT), 3);
+}
+
+TEST(SimDropBox, ViolationWhenTwoMavsShareTheBoxAirspace) {
+  Scenario s = one_disc();
+  s.objects.static_count = 0;
+  s.mavs = {MavStart{1, {-20, 0, 2}, 0}, MavStart{2, {-25, 0, 2}, 0}, MavStart{3, {-30, 0, 2}, 0}};
+  World w(s);
+  EXPECT_TRUE(in_dropbox_airspace(s.objects, {1.4, -1.4, 3.9}));
+  EXPECT_FALSE(in_dropbox_airspace(s.objects, {1.6, 0, 1}));
+  EXPECT_FALSE(in_dropbox_airspace(s.objects, {0, 0, 4.1}));
+  for (int id : {1, 2, 3}) ASSERT_TRUE(w.arm(id, true));
+  const auto place = [&](int id, Eigen::Vector3d p) {
+    MavState& m = *w.mav(id);
+    m.position = p;
+    m.velocity.setZero();
+    m.on_ground = false;
+    w.command(id, thrust(kG));
+  };
+  place(1, {0, 0, 2});
+  place(3, {0.5, 0.5, 6});  // above the airspace: transit at altitude is no violation
+  run(w, 0.5);
+  EXPECT_EQ(w.event_count(K::DROPBOX_VIOLATION), 0);
+  place(2, {1.2, 1.0, 3});
+  run(w, 0.5);
+  EXPECT_EQ(w.event_count(K::DROPBOX_VIOLATION), 1);
+  run(w, 0.5);  // still both inside: the same violation
+  EXPECT_EQ(w.event_count(K::DROPBOX_VIOLATION), 1);
+  place(2, {5, 5, 3});
+  run(w, 0.5);
+  place(2, {-1, 0, 3});
+  run(w, 0.5);
+  EXPECT_EQ(w.event_count(K::DROPBOX_VIOLATION), 2);
+  const Event* v = find(w, K::DROPBOX_VIOLATION);
+  EXPECT_EQ(v->body, 1);
+  EXPECT_EQ(v->other, 2);
 }
 
 TEST(SimWorld, MovingObjectsStayInTheArenaBelowFiveKmh) {
