@@ -370,7 +370,7 @@ std::string check_message(const aerie_msgs::sim_clock_t& m) {
 std::string check_message(const aerie_msgs::sim_event_t& m) {
   Checker c;
   c.finite("t_s", m.t_s);
-  c.integer("kind", m.kind.value, 0, aerie_msgs::sim_event_kind_t::DROPBOX_VIOLATION);
+  c.integer("kind", m.kind.value, 0, aerie_msgs::sim_event_kind_t::FIX);
   c.finite("value", m.value);
   c.integer("kind_count", m.kind_count, 0, INT32_MAX);
   return c.result();

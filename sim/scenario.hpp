@@ -118,8 +118,9 @@ struct Objects {
   // The dropping zone: a square of this side centred on the drop box (the arena's DZ keepout);
   // an object landing in it outside the box counts as dropped in the zone.
   double dropping_zone_size_m = 10.0;
-  // The box's airspace (dropbox_violations): the box's footprint grown by this margin on every
-  // side, from the ground up to this height. Two MAVs inside it at once is a violation.
+  // The box's airspace: the box's footprint grown by this margin on every side, from the ground
+  // up to this height. Two MAVs inside it at once is a violation (once per pair and occasion;
+  // scored from the ground truth, sil/mission_score.hpp: dropbox_violations).
   double dropbox_airspace_margin_m = 1.0;  // [m]
   double dropbox_airspace_height_m = 4.0;  // [m] above the ground (below the fleet's 5-7 m)
   // The ferromagnetic plate on top of every object (what the EPM holds and the Hall sensors
@@ -238,7 +239,7 @@ struct GripperParams {
   double max_offset_m = 0.07;        // [m] magnet axis to plate centre, at the latch
   double max_slip_speed_mps = 0.35;  // [m/s] relative horizontal speed at the latch
   double max_tilt_deg = 15;          // [deg] pad tilt at the latch
-  double max_contact_force_n = 15;   // [N] contact force at the touch
+  double max_contact_force_n = 20;   // [N] contact force at the touch
   double hall_range_m = 0.005;       // [m] face-to-plate distance the Hall sensors see
   double hall_max_offset_m = 0.065;  // [m] plate centre to magnet axis they see
 };

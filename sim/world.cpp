@@ -279,13 +279,6 @@ void World::set_magnet(int mav_id, bool on) {
   }
 }
 
-bool in_dropbox_airspace(const Objects& objects, const Eigen::Vector3d& p) {
-  const double half = objects.dropbox_size_m / 2 + objects.dropbox_airspace_margin_m;
-  const Eigen::Vector2d rel = p.head<2>() - objects.dropbox;
-  return std::abs(rel.x()) <= half && std::abs(rel.y()) <= half &&
-         p.z() <= objects.dropbox_airspace_height_m;
-}
-
 double circle_overlap_fraction(double r, double R, double d) {
   d = std::abs(d);
   if (d >= r + R) return 0;
@@ -350,7 +343,6 @@ void World::step(double dt) {
   for (MavState& m : mavs_) step_mav(m, dt);
   for (MavState& m : mavs_) step_gripper(m, dt);
   check_collisions();
-  check_dropbox_airspace();
 }
 
 void World::step_mav(MavState& m, double dt) {
@@ -456,14 +448,12 @@ void World::step_objects(double dt) {
         o.moving = false;
         const std::optional<std::string> place = landing_place(o);
         o.delivered = place.has_value();
-        log({t_, K::LANDED_OBJECT, o.last_carrier, o.id, 0, place.value_or("outside")});
-        if (place && o.kind == aerie_msgs::body_state_t::KIND_SMALL_OBJECT) {
-          const Eigen::Vector2d rel = o.position.head<2>() - scenario_.objects.dropbox;
-          std::string colour = constant_name<aerie_msgs::object_color_t>(o.color);
-          for (char& ch : colour)
-            ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-          log({t_, K::DELIVERED, o.last_carrier, o.id, rel.norm(), *place + " " + colour});
-        }
+        std::string colour = constant_name<aerie_msgs::object_color_t>(o.color);
+        for (char& ch : colour)
+          ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+        const Eigen::Vector2d rel = o.position.head<2>() - scenario_.objects.dropbox;
+        log({t_, K::LANDED_OBJECT, o.last_carrier, o.id, rel.norm(),
+             place.value_or("outside") + " " + colour});
       }
     } else if (o.moving && !o.delivered) {
       o.velocity = Eigen::Vector3d(std::cos(o.heading), std::sin(o.heading), 0) * o.speed;
@@ -625,17 +615,6 @@ void World::decide_latch(MavState& m, Contact& c) {
   o.hold_force_n = hold;
   o.held_offset_body = q.conjugate() * Eigen::Vector3d(-from_centre.x(), -from_centre.y(), 0);
   log({t_, K::PICKUP, m.id, o.id, misalignment, fmt::format("hold {:.2f} N", hold)});
-}
-
-void World::check_dropbox_airspace() {
-  if (!scenario_.objects.enabled) return;
-  std::vector<int> inside;
-  for (const MavState& m : mavs_)
-    if (in_dropbox_airspace(scenario_.objects, m.position)) inside.push_back(m.id);
-  const bool shared = inside.size() >= 2;
-  if (shared && !airspace_shared_)
-    log({t_, K::DROPBOX_VIOLATION, inside[0], inside[1], static_cast<double>(inside.size()), ""});
-  airspace_shared_ = shared;
 }
 
 void World::check_collisions() {

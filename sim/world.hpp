@@ -72,7 +72,7 @@ struct ObjectState {
   bool moving = false;
   int carried_by = 0;  // MAV id, 0 if none
   bool falling = false;
-  bool delivered = false;  // landed in the drop box or the dropping zone
+  bool delivered = false;  // landed in the drop box or the dropping zone (the box's sensing)
   double mass_kg = 0.5;
   // The ferromagnetic plate (seeded per object, Objects): its centre's offset from the object's
   // centre [m] [enu] and the paint over it [m].
@@ -84,10 +84,6 @@ struct ObjectState {
   Eigen::Vector3d held_offset_body = Eigen::Vector3d::Zero();
   int last_carrier = 0;
 };
-
-// The drop box's airspace (Objects: footprint plus dropbox_airspace_margin_m on every side, up
-// to dropbox_airspace_height_m above the ground).
-bool in_dropbox_airspace(const Objects& objects, const Eigen::Vector3d& p);
 
 // Part of a circle of radius `r` whose centre is `d` from the centre of a circle of radius `R`
 // that lies inside the latter (0..1): the magnet's face over the plate.
@@ -203,14 +199,12 @@ class World {
     bool decided = false;
   };
   void decide_latch(MavState& m, Contact& c);
-  void check_dropbox_airspace();
   std::optional<std::string> landing_place(const ObjectState& o) const;
 
   std::mt19937_64 wind_rng_, object_rng_;
   std::vector<std::vector<bool>> in_contact_;  // MAV pair currently closer than the radius
   std::vector<Contact> contact_;               // per MAV: the face on an object, if any
   std::vector<bool> hall_;                     // per MAV: what the Hall sensors see
-  bool airspace_shared_ = false;               // two MAVs in the box's airspace last step
   std::vector<Event> events_;
   std::map<EventKind, int> event_counts_;
   TimerHandle timer_;

@@ -104,7 +104,7 @@ sensors:
     max_offset_m: 0.07         # magnet axis to plate centre
     max_slip_speed_mps: 0.35   # relative horizontal speed pad-disc
     max_tilt_deg: 15           # the ball joint's range
-    max_contact_force_n: 15    # 0.46 m/s onto the disc with the thrust carrying the weight
+    max_contact_force_n: 20    # 0.62 m/s onto the disc with the thrust carrying the weight
     hall_range_m: 0.005        # Hall sensors: plate within 5 mm of the face (paint included)
     hall_max_offset_m: 0.065   # ... and its centre within 6.5 cm of the magnet's axis
 base: {station_id: 17, arp_period_s: 5, observation_period_s: 1,

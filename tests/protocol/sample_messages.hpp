@@ -55,7 +55,7 @@ AERIE_ENUM_SAMPLE(rtk_fix_t, 3)
 AERIE_ENUM_SAMPLE(estimator_health_t, 3)
 AERIE_ENUM_SAMPLE(command_kind_t, 5)
 AERIE_ENUM_SAMPLE(object_color_t, 5)
-AERIE_ENUM_SAMPLE(sim_event_kind_t, 14)
+AERIE_ENUM_SAMPLE(sim_event_kind_t, 12)
 #undef AERIE_ENUM_SAMPLE
 
 template <>

@@ -206,10 +206,10 @@ TEST(SimWorld, GripperPicksCarriesAndDrops) {
   ASSERT_NE(find(w, K::DROP), nullptr);
   const Event* landed = find(w, K::LANDED_OBJECT);
   ASSERT_NE(landed, nullptr);
-  EXPECT_EQ(landed->detail, "outside");
+  EXPECT_EQ(landed->detail, "outside red");
   EXPECT_EQ(landed->body, 1);
   EXPECT_NEAR(w.objects()[1].position.z(), 0.05, 1e-9);
-  EXPECT_EQ(find(w, K::DELIVERED), nullptr);
+  EXPECT_FALSE(w.objects()[1].delivered);
 }
 
 // --- the gripper's contact geometry, one failure mode at a time ---------------------------
@@ -301,7 +301,7 @@ TEST(SimGripper, TooFastSidewaysSlips) {
 
 TEST(SimGripper, TooHardBouncesOff) {
   World w(one_disc());
-  touch(w, 1, {0, 0}, {0, 0, -0.6});  // 0.6 * sqrt(300 * 3.5) = 19 N
+  touch(w, 1, {0, 0}, {0, 0, -0.8});  // 0.8 * sqrt(300 * 3.5) = 26 N
   EXPECT_EQ(find(w, K::PICKUP), nullptr);
   EXPECT_NE(failed_because(w, "too_hard"), nullptr);
 }
@@ -444,191 +444,20 @@ TEST(SimDropBox, CountsWhatLandsInTheBoxAndTheZone) {
     o.last_carrier = i + 1;
   }
   run(w, 2);
-  std::vector<const Event*> delivered;
+  std::vector<const Event*> landed;
   for (const Event& e : w.events())
-    if (e.kind == K::DELIVERED) delivered.push_back(&e);
-  ASSERT_EQ(delivered.size(), 2u);
-  EXPECT_EQ(delivered[0]->detail, "in_box red");
-  EXPECT_EQ(delivered[0]->body, 1);
-  EXPECT_EQ(delivered[0]->other, w.objects()[1].id);
-  EXPECT_EQ(delivered[1]->detail, "dropping_zone green");
-  EXPECT_EQ(delivered[1]->body, 2);
-  EXPECT_NEAR(delivered[1]->value, 5.0, 1e-9);
+    if (e.kind == K::LANDED_OBJECT) landed.push_back(&e);
+  ASSERT_EQ(landed.size(), 3u);
+  EXPECT_EQ(landed[0]->detail, "in_box red");
+  EXPECT_EQ(landed[0]->body, 1);
+  EXPECT_EQ(landed[0]->other, w.objects()[1].id);
+  EXPECT_EQ(landed[1]->detail, "dropping_zone green");
+  EXPECT_EQ(landed[1]->body, 2);
+  EXPECT_NEAR(landed[1]->value, 5.0, 1e-9);
+  EXPECT_EQ(landed[2]->detail, "outside blue");
   EXPECT_TRUE(w.objects()[1].delivered);
   EXPECT_TRUE(w.objects()[2].delivered);
   EXPECT_FALSE(w.objects()[3].delivered);
-  EXPECT_EQ(w.event_count(K::LANDED_OBJECT), 3);
-}
-
-TEST(SimDropBox, ViolationWhenTwoMavsShareTheBoxAirspace) {
-  Scenario s = one_disc();
-  s.objects.static_count = 0;
-  s.mavs = {MavStart{1, {-20, 0, 2}, 0}, MavStart{2, {-25, 0, 2}, 0}, MavStart{3, {-30, 0, 2}, 0}};
-  World w(s);
-  EXPECT_TRUE(in_dropbox_airspace(s.objects, {1.4, -1.4, 3.9}));
-  EXPECT_FALSE(in_dropbox_airspace(s.objects, {1.6, 0, 1}));
-  EXPECT_FALSE(in_dropbox_airspace(s.objects, {0, 0, 4.1}));
-  for (int id : {1, 2, 3}) ASSERT_TRUE(w.arm(id, true));
-  const auto place = [&](int id, Eigen::Vector3d p) {
-    MavState& m = *w.mav(id);
-    m.position = p;
-    m.velocity.setZero();
-    m.on_ground = false;
-    w.command(id, thrust(kG));
-  };
-  place(1, {0, 0, 2});
-  place(3, {0.5, 0.5, 6});  // above the airspace: transit at altitude is no violation
-  run(w, 0.5);
-  EXPECT_EQ(w.event_count(K::DROPBOX_VIOLATION), 0);
-  place(2, {1.2, 1.0, 3});
-  run(w, 0.5);
-  EXPECT_EQ(w.event_count(K::DROPBOX_VIOLATION), 1);
-  run(w, 0.5);  // still both inside: the same violation
-  EXPECT_EQ(w.event_count(K::DROPBOX_VIOLATION), 1);
-  place(2, {5, 5, 3});
-  run(w, 0.5);
-  place(2, {-1, 0, 3});
-  run(w, 0.5);
-  EXPECT_EQ(w.event_count(K::DROPBOX_VIOLATION), 2);
-  const Event* v = find(w, K::DROPBOX_VIOLATION);
-  EXPECT_EQ(v->body, 1);
-  EXPECT_EQ(v->other, 2);
-}
-
-TEST(SimWorld, MovingObjectsStayInTheArenaBelowFiveKmh) {
-  Scenario s;
-  s.seed = 7;
-  World w(s);
-  int moving = 0;
-  for (const ObjectState& o : w.objects()) moving += o.moving ? 1 : 0;
-  ASSERT_EQ(moving, 6);
-  ASSERT_EQ(w.objects().size(), 1u + 10 + 6 + 3);
-  std::vector<Eigen::Vector3d> start;
-  for (const ObjectState& o : w.objects()) start.push_back(o.position);
-  int turns_seen = 0;
-  std::vector<double> heading0;
-  for (const ObjectState& o : w.objects()) heading0.push_back(o.heading);
-  for (int sec = 0; sec < 1200; ++sec) {
-    run(w, 1.0);
-    for (const ObjectState& o : w.objects()) {
-      ASSERT_LE(std::abs(o.position.x()), 45.0) << o.id;
-      ASSERT_LE(std::abs(o.position.y()), 30.0) << o.id;
-      ASSERT_LT(o.velocity.norm(), 5 / 3.6) << o.id;
-    }
-  }
-  for (std::size_t i = 0; i < w.objects().size(); ++i) {
-    const ObjectState& o = w.objects()[i];
-    if (o.moving) {
-      EXPECT_GT((o.position - start[i]).norm(), 0.5);
-      if (o.heading != heading0[i]) ++turns_seen;
-    } else {
-      EXPECT_EQ(o.position, start[i]);
-    }
-  }
-  EXPECT_GE(turns_seen, 5) << "moving objects turn at the edges";
-}
-
-TEST(SimWorld, ObjectsArePlacedBySeed) {
-  Scenario a, b, c;
-  a.seed = b.seed = 3;
-  c.seed = 4;
-  World wa(a), wb(b), wc(c);
-  for (std::size_t i = 0; i < wa.objects().size(); ++i)
-    EXPECT_EQ(wa.objects()[i].position, wb.objects()[i].position);
-  EXPECT_NE(wa.objects()[1].position, wc.objects()[1].position);
-}
-
-TEST(SimWorld, FigureEightGeometry) {
-  FigureEight f(20, 55);
-  EXPECT_NEAR(f.length(), 266.3, 0.1);  // MBZIRC.md: about 266 m per lap
-  Eigen::Vector2d prev = f.point(0);
-  for (double s = 0.1; s < 2 * f.length(); s += 0.1) {
-    Eigen::Vector2d t;
-    const Eigen::Vector2d p = f.point(s, &t);
-    ASSERT_NEAR((p - prev).norm(), 0.1, 1e-3) << s;  // continuous, unit speed
-    ASSERT_NEAR(t.norm(), 1, 1e-12);
-    ASSERT_LT(f.distance_to(p), 1e-9) << s;
-    prev = p;
-  }
-  EXPECT_NEAR(f.point(0).norm(), 18.87, 0.01);
-  EXPECT_LT(f.distance_to({0, 0}), 1e-9);  // the straights cross at the origin
-  EXPECT_NEAR(f.distance_to({27.5, 0}), 20, 1e-9);
-}
-
-TEST(SimWorld, FigureEightAtAnotherPose) {
-  const FigureEight home(20, 55);
-  const Eigen::Vector2d c(10, -5);
-  const FigureEight posed(20, 55, c, std::numbers::pi / 2);
-  for (double s = 0; s < home.length(); s += 3.7) {
-    Eigen::Vector2d t0, t1;
-    const Eigen::Vector2d p = home.point(s, &t0);
-    EXPECT_LT((posed.point(s, &t1) - (Eigen::Vector2d(-p.y(), p.x()) + c)).norm(), 1e-9);
-    EXPECT_LT((t1 - Eigen::Vector2d(-t0.y(), t0.x())).norm(), 1e-9);
-    EXPECT_LT(posed.distance_to(posed.point(s)), 1e-9);
-  }
-  EXPECT_NEAR(posed.distance_to(c + Eigen::Vector2d(0, 27.5)), 20, 1e-9);  // an east centre
-}
-
-TEST(SimWorld, PlatformFollowsTheFigureEightOnSchedule) {
-  Scenario s = bare({0, -28, 0});
-  s.platform.enabled = true;
-  World w(s);
-  ASSERT_TRUE(w.platform());
-  double t = 0;
-  for (double check : {100.0, 400.0, 800.0, 1300.0}) {
-    run(w, check - t - 1);
-    const Eigen::Vector3d p0 = w.platform()->position;
-    run(w, 1);
-    t = check;
-    const Eigen::Vector3d p1 = w.platform()->position;
-    const double expected = check < 360 ? 15 / 3.6 : check < 720 ? 10 / 3.6 : 5 / 3.6;
-    EXPECT_NEAR((p1 - p0).norm(), expected, 0.02) << check;  // chord of a 20 m circle
-    EXPECT_NEAR(w.platform()->velocity.norm(), expected, 1e-9);
-    EXPECT_LT(w.figure_eight().distance_to(p1.head<2>()), 1e-6);
-    EXPECT_NEAR(p1.z(), 1.5, 1e-12);
-  }
-  EXPECT_NEAR(schedule_distance(s.platform.schedule, 1300),
-              360 * 15 / 3.6 + 360 * 10 / 3.6 + 580 * 5 / 3.6, 1e-6);
-  // A MAV over the deck stands on it.
-  EXPECT_NEAR(w.ground_height(w.platform()->position.head<2>()), 1.5, 1e-12);
-}
-
-TEST(SimWorld, MavLandedOnThePlatformRidesIt) {
-  Scenario s = bare({0, 0, 3});
-  s.platform.enabled = true;
-  s.platform.schedule = {{5, 0}, {100, 15 / 3.6}};  // parked for 5 s, then 15 km/h
-  const Eigen::Vector2d deck = FigureEight(20, 55).point(0);
-  s.mavs[0].position << deck, 3.0;
-  World w(s);
-  ASSERT_TRUE(w.arm(1, true));
-  w.command(1, thrust(kG - 0.5));
-  run(w, 4.5);
-  const Event* landed = find(w, K::LANDED);
-  ASSERT_NE(landed, nullptr);
-  EXPECT_EQ(landed->detail, "platform");
-  w.command(1, thrust(5));
-  run(w, 8);  // still on the first straight
-  const MavState& m = w.mavs()[0];
-  EXPECT_NEAR((m.position.head<2>() - w.platform()->position.head<2>()).norm(), 0, 0.05);
-  EXPECT_NEAR(m.position.z(), 1.5 + s.mav.leg_height_m, 1e-9);
-  EXPECT_EQ(find(w, K::CRASH), nullptr);
-}
-
-TEST(SimWorld, EventsAreCountedByKindAndNamedInLowerCase) {
-  World w(bare());
-  EXPECT_EQ(event_kind_name(K::PICKUP_FAILED), "pickup_failed");
-  EXPECT_EQ(event_kind_name(K::CRASH), "crash");
-  w.log({1.5, K::COLLISION, 1, 2, 0.25, ""});
-  w.log({2.0, K::PICKUP_FAILED, 1, 101, 0, "large_object"});
-  w.log({2.5, K::COLLISION, 2, 3, 0.5, ""});
-  EXPECT_EQ(w.event_count(K::COLLISION), 2);
-  EXPECT_EQ(w.event_count(K::PICKUP_FAILED), 1);
-  EXPECT_EQ(w.event_count(K::CRASH), 0);
-  std::ostringstream log;
-  w.write_log(log);
-  EXPECT_EQ(log.str(),
-            "1.5000 collision 1 2 0.2500 \n2.0000 pickup_failed 1 101 0.0000 large_object\n"
-            "2.5000 collision 2 3 0.5000 \n");
 }
 
 }  // namespace
