@@ -20,7 +20,8 @@ add_library(aerie_groundstation
   rtcm_source.cpp
   rtcm_tcp_transport.cpp
   rtcm_transport.cpp
-  rtcm_udp_transport.cpp)
+  rtcm_udp_transport.cpp
+  trial_score.cpp)
 target_include_directories(aerie_groundstation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerie_groundstation
   PUBLIC aerie_protocol aerie_coverage aerie_semaphore aerie_semaphore_server aerie_sqlite

@@ -70,6 +70,7 @@ FleetConfig from_config(const Config& cfg) {
     }
     f.agents.push_back(agent);
   }
+  if (auto pts = cfg.child_if("points")) f.points = PointsTable::from_config(*pts);
   f.roster = Roster::from_config(cfg);
   cfg.reject_unknown();
   return f;
@@ -104,6 +105,13 @@ std::vector<params::Spec> fleet_keys() {
        "Launch point latitude, WGS84 (with longitude, instead of east and north)."},
       {"agents[].launch.longitude", "real", "deg", "", "-180 .. 180",
        "Launch point longitude, WGS84."},
+      {"points.red", "integer", "-", "1", "0 .. 1000", "Points per delivered red object."},
+      {"points.green", "integer", "-", "2", "0 .. 1000", "Points per delivered green object."},
+      {"points.blue", "integer", "-", "4", "0 .. 1000", "Points per delivered blue object."},
+      {"points.yellow", "integer", "-", "4", "0 .. 1000",
+       "Points per delivered yellow (moving) object."},
+      {"points.orange", "integer", "-", "0", "0 .. 1000",
+       "Points per delivered orange (large) object."},
       {"nodes", "list", "-", "", "at least one",
        "The roster: every node that signs on the bus (needed by every daemon)."},
       {"nodes[].id", "integer", "-", "", "agent 1 .. 999; 1000, 1001, 1002",

@@ -14,6 +14,7 @@
 //     - id: 2
 //       launch: {latitude: 24.46705, longitude: 54.6027} # [deg] WGS84 (height ignored)
 //     - id: 3                                            # no launch: the arena's, else default
+//   points: {red: 1, green: 2, blue: 4, yellow: 4, orange: 0}   # per delivered object
 //   nodes:                 # the roster: public keys and roles (protocol/roster.hpp)
 //     - {id: 1000, role: ground_station, public_key: HEX}
 //     - {id: 1, role: agent, public_key: HEX}
@@ -28,6 +29,7 @@
 #include "coverage/planner.hpp"
 #include "protocol/geodesy.hpp"
 #include "protocol/params.hpp"
+#include "protocol/points_table.hpp"
 #include "protocol/roster.hpp"
 
 namespace aerie {
@@ -43,7 +45,8 @@ struct FleetConfig {
   std::string source;  // file name, for logs
   coverage::PlanParams params;
   std::vector<FleetAgent> agents;
-  Roster roster;  // the nodes section; empty when the file has none
+  PointsTable points;  // the `points` section over protocol/points_table.hpp's defaults
+  Roster roster;       // the nodes section; empty when the file has none
 };
 
 // @throws ConfigError (file:line:col, key) for a syntax error, a missing or unknown key, a value

@@ -4,6 +4,7 @@
 
 #include "aerie_msgs/mission_state_t.hpp"
 #include "groundstation/mission_manager.hpp"
+#include "groundstation/trial_score.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/enum_names.hpp"
 #include "semaphore/lease_server.hpp"
@@ -29,16 +30,18 @@ std::string FleetSnapshot::summary() const {
     s += fmt::format("; rtk {} {:.1f} frames/s", name_of(rtk->source.state),
                      rtk->source.frames_per_s);
   }
+  if (score) s += fmt::format("; score {} points, {} objects", score->points, score->delivered);
   return s;
 }
 
 FleetView::FleetView(Bus& bus, Executor& executor, EventLog& log, Verifier& verifier,
-                     const MissionManager* manager, const LeaseServer* lease, RtkHealthFn rtk,
-                     FleetViewOptions options)
+                     const MissionManager* manager, const LeaseServer* lease,
+                     const TrialScore* score, RtkHealthFn rtk, FleetViewOptions options)
     : executor_(executor),
       log_(log),
       manager_(manager),
       lease_(lease),
+      score_(score),
       rtk_(std::move(rtk)),
       options_(options),
       registry_(manager != nullptr
@@ -97,6 +100,15 @@ void FleetView::rebuild() {
       if (s.mission_state.value == aerie_msgs::mission_state_t::EXPLORE) ++tot.exploring;
     }
     v.semaphore_holder = snap->semaphore_holder == id;
+    if (score_ != nullptr) {
+      const auto it = score_->mavs().find(id);
+      if (it != score_->mavs().end()) {
+        v.score_delivered = score_->of(it->second).delivered;
+        v.score_points = score_->of(it->second).points;
+        v.reported_delivered = it->second.reported.delivered;
+        v.reported_points = it->second.reported.points;
+      }
+    }
     ++tot.mavs;
     switch (v.link) {
       case LinkState::kUp:
@@ -130,6 +142,21 @@ void FleetView::rebuild() {
     snap->replan_enabled = manager_->replan_enabled();
   }
   if (rtk_) snap->rtk = rtk_();
+  if (score_ != nullptr) {
+    ScoreView sv;
+    const DeliveryCount& t = score_->total();
+    sv.source = score_->box_sensing() ? "box" : "reports";
+    sv.delivered = t.delivered;
+    sv.points = t.points;
+    sv.in_box = t.in_box;
+    sv.in_zone = t.in_zone;
+    for (std::size_t c = 0; c < t.by_colour.size(); ++c)
+      if (t.by_colour[c] > 0)
+        sv.by_colour[PointsTable::key(static_cast<std::int8_t>(c))] = t.by_colour[c];
+    sv.reported_delivered = score_->reported().delivered;
+    sv.reported_points = score_->reported().points;
+    snap->score = std::move(sv);
+  }
   const auto& ev = log_.events();
   const std::size_t n = std::min(ev.size(), options_.event_capacity);
   snap->events.assign(ev.end() - static_cast<std::ptrdiff_t>(n), ev.end());

@@ -32,6 +32,7 @@ namespace aerie {
 
 class MissionManager;
 class LeaseServer;
+class TrialScore;
 
 struct FleetViewOptions {
   Duration snapshot_period = std::chrono::milliseconds(200);
@@ -64,6 +65,25 @@ struct MavView {
   bool autonomous_fallback = false;
   bool semaphore_holder = false;
   std::string detail;
+  // The trial's score for this MAV (TrialScore): objects and points the shown source credits it
+  // with, and what its own reports claim.
+  int score_delivered = 0;
+  int score_points = 0;
+  int reported_delivered = 0;
+  int reported_points = 0;
+};
+
+// The trial's score (TrialScore): delivered objects and points from the shown source ("box":
+// the drop box's own sensing, simulated runs; "reports": the agents' object reports).
+struct ScoreView {
+  std::string source;
+  int delivered = 0;
+  int points = 0;
+  int in_box = 0;
+  int in_zone = 0;
+  std::map<std::string, int> by_colour;  // delivered per colour key ("red"), colours with any
+  int reported_delivered = 0;
+  int reported_points = 0;
 };
 
 struct FleetTotals {
@@ -88,6 +108,7 @@ struct FleetSnapshot {
   FleetTotals totals;
   std::optional<int> semaphore_holder;
   std::optional<RtcmRelayHealth> rtk;  // when a relay runs
+  std::optional<ScoreView> score;      // when the ground station keeps one
   bool replan_enabled = false;
   std::vector<Event> events;  // newest `event_capacity`, oldest first
   std::uint64_t events_total = 0;
@@ -101,13 +122,14 @@ class FleetView {
  public:
   using RtkHealthFn = std::function<RtcmRelayHealth()>;
 
-  // `manager` (its registry, missions, replan), `lease` (drop-box holder) and `rtk` are optional.
+  // `manager` (its registry, missions, replan), `lease` (drop-box holder), `score` (the trial's
+  // score) and `rtk` are optional.
   // Without a manager the view follows the fleet with a FleetRegistry of its own (no fleet file:
   // every MAV heard is shown).
   // @pre bus, executor, log, verifier, manager and lease outlive the view.
   FleetView(Bus& bus, Executor& executor, EventLog& log, Verifier& verifier,
             const MissionManager* manager = nullptr, const LeaseServer* lease = nullptr,
-            RtkHealthFn rtk = {}, FleetViewOptions options = {});
+            const TrialScore* score = nullptr, RtkHealthFn rtk = {}, FleetViewOptions options = {});
   FleetView(const FleetView&) = delete;
   FleetView& operator=(const FleetView&) = delete;
 
@@ -128,6 +150,7 @@ class FleetView {
   EventLog& log_;
   const MissionManager* manager_;
   const LeaseServer* lease_;
+  const TrialScore* score_;
   RtkHealthFn rtk_;
   FleetViewOptions options_;
   std::optional<FleetRegistry> own_registry_;  // when there is no manager

@@ -70,10 +70,15 @@ GroundStation::GroundStation(Bus& bus, Executor& executor, RealtimeExecutor* io,
         bus, executor, [core = rtcm_core_.get()] { return core->health(); });
   }
   if (options_.semaphore) lease_.emplace(bus, executor, signer_, verifier_, *options_.semaphore);
+  TrialScoreOptions so;
+  if (missions_) so.points = missions_->fleet().points;
+  so.box_sensing = options_.box_sensing;
+  score_ = std::make_unique<TrialScore>(bus, executor, verifier_, events_, std::move(so));
   FleetView::RtkHealthFn rtk;
   if (rtcm_relay_ || rtcm_core_) rtk = [this] { return *rtcm_health(); };
   view_ = std::make_unique<FleetView>(bus, executor, events_, verifier_, missions_.get(),
-                                      lease_ ? &*lease_ : nullptr, std::move(rtk), options_.view);
+                                      lease_ ? &*lease_ : nullptr, score_.get(), std::move(rtk),
+                                      options_.view);
   if (options_.status_period > Duration::zero()) {
     status_log_ = executor.every(options_.status_period, [view = view_.get()] {
       spdlog::info("{}", view->snapshot()->summary());

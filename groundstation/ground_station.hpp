@@ -12,8 +12,11 @@
 //                        `io`), or an RtcmRelayCore fed through feed_rtcm() (options.rtcm_feed);
 //      RtcmHealthPublisher with either (1 Hz on channels::kRtcmHealth);
 //   5. LeaseServer       when options.semaphore is set;
-//   6. FleetView         always (the manager's registry, or its own);
-//   7. the status log    one line of the fleet view every options.status_period (zero: none).
+//   6. TrialScore        always: delivered objects and points from the agents' object reports
+//                        (and the simulated box's sensing with options.box_sensing), points
+//                        per colour from the fleet file (defaults without one);
+//   7. FleetView         always (the manager's registry, or its own);
+//   8. the status log    one line of the fleet view every options.status_period (zero: none).
 // The missions are planned and sent at the end of the constructor. Destroying the object stops
 // every service at once (a killed ground station: what it wrote to files stays).
 #pragma once
@@ -36,6 +39,7 @@
 #include "groundstation/recorder.hpp"
 #include "groundstation/rtcm_relay.hpp"
 #include "groundstation/rtcm_relay_core.hpp"
+#include "groundstation/trial_score.hpp"
 #include "protocol/bus.hpp"
 #include "protocol/executor.hpp"
 #include "protocol/heartbeat.hpp"
@@ -69,6 +73,10 @@ struct GroundStationOptions {
   // RTCM corrections: at most one of a real-time source and an in-process feed.
   std::optional<RtcmRelayOptions> rtcm_source;
   std::optional<RtcmFeedOptions> rtcm_feed;
+  // Count the simulator's box landings (LANDED_OBJECT events) as the drop box's own sensing
+  // (simulated runs only:
+  // aerie-gs --sim-clock, the lockstep mission).
+  bool box_sensing = false;
   // The telemetry recorder (database empty: none).
   RecorderOptions record;
   FleetViewOptions view;
@@ -104,6 +112,7 @@ class GroundStation {
   RtcmRelayCore* rtcm_core() { return rtcm_core_.get(); }
   Recorder* recorder() { return recorder_.get(); }
   FleetView& view() { return *view_; }
+  const TrialScore& score() const { return *score_; }
   const FleetRegistry& registry() const { return view_->registry(); }
   EventLog& events() { return events_; }
   // The relay's health, when a relay runs.
@@ -121,6 +130,7 @@ class GroundStation {
   std::unique_ptr<RtcmRelayCore> rtcm_core_;
   std::unique_ptr<RtcmHealthPublisher> rtcm_health_;
   std::optional<LeaseServer> lease_;
+  std::unique_ptr<TrialScore> score_;
   std::unique_ptr<FleetView> view_;
   TimerHandle status_log_;
 };

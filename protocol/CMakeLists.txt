@@ -40,6 +40,7 @@ add_library(aerie_protocol
   message_policy.cpp
   node_key.cpp
   paced_lockstep.cpp
+  points_table.cpp
   ramp_profile.cpp
   realtime_executor.cpp
   rtcm3.cpp

@@ -75,7 +75,23 @@ json mav_json(const MavView& m) {
           {"objects_delivered", m.objects_delivered},
           {"autonomous_fallback", m.autonomous_fallback},
           {"semaphore_holder", m.semaphore_holder},
-          {"detail", m.detail}};
+          {"detail", m.detail},
+          {"score",
+           {{"delivered", m.score_delivered},
+            {"points", m.score_points},
+            {"reported_delivered", m.reported_delivered},
+            {"reported_points", m.reported_points}}}};
+}
+
+json score_json(const ScoreView& s) {
+  return {{"source", s.source},
+          {"delivered", s.delivered},
+          {"points", s.points},
+          {"in_box", s.in_box},
+          {"in_zone", s.in_zone},
+          {"by_colour", s.by_colour},
+          {"reported_delivered", s.reported_delivered},
+          {"reported_points", s.reported_points}};
 }
 
 }  // namespace
@@ -113,6 +129,7 @@ json fleet_state_json(const FleetSnapshot& s, std::size_t max_events) {
             {"refused_messages", t.refused_messages}}},
           {"semaphore_holder", s.semaphore_holder ? json(*s.semaphore_holder) : json(nullptr)},
           {"rtk", s.rtk ? rtk_json(*s.rtk) : json(nullptr)},
+          {"score", s.score ? score_json(*s.score) : json(nullptr)},
           {"replan_enabled", s.replan_enabled},
           {"events", std::move(events)},
           {"events_total", s.events_total}};

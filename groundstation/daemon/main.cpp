@@ -90,9 +90,12 @@ int main(int argc, char** argv) {
       ->check(aerie::kFinitePositive)
       ->capture_default_str();
   bool sim_clock = false;
-  app.add_flag("--sim-clock", sim_clock,
-               "follow the simulator's clock (sim_clock_t) instead of the wall clock, as every "
-               "process of a multi-process simulation does; RTCM I/O stays on the wall clock");
+  app.add_flag(
+      "--sim-clock", sim_clock,
+      "follow the simulator's clock (sim_clock_t) instead of the wall clock, as every "
+      "process of a multi-process simulation does; RTCM I/O stays on the wall clock; "
+      "the simulator's drop box sensing (objects landing in the box or the zone) then counts "
+      "the score");
   aerie::RecorderOptions record;
   app.add_option("--record", record.database,
                  "record every AERIE_* message and ground-station event into this SQLite file "
@@ -157,6 +160,7 @@ int main(int argc, char** argv) {
       o.missions.auto_start = auto_start;
     }
     o.status_period = aerie::from_seconds(status_period_s);
+    o.box_sensing = sim_clock;
     struct Held {
       std::unique_ptr<aerie::GroundStation> gs;
       std::unique_ptr<aerie::web::Dashboard> dashboard;  // destroyed first

@@ -29,6 +29,7 @@ aerie_test(mission_manager_test
     operator_gateway_test.cpp
     reliable_commands_test.cpp
     replanner_test.cpp
+    trial_score_test.cpp
   LIBS aerie_groundstation)
 # The telemetry recorder: real SQLite files in a temp dir, the in-process bus on the lockstep
 # executor, and a writer process killed with SIGKILL mid-write (aerie-test-recorder-writer).

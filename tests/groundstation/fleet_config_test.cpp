@@ -2,6 +2,8 @@
 // points in enu, WGS84 or from the arena; the key table documents every key the loader reads.
 #include "groundstation/fleet_config.hpp"
 
+#include "aerie_msgs/object_color_t.hpp"
+
 #include <set>
 #include <string>
 
@@ -78,14 +80,36 @@ TEST(FleetConfig, TheKeyTableDocumentsEveryKey) {
        {"camera.fov_deg", "camera.aspect", "camera.overlap", "speed_mps", "acceleration_mps2",
         "altitude_m", "altitude_step_m", "agents", "agents[].id", "agents[].altitude_m",
         "agents[].launch.east", "agents[].launch.north", "agents[].launch.latitude",
-        "agents[].launch.longitude"})
+        "agents[].launch.longitude", "points.red", "points.green", "points.blue", "points.yellow",
+        "points.orange"})
     EXPECT_TRUE(documented.contains(k)) << k;
   // Every documented key is one the loader takes.
   EXPECT_EQ(fleet_error("camera: {fov_deg: 80, aspect: 0.75, overlap: 0.1}\nspeed_mps: 2\n"
                         "acceleration_mps2: 4\naltitude_m: 5\naltitude_step_m: 1\nagents:\n"
                         "  - {id: 1, altitude_m: 5, launch: {east: 1, north: 2}}\n"
-                        "  - {id: 2, launch: {latitude: 24.4, longitude: 54.6}}\n"),
+                        "  - {id: 2, launch: {latitude: 24.4, longitude: 54.6}}\n"
+                        "points: {red: 1, green: 2, blue: 4, yellow: 4, orange: 0}\n"),
             "(no error)");
+}
+
+TEST(FleetConfig, PointsTableOverTheDefaults) {
+  using C = aerie_msgs::object_color_t;
+  const FleetConfig d = parse_fleet("agents:\n  - id: 1\n", "fleet.yaml");
+  EXPECT_EQ(d.points.points(C::RED), 1);
+  EXPECT_EQ(d.points.points(C::GREEN), 2);
+  EXPECT_EQ(d.points.points(C::BLUE), 4);
+  EXPECT_EQ(d.points.points(C::YELLOW), 4);
+  EXPECT_EQ(d.points.points(C::ORANGE), 0);
+  const FleetConfig f =
+      parse_fleet("points: {red: 3, orange: 10}\nagents:\n  - id: 1\n", "fleet.yaml");
+  EXPECT_EQ(f.points.points(C::RED), 3);
+  EXPECT_EQ(f.points.points(C::GREEN), 2);
+  EXPECT_EQ(f.points.points(C::ORANGE), 10);
+  EXPECT_EQ(fleet_error("points: {purple: 3}\nagents:\n  - id: 1\n"),
+            "fleet.yaml:1:10: key 'points.purple': unknown key (valid here: blue, green, orange, "
+            "red, yellow)");
+  EXPECT_EQ(fleet_error("points: {red: -1}\nagents:\n  - id: 1\n"),
+            "fleet.yaml:1:15: key 'points.red': must be in 0..1000");
 }
 
 TEST(FleetConfig, AnUnknownKeyListsTheValidKeysOfItsMap) {

@@ -46,7 +46,7 @@ TEST(FleetView, ShowsRelayHealthAndAgentsOutsideTheFleet) {
   health.source.url = "tcp://127.0.0.1:2101";
   health.lcm.frames = 42;
   Verifier verifier(roster());
-  FleetView view(bus, ex, log, verifier, nullptr, nullptr, [&] { return health; });
+  FleetView view(bus, ex, log, verifier, nullptr, nullptr, nullptr, [&] { return health; });
   TestAgent a(bus, ex, 3);
   a.state = mission_state_t::TAKEOFF;
   ex.run_for(1500ms);

@@ -15,6 +15,7 @@ aerie_test(protocol_test
     messages_test.cpp
     node_key_test.cpp
     params_test.cpp
+    points_table_test.cpp
     ramp_profile_test.cpp
     realtime_executor_test.cpp
     rtcm3_test.cpp
