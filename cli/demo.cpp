@@ -18,6 +18,7 @@
 #include "aerie_msgs/agent_status_t.hpp"
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/mission_state_t.hpp"
+#include "aerie_msgs/object_color_t.hpp"
 #include "aerie_msgs/sim_event_t.hpp"
 #include "cli/loopback_multicast.hpp"
 #include "coverage/arena.hpp"
@@ -31,6 +32,7 @@
 #include "protocol/exit_codes.hpp"
 #include "protocol/lcm_bus.hpp"
 #include "protocol/message_io.hpp"
+#include "protocol/points_table.hpp"
 #include "protocol/realtime_executor.hpp"
 #include "protocol/signing.hpp"
 #include "protocol/sim_clock_executor.hpp"
@@ -76,13 +78,31 @@ nlohmann::json summary_json(const DemoOptions& o, std::uint64_t seed, const Outc
   j["all_landed"] = r.all_landed;
   j["ground_station_killed_at_s"] =
       r.killed_at_s ? nlohmann::json(*r.killed_at_s) : nlohmann::json(nullptr);
+  const sil::MissionScore& s = r.score;
+  j["discs_delivered"] = s.discs_delivered;
+  j["discs_in_box"] = s.discs_in_box;
+  j["discs_in_zone"] = s.discs_in_zone;
+  j["points"] = s.points;
+  j["detections"] = s.detections;
+  j["pick_attempts"] = s.pick_attempts;
+  j["touches"] = s.touches;
+  j["picks"] = s.picks;
+  j["discs_lost"] = s.discs_lost;
+  j["dropbox_violations"] = s.dropbox_violations;
   nlohmann::json agents = nlohmann::json::array();
   for (const sil::AgentScore& a : r.score.agents) {
     agents.push_back({{"id", a.id},
                       {"distance_m", a.distance_m},
                       {"final_state", a.final_state},
                       {"rtk_fix_fraction", a.rtk_fix_fraction},
-                      {"position_rmse_m", a.position_rmse_m}});
+                      {"position_rmse_m", a.position_rmse_m},
+                      {"delivered", a.delivered},
+                      {"points", a.points},
+                      {"picks", a.picks},
+                      {"pick_attempts", a.pick_attempts},
+                      {"touches", a.touches},
+                      {"lost", a.lost},
+                      {"detections", a.detections}});
   }
   j["agents"] = agents;
   return j;
@@ -95,9 +115,18 @@ void print_summary(const Outcome& r) {
       r.sim_time_s, r.wall_time_s, r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0,
       r.score.coverage_ratio, r.score.exploration_makespan_s, r.planned_makespan_s,
       r.score.min_separation_m, r.collisions, r.crashes);
+  const sil::MissionScore& s = r.score;
+  fmt::print(
+      "trial: {} discs delivered ({} in the box, {} in the zone), {} points; {} detections, {} "
+      "pick attempts, {} touches, {} picks, {} lost; drop box violations {}\n",
+      s.discs_delivered, s.discs_in_box, s.discs_in_zone, s.points, s.detections, s.pick_attempts,
+      s.touches, s.picks, s.discs_lost, s.dropbox_violations);
   for (const sil::AgentScore& a : r.score.agents)
-    fmt::print("  agent {}: {:<8} flew {:6.1f} m, RTK fixed {:5.1f} %, position RMSE {:.3f} m\n",
-               a.id, a.final_state, a.distance_m, 100 * a.rtk_fix_fraction, a.position_rmse_m);
+    fmt::print(
+        "  agent {}: {:<8} flew {:6.1f} m, RTK fixed {:5.1f} %, position RMSE {:.3f} m; "
+        "delivered {} ({} points), picks {}/{} attempts\n",
+        a.id, a.final_state, a.distance_m, 100 * a.rtk_fix_fraction, a.position_rmse_m, a.delivered,
+        a.points, a.picks, a.pick_attempts);
 }
 
 int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena arena,
@@ -273,6 +302,12 @@ void write_fleet(const std::filesystem::path& file, const FleetConfig& fleet, in
       y += fmt::format("    launch: {{east: {}, north: {}}}\n", a.launch_enu->x(),
                        a.launch_enu->y());
   }
+  y += "points: {";
+  for (std::int8_t c = aerie_msgs::object_color_t::RED; c <= aerie_msgs::object_color_t::ORANGE;
+       ++c)
+    y += fmt::format("{}{}: {}", c == aerie_msgs::object_color_t::RED ? "" : ", ",
+                     PointsTable::key(c), fleet.points.points(c));
+  y += "}\n";
   y += roster.yaml();
   write_file_atomically(file, y);
 }
@@ -328,7 +363,7 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   LcmBus bus(o.bus_url);
   bus.attach(driver);
   SimClockExecutor clock(driver, bus, roster);
-  sil::BusScorer scorer(bus, arena, fleet.params);
+  sil::BusScorer scorer(bus, arena, fleet.params, fleet.points, sil::box_airspace(scenario));
   std::map<int, std::int8_t> states;
   std::optional<Time> started;
   Subscription status_sub = subscribe<aerie_msgs::agent_status_t>(

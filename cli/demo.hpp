@@ -16,8 +16,22 @@
 //
 // summary.json: sim_time_s, wall_time_s, coverage_ratio, min_separation_m, collisions, crashes,
 // exploration_makespan_s, planned_makespan_s, seed, agents_requested, mode,
-// ground_station_killed_at_s (null if not), all_landed, and agents: [{id, distance_m, final_state,
-// rtk_fix_fraction, position_rmse_m}]. Figures are defined in sil/mission_score.hpp.
+// ground_station_killed_at_s (null if not), all_landed; the Challenge 3 trial:
+//   discs_delivered     small objects landed in the drop box or the dropping zone (the
+//                       simulator's box sensing), = discs_in_box + discs_in_zone
+//   points              their points by colour (the fleet file's `points`, default red 1,
+//                       green 2, blue 4, yellow 4)
+//   detections          distinct tracks the agents reported DETECTED
+//   pick_attempts       the agents' PICKUP_ATTEMPT reports
+//   touches             magnet-on contacts with an object (the world's PICKUP + PICKUP_FAILED)
+//   picks               the world's PICKUP events (the magnet latched and held the weight)
+//   discs_lost          held objects lost in flight (the world's LOST)
+//   dropbox_violations  times two MAVs came to be inside the drop box's airspace together
+//                       (per pair; the box's footprint plus objects.dropbox_airspace_margin_m
+//                       a side, up to objects.dropbox_airspace_height_m)
+// and agents: [{id, distance_m, final_state, rtk_fix_fraction, position_rmse_m, delivered,
+// points, picks, pick_attempts, touches, lost, detections}] (deliveries credited to the last MAV
+// that held the object). Figures are defined in sil/mission_score.hpp.
 #pragma once
 
 #include <cstdint>

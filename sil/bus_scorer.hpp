@@ -1,8 +1,11 @@
 // A MissionScorer (sil/mission_score.hpp) listening on a bus: it subscribes to the simulator's
-// ground truth (channels::kSimGroundTruth), the agents' status (kAgentStatus) and odometry
-// (kOdometry) and publishes nothing, so it scores a lockstep mission on an InProcessBus and
-// a multi-process one on an LcmBus alike. Handlers run on the thread that dispatches the bus.
+// ground truth (channels::kSimGroundTruth) and world events (kSimEvent), the agents' status
+// (kAgentStatus), odometry (kOdometry) and object reports (kObjectReport) and publishes nothing, so
+// it scores a lockstep mission on an InProcessBus and a multi-process one on an LcmBus alike.
+// Handlers run on the thread that dispatches the bus.
 #pragma once
+
+#include <optional>
 
 #include "coverage/arena.hpp"
 #include "coverage/planner.hpp"
@@ -14,9 +17,11 @@ namespace aerie::sil {
 class BusScorer {
  public:
   // Scores the free area of `arena` (coverage::compute_free_area) with the camera footprint of
-  // `params` (fov_deg, aspect); subscribes at once, in the order truth, status, odometry.
+  // `params` (fov_deg, aspect), deliveries with `points` and violations of `dropbox` (unset:
+  // none); subscribes at once, in the order truth, status, odometry, events, object reports.
   // @pre bus outlives the scorer. @throws as coverage::compute_free_area.
-  BusScorer(Bus& bus, const coverage::Arena& arena, const coverage::PlanParams& params);
+  BusScorer(Bus& bus, const coverage::Arena& arena, const coverage::PlanParams& params,
+            const PointsTable& points, std::optional<BoxAirspace> dropbox);
   BusScorer(const BusScorer&) = delete;
   BusScorer& operator=(const BusScorer&) = delete;
 
@@ -25,7 +30,7 @@ class BusScorer {
 
  private:
   MissionScorer scorer_;
-  Subscription truth_, status_, odometry_;
+  Subscription truth_, status_, odometry_, events_, reports_;
 };
 
 }  // namespace aerie::sil

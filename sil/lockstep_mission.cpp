@@ -14,6 +14,13 @@ namespace {
 constexpr std::int32_t kGroundStation = aerie_msgs::header_t::GROUND_STATION;
 }  // namespace
 
+std::optional<BoxAirspace> box_airspace(const sim::Scenario& scenario) {
+  const sim::Objects& o = scenario.objects;
+  if (!o.enabled) return std::nullopt;
+  return BoxAirspace{o.dropbox, o.dropbox_size_m / 2 + o.dropbox_airspace_margin_m,
+                     o.dropbox_airspace_height_m};
+}
+
 LockstepMission::LockstepMission(sim::Scenario scenario, LockstepMissionOptions options)
     : options_(std::move(options)),
       bus_(ex_),
@@ -36,7 +43,9 @@ LockstepMission::LockstepMission(sim::Scenario scenario, LockstepMissionOptions 
 LockstepMission::~LockstepMission() = default;
 
 void LockstepMission::start_ground_station(coverage::Arena arena, FleetConfig fleet) {
-  if (!scorer_) scorer_ = std::make_unique<BusScorer>(bus_, arena, fleet.params);
+  if (!scorer_)
+    scorer_ = std::make_unique<BusScorer>(bus_, arena, fleet.params, fleet.points,
+                                          box_airspace(rig_.world().scenario()));
   // The relay's second link (UDP broadcast in the field) hands each datagram to every agent's
   // second-link input, as RtcmUdpLink does on board.
   RtcmDatagramSink second_link = [this](std::span<const std::uint8_t> datagram) {
@@ -62,6 +71,7 @@ void LockstepMission::start_ground_station(coverage::Arena arena, FleetConfig fl
   o.rtcm_feed = RtcmFeedOptions{RtcmRelayCoreOptions{"sim-base", std::chrono::seconds(5)},
                                 std::move(second_link)};
   o.status_period = Duration::zero();
+  o.box_sensing = true;
   o.on_event = options_.on_gs_event;
   gs_ = std::make_unique<aerie::GroundStation>(bus_, ex_, nullptr, std::move(o));
   if (!plan_) plan_ = gs_->missions()->initial_plan();

@@ -47,6 +47,10 @@ struct LockstepMissionOptions {
   std::function<void(const aerie::Event&)> on_gs_event;
 };
 
+// The drop box's airspace of a scenario (its objects' box, margin and height); unset without
+// objects.
+std::optional<BoxAirspace> box_airspace(const sim::Scenario& scenario);
+
 class LockstepMission {
  public:
   // One agent per MAV of `scenario`. The ground station is not running until

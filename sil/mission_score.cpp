@@ -6,7 +6,9 @@
 
 #include "aerie_msgs/body_state_t.hpp"
 #include "aerie_msgs/mission_state_t.hpp"
+#include "aerie_msgs/object_color_t.hpp"
 #include "aerie_msgs/rtk_fix_t.hpp"
+#include "aerie_msgs/sim_event_kind_t.hpp"
 #include "protocol/enum_names.hpp"
 
 namespace aerie::sil {
@@ -66,6 +68,20 @@ void MissionScorer::truth(const aerie_msgs::sim_ground_truth_t& msg) {
     for (std::size_t j = i + 1; j < mavs.size(); ++j)
       if (mavs[i].second || mavs[j].second)
         min_separation_ = std::min(min_separation_, (mavs[i].first - mavs[j].first).norm());
+  if (options_.dropbox) {
+    std::vector<int> inside;
+    for (const aerie_msgs::body_state_t& b : msg.bodies)
+      if (b.kind == aerie_msgs::body_state_t::KIND_MAV &&
+          options_.dropbox->contains(vec(b.position)))
+        inside.push_back(b.id);
+    std::set<std::pair<int, int>> now;
+    for (std::size_t i = 0; i < inside.size(); ++i)
+      for (std::size_t j = i + 1; j < inside.size(); ++j)
+        now.emplace(std::min(inside[i], inside[j]), std::max(inside[i], inside[j]));
+    for (const auto& pair : now)
+      if (!sharing_box_.contains(pair)) ++dropbox_violations_;
+    sharing_box_ = std::move(now);
+  }
 }
 
 void MissionScorer::status(const aerie_msgs::agent_status_t& msg) {
@@ -110,6 +126,57 @@ void MissionScorer::odometry(const aerie_msgs::odometry_t& msg) {
   while (t.pending.size() > 1000) t.pending.pop_front();
 }
 
+void MissionScorer::event(const aerie_msgs::sim_event_t& msg) {
+  using K = aerie_msgs::sim_event_kind_t;
+  const std::int8_t kind = msg.kind.value;
+  ++events_received_[kind];
+  int& counted = events_counted_[kind];
+  counted = std::max({counted, msg.kind_count, events_received_[kind]});
+  if (kind == K::LANDED_OBJECT) delivery(msg);
+  if (msg.body <= 0) return;
+  Track& t = tracks_[msg.body];
+  switch (kind) {
+    case K::PICKUP:
+      ++t.picks;
+      ++t.touches;
+      break;
+    case K::PICKUP_FAILED:
+      ++t.touches;
+      break;
+    case K::LOST:
+      ++t.lost;
+      break;
+    default:
+      break;
+  }
+}
+
+void MissionScorer::delivery(const aerie_msgs::sim_event_t& msg) {
+  // "in_box red", "dropping_zone yellow", "outside blue"; large objects (orange) are not discs.
+  const std::string& d = msg.detail;
+  const std::size_t space = d.find(' ');
+  const std::string where = d.substr(0, space);
+  if (where != "in_box" && where != "dropping_zone") return;
+  const auto colour =
+      space == std::string::npos ? std::nullopt : PointsTable::colour(d.substr(space + 1));
+  if (!colour || *colour == aerie_msgs::object_color_t::ORANGE) return;
+  const int p = options_.points.points(*colour);
+  (where == "in_box" ? in_box_ : in_zone_) += 1;
+  points_ += p;
+  if (msg.body > 0) {
+    Track& t = tracks_[msg.body];
+    ++t.delivered;
+    t.points += p;
+  }
+}
+
+void MissionScorer::object_report(const aerie_msgs::object_report_t& msg) {
+  using R = aerie_msgs::object_report_t;
+  Track& t = tracks_[msg.agent_id];
+  if (msg.event == R::DETECTED) t.tracks_detected.insert(msg.track_id);
+  if (msg.event == R::PICKUP_ATTEMPT) ++t.pick_attempts;
+}
+
 MissionScore MissionScorer::score() const {
   MissionScore s;
   std::vector<coverage::Swath> swaths = swaths_;
@@ -124,8 +191,30 @@ MissionScore MissionScorer::score() const {
         t.reports_airborne ? static_cast<double>(t.reports_fixed) / t.reports_airborne : 0.0;
     a.position_rmse_m = t.error_n ? std::sqrt(t.error_sq / t.error_n) : 0.0;
     a.odometry_samples = t.error_n;
+    a.delivered = t.delivered;
+    a.points = t.points;
+    a.picks = t.picks;
+    a.pick_attempts = t.pick_attempts;
+    a.touches = t.touches;
+    a.lost = t.lost;
+    a.detections = static_cast<int>(t.tracks_detected.size());
     s.agents.push_back(a);
+    s.detections += a.detections;
+    s.pick_attempts += a.pick_attempts;
   }
+  using K = aerie_msgs::sim_event_kind_t;
+  const auto counted = [this](std::int8_t kind) {
+    const auto it = events_counted_.find(kind);
+    return it != events_counted_.end() ? it->second : 0;
+  };
+  s.discs_delivered = in_box_ + in_zone_;
+  s.discs_in_box = in_box_;
+  s.discs_in_zone = in_zone_;
+  s.points = points_;
+  s.touches = counted(K::PICKUP) + counted(K::PICKUP_FAILED);
+  s.picks = counted(K::PICKUP);
+  s.discs_lost = counted(K::LOST);
+  s.dropbox_violations = dropbox_violations_;
   s.coverage_ratio = swaths.empty() ? 0.0 : coverage::coverage_ratio(area_, swaths);
   s.min_separation_m = min_separation_;
   if (explore_first_ && explore_last_)

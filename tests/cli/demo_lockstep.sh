@@ -1,6 +1,6 @@
 #!/bin/sh
 # aerie demo --lockstep: a whole mission in one process. Every agent lands, summary.json has the
-# documented keys, two runs with one seed write byte-identical world event logs, another seed
+# documented keys (the trial's figures among them, consistent with each other), two runs with one seed write byte-identical world event logs, another seed
 # differs, and bad options exit 2 with nothing written.
 set -eu
 AERIE=$1
@@ -17,12 +17,22 @@ out = sys.argv[1]
 for run, agents in (("a", 3), ("c", 2)):
     s = json.load(open(f"{out}/{run}/summary.json"))
     for k in ("sim_time_s", "wall_time_s", "coverage_ratio", "min_separation_m", "collisions",
-              "crashes", "exploration_makespan_s", "agents"):
+              "crashes", "exploration_makespan_s", "agents", "discs_delivered", "points",
+              "detections", "pick_attempts", "picks", "discs_lost", "dropbox_violations"):
         assert k in s, (run, k)
+    for k in ("discs_delivered", "points", "detections", "pick_attempts", "picks", "discs_lost",
+              "dropbox_violations"):
+        assert isinstance(s[k], int) and s[k] >= 0, (run, k, s[k])
+    assert s["dropbox_violations"] == 0, (run, s["dropbox_violations"])
+    assert s["picks"] <= s["touches"], (run, s["picks"], s["touches"])
+    assert s["discs_delivered"] == s["discs_in_box"] + s["discs_in_zone"], run
     assert len(s["agents"]) == agents, s["agents"]
     for a in s["agents"]:
-        for k in ("id", "distance_m", "final_state", "rtk_fix_fraction", "position_rmse_m"):
+        for k in ("id", "distance_m", "final_state", "rtk_fix_fraction", "position_rmse_m",
+                  "delivered", "picks", "pick_attempts"):
             assert k in a, (run, k)
+    assert sum(a["delivered"] for a in s["agents"]) <= s["discs_delivered"], run
+    assert sum(a["picks"] for a in s["agents"]) == s["picks"], run
         assert a["final_state"] == "LANDED", (run, a)
     assert s["all_landed"] and s["collisions"] == 0 and s["crashes"] == 0, (run, s)
     assert s["min_separation_m"] >= 2.0, (run, s["min_separation_m"])

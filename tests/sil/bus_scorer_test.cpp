@@ -1,16 +1,20 @@
-// The scorer on a bus sees what was published on the truth, status and odometry channels, and
-// scores it as a MissionScorer fed the same messages by hand.
+// The scorer on a bus sees what was published on the truth, status, odometry, world-event and
+// object-report channels, and scores it as a MissionScorer fed the same messages by hand.
 #include "sil/bus_scorer.hpp"
 
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
 
 #include "aerie_msgs/agent_status_t.hpp"
 #include "aerie_msgs/body_state_t.hpp"
 #include "aerie_msgs/mission_state_t.hpp"
+#include "aerie_msgs/object_color_t.hpp"
+#include "aerie_msgs/object_report_t.hpp"
 #include "aerie_msgs/odometry_t.hpp"
 #include "aerie_msgs/rtk_fix_t.hpp"
+#include "aerie_msgs/sim_event_t.hpp"
 #include "aerie_msgs/sim_ground_truth_t.hpp"
 #include "coverage/free_area.hpp"
 #include "protocol/channels.hpp"
@@ -22,6 +26,7 @@ namespace aerie::sil {
 namespace {
 
 using S = aerie_msgs::mission_state_t;
+using K = aerie_msgs::sim_event_kind_t;
 
 coverage::Arena square(double side) {
   coverage::Arena a;
@@ -70,8 +75,12 @@ TEST(BusScorer, ScoresWhatCrossesTheBusAsTheScorerFedByHand) {
   coverage::PlanParams params;
   params.fov_deg = 60;
   params.aspect = 0.5;
-  const BusScorer on_bus(bus, square(20), params);
+  PointsTable points;
+  points.set(aerie_msgs::object_color_t::BLUE, 7);
+  const BusScorer on_bus(bus, square(20), params, points, BoxAirspace{});
   ScoreOptions so;
+  so.points = points;
+  so.dropbox = BoxAirspace{};
   so.fov_deg = 60;
   so.aspect = 0.5;
   MissionScorer by_hand(coverage::compute_free_area(square(20)), so);
@@ -85,6 +94,31 @@ TEST(BusScorer, ScoresWhatCrossesTheBusAsTheScorerFedByHand) {
     send(channels::kSimGroundTruth, truth(t, x));
     by_hand.odometry(odometry(t - 50'000, x));
     send(channels::kOdometry, odometry(t - 50'000, x));
+  }
+  // The trial: a detection (reported twice), an attempt, a pick, a delivery of a blue disc.
+  aerie_msgs::object_report_t report{};
+  report.agent_id = 1;
+  report.track_id = 4;
+  report.event = aerie_msgs::object_report_t::DETECTED;
+  for (int i = 0; i < 2; ++i) {
+    by_hand.object_report(report);
+    send(channels::kObjectReport, report);
+  }
+  report.event = aerie_msgs::object_report_t::PICKUP_ATTEMPT;
+  by_hand.object_report(report);
+  send(channels::kObjectReport, report);
+  int count = 0;
+  for (auto [kind, detail] : {std::pair<std::int8_t, std::string>{K::PICKUP, "hold 15 N"},
+                              {K::LANDED_OBJECT, "in_box blue"}}) {
+    aerie_msgs::sim_event_t e{};
+    e.kind.value = kind;
+    e.body = 1;
+    e.other = 101;
+    e.detail = detail;
+    e.kind_count = 1;
+    e.header.seq = ++count;
+    by_hand.event(e);
+    send(channels::kSimEvent, e);
   }
   by_hand.status(status(t, S::LANDED));
   send(channels::kAgentStatus, status(t, S::LANDED));
@@ -102,6 +136,17 @@ TEST(BusScorer, ScoresWhatCrossesTheBusAsTheScorerFedByHand) {
   EXPECT_DOUBLE_EQ(got.agents[0].distance_m, want.agents[0].distance_m);
   EXPECT_DOUBLE_EQ(got.agents[0].position_rmse_m, want.agents[0].position_rmse_m);
   EXPECT_EQ(got.agents[0].odometry_samples, want.agents[0].odometry_samples);
+  EXPECT_EQ(got.detections, 1);
+  EXPECT_EQ(got.pick_attempts, 1);
+  EXPECT_EQ(got.picks, 1);
+  EXPECT_EQ(got.touches, 1);
+  EXPECT_EQ(got.discs_delivered, 1);
+  EXPECT_EQ(got.discs_in_box, 1);
+  EXPECT_EQ(got.points, 7);
+  EXPECT_EQ(got.agents[0].delivered, want.agents[0].delivered);
+  EXPECT_EQ(got.agents[0].points, 7);
+  EXPECT_EQ(got.agents[0].picks, 1);
+  EXPECT_EQ(got.agents[0].pick_attempts, 1);
 }
 
 }  // namespace
