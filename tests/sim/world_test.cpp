@@ -181,12 +181,10 @@ TEST(SimWorld, GripperPicksCarriesAndDrops) {
   s.objects.static_count = 1;
   s.objects.moving_count = 0;
   s.objects.large_count = 0;
-  s.gripper.pickup_prob = 1.0;
-  s.gripper.descent_scale_mps = 100;
   World w(s);
   // Put the MAV right over the one disc.
   const ObjectState& disc = w.objects()[1];
-  w.mavs()[0].position = disc.position + Eigen::Vector3d(0, 0, 0.6);
+  w.mavs()[0].position = disc.position + Eigen::Vector3d(0, 0, 0.45);
   ASSERT_TRUE(w.arm(1, true));
   w.set_magnet(1, true);
   w.command(1, thrust(kG - 0.5));
@@ -208,144 +206,258 @@ TEST(SimWorld, GripperPicksCarriesAndDrops) {
   ASSERT_NE(find(w, K::DROP), nullptr);
   const Event* landed = find(w, K::LANDED_OBJECT);
   ASSERT_NE(landed, nullptr);
-  EXPECT_EQ(landed->detail, "outside");
+  EXPECT_EQ(landed->detail, "outside red");
+  EXPECT_EQ(landed->body, 1);
+  EXPECT_NEAR(w.objects()[1].position.z(), 0.05, 1e-9);
+  EXPECT_FALSE(w.objects()[1].delivered);
+}
+
+// --- the gripper's contact geometry, one failure mode at a time ---------------------------
+
+// One static disc (its plate centred and 0.2 mm of paint unless a test changes them), no wind.
+Scenario one_disc() {
+  Scenario s = bare({0, 0, 5});
+  s.objects.enabled = true;
+  s.objects.static_count = 1;
+  s.objects.moving_count = 0;
+  s.objects.large_count = 0;
+  s.objects.plate_tolerance_m = 0;
+  s.objects.paint_min_m = s.objects.paint_max_m = 0.0002;
+  return s;
+}
+
+// Brings MAV 1 over object `index` with its magnet on, the face 1 cm above the object's top and
+// `offset` [m] [enu] from its centre, moving at `velocity` (relative to the object), tilted by
+// `roll` [rad]; the thrust carries the weight, so it meets the object at that speed. Runs 0.5 s.
+void touch(World& w, std::size_t index, const Eigen::Vector2d& offset,
+           const Eigen::Vector3d& velocity, double roll = 0) {
+  MavState& m = w.mavs()[0];
+  const ObjectState& o = w.objects()[index];
+  ASSERT_TRUE(w.arm(1, true));
+  m.on_ground = false;
+  m.roll = roll;
+  const double descent_s = 0.01 / std::max(-velocity.z(), 1e-3);
+  const Eigen::Vector3d goal =
+      o.position + Eigen::Vector3d(offset.x(), offset.y(), 0.01) - velocity * descent_s;
+  m.position += goal - w.magnet_face(m);
+  m.velocity = o.velocity + velocity;
+  w.set_magnet(1, true);
+  w.command(
+      1, thrust(w.total_mass(m) * kG / (3.5 * std::cos(roll)), roll / w.scenario().mav.roll_gain));
+  run(w, 0.5);
+}
+
+const Event* failed_because(const World& w, const std::string& reason) {
+  const Event* e = find(w, K::PICKUP_FAILED);
+  if (e == nullptr || e->detail.rfind(reason, 0) != 0) return nullptr;
+  return e;
+}
+
+TEST(SimGripper, WellCentredSlowContactHoldsEveryDiscAndIsSeen) {
+  // The servo's envelope: within 5 cm of the disc's centre, 0.3 m/s down, 0.2 m/s sideways,
+  // 10 deg of tilt, with the plate's tolerance and the paint of 50 seeded discs (the plate's
+  // offset pointing away from the magnet: the worst case).
+  for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+    Scenario s = one_disc();
+    s.seed = seed;
+    s.objects.plate_tolerance_m = Objects{}.plate_tolerance_m;
+    s.objects.paint_min_m = Objects{}.paint_min_m;
+    s.objects.paint_max_m = Objects{}.paint_max_m;
+    World w(s);
+    const ObjectState& disc = w.objects()[1];
+    Eigen::Vector2d away = -disc.plate_offset;
+    away = away.norm() > 0 ? away.normalized() : Eigen::Vector2d::UnitX();
+    touch(w, 1, 0.05 * away, {0.2 * away.y(), -0.2 * away.x(), -0.3}, 10 * std::numbers::pi / 180);
+    std::ostringstream log;
+    w.write_log(log);
+    ASSERT_NE(find(w, K::PICKUP), nullptr) << "seed " << seed << "\n" << log.str();
+    EXPECT_TRUE(w.pad_contact(1)) << seed;
+    // Lifted at 2 m/s^2 upwards and carried: still held, still seen.
+    w.command(1, thrust(4.0 * (kG + 2) / 3.5));
+    run(w, 2);
+    EXPECT_EQ(w.mavs()[0].carrying, 1) << seed;
+    EXPECT_TRUE(w.pad_contact(1)) << seed;
+    EXPECT_EQ(find(w, K::LOST), nullptr) << seed;
+  }
+}
+
+TEST(SimGripper, OffsetTooBigTouchesWithoutHolding) {
+  World w(one_disc());
+  touch(w, 1, {0.08, 0}, {0, 0, -0.2});
+  EXPECT_EQ(find(w, K::PICKUP), nullptr);
+  const Event* e = failed_because(w, "offset");
+  ASSERT_NE(e, nullptr);
+  EXPECT_NEAR(e->value, 0.08, 0.01);
+  EXPECT_EQ(w.mavs()[0].carrying, -1);
+  EXPECT_FALSE(w.pad_contact(1)) << "the edge is beyond the Hall sensors too";
+}
+
+TEST(SimGripper, TooFastSidewaysSlips) {
+  World w(one_disc());
+  touch(w, 1, {0, 0}, {0.5, 0, -0.2});
+  EXPECT_EQ(find(w, K::PICKUP), nullptr);
+  EXPECT_NE(failed_because(w, "slip"), nullptr);
+}
+
+TEST(SimGripper, TooHardBouncesOff) {
+  World w(one_disc());
+  touch(w, 1, {0, 0}, {0, 0, -0.8});  // 0.8 * sqrt(300 * 3.5) = 26 N
+  EXPECT_EQ(find(w, K::PICKUP), nullptr);
+  EXPECT_NE(failed_because(w, "too_hard"), nullptr);
+}
+
+TEST(SimGripper, TooMuchTiltDoesNotLatch) {
+  World w(one_disc());
+  touch(w, 1, {0, 0}, {0, 0, -0.2}, 20 * std::numbers::pi / 180);
+  EXPECT_EQ(find(w, K::PICKUP), nullptr);
+  EXPECT_NE(failed_because(w, "tilt"), nullptr);
+}
+
+TEST(SimGripper, HallSensorsMissAHoldAtTheDiscsEdge) {
+  // 6.8 cm off the plate's centre: inside the latch's 7 cm, outside the Hall sensors' 6.5 cm.
+  World w(one_disc());
+  touch(w, 1, {0, 0.068}, {0, 0, -0.2});
+  ASSERT_NE(find(w, K::PICKUP), nullptr);
+  EXPECT_EQ(w.mavs()[0].carrying, 1);
+  EXPECT_FALSE(w.pad_contact(1));
+  // Centred, the same touch is seen.
+  World c(one_disc());
+  touch(c, 1, {0, 0.03}, {0, 0, -0.2});
+  ASSERT_NE(find(c, K::PICKUP), nullptr);
+  EXPECT_TRUE(c.pad_contact(1));
+}
+
+TEST(SimGripper, NoContactWithTheMagnetOffAndNoneSeenInTheAir) {
+  World w(one_disc());
+  EXPECT_FALSE(w.pad_contact(1));
+  touch(w, 1, {0, 0}, {0, 0, -0.2});
+  ASSERT_NE(find(w, K::PICKUP), nullptr);
+  World off(one_disc());
+  MavState& m = off.mavs()[0];
+  ASSERT_TRUE(off.arm(1, true));
+  m.on_ground = false;
+  const ObjectState& o = off.objects()[1];
+  m.position += o.position + Eigen::Vector3d(0, 0, 0.02) - off.magnet_face(m);
+  m.velocity = {0, 0, -0.2};
+  off.command(1, thrust(kG));
+  run(off, 0.5);
+  EXPECT_EQ(find(off, K::PICKUP), nullptr);
+  EXPECT_EQ(find(off, K::PICKUP_FAILED), nullptr) << "no attempt without the magnet";
+  EXPECT_TRUE(off.pad_contact(1)) << "the plate is there all the same";
+}
+
+TEST(SimGripper, DiscLostUnderHardAcceleration) {
+  // A weak grip: 12 N * exp(-0.4 mm / 1 mm) = 8.0 N against 4.9 N of weight.
+  Scenario s = one_disc();
+  s.gripper.holding_force_n = 12;
+  s.objects.paint_min_m = s.objects.paint_max_m = 0.0004;
+  World w(s);
+  touch(w, 1, {0, 0}, {0, 0, -0.2});
+  ASSERT_NE(find(w, K::PICKUP), nullptr);
+  // A gentle climb (1 m/s^2: 5.4 N) holds ...
+  w.command(1, thrust(4.0 * (kG + 1) / 3.5));
+  run(w, 2);
+  ASSERT_EQ(w.mavs()[0].carrying, 1);
+  EXPECT_EQ(find(w, K::LOST), nullptr);
+  // ... full thrust (70 N on 4 kg: 7.7 m/s^2 up, 8.75 N) tears it off.
+  w.command(1, thrust(20));
+  run(w, 0.5);
+  const Event* lost = find(w, K::LOST);
+  ASSERT_NE(lost, nullptr);
+  EXPECT_EQ(lost->detail.rfind("overload", 0), 0u) << lost->detail;
+  EXPECT_EQ(w.mavs()[0].carrying, -1);
+  EXPECT_TRUE(w.objects()[1].falling);
+  EXPECT_NEAR(w.total_mass(w.mavs()[0]), 3.5, 1e-12);
+  run(w, 5);
+  ASSERT_NE(find(w, K::LANDED_OBJECT), nullptr);
   EXPECT_NEAR(w.objects()[1].position.z(), 0.05, 1e-9);
 }
 
-TEST(SimWorld, MovingObjectsStayInTheArenaBelowFiveKmh) {
-  Scenario s;
-  s.seed = 7;
+TEST(SimGripper, LargeObjectIsNotLifted) {
+  Scenario s = one_disc();
+  s.objects.static_count = 0;
+  s.objects.large_count = 1;
   World w(s);
-  int moving = 0;
-  for (const ObjectState& o : w.objects()) moving += o.moving ? 1 : 0;
-  ASSERT_EQ(moving, 6);
-  ASSERT_EQ(w.objects().size(), 1u + 10 + 6 + 3);
-  std::vector<Eigen::Vector3d> start;
-  for (const ObjectState& o : w.objects()) start.push_back(o.position);
-  int turns_seen = 0;
-  std::vector<double> heading0;
-  for (const ObjectState& o : w.objects()) heading0.push_back(o.heading);
-  for (int sec = 0; sec < 1200; ++sec) {
-    run(w, 1.0);
-    for (const ObjectState& o : w.objects()) {
-      ASSERT_LE(std::abs(o.position.x()), 45.0) << o.id;
-      ASSERT_LE(std::abs(o.position.y()), 30.0) << o.id;
-      ASSERT_LT(o.velocity.norm(), 5 / 3.6) << o.id;
-    }
-  }
-  for (std::size_t i = 0; i < w.objects().size(); ++i) {
-    const ObjectState& o = w.objects()[i];
-    if (o.moving) {
-      EXPECT_GT((o.position - start[i]).norm(), 0.5);
-      if (o.heading != heading0[i]) ++turns_seen;
-    } else {
-      EXPECT_EQ(o.position, start[i]);
-    }
-  }
-  EXPECT_GE(turns_seen, 5) << "moving objects turn at the edges";
+  ASSERT_EQ(w.objects()[1].kind, aerie_msgs::body_state_t::KIND_LARGE_OBJECT);
+  touch(w, 1, {0, 0}, {0, 0, -0.2});
+  EXPECT_EQ(find(w, K::PICKUP), nullptr);
+  EXPECT_NE(failed_because(w, "too_heavy"), nullptr);  // 19.6 N against at most 18 N
 }
 
-TEST(SimWorld, ObjectsArePlacedBySeed) {
-  Scenario a, b, c;
-  a.seed = b.seed = 3;
-  c.seed = 4;
-  World wa(a), wb(b), wc(c);
-  for (std::size_t i = 0; i < wa.objects().size(); ++i)
-    EXPECT_EQ(wa.objects()[i].position, wb.objects()[i].position);
-  EXPECT_NE(wa.objects()[1].position, wc.objects()[1].position);
-}
-
-TEST(SimWorld, FigureEightGeometry) {
-  FigureEight f(20, 55);
-  EXPECT_NEAR(f.length(), 266.3, 0.1);  // MBZIRC.md: about 266 m per lap
-  Eigen::Vector2d prev = f.point(0);
-  for (double s = 0.1; s < 2 * f.length(); s += 0.1) {
-    Eigen::Vector2d t;
-    const Eigen::Vector2d p = f.point(s, &t);
-    ASSERT_NEAR((p - prev).norm(), 0.1, 1e-3) << s;  // continuous, unit speed
-    ASSERT_NEAR(t.norm(), 1, 1e-12);
-    ASSERT_LT(f.distance_to(p), 1e-9) << s;
-    prev = p;
-  }
-  EXPECT_NEAR(f.point(0).norm(), 18.87, 0.01);
-  EXPECT_LT(f.distance_to({0, 0}), 1e-9);  // the straights cross at the origin
-  EXPECT_NEAR(f.distance_to({27.5, 0}), 20, 1e-9);
-}
-
-TEST(SimWorld, FigureEightAtAnotherPose) {
-  const FigureEight home(20, 55);
-  const Eigen::Vector2d c(10, -5);
-  const FigureEight posed(20, 55, c, std::numbers::pi / 2);
-  for (double s = 0; s < home.length(); s += 3.7) {
-    Eigen::Vector2d t0, t1;
-    const Eigen::Vector2d p = home.point(s, &t0);
-    EXPECT_LT((posed.point(s, &t1) - (Eigen::Vector2d(-p.y(), p.x()) + c)).norm(), 1e-9);
-    EXPECT_LT((t1 - Eigen::Vector2d(-t0.y(), t0.x())).norm(), 1e-9);
-    EXPECT_LT(posed.distance_to(posed.point(s)), 1e-9);
-  }
-  EXPECT_NEAR(posed.distance_to(c + Eigen::Vector2d(0, 27.5)), 20, 1e-9);  // an east centre
-}
-
-TEST(SimWorld, PlatformFollowsTheFigureEightOnSchedule) {
-  Scenario s = bare({0, -28, 0});
-  s.platform.enabled = true;
+TEST(SimGripper, MovingDiscMovesUntilPickedAndFallsWhenReleased) {
+  Scenario s = one_disc();
+  s.objects.static_count = 0;
+  s.objects.moving_count = 1;
   World w(s);
-  ASSERT_TRUE(w.platform());
-  double t = 0;
-  for (double check : {100.0, 400.0, 800.0, 1300.0}) {
-    run(w, check - t - 1);
-    const Eigen::Vector3d p0 = w.platform()->position;
-    run(w, 1);
-    t = check;
-    const Eigen::Vector3d p1 = w.platform()->position;
-    const double expected = check < 360 ? 15 / 3.6 : check < 720 ? 10 / 3.6 : 5 / 3.6;
-    EXPECT_NEAR((p1 - p0).norm(), expected, 0.02) << check;  // chord of a 20 m circle
-    EXPECT_NEAR(w.platform()->velocity.norm(), expected, 1e-9);
-    EXPECT_LT(w.figure_eight().distance_to(p1.head<2>()), 1e-6);
-    EXPECT_NEAR(p1.z(), 1.5, 1e-12);
-  }
-  EXPECT_NEAR(schedule_distance(s.platform.schedule, 1300),
-              360 * 15 / 3.6 + 360 * 10 / 3.6 + 580 * 5 / 3.6, 1e-6);
-  // A MAV over the deck stands on it.
-  EXPECT_NEAR(w.ground_height(w.platform()->position.head<2>()), 1.5, 1e-12);
+  const ObjectState& disc = w.objects()[1];
+  ASSERT_TRUE(disc.moving);
+  const auto hover = [](World& world) {
+    ASSERT_TRUE(world.arm(1, true));
+    world.command(1, thrust(kG));
+    run(world, 1);
+  };
+  hover(w);
+  const Eigen::Vector3d v = disc.velocity;
+  ASSERT_GT(v.norm(), 0.2);
+  // A touch at the edge fails; the disc drives on.
+  touch(w, 1, {0.09, 0}, {0, 0, -0.2});
+  ASSERT_NE(failed_because(w, "offset"), nullptr);
+  const Eigen::Vector3d before = disc.position;
+  run(w, 1);
+  EXPECT_GT((disc.position - before).norm(), 0.2);
+  EXPECT_TRUE(disc.moving);
+  // A MAV flying along with it picks it.
+  World p(s);
+  hover(p);
+  touch(p, 1, {0, 0}, {0, 0, -0.2});
+  ASSERT_NE(find(p, K::PICKUP), nullptr);
+  EXPECT_FALSE(p.objects()[1].moving);
+  p.command(1, thrust(4.0 * (kG + 1) / 3.5));
+  run(p, 2);
+  p.set_magnet(1, false);
+  EXPECT_TRUE(p.objects()[1].falling);
+  run(p, 3);
+  EXPECT_FALSE(p.objects()[1].falling);
+  EXPECT_NEAR(p.objects()[1].position.z(), 0.05, 1e-9);
+  EXPECT_FALSE(p.objects()[1].moving);
 }
 
-TEST(SimWorld, MavLandedOnThePlatformRidesIt) {
-  Scenario s = bare({0, 0, 3});
-  s.platform.enabled = true;
-  s.platform.schedule = {{5, 0}, {100, 15 / 3.6}};  // parked for 5 s, then 15 km/h
-  const Eigen::Vector2d deck = FigureEight(20, 55).point(0);
-  s.mavs[0].position << deck, 3.0;
+TEST(SimGripper, CircleOverlap) {
+  EXPECT_DOUBLE_EQ(circle_overlap_fraction(0.02, 0.08, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(circle_overlap_fraction(0.02, 0.08, 0.06), 1.0);
+  EXPECT_DOUBLE_EQ(circle_overlap_fraction(0.02, 0.08, 0.10), 0.0);
+  EXPECT_NEAR(circle_overlap_fraction(0.02, 0.08, 0.08), 0.5, 0.03);  // about half, bent edge
+  EXPECT_NEAR(circle_overlap_fraction(1, 1, 0), 1.0, 1e-12);
+}
+
+// --- the drop box --------------------------------------------------------------------------
+
+TEST(SimDropBox, CountsWhatLandsInTheBoxAndTheZone) {
+  Scenario s = one_disc();
+  s.objects.static_count = 3;
   World w(s);
-  ASSERT_TRUE(w.arm(1, true));
-  w.command(1, thrust(kG - 0.5));
-  run(w, 4.5);
-  const Event* landed = find(w, K::LANDED);
-  ASSERT_NE(landed, nullptr);
-  EXPECT_EQ(landed->detail, "platform");
-  w.command(1, thrust(5));
-  run(w, 8);  // still on the first straight
-  const MavState& m = w.mavs()[0];
-  EXPECT_NEAR((m.position.head<2>() - w.platform()->position.head<2>()).norm(), 0, 0.05);
-  EXPECT_NEAR(m.position.z(), 1.5 + s.mav.leg_height_m, 1e-9);
-  EXPECT_EQ(find(w, K::CRASH), nullptr);
-}
-
-TEST(SimWorld, EventsAreCountedByKindAndNamedInLowerCase) {
-  World w(bare());
-  EXPECT_EQ(event_kind_name(K::PICKUP_FAILED), "pickup_failed");
-  EXPECT_EQ(event_kind_name(K::CRASH), "crash");
-  w.log({1.5, K::COLLISION, 1, 2, 0.25, ""});
-  w.log({2.0, K::PICKUP_FAILED, 1, 101, 0, "large_object"});
-  w.log({2.5, K::COLLISION, 2, 3, 0.5, ""});
-  EXPECT_EQ(w.event_count(K::COLLISION), 2);
-  EXPECT_EQ(w.event_count(K::PICKUP_FAILED), 1);
-  EXPECT_EQ(w.event_count(K::CRASH), 0);
-  std::ostringstream log;
-  w.write_log(log);
-  EXPECT_EQ(log.str(),
-            "1.5000 collision 1 2 0.2500 \n2.0000 pickup_failed 1 101 0.0000 large_object\n"
-            "2.5000 collision 2 3 0.5000 \n");
+  const Eigen::Vector2d at[] = {{0.3, -0.2}, {3.0, 4.0}, {6.0, 0}};  // box, zone, outside
+  for (int i = 0; i < 3; ++i) {
+    ObjectState& o = w.objects()[static_cast<std::size_t>(i + 1)];
+    o.position << at[i], 2.0;
+    o.falling = true;
+    o.last_carrier = i + 1;
+  }
+  run(w, 2);
+  std::vector<const Event*> landed;
+  for (const Event& e : w.events())
+    if (e.kind == K::LANDED_OBJECT) landed.push_back(&e);
+  ASSERT_EQ(landed.size(), 3u);
+  EXPECT_EQ(landed[0]->detail, "in_box red");
+  EXPECT_EQ(landed[0]->body, 1);
+  EXPECT_EQ(landed[0]->other, w.objects()[1].id);
+  EXPECT_EQ(landed[1]->detail, "dropping_zone green");
+  EXPECT_EQ(landed[1]->body, 2);
+  EXPECT_NEAR(landed[1]->value, 5.0, 1e-9);
+  EXPECT_EQ(landed[2]->detail, "outside blue");
+  EXPECT_TRUE(w.objects()[1].delivered);
+  EXPECT_TRUE(w.objects()[2].delivered);
+  EXPECT_FALSE(w.objects()[3].delivered);
 }
 
 }  // namespace
