@@ -19,8 +19,7 @@
 namespace aerie::pickup {
 
 struct TargetRules {
-  // Pick at all: off, the agent only looks, tracks and reports (DROPOFF must deliver what it
-  // picks before a whole mission can pick; see agent/pickup/README.md).
+  // Pick at all: off, the agent only looks, tracks and reports.
   bool enabled = true;
   int max_attempts = 3;              // a track attempted this many times is never chosen again
   double dropbox_clearance_m = 2.0;  // [m] nothing within this of the drop box centre

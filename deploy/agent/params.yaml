@@ -304,6 +304,52 @@ platform:
     reseed_gate_sigma: 6
     # ... this share of the particles at it. (0 .. 1)
     reseed_fraction: 0.3
+  planner:
+    # Search: hover this high (enu z) over the track centre. [m] (>= 0)
+    search_altitude_m: 10
+    # Follow: ride this high above the deck. [m] (>= 0)
+    follow_height_m: 2
+    # Final approach: descent speed relative to the deck. [m/s] (> 0)
+    descent_speed_mps: 0.5
+    # Final approach: the descent speed's limit. [m/s] (> 0)
+    max_descent_speed_mps: 0.75
+    # Final approach: time constant from the present vertical speed to the descent speed. [s] (> 0)
+    descent_ramp_s: 0.5
+    # Interception candidates every this long ... [s] (> 0)
+    node_step_s: 0.2
+    # ... up to this far ahead (follow, final approach). [s] (> 0)
+    horizon_s: 8
+    # ... up to this far ahead (search). [s] (> 0)
+    search_horizon_s: 16
+    # Cost per second until interception, against the jerk integral. [m^2/s^6] (>= 0)
+    time_weight: 100
+    # Cost of a ride-along primitive that fails the input test. [m^2/s^5] (>= 0)
+    infeasible_cost: 1e+06
+    # State limit: speed of every primitive. [m/s] (> 0)
+    speed_max_mps: 8
+    # State limit: search and follow stay this high above the deck. [m] (>= 0)
+    clearance_m: 1
+    # Input limit: least mass-normalised thrust. [m/s^2] (>= 0)
+    thrust_min_mps2: 5
+    # Input limit: most mass-normalised thrust. [m/s^2] (> 0)
+    thrust_max_mps2: 20
+    # Input limit: tilt of the thrust vector. [rad] (0.01 .. 1.5)
+    tilt_max_rad: 0.3
+    # Input limit: roll/pitch rate. [rad/s] (> 0)
+    body_rate_max_rps: 3
+    # The feasibility recursion gives up (infeasible) on sections shorter than this. [s] (> 0)
+    min_section_s: 0.02
+  safety:
+    # Descent check: Mahalanobis distance of the MAV from the deck (2-D) at most this. (> 0)
+    over_deck_threshold: 1
+    # Descent check: Mahalanobis distance of the lidar's contact point from the deck (3-D). (> 0)
+    beam_threshold: 1.5
+    # Half the deck's side (its extent in both tests). [m] (> 0)
+    deck_half_size_m: 0.75
+    # Uncertainty of the deck plane's height. [m] (> 0)
+    deck_height_sigma_m: 0.05
+    # Lidar range noise. [m] (> 0)
+    range_sigma_m: 0.02
 objects:
   # Detection runs off the control thread, frames arriving while it is busy are dropped (off: in the camera reaction, as lockstep runs do).
   worker_thread: true
@@ -330,7 +376,7 @@ objects:
     confirm_after: 3
 pickup:
   # Pick the objects found (off: look, track and report only).
-  enabled: false
+  enabled: true
   # An object attempted this many times is not chosen again. (1 .. 100)
   max_attempts: 3
   # Objects this close to the drop box centre are not targets. [m] (>= 0)
@@ -386,52 +432,6 @@ pickup:
     retries: 1
     # The lift ends this close to the exploration altitude. [m] (> 0)
     altitude_tolerance_m: 0.3
-  planner:
-    # Search: hover this high (enu z) over the track centre. [m] (>= 0)
-    search_altitude_m: 10
-    # Follow: ride this high above the deck. [m] (>= 0)
-    follow_height_m: 2
-    # Final approach: descent speed relative to the deck. [m/s] (> 0)
-    descent_speed_mps: 0.5
-    # Final approach: the descent speed's limit. [m/s] (> 0)
-    max_descent_speed_mps: 0.75
-    # Final approach: time constant from the present vertical speed to the descent speed. [s] (> 0)
-    descent_ramp_s: 0.5
-    # Interception candidates every this long ... [s] (> 0)
-    node_step_s: 0.2
-    # ... up to this far ahead (follow, final approach). [s] (> 0)
-    horizon_s: 8
-    # ... up to this far ahead (search). [s] (> 0)
-    search_horizon_s: 16
-    # Cost per second until interception, against the jerk integral. [m^2/s^6] (>= 0)
-    time_weight: 100
-    # Cost of a ride-along primitive that fails the input test. [m^2/s^5] (>= 0)
-    infeasible_cost: 1e+06
-    # State limit: speed of every primitive. [m/s] (> 0)
-    speed_max_mps: 8
-    # State limit: search and follow stay this high above the deck. [m] (>= 0)
-    clearance_m: 1
-    # Input limit: least mass-normalised thrust. [m/s^2] (>= 0)
-    thrust_min_mps2: 5
-    # Input limit: most mass-normalised thrust. [m/s^2] (> 0)
-    thrust_max_mps2: 20
-    # Input limit: tilt of the thrust vector. [rad] (0.01 .. 1.5)
-    tilt_max_rad: 0.3
-    # Input limit: roll/pitch rate. [rad/s] (> 0)
-    body_rate_max_rps: 3
-    # The feasibility recursion gives up (infeasible) on sections shorter than this. [s] (> 0)
-    min_section_s: 0.02
-  safety:
-    # Descent check: Mahalanobis distance of the MAV from the deck (2-D) at most this. (> 0)
-    over_deck_threshold: 1
-    # Descent check: Mahalanobis distance of the lidar's contact point from the deck (3-D). (> 0)
-    beam_threshold: 1.5
-    # Half the deck's side (its extent in both tests). [m] (> 0)
-    deck_half_size_m: 0.75
-    # Uncertainty of the deck plane's height. [m] (> 0)
-    deck_height_sigma_m: 0.05
-    # Lidar range noise. [m] (> 0)
-    range_sigma_m: 0.02
 link:
   # Without the ground station's heartbeat for this long the agent flies on alone. [s] (> 0)
   fallback_after_s: 3
