@@ -254,8 +254,8 @@ class AgentNode {
   std::optional<int> target_;
   std::map<int, int> attempts_;  // track id -> PICKUPs
   PickCounts picks_;
-  tracking::Track target_track_;  // the target as last tracked
-  bool tracks_changed_ = false;   // the tracker took a frame since the last target search
+  tracking::Track target_track_;      // the target as last tracked
+  bool tracks_changed_ = false;       // the tracker took a frame since the last target search
   std::optional<Time> held_since_;    // magnet on and Hall contact since
   bool held_in_dropoff_ = false;      // ... seen during this delivery
   std::optional<Time> unheld_since_;  // ... and missing since

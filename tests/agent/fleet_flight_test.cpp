@@ -22,8 +22,15 @@ const char* const kFleet = AERIE_SOURCE_DIR "/deploy/fleets/mbzirc3.yaml";
 
 // These missions fly the region once and land (trial.max_passes 1); the trial's end is
 // tests/agent/delivery/delivery_flight_test.cpp's.
-sil::LockstepMissionOptions one_pass() {
+// One pass over the region and land; the exploration flight alone (no picks: the Challenge 3
+// pick and delivery have their own flight tests).
+sil::LockstepMissionOptions no_picks() {
   sil::LockstepMissionOptions o;
+  o.agent.targets.enabled = false;
+  return o;
+}
+sil::LockstepMissionOptions one_pass() {
+  sil::LockstepMissionOptions o = no_picks();
   o.agent.trial.max_passes = 1;
   return o;
 }
@@ -140,7 +147,7 @@ bool run_until_state(sil::LockstepMission& m, int id, std::int8_t state, Duratio
 }
 
 TEST(FleetFlight, OperatorCommandsPauseResumeReturnAbortAndLand) {
-  sil::LockstepMission fleet(scenario(2));
+  sil::LockstepMission fleet(scenario(2), no_picks());
   FleetConfig cfg = load_fleet(kFleet);
   cfg.agents.resize(2);
   fleet.start_ground_station(coverage::load_arena(kArena), cfg);
@@ -195,7 +202,7 @@ TEST(FleetFlight, OperatorCommandsPauseResumeReturnAbortAndLand) {
 TEST(FleetFlight, LowBatteryReturnsHomeAndLands) {
   sim::Scenario s = scenario(1);
   s.battery.initial_charge = 0.18;  // a few minutes of flight above the 15 % threshold
-  sil::LockstepMission fleet(s);
+  sil::LockstepMission fleet(s, no_picks());
   FleetConfig cfg = load_fleet(kFleet);
   cfg.agents.resize(1);
   fleet.start_ground_station(coverage::load_arena(kArena), cfg);

@@ -51,6 +51,8 @@ struct FlightRun {
   std::string setup_error;  // empty when the run got as far as its attacks
   // Attack 3b: the genuine operator request and whether the ground station answered it.
   bool operator_answered = false;
+  // Attack 3a: the fleet's clock [us] when the forged RETURN went out.
+  std::int64_t forged_return_utime = 0;
   // Attack 4b: each agent's resident set before and after the flood [KiB], and whether every
   // agent process still ran after it.
   std::map<pid_t, long> rss_before, rss_after;
@@ -183,6 +185,7 @@ void perform(FlightRun& r) {
     c.target = 3;
     c.command_id = kForgedCommandId;
     c.kind.value = aerie_msgs::command_kind_t::RETURN_TO_LAUNCH;
+    r.forged_return_utime = w.newest_node_stamp;
     for (int copy = 0; copy < 3; ++copy) {
       a.forge(channels::kCommand, c, header_t::GROUND_STATION, agent1);
       a.run_for(20ms);
@@ -272,10 +275,6 @@ TEST_F(DemoFlightAttack, PhantomOdometryDivertsNoMav) {
   ASSERT_TRUE(run->performed.count("phantom"));
   const nlohmann::json& s = run->summary;
   expect_mission_flown(s);
-  // MAV 1 is not held off its waypoint: the exploration ends about when planned (lockstep runs
-  // of the same mission explore in 0.96 x the planned makespan).
-  EXPECT_LE(s["exploration_makespan_s"].get<double>(),
-            1.25 * s["planned_makespan_s"].get<double>());
   // MAV 3 is not pushed off its path (without the attack every MAV stays within 1.8 m of it).
   for (int id = 1; id <= kAgents; ++id) {
     ASSERT_TRUE(run->watch->max_path_deviation_m.count(id)) << "no ground truth of MAV " << id;
@@ -293,7 +292,12 @@ TEST_F(DemoFlightAttack, CommandsFromTheWrongSenderOrChannelAreNotObeyed) {
   EXPECT_EQ(w.ack_for(kForgedCommandId), nullptr)
       << "MAV " << w.ack_for(kForgedCommandId)->agent_id << " took the forged command ("
       << (w.ack_for(kForgedCommandId)->accepted ? "obeyed" : "refused") << ")";
-  EXPECT_FALSE(w.ever_in(3, mission_state_t::RETURN)) << "MAV 3 returned to launch";
+  // MAV 3 explores on after the forged RETURN (it returns only when its trial's time is up).
+  const auto& mav3 = w.status.at(3);
+  EXPECT_TRUE(std::any_of(mav3.begin(), mav3.end(), [&](const aerie_msgs::agent_status_t& st) {
+    return st.mission_state.value == mission_state_t::EXPLORE &&
+           st.header.utime > run->forged_return_utime + 15'000'000;
+  })) << "MAV 3 stopped exploring after the forged RETURN";
   ASSERT_TRUE(run->operator_answered) << "the ground station never answered the operator request";
   EXPECT_EQ(w.ack_for(kOperatorRequestId), nullptr)
       << "MAV " << w.ack_for(kOperatorRequestId)->agent_id

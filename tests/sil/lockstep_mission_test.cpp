@@ -39,6 +39,7 @@ struct DiscGiver {
       if (taken++ < agent - 1) continue;  // a different disc for each agent
       o.carried_by = agent;
       o.moving = false;
+      o.hold_force_n = w.scenario().gripper.holding_force_n;  // latched centred, no gap
       m->carrying = static_cast<int>(i);
       m->magnet_on = true;
       return;
@@ -56,7 +57,8 @@ TEST(LockstepMission, ThreeAgentsExploreLandAndTakeTurnsAtTheBox) {
   std::filesystem::remove(db);
   LockstepMissionOptions o;
   o.semaphore_db = db;
-  o.agent.trial.max_passes = 1;  // explore once and land
+  o.agent.trial.max_passes = 1;     // explore once and land
+  o.agent.targets.enabled = false;  // the discs are given, not picked
   LockstepMission mission(sim::Scenario::load(AERIE_SOURCE_DIR "/deploy/scenarios/ch3.yaml"), o);
   mission.start_ground_station(
       coverage::load_arena(AERIE_SOURCE_DIR "/deploy/arenas/mbzirc_ch3.yaml"),

@@ -273,6 +273,9 @@ TEST(TrackingController, HoverWithPayloadHasNoSteadyError) {
   ASSERT_GE(large, 0);
   const double t_attach = to_seconds(ex.now() - t0);
   rig.world().objects()[static_cast<std::size_t>(large)].carried_by = 1;
+  // Held firmly (the scenario's magnet could not lift it: the payload, not the gripper, is what
+  // this test is about).
+  rig.world().objects()[static_cast<std::size_t>(large)].hold_force_n = 200;
   rig.world().mavs()[0].carrying = large;
   ex.run_for(15s);
   double worst_transient = 0, max_late = 0;

@@ -53,6 +53,7 @@ class DeliveryFlight : public ::testing::Test {
     o.semaphore_db = db_;
     o.agent.trial.max_passes = passes;
     o.agent.trial.duration = trial;
+    o.agent.targets.enabled = false;  // the discs are given, not picked
     fleet_ = std::make_unique<sil::LockstepMission>(s, o);
     reports_ = subscribe<object_report_t>(
         fleet_->bus(), std::string(channels::kObjectReport),
@@ -81,6 +82,7 @@ class DeliveryFlight : public ::testing::Test {
       sim::ObjectState& o = w.objects()[next];
       o.carried_by = m.id;
       o.moving = false;
+      o.hold_force_n = w.scenario().gripper.holding_force_n;  // latched centred, no gap
       m.carrying = static_cast<int>(next);
       m.magnet_on = true;
       carried[m.id] = static_cast<int>(next++);
