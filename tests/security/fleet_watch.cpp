@@ -74,7 +74,8 @@ FleetWatch::FleetWatch(Bus& bus) {
           const agent_status_t* s = latest(b.id);
           auto mi = mission.find(b.id);
           if (s == nullptr || mi == mission.end() || mi->second.waypoints.empty() ||
-              s->mission_state.value != mission_state_t::EXPLORE || s->waypoint_index < 1)
+              s->mission_state.value != mission_state_t::EXPLORE || s->waypoint_index < 1 ||
+              s->waypoint_index >= s->waypoint_count)  // later passes report index = count
             continue;
           std::vector<Eigen::Vector2d> path;
           for (const waypoint_t& w : mi->second.waypoints)

@@ -47,7 +47,9 @@ class FleetWatch {
   std::int64_t newest_node_stamp = 0;
   // Largest horizontal distance [m] of each MAV's true position from the polyline of its
   // current mission's waypoints, over the ground-truth samples taken while its newest status
-  // said EXPLORE and its waypoint index was at least 1 (on the path, past the climb to it).
+  // said EXPLORE and its waypoint index was at least 1 (on the path, past the climb to it), on
+  // the first pass over the region (later passes report the index as the count: they fly the
+  // path backwards and meet the neighbours where the plan did not time them).
   std::map<int, double> max_path_deviation_m;
 
   // The newest genuine status of `agent`, nullptr before any.
