@@ -263,6 +263,13 @@ std::string check_message(const aerie_msgs::mission_t& m) {
     c.real("speed", w.speed, 0, limits::kMaxMissionSpeed);
   }
   c.integer("start_index", m.start_index, 0, std::max(m.num_waypoints, 0));
+  c.integer("task", m.task, aerie_msgs::mission_t::TASK_EXPLORE_AND_PICK,
+            aerie_msgs::mission_t::TASK_LAND_ON_PLATFORM);
+  c.real("track_centre[0]", m.track_centre[0], -limits::kMaxOffsetFromOrigin,
+         limits::kMaxOffsetFromOrigin);
+  c.real("track_centre[1]", m.track_centre[1], -limits::kMaxOffsetFromOrigin,
+         limits::kMaxOffsetFromOrigin);
+  c.real("track_heading_deg", m.track_heading_deg, -360, 360);
   return c.result();
 }
 

@@ -167,6 +167,19 @@ TEST(MessageChecks, MissionsAreBoundedAndConsistent) {
   m = mission();
   m.arena.origin_latitude = 91;
   EXPECT_EQ(check_message(m), "arena.origin_latitude = 91 is outside [-90, 90]");
+  m = mission();
+  m.task = 2;
+  EXPECT_EQ(check_message(m), "task = 2 is outside 0..1");
+  m = mission();
+  m.task = aerie_msgs::mission_t::TASK_LAND_ON_PLATFORM;
+  m.track_centre[0] = 12.5;
+  m.track_heading_deg = -30;
+  EXPECT_EQ(check_message(m), "");
+  m.track_centre[1] = kNaN;
+  EXPECT_EQ(check_message(m), "track_centre[1] = nan is not finite");
+  m.track_centre[1] = 0;
+  m.track_heading_deg = 400;
+  EXPECT_EQ(check_message(m), "track_heading_deg = 400 is outside [-360, 360]");
 }
 
 TEST(MessageChecks, EnumsHoldOneOfTheirConstants) {
