@@ -71,6 +71,14 @@ FleetConfig from_config(const Config& cfg) {
     f.agents.push_back(agent);
   }
   if (auto pts = cfg.child_if("points")) f.points = PointsTable::from_config(*pts);
+  if (auto t = cfg.child_if("platform_track")) {
+    PlatformTrack track{{t->get<double>("east"), t->get<double>("north")},
+                        t->get<double>("heading_deg")};
+    if (!track.centre.allFinite()) throw t->error("east", "east and north must be finite");
+    if (!(std::abs(track.heading_deg) <= 360))
+      throw t->error("heading_deg", "must be in -360..360");
+    f.platform_track = track;
+  }
   f.roster = Roster::from_config(cfg);
   cfg.reject_unknown();
   return f;
@@ -112,6 +120,12 @@ std::vector<params::Spec> fleet_keys() {
        "Points per delivered yellow (moving) object."},
       {"points.orange", "integer", "-", "0", "0 .. 1000",
        "Points per delivered orange (large) object."},
+      {"platform_track.east", "real", "m", "", "any",
+       "Challenge 1: the platform track's crossing point in enu (with north and heading_deg; "
+       "given, every mission is to land on the platform)."},
+      {"platform_track.north", "real", "m", "", "any", "Its north coordinate."},
+      {"platform_track.heading_deg", "real", "deg", "", "-360 .. 360",
+       "The line through the track's circle centres, counter-clockwise from east."},
       {"nodes", "list", "-", "", "at least one",
        "The roster: every node that signs on the bus (needed by every daemon)."},
       {"nodes[].id", "integer", "-", "", "agent 1 .. 999; 1000, 1001, 1002",

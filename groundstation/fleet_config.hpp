@@ -15,6 +15,7 @@
 //       launch: {latitude: 24.46705, longitude: 54.6027} # [deg] WGS84 (height ignored)
 //     - id: 3                                            # no launch: the arena's, else default
 //   points: {red: 1, green: 2, blue: 4, yellow: 4, orange: 0}   # per delivered object
+//   platform_track: {east: 0, north: 0, heading_deg: 0}  # Challenge 1: land on the platform
 //   nodes:                 # the roster: public keys and roles (protocol/roster.hpp)
 //     - {id: 1000, role: ground_station, public_key: HEX}
 //     - {id: 1, role: agent, public_key: HEX}
@@ -41,12 +42,20 @@ struct FleetAgent {
   std::optional<Geodetic> launch_wgs84;       // WGS84; converted with the arena's origin
 };
 
+// Challenge 1: where the platform's figure-eight track lies (its size is the agents' parameter).
+struct PlatformTrack {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // [m] [enu] where the straights cross
+  double heading_deg = 0;  // [deg] line through the circle centres, counter-clockwise from east
+};
+
 struct FleetConfig {
   std::string source;  // file name, for logs
   coverage::PlanParams params;
   std::vector<FleetAgent> agents;
   PointsTable points;  // the `points` section over protocol/points_table.hpp's defaults
   Roster roster;       // the nodes section; empty when the file has none
+  // Set: the fleet's task is Challenge 1, every mission TASK_LAND_ON_PLATFORM on this track.
+  std::optional<PlatformTrack> platform_track;
 };
 
 // @throws ConfigError (file:line:col, key) for a syntax error, a missing or unknown key, a value

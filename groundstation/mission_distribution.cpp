@@ -161,6 +161,12 @@ void MissionDistribution::send(const coverage::AgentPlan& plan) {
     m.waypoints.push_back(w);
   }
   m.start_index = 0;
+  if (fleet_.platform_track) {
+    m.task = aerie_msgs::mission_t::TASK_LAND_ON_PLATFORM;
+    m.track_centre[0] = fleet_.platform_track->centre.x();
+    m.track_centre[1] = fleet_.platform_track->centre.y();
+    m.track_heading_deg = fleet_.platform_track->heading_deg;
+  }
   t.plan = plan;
   t.mission = m;
   t.mission_id = m.mission_id;

@@ -121,5 +121,24 @@ TEST(FleetConfig, AnUnknownKeyListsTheValidKeysOfItsMap) {
             "overlap)");
 }
 
+TEST(FleetConfig, APlatformTrackMakesItAChallenge1Fleet) {
+  const FleetConfig ch1 = load_fleet(AERIE_SOURCE_DIR "/deploy/fleets/mbzirc1.yaml");
+  ASSERT_TRUE(ch1.platform_track);
+  EXPECT_EQ(ch1.platform_track->centre, Eigen::Vector2d(0, 0));
+  EXPECT_EQ(ch1.platform_track->heading_deg, 0);
+  EXPECT_FALSE(load_fleet(AERIE_SOURCE_DIR "/deploy/fleets/mbzirc3.yaml").platform_track);
+  const FleetConfig turned = parse_fleet(
+      "agents:\n  - id: 1\nplatform_track: {east: 3.5, north: -2, heading_deg: 30}\n", "f.yaml");
+  ASSERT_TRUE(turned.platform_track);
+  EXPECT_EQ(turned.platform_track->centre, Eigen::Vector2d(3.5, -2));
+  EXPECT_EQ(turned.platform_track->heading_deg, 30);
+  for (const char* bad :
+       {"platform_track: {east: 0, north: 0, heading_deg: 400}\n",
+        "platform_track: {east: 0, north: 0}\n", "platform_track: {east: 0, heading_deg: 0}\n"}) {
+    const std::string e = fleet_error(std::string("agents:\n  - id: 1\n") + bad);
+    EXPECT_NE(e.find("fleet.yaml:3:"), std::string::npos) << bad << ": " << e;
+  }
+}
+
 }  // namespace
 }  // namespace aerie::mission_test
