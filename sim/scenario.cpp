@@ -335,6 +335,15 @@ Scenario Scenario::from_config(const Config& cfg) {
     read(*p, "heading_deg", v.heading_deg);
     read(*p, "deck_height_m", v.deck_height_m);
     read(*p, "size_m", v.size_m);
+    if (p->has("start_s")) {
+      if (p->get<std::string>("start_s") == "random") {
+        v.random_start = true;
+      } else {
+        v.start_s = p->get<double>("start_s");
+        if (!std::isfinite(v.start_s))
+          throw p->error("start_s", "must be a finite arc length [m] or 'random'");
+      }
+    }
     if (p->has("schedule")) {
       v.schedule.clear();
       for (const Config& st : p->children("schedule"))

@@ -148,6 +148,10 @@ struct Platform {
   double heading_deg = 0;  // [deg] line through the circle centres, from east
   double deck_height_m = 1.5;
   double size_m = 1.5;
+  // [m] arc length along the track at t = 0 (`start_s: random`: drawn uniformly over the lap
+  // from the seed, so seeded runs meet the platform at different places).
+  double start_s = 0;
+  bool random_start = false;
   std::vector<SpeedStep> schedule{{360, 15 / 3.6}, {720, 10 / 3.6}, {1200, 5 / 3.6}};
 };
 

@@ -148,6 +148,8 @@ std::vector<params::Spec> scenario_keys() {
       {"platform.deck_height_m", "real", "m", n(s.platform.deck_height_m), "any",
        "Height of the deck."},
       {"platform.size_m", "real", "m", n(s.platform.size_m), "any", "Side of the deck."},
+      {"platform.start_s", "real or random", "m", n(s.platform.start_s), "finite, or random",
+       "Arc length along the track at t = 0; random: uniform over the lap from the seed."},
       {"platform.schedule", "list", "-", "15, 10, 5 km/h until 360, 720, 1200 s", "any",
        "The deck's speed over time."},
       {"platform.schedule[].until_s", "real", "s", "", "any", "This speed holds until then."},

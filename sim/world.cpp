@@ -141,6 +141,12 @@ World::World(Scenario scenario)
   if (scenario_.objects.enabled) place_objects();
   if (scenario_.platform.enabled) {
     platform_ = PlatformState{};
+    platform_->start_s = scenario_.platform.start_s;
+    if (scenario_.platform.random_start) {
+      std::mt19937_64 start_rng(derive_seed(scenario_.seed, 3));
+      platform_->start_s =
+          std::uniform_real_distribution<double>(0, figure_eight_.length())(start_rng);
+    }
     step_objects(0);
   }
   // The battery's voltage before the first step.
@@ -227,15 +233,17 @@ void World::place_objects() {
   }
 }
 
+bool World::over_deck(const Eigen::Vector2d& p) const {
+  if (!platform_) return false;
+  const Eigen::Vector2d d = p - platform_->position.head<2>();
+  const double c = std::cos(platform_->heading), s = std::sin(platform_->heading);
+  const double along = c * d.x() + s * d.y(), across = -s * d.x() + c * d.y();
+  const double half = scenario_.platform.size_m / 2;
+  return std::abs(along) <= half && std::abs(across) <= half;
+}
+
 double World::ground_height(const Eigen::Vector2d& p) const {
-  if (platform_) {
-    const Eigen::Vector2d d = p - platform_->position.head<2>();
-    const double c = std::cos(platform_->heading), s = std::sin(platform_->heading);
-    const double along = c * d.x() + s * d.y(), across = -s * d.x() + c * d.y();
-    const double half = scenario_.platform.size_m / 2;
-    if (std::abs(along) <= half && std::abs(across) <= half) return platform_->position.z();
-  }
-  return 0;
+  return over_deck(p) ? platform_->position.z() : 0.0;
 }
 
 double World::total_mass(const MavState& m) const {
@@ -381,33 +389,61 @@ void World::step_mav(MavState& m, double dt) {
                       Eigen::Vector3d(0, 0, kG) - mm.drag * air;
 
   if (dt > 0) {
+    // Legs this far below the deck's top as the deck comes under them: they hit its side.
+    constexpr double kSideM = 0.05;
     const double surface = ground_height(m.position.head<2>());
     if (m.on_ground && a.z() <= 0) {
       a.setZero();
-      m.velocity.setZero();
-      if (platform_ && surface > 0) m.velocity = platform_->velocity;
-      m.position += m.velocity * dt;
-      m.position.z() = surface + mm.leg_height_m;
+      if (m.on_deck && platform_) {
+        // Standing on the deck: carried rigidly, turning with it.
+        const Eigen::Vector3d before = m.position;
+        m.position.head<2>() = platform_->position.head<2>() +
+                               Eigen::Rotation2Dd(platform_->heading) * m.on_deck->head<2>();
+        m.position.z() = platform_->position.z() + mm.leg_height_m;
+        m.yaw = wrap_pi(platform_->heading + m.on_deck->z());
+        m.velocity = (m.position - before) / dt;
+      } else {
+        m.velocity.setZero();
+        if (!m.crashed && surface + mm.leg_height_m > m.position.z() + kSideM) {
+          // The deck drove into a MAV standing on the ground.
+          m.crashed = true;
+          m.armed = false;
+          log({t_, K::CRASH, m.id, 0, platform_->velocity.norm(), "platform_side"});
+        }
+        m.position.z() = surface + mm.leg_height_m;
+      }
     } else {
       if (m.on_ground) log({t_, K::TAKEOFF, m.id, 0, 0, ""});
       m.on_ground = false;
+      m.on_deck.reset();
+      const double z_before = m.position.z();
       m.velocity += a * dt;
       m.position += m.velocity * dt;
+      const bool deck = over_deck(m.position.head<2>());
       const double floor = ground_height(m.position.head<2>()) + mm.leg_height_m;
       if (m.position.z() < floor) {
+        // Touchdown: the impact is the speed relative to the surface (the deck's motion
+        // included); coming over the deck with the legs below its top is a hit on its side.
         Eigen::Vector3d rel = m.velocity;
-        if (platform_ && floor > mm.leg_height_m) rel -= platform_->velocity;
+        if (deck) rel -= platform_->velocity;
         const double impact = rel.norm();
+        const bool side = deck && z_before < floor - kSideM;
         m.position.z() = floor;
-        m.velocity.setZero();
+        m.velocity = deck ? platform_->velocity : Eigen::Vector3d::Zero();
         m.on_ground = true;
         m.roll = m.pitch = 0;
-        if (impact > mm.crash_speed_mps) {
+        if (deck) {
+          const Eigen::Vector2d off = Eigen::Rotation2Dd(-platform_->heading) *
+                                      (m.position.head<2>() - platform_->position.head<2>());
+          m.on_deck = Eigen::Vector3d(off.x(), off.y(), wrap_pi(m.yaw - platform_->heading));
+        }
+        const char* where = side ? "platform_side" : deck ? "platform" : "ground";
+        if (impact > mm.crash_speed_mps || side) {
           m.crashed = true;
           m.armed = false;
-          log({t_, K::CRASH, m.id, 0, impact, floor > mm.leg_height_m ? "platform" : "ground"});
+          log({t_, K::CRASH, m.id, 0, impact, where});
         } else {
-          log({t_, K::LANDED, m.id, 0, impact, floor > mm.leg_height_m ? "platform" : "ground"});
+          log({t_, K::LANDED, m.id, 0, impact, where});
         }
       }
     }
@@ -472,7 +508,7 @@ void World::step_objects(double dt) {
   }
   if (platform_) {
     const auto& sched = scenario_.platform.schedule;
-    platform_->s = schedule_distance(sched, t_);
+    platform_->s = platform_->start_s + schedule_distance(sched, t_);
     Eigen::Vector2d tangent;
     const Eigen::Vector2d p = figure_eight_.point(platform_->s, &tangent);
     platform_->position << p, scenario_.platform.deck_height_m;

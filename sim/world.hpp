@@ -57,6 +57,9 @@ struct MavState {
   double charge_ah = 0;       // [Ah] left in the battery
   double current_a = 0;       // [A]
   double voltage_v = 0;       // [V] terminal
+  // Standing on the platform's deck: where, in the deck's frame [m], and the yaw relative to
+  // its heading [rad] (x, y, yaw); it rides the deck rigidly.
+  std::optional<Eigen::Vector3d> on_deck;
   bool magnet_on = false;
   int carrying = -1;  // object index, -1 if none
 };
@@ -94,6 +97,7 @@ struct PlatformState {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   double heading = 0;  // [rad]
   double s = 0;        // [m] arc length along the figure eight
+  double start_s = 0;  // [m] arc length at t = 0
 };
 
 // The figure eight of Challenge 1: two circles of radius r whose centres are d apart (on the
@@ -151,6 +155,8 @@ class World {
 
   // Ground (or deck, or object top) height [m] under a horizontal position.
   double ground_height(const Eigen::Vector2d& p) const;
+  // Whether a horizontal position is over the platform's deck.
+  bool over_deck(const Eigen::Vector2d& p) const;
   // Mass [kg] of a MAV with what it carries.
   double total_mass(const MavState& m) const;
 

@@ -14,6 +14,7 @@ platform:
   heading_deg: 0             # line through the circle centres, from east
   deck_height_m: 1.5
   size_m: 1.5                # square deck
+  start_s: random            # arc length at t = 0: drawn from the seed (or metres along the lap)
   schedule:                  # speed_kmh holds until until_s; the last one holds after
     - {until_s: 360, speed_kmh: 15}
     - {until_s: 720, speed_kmh: 10}

@@ -460,5 +460,98 @@ TEST(SimDropBox, CountsWhatLandsInTheBoxAndTheZone) {
   EXPECT_FALSE(w.objects()[3].delivered);
 }
 
+// Challenge 1: touchdown on the moving deck, riding it, and what crashes.
+Scenario with_platform() {
+  Scenario s = bare({0, -28, 0});
+  s.platform.enabled = true;
+  s.wind = {};
+  return s;
+}
+
+// The MAV put `height` over the deck's centre (plus `offset` in enu) at the deck's velocity.
+void over_deck(World& w, double height, const Eigen::Vector2d& offset = Eigen::Vector2d::Zero(),
+               bool moving = true) {
+  MavState& m = w.mavs()[0];
+  m.position = w.platform()->position + Eigen::Vector3d(offset.x(), offset.y(), height);
+  m.velocity = moving ? w.platform()->velocity : Eigen::Vector3d::Zero();
+  m.on_ground = false;
+}
+
+TEST(SimPlatform, SoftTouchdownOnTheMovingDeckRidesItRigidly) {
+  World w(with_platform());
+  over_deck(w, 0.6, {0.3, -0.2});
+  ASSERT_TRUE(w.arm(1, true));
+  // Sinking at about 0.5 m/s relative to the deck, carried along with it by the drag-free
+  // velocity it has (the deck drives straight for the first 1.5 s).
+  w.mavs()[0].velocity.z() = -0.5;
+  w.command(1, thrust(kG));
+  run(w, 0.6);
+  const Event* landed = find(w, K::LANDED);
+  ASSERT_NE(landed, nullptr);
+  EXPECT_EQ(landed->detail, "platform");
+  EXPECT_LT(landed->value, 0.7);
+  EXPECT_EQ(find(w, K::CRASH), nullptr);
+  ASSERT_TRUE(w.arm(1, false));
+  const auto offset = [&] {
+    const PlatformState& p = *w.platform();
+    return Eigen::Vector2d(Eigen::Rotation2Dd(-p.heading) *
+                           (w.mavs()[0].position.head<2>() - p.position.head<2>()));
+  };
+  const Eigen::Vector2d start = offset();
+  const double heading0 = w.platform()->heading;
+  // 30 s: round a circle's end of the figure eight; the MAV keeps its place on the deck.
+  run(w, 30);
+  EXPECT_LT((offset() - start).norm(), 1e-6);
+  EXPECT_GT(std::abs(std::remainder(w.platform()->heading - heading0, 2 * std::numbers::pi)), 0.5);
+  EXPECT_NEAR(w.mavs()[0].position.z(), 1.5 + w.scenario().mav.leg_height_m, 1e-9);
+  EXPECT_NEAR((w.mavs()[0].velocity - w.platform()->velocity).norm(), 0, 0.05);
+  EXPECT_EQ(w.event_count(K::CRASH), 0);
+}
+
+TEST(SimPlatform, TouchingTheDeckAtRestInTheAirIsACrash) {
+  // A MAV sinking onto the deck without its speed: 4.2 m/s relative, over crash_speed_mps.
+  World w(with_platform());
+  over_deck(w, w.scenario().mav.leg_height_m + 0.01, Eigen::Vector2d::Zero(), /*moving=*/false);
+  ASSERT_TRUE(w.arm(1, true));
+  w.command(1, thrust(kG - 2));
+  run(w, 0.5);
+  const Event* crash = find(w, K::CRASH);
+  ASSERT_NE(crash, nullptr);
+  EXPECT_EQ(crash->detail, "platform");
+  EXPECT_NEAR(crash->value, 15 / 3.6, 0.5);
+}
+
+TEST(SimPlatform, HoveringLowInTheDecksWayHitsItsSide) {
+  World w(with_platform());
+  // 0.5 m over the ground, 2 m ahead of the deck on its road: the deck drives into it.
+  const PlatformState p = *w.platform();
+  MavState& m = w.mavs()[0];
+  m.position = p.position + 2.0 * p.velocity.normalized();
+  m.position.z() = 0.5 + w.scenario().mav.leg_height_m;
+  m.velocity.setZero();
+  m.on_ground = false;
+  ASSERT_TRUE(w.arm(1, true));
+  w.command(1, thrust(kG));
+  run(w, 1.5);
+  const Event* crash = find(w, K::CRASH);
+  ASSERT_NE(crash, nullptr);
+  EXPECT_EQ(crash->detail, "platform_side");
+}
+
+TEST(SimPlatform, RandomStartDependsOnTheSeed) {
+  Scenario a = with_platform();
+  a.platform.random_start = true;
+  Scenario b = a;
+  b.seed = a.seed + 1;
+  const World wa(a), wb(b), wa2(a);
+  EXPECT_EQ(wa.platform()->start_s, wa2.platform()->start_s);
+  EXPECT_NE(wa.platform()->start_s, wb.platform()->start_s);
+  EXPECT_GE(wa.platform()->start_s, 0);
+  EXPECT_LT(wa.platform()->start_s, wa.figure_eight().length());
+  Scenario fixed = with_platform();
+  fixed.platform.start_s = 12.5;
+  EXPECT_NEAR(World(fixed).platform()->s, 12.5, 1e-12);
+}
+
 }  // namespace
 }  // namespace aerie::sim
