@@ -13,6 +13,7 @@ add_library(aerie_agent
   estimation/estimator_node.cpp
   fleet/ground_link.cpp
   fleet/rtcm_udp_link.cpp
+  landing/platform_landing.cpp
   mission/mission_machine.cpp
   navigation/navigator.cpp
   pickup/object_search.cpp
@@ -20,11 +21,13 @@ add_library(aerie_agent
   pickup/target_choice.cpp)
 target_include_directories(aerie_agent PUBLIC ${PROJECT_SOURCE_DIR})
 # Challenge 3 looks through the camera: detection (OpenCV core + imgproc) and tracking run on
-# board, and delivery asks the drop-box semaphore; still nothing of the simulator or the ground
-# station.
+# board, and delivery asks the drop-box semaphore; Challenge 1 lands with aerie_landing (the
+# landing task, landing/platform_landing.cpp, is the node's part and lives here); still nothing
+# of the simulator or the ground station.
 find_package(Threads REQUIRED)
 target_link_libraries(aerie_agent PUBLIC aerie_protocol aerie_hal aerie_semaphore aerie_perception
-                      aerie_tracking Eigen3::Eigen Threads::Threads PRIVATE aerie_warnings)
+                      aerie_tracking aerie_landing Eigen3::Eigen Threads::Threads
+                      PRIVATE aerie_warnings)
 
 # Challenge 1 perception and tracking (agent/landing/README.md): OpenCV core, imgproc and the
 # contrib module ximgproc (EDLines), Eigen; nothing of the simulator.

@@ -25,6 +25,10 @@ using mission::Event;
 
 bool airborne(mission::State s) { return s != S::IDLE && s != S::LANDED; }
 
+bool lands_on_platform(const std::optional<aerie_msgs::mission_t>& m) {
+  return m && m->task == aerie_msgs::mission_t::TASK_LAND_ON_PLATFORM;
+}
+
 bool finite(const aerie_msgs::vec3_t& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
@@ -74,6 +78,7 @@ AgentNode::AgentNode(hal::Hal& hal, Bus& bus, Executor& executor, LocalFrame fra
       delivery_(with_navigation(config_.delivery, config_.navigation), config_.id, lease_,
                 navigator_),
       drop_report_pub_(bus, executor, std::string(channels::kObjectReport), config_.id, &signer),
+      landing_(hal, executor, config_.platform, [this] { return estimator_.latest(); }),
       search_(hal, bus, executor, config_.id, signer, verifier, config_.perception, config_.objects,
               [this] { return estimator_.latest(); }) {
   if (!(config_.trial.duration > Duration::zero()) || config_.trial.max_passes < 0)
@@ -213,10 +218,11 @@ void AgentNode::enter(mission::State from, mission::State to, Event e) {
   if (from == S::PICKUP && to != S::PICKUP) end_pick(to);
   if (from == S::DROPOFF) delivery_.stop();
   if (from == S::EXPLORE && to != S::EXPLORE) left_path_at_ = p;
+  if (to != S::EXPLORE) landing_.stop();
   // Frames are looked at while exploring (full resolution) and picking (quarter).
-  search_.set_active(to == S::EXPLORE || to == S::PICKUP, to == S::PICKUP
-                                                              ? perception::Resolution::kQuarter
-                                                              : perception::Resolution::kFull);
+  search_.set_active(
+      (to == S::EXPLORE && !lands_on_platform(mission_)) || to == S::PICKUP,
+      to == S::PICKUP ? perception::Resolution::kQuarter : perception::Resolution::kFull);
   switch (to) {
     case S::TAKEOFF:
       if (from == S::IDLE || from == S::LANDED) {
@@ -233,6 +239,11 @@ void AgentNode::enter(mission::State from, mission::State to, Event e) {
       break;
     case S::EXPLORE:
       if (!explore_started_) explore_started_ = now;
+      if (lands_on_platform(mission_)) {
+        landing_.start(Eigen::Vector2d(mission_->track_centre[0], mission_->track_centre[1]),
+                       mission_->track_heading_deg);
+        break;
+      }
       if (e == Event::kPassDone) {
         fly_next_pass(est);
         break;
@@ -309,11 +320,15 @@ void AgentNode::control_step() {
   check_progress(*est);
   if (!airborne(state()) || !hal_.armed()) return;
   // The reference at now and at every step of the controller's horizon.
-  const std::vector<navigation::Setpoint> planned =
+  std::vector<navigation::Setpoint> planned =
       state() == S::PICKUP && servo_ && !servo_->horizon().empty()
           ? servo_->horizon()
           : navigator_.horizon(now, from_seconds(config_.control.horizon_step_s),
                                controller_.steps() + 1);
+  if (std::vector<navigation::Setpoint> l = landing_.horizon(
+          now, from_seconds(config_.control.horizon_step_s), controller_.steps() + 1);
+      !l.empty())
+    planned = std::move(l);
   const std::vector<navigation::Setpoint> reference =
       avoidance_.adjust(now, est->position, est->velocity, planned);
   last_setpoint_ = reference.front();
@@ -335,6 +350,10 @@ void AgentNode::check_progress(const estimation::Estimate& e) {
       if (navigator_.done()) fire(Event::kTakeoffDone);
       break;
     case S::EXPLORE:
+      if (landing_.active()) {
+        if (landing_.landed() && fire(Event::kPathDone)) fire(Event::kLanded);
+        break;
+      }
       if (navigator_.done()) end_of_pass();
       if (state() == S::EXPLORE) look_for_target(e);
       break;

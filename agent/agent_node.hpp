@@ -7,7 +7,10 @@
 //   IDLE      on the ground, disarmed; a mission may arrive; START takes off (after the
 //             estimator's pre-flight check passes, else START is refused with its reason).
 //   TAKEOFF   arm, climb at the launch point to the mission altitude.
-//   EXPLORE   fly the mission's waypoints from its start_index (or, after an interruption, from
+//   EXPLORE   a Challenge 1 mission (TASK_LAND_ON_PLATFORM): the landing task flies instead
+//             (agent/landing/platform_landing.hpp) on the mission's track, and its touchdown
+//             (motors off) is the landing: LAND and LANDED at once. Otherwise:
+//             fly the mission's waypoints from its start_index (or, after an interruption, from
 //             the waypoint it was flying to); a newer mission replaces the path in flight.
 //             The path's end starts another pass over the region, in the other
 //             direction, while the trial lasts (trial.max_passes: at most that many, then LAND);
@@ -59,6 +62,7 @@
 #include "agent/fleet/ground_link.hpp"
 #include "agent/hal/hal.hpp"
 #include "agent/landing/platform_config.hpp"
+#include "agent/landing/platform_landing.hpp"
 #include "agent/mission/mission_machine.hpp"
 #include "agent/navigation/navigator.hpp"
 #include "agent/perception/perception_params.hpp"
@@ -188,6 +192,8 @@ class AgentNode {
   int dropped_in_zone() const { return dropped_zone_; }
   int passes() const { return passes_; }
   std::optional<Time> trial_started() const { return trial_started_; }
+  // Challenge 1: the landing task (active in EXPLORE of a TASK_LAND_ON_PLATFORM mission).
+  const landing::PlatformLanding& platform_landing() const { return landing_; }
 
  private:
   std::string accept_mission(const aerie_msgs::mission_t& m);
@@ -234,6 +240,7 @@ class AgentNode {
   LeaseClient lease_;
   delivery::Delivery delivery_;
   Publisher<aerie_msgs::object_report_t> drop_report_pub_;
+  landing::PlatformLanding landing_;
 
   std::optional<aerie_msgs::mission_t> mission_;
   bool path_stale_ = false;  // a new mission arrived since the path was last given

@@ -311,14 +311,8 @@ params::Table<AgentConfig> build() {
   t.add("landing.touchdown_for_s", "s", nonneg, "... for this long; then disarmed.", &A::landing,
         &L::touchdown_for);
 
-  // Challenge 1: the track (the scenario's, through the mission's parameters), the detectors
+  // Challenge 1: the track's size (its pose comes with the mission), the detectors
   // (agent/landing/detector_config.hpp) and the tracker (agent/landing/platform_filter.hpp).
-  t.add("platform.track.centre_m", "m", Range::any(),
-        "Crossing point of the figure eight in enu [x, y].", &A::platform, &PC::track,
-        &TS::centre_m);
-  t.add("platform.track.heading_deg", "deg", Range::between(-360, 360),
-        "Direction of the line through both circle centres, from east.", &A::platform, &PC::track,
-        &TS::heading_deg);
   t.add("platform.track.radius_m", "m", pos, "Radius of each circle of the figure eight.",
         &A::platform, &PC::track, &TS::radius_m);
   t.add("platform.track.centre_distance_m", "m", pos,
@@ -567,6 +561,39 @@ params::Table<AgentConfig> build() {
   saf("deck_height_sigma_m", "m", pos, "Uncertainty of the deck plane's height.",
       &SC::deck_height_sigma_m);
   saf("range_sigma_m", "m", pos, "Lidar range noise.", &SC::range_sigma_m);
+  auto tsk = [&](const char* name, const char* unit, Range r, const char* what, auto member) {
+    t.add(std::string("platform.task.") + name, unit, r, what, &A::platform, &PC::task, member);
+  };
+  using TK = landing::LandingTaskConfig;
+  tsk("max_view_angle_deg", "deg", Range::between(1, 179),
+      "Camera: the fisheye's image circle, from the optical axis.", &TK::max_view_angle_deg);
+  tsk("converged_seen_s", "s", pos,
+      "SEARCH -> FOLLOW: the tracker converged and saw the deck this recently.",
+      &TK::converged_seen_s);
+  tsk("align_radius_m", "m", pos, "FOLLOW -> LAND: within this of the deck horizontally ...",
+      &TK::align_radius_m);
+  tsk("align_speed_mps", "m/s", pos, "... slower than this relative to it ...",
+      &TK::align_speed_mps);
+  tsk("align_height_m", "m", pos, "... within this of the follow height ...", &TK::align_height_m);
+  tsk("align_detection_rate", "-", Range::between(0, 1),
+      "... seeing the deck in at least this share of the frames ...", &TK::align_detection_rate);
+  tsk("aligned_for_s", "s", pos, "... for this long.", &TK::aligned_for_s);
+  tsk("lost_after_s", "s", pos,
+      "LOST: no detection for this long (FOLLOW, LAND above the blind height).", &TK::lost_after_s);
+  tsk("blind_height_m", "m", nonneg,
+      "LAND: below this over the deck the camera need not see it (the lidar check holds).",
+      &TK::blind_height_m);
+  tsk("contact_range_m", "m", pos,
+      "CONTACT: the lidar within this (the legs' height and its noise) ...", &TK::contact_range_m);
+  tsk("contact_speed_mps", "m/s", pos, "... and sinking slower than this: motors off.",
+      &TK::contact_speed_mps);
+  tsk("safety_below_m", "m", pos,
+      "LAND: every lidar sample below this height over the deck is checked ...",
+      &TK::safety_below_m);
+  tsk("unsafe_samples", "-", Range::between(1, 100), "... this many failures in a row abort.",
+      &TK::unsafe_samples);
+  tsk("climbed_margin_m", "m", nonneg,
+      "ABORT -> SEARCH: climbed to within this of the follow height.", &TK::climbed_margin_m);
 
   // Ground link.
   t.add("link.fallback_after_s", "s", pos,

@@ -1,8 +1,11 @@
-// The Challenge 1 parameters of aerie-agent (`platform.*`, agent/agent_params.cpp): where the
-// track lies in the arena (from the mission's scenario: the agent never assumes it), the deck's
+// The Challenge 1 parameters of aerie-agent (`platform.*`, agent/agent_params.cpp): the track's
+// size (its pose in the arena comes with the mission: the agent never assumes it), the deck's
 // height, the detectors' thresholds, the tracker's noise model, the interception planner's
-// modes and limits and the lidar safety check's thresholds. Plain data, no OpenCV.
+// modes and limits, the lidar safety check's thresholds and the landing task's events. Plain
+// data, no OpenCV.
 #pragma once
+
+#include <cstdint>
 
 #include "agent/landing/detector_config.hpp"
 #include "agent/landing/interception_planner.hpp"
@@ -12,13 +15,44 @@
 
 namespace aerie::landing {
 
+// When the landing task (platform_landing.hpp) fires the landing machine's events.
+struct LandingTaskConfig {
+  double max_view_angle_deg = 71.62;  // [deg] the fisheye's image circle (beyond: black)
+  // SEARCH -> FOLLOW: the tracker converged and saw the deck this recently.
+  double converged_seen_s = 0.5;  // [s]
+  // FOLLOW -> LAND: over the deck within align_radius_m, slower than align_speed_mps relative
+  // to it, within align_height_m of the follow height and the deck seen at least
+  // align_detection_rate of the frames, all for aligned_for_s.
+  double align_radius_m = 0.3;        // [m]
+  double align_speed_mps = 0.5;       // [m/s]
+  double align_height_m = 0.6;        // [m]
+  double align_detection_rate = 0.2;  // [-] over aligned_for_s
+  double aligned_for_s = 0.5;         // [s]
+  // LOST: no detection for this long (FOLLOW; LAND while higher than blind_height_m over the
+  // deck, where the camera still sees it whole), or the tracker no longer converged.
+  double lost_after_s = 1.5;    // [s]
+  double blind_height_m = 1.0;  // [m] above the deck
+  // CONTACT: the lidar within contact_range_m (the legs' height and its noise) while the
+  // vertical speed is above -contact_speed_mps (the descent stopped); then motors off.
+  double contact_range_m = 0.42;   // [m]
+  double contact_speed_mps = 0.2;  // [m/s]
+  // The safety check judges every lidar sample below this height over the deck; unsafe_samples
+  // failures in a row abort.
+  double safety_below_m = 2.5;  // [m]
+  int unsafe_samples = 3;
+  // ABORT -> SEARCH: climbed back to within this of the follow height.
+  double climbed_margin_m = 0.3;  // [m]
+  std::uint64_t seed = 1;         // the particle filter's
+};
+
 struct PlatformConfig {
-  TrackShape track;
+  TrackShape track;            // size from the parameters; centre and heading from the mission
   double deck_height_m = 1.5;  // [m] [enu z] deck plane
   DetectorConfig detector;
   FilterConfig tracker;
   PlannerConfig planner;
   SafetyConfig safety;
+  LandingTaskConfig task;
 };
 
 }  // namespace aerie::landing

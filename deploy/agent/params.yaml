@@ -202,10 +202,6 @@ landing:
   touchdown_for_s: 1.5
 platform:
   track:
-    # Crossing point of the figure eight in enu [x, y]. [m]
-    centre_m: [0, 0]
-    # Direction of the line through both circle centres, from east. [deg] (-360 .. 360)
-    heading_deg: 0
     # Radius of each circle of the figure eight. [m] (> 0)
     radius_m: 20
     # Distance between the circle centres (more than twice the radius). [m] (> 0)
@@ -350,6 +346,35 @@ platform:
     deck_height_sigma_m: 0.05
     # Lidar range noise. [m] (> 0)
     range_sigma_m: 0.02
+  task:
+    # Camera: the fisheye's image circle, from the optical axis. [deg] (1 .. 179)
+    max_view_angle_deg: 71.62
+    # SEARCH -> FOLLOW: the tracker converged and saw the deck this recently. [s] (> 0)
+    converged_seen_s: 0.5
+    # FOLLOW -> LAND: within this of the deck horizontally ... [m] (> 0)
+    align_radius_m: 0.3
+    # ... slower than this relative to it ... [m/s] (> 0)
+    align_speed_mps: 0.5
+    # ... within this of the follow height ... [m] (> 0)
+    align_height_m: 0.6
+    # ... seeing the deck in at least this share of the frames ... (0 .. 1)
+    align_detection_rate: 0.2
+    # ... for this long. [s] (> 0)
+    aligned_for_s: 0.5
+    # LOST: no detection for this long (FOLLOW, LAND above the blind height). [s] (> 0)
+    lost_after_s: 1.5
+    # LAND: below this over the deck the camera need not see it (the lidar check holds). [m] (>= 0)
+    blind_height_m: 1
+    # CONTACT: the lidar within this (the legs' height and its noise) ... [m] (> 0)
+    contact_range_m: 0.42
+    # ... and sinking slower than this: motors off. [m/s] (> 0)
+    contact_speed_mps: 0.2
+    # LAND: every lidar sample below this height over the deck is checked ... [m] (> 0)
+    safety_below_m: 2.5
+    # ... this many failures in a row abort. (1 .. 100)
+    unsafe_samples: 3
+    # ABORT -> SEARCH: climbed to within this of the follow height. [m] (>= 0)
+    climbed_margin_m: 0.3
 objects:
   # Detection runs off the control thread, frames arriving while it is busy are dropped (off: in the camera reaction, as lockstep runs do).
   worker_thread: true
