@@ -62,3 +62,8 @@ add_executable(perception_bench perception_bench.cpp)
 target_link_libraries(perception_bench PRIVATE aerie_perception aerie_sim_camera_link
                       benchmark::benchmark aerie_warnings)
 target_include_directories(perception_bench PRIVATE ${PROJECT_SOURCE_DIR})
+# Challenge 1 figures: seeded lockstep landings and their distribution (not a Google Benchmark).
+add_executable(landing_runs landing_runs.cpp)
+target_link_libraries(landing_runs PRIVATE aerie_sil CLI11::CLI11 aerie_warnings)
+target_include_directories(landing_runs PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(landing_runs PRIVATE AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

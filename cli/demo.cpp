@@ -22,6 +22,7 @@
 #include "aerie_msgs/mission_state_t.hpp"
 #include "aerie_msgs/object_color_t.hpp"
 #include "aerie_msgs/sim_event_t.hpp"
+#include "cli/demo_landing.hpp"
 #include "cli/loopback_multicast.hpp"
 #include "coverage/arena.hpp"
 #include "coverage/planner.hpp"
@@ -62,7 +63,9 @@ struct Outcome {
   bool all_landed = false;
   double planned_makespan_s = 0;
   std::optional<double> killed_at_s;
-  std::optional<int> interrupted_by;  // the signal that ended the run early
+  std::optional<int> interrupted_by;         // the signal that ended the run early
+  std::optional<sil::LandingScore> landing;  // Challenge 1 (cli/demo_landing.hpp)
+  std::optional<int> aborts;
 };
 
 std::string signal_name(int signo) {
@@ -124,6 +127,7 @@ nlohmann::json summary_json(const DemoOptions& o, std::uint64_t seed, const Outc
                       {"detections", a.detections}});
   }
   j["agents"] = agents;
+  if (r.landing) add_landing_summary(j, *r.landing, r.aborts);
   return j;
 }
 
@@ -146,6 +150,14 @@ void print_summary(const Outcome& r) {
         "delivered {} ({} points), picks {}/{} attempts\n",
         a.id, a.final_state, a.distance_m, 100 * a.rtk_fix_fraction, a.position_rmse_m, a.delivered,
         a.points, a.picks, a.pick_attempts);
+  if (r.landing) print_landing(*r.landing, r.aborts);
+}
+
+// The run's exit code: every agent landed, no crash, no collision; on Challenge 1 on the deck.
+int exit_code(const Outcome& r) {
+  const bool ok = r.all_landed && r.collisions == 0 && r.crashes == 0 &&
+                  (!r.landing || landing_succeeded(*r.landing));
+  return ok ? 0 : 1;
 }
 
 // The agents' trial (trial.duration_s, from the fleet's START): the run's duration less the time
@@ -220,6 +232,11 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   r.score = mission.score();
   r.collisions = mission.count_events(aerie_msgs::sim_event_kind_t::COLLISION);
   r.crashes = mission.count_events(aerie_msgs::sim_event_kind_t::CRASH);
+  if (mission.world().scenario().platform.enabled) {
+    r.landing = mission.landing_score();
+    r.aborts = 0;
+    for (int id : mission.agent_ids()) *r.aborts += mission.agent(id).platform_landing().aborts();
+  }
   {
     std::ostringstream events;
     mission.world().write_log(events);
@@ -229,7 +246,7 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
                         summary_json(o, mission.world().scenario().seed, r).dump(2) + "\n");
   print_summary(r);
   fmt::print("wrote {}\n", (o.out / "summary.json").string());
-  return r.all_landed && r.collisions == 0 && r.crashes == 0 ? 0 : 1;
+  return exit_code(r);
 }
 
 // A process of the demo, its output in `log`; SIGTERM then SIGKILL (after 5 s) end it when it
@@ -526,6 +543,7 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   r.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   r.score = scorer.score();
+  if (scenario.platform.enabled) r.landing = scorer.landing();
   std::erase_if(r.score.agents, [&](const sil::AgentScore& a) { return a.id > o.agents; });
   r.collisions = sim_events.count(aerie_msgs::sim_event_kind_t::COLLISION);
   r.crashes = sim_events.count(aerie_msgs::sim_event_kind_t::CRASH);
@@ -538,20 +556,24 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   write_file_atomically(o.out / "summary.json", summary_json(o, scenario.seed, r).dump(2) + "\n");
   print_summary(r);
   fmt::print("wrote {} (logs of every process beside it)\n", (o.out / "summary.json").string());
-  return r.all_landed && r.collisions == 0 && r.crashes == 0 ? 0 : 1;
+  return exit_code(r);
 }
 
 }  // namespace
 
-int run_demo(const DemoOptions& o) {
+int run_demo(const DemoOptions& options) {
+  DemoOptions o = options;
   sim::Scenario scenario;
   coverage::Arena arena;
   FleetConfig fleet;
-  const std::filesystem::path scenario_file = resolve(o, o.scenario, "deploy/scenarios/ch3.yaml");
-  const std::filesystem::path arena_file = resolve(o, o.arena, "deploy/arenas/mbzirc_ch3.yaml");
-  const std::filesystem::path fleet_file = resolve(o, o.fleet, "deploy/fleets/mbzirc3.yaml");
+  const std::filesystem::path scenario_file =
+      resolve(o, scenario_path(o.source_dir, o.scenario), "deploy/scenarios/ch3.yaml");
+  std::filesystem::path arena_file, fleet_file;
   try {
     scenario = sim::Scenario::load(scenario_file);
+    const bool ch1 = scenario.platform.enabled;
+    arena_file = resolve(o, o.arena, ch1 ? kCh1Arena : "deploy/arenas/mbzirc_ch3.yaml");
+    fleet_file = resolve(o, o.fleet, ch1 ? kCh1Fleet : "deploy/fleets/mbzirc3.yaml");
     arena = coverage::load_arena(arena_file);
     fleet = load_fleet(fleet_file);
   } catch (const std::exception& e) {
@@ -559,6 +581,7 @@ int run_demo(const DemoOptions& o) {
     return 2;
   }
   const int have = static_cast<int>(std::min(scenario.mavs.size(), fleet.agents.size()));
+  if (o.agents == 0) o.agents = have;
   if (o.agents < 1 || o.agents > have) {
     fmt::print(stderr, "aerie demo: --agents {} is not in 1..{} (MAVs in the scenario and fleet)\n",
                o.agents, have);

@@ -29,6 +29,8 @@
 //   dropbox_violations  times two MAVs came to be inside the drop box's airspace together
 //                       (per pair; the box's footprint plus objects.dropbox_airspace_margin_m
 //                       a side, up to objects.dropbox_airspace_height_m)
+// Challenge 1 (a scenario with the platform; cli/demo_landing.hpp): landed, landing_time_s,
+// platform_speed_kmh, touchdown_offset_m, touchdown_rel_speed_mps, aborts, unsafe_descents.
 // and agents: [{id, distance_m, final_state, rtk_fix_fraction, position_rmse_m, delivered,
 // points, picks, pick_attempts, touches, lost, detections}] (deliveries credited to the last MAV
 // that held the object). Figures are defined in sil/mission_score.hpp.
@@ -44,11 +46,12 @@
 namespace aerie::cli {
 
 struct DemoOptions {
-  std::filesystem::path source_dir;   // where deploy/ is (the defaults below are relative to it)
-  std::filesystem::path scenario;     // default deploy/scenarios/ch3.yaml
-  std::filesystem::path arena;        // default deploy/arenas/mbzirc_ch3.yaml
-  std::filesystem::path fleet;        // default deploy/fleets/mbzirc3.yaml
-  int agents = 3;                     // 1..the scenario's MAVs
+  std::filesystem::path source_dir;  // where deploy/ is (the defaults below are relative to it)
+  std::filesystem::path
+      scenario;                 // default deploy/scenarios/ch3.yaml; a bare name: NAME.yaml there
+  std::filesystem::path arena;  // default deploy/arenas/mbzirc_ch3.yaml
+  std::filesystem::path fleet;  // default deploy/fleets/mbzirc3.yaml
+  int agents = 0;               // 1..the scenario's MAVs; 0: all of them (and the fleet's)
   std::optional<std::uint64_t> seed;  // default: the scenario's
   double rate = 5;                    // real-time mode: simulated / wall time
   double duration_s = 1200;           // [s] simulated; stops earlier when every agent landed

@@ -343,7 +343,7 @@ int main(int argc, char** argv) {
   demo.source_dir = AERIE_SOURCE_DIR;
   auto* demo_cmd = app.add_subcommand(
       "demo", "fly a whole simulated mission (sim, ground station, agents) and score it");
-  demo_cmd->add_option("--agents,-n", demo.agents, "number of MAVs")->capture_default_str();
+  demo_cmd->add_option("--agents,-n", demo.agents, "number of MAVs (default: the scenario's)");
   demo_cmd->add_option("--seed", demo.seed, "scenario seed (default: the scenario's)");
   demo_cmd->add_option("--rate", demo.rate, "simulated / wall time (multi-process mode)")
       ->check(aerie::kFinitePositive)

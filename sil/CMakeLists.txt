@@ -6,6 +6,7 @@
 # coverage/ (CGAL), so only tools and tests link it, never aerie-sim or the agent.
 add_library(aerie_sil_score
   bus_scorer.cpp
+  landing_score.cpp
   mission_score.cpp)
 target_include_directories(aerie_sil_score PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerie_sil_score PUBLIC aerie_protocol aerie_coverage Eigen3::Eigen

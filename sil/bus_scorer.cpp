@@ -32,7 +32,10 @@ BusScorer::BusScorer(Bus& bus, const coverage::Arena& arena, const coverage::Pla
     : scorer_(coverage::compute_free_area(arena), options_of(params, points, dropbox)) {
   truth_ = subscribe<aerie_msgs::sim_ground_truth_t>(
       bus, std::string(channels::kSimGroundTruth),
-      [this](const aerie_msgs::sim_ground_truth_t& m, std::string_view) { scorer_.truth(m); });
+      [this](const aerie_msgs::sim_ground_truth_t& m, std::string_view) {
+        scorer_.truth(m);
+        landing_.truth(m);
+      });
   status_ = subscribe<aerie_msgs::agent_status_t>(
       bus, std::string(channels::kAgentStatus),
       [this](const aerie_msgs::agent_status_t& m, std::string_view) { scorer_.status(m); });
@@ -41,7 +44,10 @@ BusScorer::BusScorer(Bus& bus, const coverage::Arena& arena, const coverage::Pla
       [this](const aerie_msgs::odometry_t& m, std::string_view) { scorer_.odometry(m); });
   events_ = subscribe<aerie_msgs::sim_event_t>(
       bus, std::string(channels::kSimEvent),
-      [this](const aerie_msgs::sim_event_t& m, std::string_view) { scorer_.event(m); });
+      [this](const aerie_msgs::sim_event_t& m, std::string_view) {
+        scorer_.event(m);
+        landing_.event(m);
+      });
   reports_ = subscribe<aerie_msgs::object_report_t>(
       bus, std::string(channels::kObjectReport),
       [this](const aerie_msgs::object_report_t& m, std::string_view) { scorer_.object_report(m); });

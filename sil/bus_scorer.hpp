@@ -10,6 +10,7 @@
 #include "coverage/arena.hpp"
 #include "coverage/planner.hpp"
 #include "protocol/bus.hpp"
+#include "sil/landing_score.hpp"
 #include "sil/mission_score.hpp"
 
 namespace aerie::sil {
@@ -27,9 +28,12 @@ class BusScorer {
 
   // The figures so far (see MissionScorer::score).
   MissionScore score() const { return scorer_.score(); }
+  // Challenge 1's figures so far (see LandingScorer), from the same truth and events.
+  const LandingScore& landing() const { return landing_.score(); }
 
  private:
   MissionScorer scorer_;
+  LandingScorer landing_;
   Subscription truth_, status_, odometry_, events_, reports_;
 };
 

@@ -121,6 +121,10 @@ void LockstepMission::relay(std::span<const std::uint8_t> frame) {
 
 MissionScore LockstepMission::score() const { return scorer_ ? scorer_->score() : MissionScore{}; }
 
+LandingScore LockstepMission::landing_score() const {
+  return scorer_ ? scorer_->landing() : LandingScore{};
+}
+
 int LockstepMission::count_events(sim::EventKind kind) { return rig_.world().event_count(kind); }
 
 }  // namespace aerie::sil

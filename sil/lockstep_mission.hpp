@@ -92,6 +92,8 @@ class LockstepMission {
 
   // Scoring from the bus (truth, status, odometry) and the world's event log.
   MissionScore score() const;
+  // Challenge 1's figures from the same bus (landed, touchdown, unsafe descents, crashes).
+  LandingScore landing_score() const;
   // Events of `kind` (a sim_event_kind_t constant) the world has logged so far.
   int count_events(sim::EventKind kind);
 

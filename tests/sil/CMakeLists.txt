@@ -2,6 +2,7 @@
 aerie_test(mission_score_test
   SOURCES
     bus_scorer_test.cpp
+    landing_score_test.cpp
     mission_score_test.cpp
   LIBS aerie_sil_score)
 
@@ -10,3 +11,9 @@ aerie_test(lockstep_mission_test
   SOURCES lockstep_mission_test.cpp
   LIBS aerie_sil
   PROPERTIES TIMEOUT 300)
+
+# Challenge 1: one seeded landing on the moving platform in lockstep.
+aerie_test(lockstep_landing_test
+  SOURCES lockstep_landing_test.cpp
+  LIBS aerie_sil
+  PROPERTIES TIMEOUT 600)
