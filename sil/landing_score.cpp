@@ -60,23 +60,29 @@ void LandingScorer::event(const aerie_msgs::sim_event_t& msg) {
   switch (msg.kind.value) {
     case K::ARMED:
       m.armed_s = msg.t_s;
+      m.disarmed_s.reset();
       break;
     case K::CRASH:
       ++score_.crashes;
       m.on_deck = false;
       [[fallthrough]];
     case K::LANDED:
-      if (!on_platform || scored_) break;
+      if (!on_platform || score_.landed) break;  // the touchdown that ends on the deck
       scored_ = msg.body;
       score_.touchdown_rel_speed_mps = msg.value;
       if (deck_) score_.platform_speed_kmh = deck_->velocity.head<2>().norm() * 3.6;
       pending_offset_ = msg.body;
       m.on_deck = msg.kind.value == K::LANDED;
+      if (m.on_deck && m.disarmed_s) {  // motors off just above the deck
+        score_.landed = true;
+        if (m.armed_s) score_.landing_time_s = *m.disarmed_s - *m.armed_s;
+      }
       break;
     case K::TAKEOFF:
       m.on_deck = false;
       break;
     case K::DISARMED:
+      m.disarmed_s = msg.t_s;
       if (m.on_deck && scored_ == msg.body && !score_.landed) {
         score_.landed = true;
         if (m.armed_s) score_.landing_time_s = msg.t_s - *m.armed_s;

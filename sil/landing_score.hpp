@@ -4,7 +4,8 @@
 // is the world's touchdown on the deck and the motors off there.
 //
 //   landed                   a MAV touched down on the deck without crashing and its motors
-//                            went off while it stood there
+//                            went off while it stood there (or just before: a land detector
+//                            cuts them a few centimetres up, and the MAV drops onto the deck)
 //   landing_time_s           [s] its ARMED event (the START command arms it) to its DISARMED
 //   platform_speed_kmh       [km/h] the platform's speed at the touchdown
 //   touchdown_offset_m       [m] horizontal distance of the MAV from the deck's centre there
@@ -12,7 +13,8 @@
 //   unsafe_descents          times a MAV started sinking (faster than unsafe_sink_mps) below
 //                            unsafe_height_m over the ground while not over the deck
 //   crashes                  the world's CRASH events (any surface)
-// The first touchdown on the deck is the one scored. One scorer per run; single-threaded.
+// The last touchdown on the deck (a MAV may touch and lift off again before it stays) is scored.
+// One scorer per run; single-threaded.
 #pragma once
 
 #include <map>
@@ -51,9 +53,10 @@ class LandingScorer {
 
  private:
   struct Mav {
-    std::optional<double> armed_s;  // [s] world time of the last ARMED
-    bool unsafe = false;            // inside an unsafe descent now
-    bool on_deck = false;           // touched down on the deck (not crashed), motors still on
+    std::optional<double> armed_s;     // [s] world time of the last ARMED
+    std::optional<double> disarmed_s;  // [s] of the last DISARMED since, while not landed
+    bool unsafe = false;               // inside an unsafe descent now
+    bool on_deck = false;              // touched down on the deck (not crashed), motors still on
   };
   struct Deck {
     Eigen::Vector3d position = Eigen::Vector3d::Zero();

@@ -23,6 +23,7 @@ TEST(LockstepLanding, OneSeededFlightLandsOnTheMovingPlatform) {
       coverage::load_arena(AERIE_SOURCE_DIR "/deploy/arenas/mbzirc_ch1.yaml"),
       load_fleet(AERIE_SOURCE_DIR "/deploy/fleets/mbzirc1.yaml"));
   const bool landed = mission.run_until_landed(150s);
+  mission.executor().run_for(3s);  // the world's touchdown and its events after the motors went off
   const AgentNode& agent = mission.agent(1);
   ASSERT_TRUE(agent.mission());
   EXPECT_EQ(agent.mission()->task, aerie_msgs::mission_t::TASK_LAND_ON_PLATFORM);
@@ -32,8 +33,10 @@ TEST(LockstepLanding, OneSeededFlightLandsOnTheMovingPlatform) {
   EXPECT_TRUE(s.landed);
   EXPECT_EQ(s.crashes, 0);
   EXPECT_EQ(s.unsafe_descents, 0);
-  ASSERT_TRUE(s.touchdown_offset_m && s.touchdown_rel_speed_mps && s.platform_speed_kmh &&
-              s.landing_time_s);
+  ASSERT_TRUE(s.touchdown_offset_m);
+  ASSERT_TRUE(s.touchdown_rel_speed_mps);
+  ASSERT_TRUE(s.platform_speed_kmh);
+  ASSERT_TRUE(s.landing_time_s);
   EXPECT_LT(*s.touchdown_offset_m, 0.75) << "on the deck";
   EXPECT_LT(*s.touchdown_rel_speed_mps, 2.0) << "below the crash speed";
   EXPECT_NEAR(*s.platform_speed_kmh, 15, 0.1);
