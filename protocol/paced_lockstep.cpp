@@ -40,8 +40,41 @@ double PacedLockstep::achieved_rate() const {
   return wall > 0 ? to_seconds(simulated()) / wall : 0.0;
 }
 
+Duration PacedLockstep::held() const {
+  Steady::duration d = held_;
+  if (holding_) d += Steady::now() - hold_start_;
+  return std::chrono::duration_cast<Duration>(d);
+}
+
+bool PacedLockstep::check_hold() {
+  const bool hold = hold_ && hold_();
+  if (hold == holding_) return hold;
+  holding_ = hold;
+  const auto now = Steady::now();
+  if (hold) {
+    ++holds_;
+    hold_start_ = now;
+  } else {
+    held_ += now - hold_start_;
+    anchor_sim_ = sim_.now();
+    anchor_wall_ = now;
+  }
+  if (on_hold_change) on_hold_change(hold);
+  return hold;
+}
+
+void PacedLockstep::react_later() {
+  hold_timer_ = wall_.after(options_.tick, [this, alive = std::weak_ptr<bool>(alive_)] {
+    if (alive.lock()) react();
+  });
+}
+
 void PacedLockstep::react() {
   if (stopped_) return;
+  if (check_hold()) {
+    if (rate_ == 0) react_later();
+    return;
+  }
   Time target = sim_.now() + options_.max_chunk;
   if (rate_ > 0) {
     const auto wall = std::chrono::duration_cast<Duration>(Steady::now() - anchor_wall_);

@@ -6,8 +6,14 @@
 // simulated instant between two simulated events, never in the middle of one.
 //
 // rate 0 runs as fast as possible: one reaction after another, each `max_chunk` of simulated
-// time, with the wall executor's I/O served in between (followers that cannot keep up fall
-// behind; there is no back-pressure).
+// time, with the wall executor's I/O served in between.
+//
+// Back-pressure: while the `hold` predicate (set with hold_while()) answers true, simulated time
+// does not advance (the wall executor keeps serving I/O, asking again every `tick`); when it
+// answers false again the schedule restarts from that moment, so held time is neither caught up
+// nor counted as lag. The simulator holds while an agent process lags its clock
+// (sim/agent_lag.hpp), so a machine that cannot carry the requested rate runs slower instead of
+// leaving its agents behind; with rate 0 the run goes as fast as its slowest follower.
 //
 // When the CPU cannot keep up, the simulation runs behind its schedule: each reaction runs at
 // most `max_chunk` of simulated time so I/O is still served, and once the simulation is more
@@ -57,6 +63,14 @@ class PacedLockstep {
   Duration dropped_time() const { return dropped_; }
   std::uint64_t resets() const { return resets_; }
   std::uint64_t events() const { return events_; }
+  // Back-pressure (see above). @pre called before the wall executor runs, or on its thread.
+  void hold_while(std::function<bool()> hold) { hold_ = std::move(hold); }
+  bool holding() const { return holding_; }
+  // How many holds began, and the wall time spent holding (the current hold included).
+  std::uint64_t holds() const { return holds_; }
+  Duration held() const;
+  // Called on the wall thread when a hold begins and when it ends.
+  std::function<void(bool holding)> on_hold_change;
   // Makes the simulated clock stop at `t` (the pacer stops advancing it there).
   void stop_at(Time t) { stop_at_ = t; }
   // Called once when the simulated clock reaches stop_at().
@@ -65,6 +79,9 @@ class PacedLockstep {
  private:
   using Steady = std::chrono::steady_clock;
   void react();
+  // True while held; begins and ends holds.
+  bool check_hold();
+  void react_later();
 
   LockstepExecutor& sim_;
   RealtimeExecutor& wall_;
@@ -76,7 +93,12 @@ class PacedLockstep {
   Time anchor_sim_;
   Steady::time_point anchor_wall_;
   Duration max_lag_seen_{}, dropped_{};
-  std::uint64_t resets_ = 0, events_ = 0;
+  std::uint64_t resets_ = 0, events_ = 0, holds_ = 0;
+  std::function<bool()> hold_;
+  bool holding_ = false;
+  Steady::time_point hold_start_;
+  Steady::duration held_{};
+  TimerHandle hold_timer_;
   std::optional<Time> stop_at_;
   bool stopped_ = false;
   TimerHandle timer_;

@@ -15,6 +15,7 @@ target_link_libraries(aerie_sim_camera_link PUBLIC aerie_hal_sim aerie_protocol 
 target_include_directories(aerie_sim_camera_link SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 add_library(aerie_sim
+  follower_lag.cpp
   hal_server.cpp
   rtcm_base.cpp
   sim_hal.cpp

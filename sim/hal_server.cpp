@@ -114,6 +114,7 @@ struct HalServer::Impl {
     switch (m.kind) {
       case A::KIND_ATTITUDE:
         hal.command(hal::sim_link::attitude_from_msg(m));
+        last_command = from_utime(m.header.utime);
         break;
       case A::KIND_ARM:
         hal.arm(m.on);
@@ -138,6 +139,7 @@ struct HalServer::Impl {
   SimHal hal;
   Stats stats;
   std::int64_t last_seq = 0;
+  std::optional<Time> last_command;
   aerie_msgs::sim_imu_t imu_batch{};
   Publisher<aerie_msgs::sim_imu_t> imu;
   Publisher<aerie_msgs::sim_vio_t> vio;
@@ -157,5 +159,9 @@ HalServer::~HalServer() = default;
 int HalServer::mav_id() const { return impl_->id; }
 SimHal& HalServer::hal() { return impl_->hal; }
 const HalServer::Stats& HalServer::stats() const { return impl_->stats; }
+std::optional<Time> HalServer::flying_command_stamp() const {
+  if (!impl_->hal.armed()) return std::nullopt;
+  return impl_->last_command;
+}
 
 }  // namespace aerie::sim

@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "protocol/bus.hpp"
 #include "protocol/executor.hpp"
@@ -58,6 +59,9 @@ class HalServer {
   // The served HAL (e.g. to feed it RTCM directly, or for tests to read its true biases).
   SimHal& hal();
   const Stats& stats() const;
+  // The header.utime of the newest attitude command applied while the MAV is armed: the agent's
+  // simulated time when it computed it (nullopt while disarmed or before the first command).
+  std::optional<Time> flying_command_stamp() const;
 
  private:
   struct Impl;

@@ -16,15 +16,18 @@
 
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/heartbeat_t.hpp"
+#include "protocol/channels.hpp"
 #include "protocol/command_line.hpp"
 #include "protocol/exit_codes.hpp"
 #include "protocol/heartbeat.hpp"
 #include "protocol/lockstep_executor.hpp"
+#include "protocol/message_io.hpp"
 #include "protocol/node_key.hpp"
 #include "protocol/node_process.hpp"
 #include "protocol/paced_lockstep.hpp"
 #include "protocol/roster.hpp"
 #include "protocol/signing.hpp"
+#include "sim/follower_lag.hpp"
 #include "sim/hal_server.hpp"
 #include "sim/rtcm_base.hpp"
 #include "sim/scenario.hpp"
@@ -40,6 +43,7 @@ struct Options {
   std::optional<double> sim_duration_s;
   int rtcm_port = 7701;
   bool direct_rtcm = false;
+  double max_agent_lag_s = 0.1;  // 0: no back-pressure
   aerie::sim::HalServerOptions hal;
   std::string event_log;
 };
@@ -57,7 +61,7 @@ aerie::sim::Scenario with_clock_rate(aerie::sim::Scenario s, double rate_hz) {
 
 struct SimProcess {
   SimProcess(aerie::sim::Scenario scenario, aerie::Bus& bus, aerie::RealtimeExecutor& wall,
-             const Options& o, const aerie::PrivateKey& key)
+             const Options& o, const aerie::PrivateKey& key, aerie::Roster roster)
       : signer(aerie_msgs::header_t::SIMULATOR, key),
         sim(start_time()),
         world(with_clock_rate(std::move(scenario), o.clock_rate_hz)),
@@ -88,6 +92,7 @@ struct SimProcess {
     });
     base->start(sim);
     pacer.emplace(sim, wall, o.rate);
+    if (o.max_agent_lag_s > 0) hold_for_followers(bus, wall, o, std::move(roster));
     if (o.sim_duration_s) {
       pacer->stop_at(sim.now() + aerie::from_seconds(*o.sim_duration_s));
       pacer->on_stop = [&wall] { wall.stop(); };
@@ -100,7 +105,63 @@ struct SimProcess {
         o.hal.imu_batch, o.direct_rtcm ? ", RTCM fed to every receiver directly" : "");
   }
 
+  // Back-pressure: the world holds while a follower (an agent, the ground station) lags its clock
+  // by more than the bound, and says so (at the first hold, then every 10 s of wall time while it
+  // goes on). Agents' flight commands bound their lag finely; every follower's signed heartbeat
+  // (checked against the roster; a forged one could only slow the simulation) covers the rest.
+  void hold_for_followers(aerie::Bus& bus, aerie::RealtimeExecutor& wall, const Options& o,
+                          aerie::Roster roster) {
+    lag.emplace(
+        aerie::sim::FollowerLag::Options{.max_lag = aerie::from_seconds(o.max_agent_lag_s)});
+    verifier.emplace(std::move(roster));
+    heartbeats =
+        bus.subscribe(std::string(aerie::channels::kHeartbeat), [this](const aerie::BusMessage& m) {
+          const auto hb = aerie::decode<aerie_msgs::heartbeat_t>(m.data);
+          if (!hb) return;
+          using H = aerie_msgs::heartbeat_t;
+          if (hb->role != H::ROLE_AGENT && hb->role != H::ROLE_GROUND_STATION) return;
+          if (!verifier->verify(*hb, m.channel, std::nullopt).ok()) return;
+          const std::string name = (hb->role == H::ROLE_AGENT ? "agent " : "ground station ") +
+                                   std::to_string(hb->header.sender) + " heartbeats";
+          lag->observe(name, aerie::from_utime(hb->header.utime), std::chrono::seconds(1),
+                       std::chrono::steady_clock::now());
+        });
+    for (const auto& [id, s] : servers)
+      command_stream[id] = "agent " + std::to_string(id) + " commands";
+    pacer->hold_while([this] {
+      const auto now = std::chrono::steady_clock::now();
+      for (const auto& [id, s] : servers)
+        lag->observe(command_stream[id], s->flying_command_stamp(), aerie::Duration::zero(), now);
+      return lag->behind(sim.now(), now);
+    });
+    pacer->on_hold_change = [this, rate = o.rate](bool holding) {
+      if (holding && pacer->holds() == 1)
+        spdlog::warn(
+            "aerie-sim: {} lags the simulated clock by more than {:.3f} s: holding the world "
+            "until it catches up (back-pressure: this machine carries less than {}x)",
+            lag->lagging_stream(), aerie::to_seconds(lag->options().max_lag), rate);
+    };
+    pressure_report = wall.every(
+        std::chrono::seconds(10),
+        [this, last = std::uint64_t{0}, last_held = aerie::Duration{}]() mutable {
+          if (pacer->holds() == last) return;
+          spdlog::warn(
+              "aerie-sim: back-pressure held the world {} times for {:.2f} s of the last 10 s "
+              "(largest lag {:.3f} s: {}); achieved rate {:.2f}x",
+              pacer->holds() - last, aerie::to_seconds(pacer->held() - last_held),
+              aerie::to_seconds(lag->max_lag()), lag->max_lag_stream(), pacer->achieved_rate());
+          last = pacer->holds();
+          last_held = pacer->held();
+        });
+  }
+
   ~SimProcess() {
+    if (lag)
+      spdlog::info(
+          "aerie-sim: back-pressure held the world {} times for {:.2f} s of wall time; largest "
+          "lag {:.3f} s ({}; bound {:.3f} s); {} lagging followers went silent",
+          pacer->holds(), aerie::to_seconds(pacer->held()), aerie::to_seconds(lag->max_lag()),
+          lag->max_lag_stream(), aerie::to_seconds(lag->options().max_lag), lag->silences());
     spdlog::info(
         "aerie-sim: simulated {:.2f} s in {:.2f} s of wall time: real-time factor {:.3f} "
         "(asked {}), max lag {:.3f} s, {} resets dropping {:.3f} s, {} events",
@@ -132,6 +193,11 @@ struct SimProcess {
   std::optional<aerie::sim::RtcmBase> base;
   std::optional<aerie::sim::RtcmTcpServer> server;
   std::optional<aerie::PacedLockstep> pacer;
+  std::optional<aerie::sim::FollowerLag> lag;
+  std::optional<aerie::Verifier> verifier;
+  aerie::Subscription heartbeats;
+  std::map<int, std::string> command_stream;
+  aerie::TimerHandle pressure_report;
   std::string log_path;
 };
 
@@ -172,6 +238,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000));
   app.add_flag("--direct-rtcm", o.direct_rtcm,
                "feed the base's RTCM to every simulated receiver directly (no relay needed)");
+  app.add_option("--max-agent-lag", o.max_agent_lag_s,
+                 "back-pressure: hold the world while an agent or the ground station lags the "
+                 "simulated clock by more than this [s] (0: never)")
+      ->capture_default_str()
+      ->check(aerie::kFiniteNonNegative);
   app.add_option("--rtcm-port", o.rtcm_port,
                  "TCP port on 127.0.0.1 for the base's RTCM 3 stream (0: any free, -1: off)")
       ->capture_default_str()
@@ -187,10 +258,11 @@ int main(int argc, char** argv) {
       ->required();
   if (const auto code = aerie::parse_command_line(app, argc, argv)) return *code;
   std::optional<aerie::PrivateKey> key;
+  std::optional<aerie::Roster> roster;
   try {
     key = aerie::PrivateKey::load(key_file);
-    aerie::Roster::load(fleet_file)
-        .check_own_key(aerie_msgs::header_t::SIMULATOR, key->public_key(), key_file.string());
+    roster = aerie::Roster::load(fleet_file);
+    roster->check_own_key(aerie_msgs::header_t::SIMULATOR, key->public_key(), key_file.string());
   } catch (const std::exception& e) {
     spdlog::error("aerie-sim: {}", e.what());
     return aerie::kExitBadInput;
@@ -199,6 +271,6 @@ int main(int argc, char** argv) {
     aerie::sim::Scenario s =
         scenario_file.empty() ? aerie::sim::Scenario{} : aerie::sim::Scenario::load(scenario_file);
     if (seed) s.seed = static_cast<std::uint64_t>(*seed);
-    return std::make_shared<SimProcess>(std::move(s), bus, ex, o, *key);
+    return std::make_shared<SimProcess>(std::move(s), bus, ex, o, *key, *roster);
   });
 }

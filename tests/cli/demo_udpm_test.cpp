@@ -26,6 +26,11 @@ namespace {
 
 using namespace std::chrono_literals;
 
+std::string file_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 TEST(DemoMultiProcess, ThreeAgentsFinishAndLandAfterTheGroundStationIsKilled) {
   if (!test::udpm_skip_reason().empty()) GTEST_SKIP() << test::udpm_skip_reason();
   const std::filesystem::path out =
@@ -67,9 +72,38 @@ TEST(DemoMultiProcess, ThreeAgentsFinishAndLandAfterTheGroundStationIsKilled) {
   std::filesystem::remove_all(out);
 }
 
-std::string file_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
+// Asked for more than the machine carries (40x on two shared cores), the simulator holds the world
+// while an agent lags its clock (back-pressure) and says so, so the mission flies as it does at
+// 5x: before, agents fell seconds behind, their estimators diverged and MAVs crashed.
+TEST(DemoMultiProcess, AtRate40TheSimulatorHoldsForItsAgentsAndTheMissionFlies) {
+  if (!test::udpm_skip_reason().empty()) GTEST_SKIP() << test::udpm_skip_reason();
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / ("aerie_demo_rate40_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(out);
+  ChildProcess demo({AERIE_BIN_DIR "/aerie", "demo", "--rate", "40", "--agents", "3", "--duration",
+                     "300", "--bus", test::udpm_url(7775), "--out", out.string()});
+  const std::optional<ExitStatus> rc = demo.wait_for(240s);
+  ASSERT_TRUE(rc.has_value()) << "aerie demo did not finish in 240 s";
+  EXPECT_EQ(*rc, 0);
+  std::ifstream in(out / "summary.json");
+  ASSERT_TRUE(in) << "no summary.json";
+  const nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["collisions"], 0);
+  EXPECT_EQ(s["crashes"], 0);
+  EXPECT_GE(s["min_separation_m"].get<double>(), 2.0);
+  EXPECT_GE(s["coverage_ratio"].get<double>(), 0.99);
+  for (const auto& a : s["agents"]) {
+    EXPECT_GT(a["rtk_fix_fraction"].get<double>(), 0.9) << a.dump();
+    EXPECT_LT(a["position_rmse_m"].get<double>(), 0.1) << a.dump();
+  }
+  const double achieved = s["sim_time_s"].get<double>() / s["wall_time_s"].get<double>();
+  const std::string sim_log = file_text(out / "aerie-sim.log");
+  if (achieved < 0.8 * 40)
+    EXPECT_NE(sim_log.find("back-pressure held the world"), std::string::npos)
+        << "ran at " << achieved << "x of 40x without saying why";
+  std::printf("demo at --rate 40: achieved %.1fx, coverage %.4f, min separation %.2f m\n", achieved,
+              s["coverage_ratio"].get<double>(), s["min_separation_m"].get<double>());
+  std::filesystem::remove_all(out);
 }
 
 // The processes other than `except` whose command line names `dir` (each process of one demo run

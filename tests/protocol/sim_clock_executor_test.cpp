@@ -278,6 +278,34 @@ TEST(PacedLockstep, FallsBehindAndResetsWhenTheSimulationIsTooSlow) {
   EXPECT_GT(pacer.dropped_time(), 250ms);  // more than rate x max_lag
 }
 
+// Back-pressure: a follower at 5x behind a pacer asked for 20x (and for as fast as possible) is
+// never more than the hold bound plus one reaction's chunk behind; the pacer holds instead of
+// leaving it behind, and its schedule restarts after each hold (no resets, nothing dropped).
+TEST(PacedLockstep, HoldsWhileAFollowerLagsAndNeverLeavesItBehind) {
+  for (const double rate : {20.0, 0.0}) {
+    RealtimeExecutor wall;
+    LockstepExecutor sim(kT0);
+    auto t = sim.every(1ms, [] {});
+    Time follower = kT0;
+    Duration worst{};
+    auto f = wall.every(10ms, [&] {
+      follower = std::min(sim.now(), follower + 50ms);
+      worst = std::max(worst, sim.now() - follower);
+    });
+    PacedLockstep pacer(sim, wall, rate, {.max_chunk = 20ms});
+    int changes = 0;
+    pacer.on_hold_change = [&](bool) { ++changes; };
+    pacer.hold_while([&] { return sim.now() - follower > 100ms; });
+    wall.run_for(from_seconds(0.5));
+    EXPECT_LE(worst, 100ms + 20ms) << rate;
+    EXPECT_GT(sim.now() - kT0, 200ms) << rate;  // it still ran
+    EXPECT_GT(pacer.holds(), 0u) << rate;
+    EXPECT_GT(pacer.held(), Duration::zero()) << rate;
+    EXPECT_GE(changes, 1) << rate;
+    EXPECT_EQ(pacer.resets(), 0u) << rate;
+  }
+}
+
 TEST(PacedLockstep, RefusesBadArguments) {
   RealtimeExecutor wall;
   LockstepExecutor sim;

@@ -1,5 +1,6 @@
 aerie_test(sim_test
   SOURCES
+    follower_lag_test.cpp
     camera_test.cpp
     remote_camera_test.cpp
     rtcm_base_test.cpp
