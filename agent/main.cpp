@@ -2,12 +2,15 @@
 //
 // `--hal NAME` picks the hardware backend (agent/hal/hal_factory.hpp), which also decides the
 // clock the process follows: today's only backend, `sim`, flies the MAV that aerie-sim serves over
-// the bus and follows the simulator's clock. The enu frame is the site's: the origin
-// of the arena file (--arena) or --origin, and missions whose arena has another origin are
+// the bus and follows the simulator's clock, and renders the MAV's camera in this process from
+// the world state aerie-sim publishes, as the scenario file of `--scenario` describes it (the
+// same file aerie-sim runs; without it the MAV flies blind). The enu frame is the site's: the
+// origin of the arena file (--arena) or --origin, and missions whose arena has another origin are
 // refused. The tuning constants come from a parameter file (--params FILE; agent/agent_params.hpp,
 // every one listed by --print-params); the command-line options below override it. The object
 // detector's parameters, the ones tuned on the field, are a file of their own (--perception).
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -48,7 +51,27 @@ struct Agent {
   std::unique_ptr<aerie::Verifier> verifier;
   std::unique_ptr<aerie::AgentNode> node;
   std::unique_ptr<aerie::fleet::RtcmUdpLink> udp;
+  Agent() = default;
+  Agent(const Agent&) = delete;
+  Agent& operator=(const Agent&) = delete;
+  // Says what the object search made of the camera's frames.
+  ~Agent() {
+    if (!node) return;
+    const aerie::pickup::SearchStats& s = node->objects().stats();
+    spdlog::info(
+        "object search: {} camera frames, {} located, {} dropped while detection was busy, {} "
+        "not located, {} observations; slowest frame {:.1f} ms",
+        s.frames, s.processed, s.dropped, s.failed, s.observations, 1e3 * s.busy_max_s);
+  }
 };
+
+// The CPU time this process used [s] (user + system), for the end-of-run line.
+double cpu_seconds() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * t.tv_usec; };
+  return s(u.ru_utime) + s(u.ru_stime);
+}
 
 }  // namespace
 
@@ -58,6 +81,7 @@ int main(int argc, char** argv) {
   aerie::AgentConfig config;
   std::string hal = "sim";
   std::filesystem::path key_file, fleet_file, arena_file, params_file, perception_file;
+  std::filesystem::path scenario_file;
   std::vector<double> origin;
   std::string udp_address = "0.0.0.0";
   int udp_port = aerie::kRtcmUdpPort;
@@ -102,6 +126,10 @@ int main(int argc, char** argv) {
   app.add_option("--hal", hal, aerie::hal::backends_help())
       ->check(CLI::IsMember(aerie::hal::backend_names()))
       ->capture_default_str();
+  app.add_option("--scenario", scenario_file,
+                 "sim backend: the scenario file aerie-sim runs; its camera keys and object "
+                 "sizes are the camera this process renders (without it: no camera)")
+      ->check(CLI::ExistingFile);
   app.add_option("--key", key_file,
                  "this agent's private key file (aerie keygen; mode 0600): it signs everything "
                  "it sends with it")
@@ -141,6 +169,7 @@ int main(int argc, char** argv) {
   if (const auto code = aerie::parse_command_line(app, argc, argv)) return *code;
 
   aerie::Geodetic frame_origin;
+  aerie::hal::HalOptions hal_options;
   aerie::Roster roster;
   std::optional<aerie::PrivateKey> key;
   try {
@@ -153,6 +182,10 @@ int main(int argc, char** argv) {
     if (fallback_opt->count() > 0) config.link.fallback_after = aerie::from_seconds(fallback_s);
     if (trial_opt->count() > 0) config.trial.duration = aerie::from_seconds(trial_s);
     aerie::delivery::check_config(config.delivery);
+    if (!scenario_file.empty()) {
+      if (hal != "sim") throw aerie::InputError("--scenario is for the sim backend only");
+      hal_options.sim_cameras = aerie::hal::load_scenario_cameras(scenario_file);
+    }
     if (no_preflight) config.require_preflight = false;
     spdlog::info("aerie-agent {}: parameters from {}, perception from {}; fallback after {:.1f} s",
                  config.id, params_file.empty() ? "the defaults" : params_file.string(),
@@ -169,8 +202,8 @@ int main(int argc, char** argv) {
     return aerie::exit_code_of(e);
   }
 
-  return aerie::hal::run_on_hal(
-      hal, options, config.id, roster,
+  const int code = aerie::hal::run_on_hal(
+      hal, options, hal_options, config.id, roster,
       [&](aerie::hal::Hal& h, aerie::Bus& bus, aerie::Executor& ex, aerie::RealtimeExecutor& io) {
         auto a = std::make_shared<Agent>();
         a->signer = std::make_unique<aerie::Signer>(config.id, *key);
@@ -187,4 +220,6 @@ int main(int argc, char** argv) {
                      frame_origin.height_m);
         return a;
       });
+  spdlog::info("aerie-agent {}: {:.1f} s of CPU time", config.id, cpu_seconds());
+  return code;
 }

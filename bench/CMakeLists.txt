@@ -59,6 +59,6 @@ target_include_directories(landing_bench PRIVATE ${PROJECT_SOURCE_DIR})
 # Object detection: perception::Detector at full and quarter resolution beside the plain OpenCV
 # pipeline on the same rendered Challenge 3 frames, with the ratios.
 add_executable(perception_bench perception_bench.cpp)
-target_link_libraries(perception_bench PRIVATE aerie_perception aerie_sim_camera_link
+target_link_libraries(perception_bench PRIVATE aerie_perception aerie_hal_sim_camera
                       benchmark::benchmark aerie_warnings)
 target_include_directories(perception_bench PRIVATE ${PROJECT_SOURCE_DIR})

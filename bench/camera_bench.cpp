@@ -6,7 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include "aerie_msgs/body_state_t.hpp"
-#include "sim/camera.hpp"
+#include "agent/hal/sim/camera_renderer.hpp"
 
 namespace aerie::sim {
 namespace {

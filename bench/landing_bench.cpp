@@ -26,11 +26,11 @@
 #include <random>
 
 #include "aerie_msgs/body_state_t.hpp"
+#include "agent/hal/sim/camera_renderer.hpp"
 #include "agent/landing/interception_planner.hpp"
 #include "agent/landing/platform_detector.hpp"
 #include "agent/landing/platform_filter.hpp"
 #include "agent/landing/track.hpp"
-#include "sim/camera.hpp"
 
 namespace aerie::landing {
 namespace {
@@ -45,20 +45,20 @@ struct Frame {
 // The platform at (3, -2) heading 0.4 rad, the camera `height` over the deck and `offset` from it.
 Frame frame(double height, const Eigen::Vector2d& offset) {
   cv::setNumThreads(1);
-  const sim::CameraRenderer cam(sim::ch1_camera());
-  sim::CameraScene scene;
+  const hal::CameraRenderer cam(hal::ch1_camera());
+  hal::CameraScene scene;
   scene.bodies.push_back(
       {aerie_msgs::body_state_t::KIND_PLATFORM, 0, {3, -2, kDeckZ}, 0.4, 1.5, 0});
   Frame f;
   f.pose =
-      sim::nadir_camera_pose({3 + offset.x(), -2 + offset.y(), kDeckZ + height},
+      hal::nadir_camera_pose({3 + offset.x(), -2 + offset.y(), kDeckZ + height},
                              Eigen::Quaterniond(Eigen::AngleAxisd(0.08, Eigen::Vector3d::UnitX())));
   cam.render(scene, f.pose, 7.0, f.image);
   return f;
 }
 
 PlatformDetector detector() {
-  const auto c = sim::ch1_camera();
+  const auto c = hal::ch1_camera();
   return {CameraModel(c.intrinsics, c.max_view_angle_rad), DetectorConfig{}};
 }
 

@@ -18,8 +18,8 @@
 #include <vector>
 
 #include "aerie_msgs/body_state_t.hpp"
+#include "agent/hal/sim/camera_renderer.hpp"
 #include "agent/perception/detector.hpp"
-#include "sim/camera.hpp"
 
 namespace aerie::perception {
 namespace {
@@ -35,8 +35,8 @@ using B = aerie_msgs::body_state_t;
 
 // Frame i: the drop box, 12 discs of the four disc colours scattered over the footprint and two
 // orange large objects, seen from 5 m with a small tilt and another yaw and lighting time.
-sim::CameraScene scene(int i) {
-  sim::CameraScene s;
+hal::CameraScene scene(int i) {
+  hal::CameraScene s;
   s.bodies.push_back({B::KIND_DROPBOX, 0, {-2.5, 1.5, 0}, 0.2 * i, 1.0, 0});
   for (int d = 0; d < 12; ++d) {
     const double a = 0.52 * d + 0.3 * i, r = 0.8 + 0.35 * d;
@@ -55,14 +55,14 @@ sim::CameraScene scene(int i) {
 const Frames& frames() {
   static const Frames f = [] {
     Frames out;
-    const sim::CameraConfig config = sim::ch3_camera();
+    const hal::CameraConfig config = hal::ch3_camera();
     out.intrinsics = config.intrinsics;
-    const sim::CameraRenderer cam(config);
+    const hal::CameraRenderer cam(config);
     for (int i = 0; i < kFrames; ++i) {
       const Eigen::Quaterniond q(Eigen::AngleAxisd(0.8 * i, Eigen::Vector3d::UnitZ()) *
                                  Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX()));
       cv::Mat img, quarter;
-      cam.render(scene(i), sim::nadir_camera_pose({0.1 * i, -0.05 * i, 5.0}, q), 5.0 * i, img);
+      cam.render(scene(i), hal::nadir_camera_pose({0.1 * i, -0.05 * i, 5.0}, q), 5.0 * i, img);
       cv::resize(img, quarter, {img.cols / 2, img.rows / 2}, 0, 0, cv::INTER_NEAREST);
       out.full.push_back(std::move(img));
       out.quarter.push_back(std::move(quarter));

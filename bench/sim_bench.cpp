@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "aerie_msgs/header_t.hpp"
+#include "agent/hal/sim/camera_renderer.hpp"
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/simulation_keys.hpp"
-#include "sim/camera.hpp"
 #include "sim/pilot.hpp"
 #include "sim/rtcm_base.hpp"
 #include "sim/sim_hal.hpp"

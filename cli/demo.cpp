@@ -468,7 +468,8 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
         std::vector<std::string>{
             (bin / "aerie-agent").string(), "--id", std::to_string(id), "--bus", o.bus_url, "--key",
             agent_keys[id].string(), "--fleet", fleet_used.string(), "--arena", arena_file.string(),
-            "--rtcm-udp-port", "0", "--trial-duration", fmt::format("{}", agent_trial_s(o))},
+            "--rtcm-udp-port", "0", "--trial-duration", fmt::format("{}", agent_trial_s(o)),
+            "--scenario", scenario_file.string()},
         o.out / fmt::format("aerie-agent-{}.log", id)));
   }
 

@@ -10,12 +10,12 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "agent/hal/sim/camera_params.hpp"
 #include "agent/perception/detector.hpp"
 #include "agent/perception/object_observer.hpp"
 #include "agent/perception/perception_params.hpp"
 #include "protocol/atomic_file.hpp"
 #include "protocol/config.hpp"
-#include "sim/scenario.hpp"
 
 namespace aerie::cli {
 namespace {
@@ -30,7 +30,7 @@ struct BadInput : std::runtime_error {
 
 hal::CameraIntrinsics load_camera(const std::filesystem::path& file) {
   const Config c = Config::load(file);
-  const sim::CameraParams p = sim::read_camera_params(c, sim::CameraParams::ch3());
+  const hal::CameraParams p = hal::CameraParams::from_config(c, hal::CameraParams::ch3());
   c.reject_unknown();
   return p.intrinsics;
 }

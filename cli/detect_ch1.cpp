@@ -9,11 +9,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "agent/agent_params.hpp"
+#include "agent/hal/sim/camera_params.hpp"
 #include "agent/landing/deck_plane.hpp"
 #include "agent/landing/platform_detector.hpp"
 #include "protocol/atomic_file.hpp"
 #include "protocol/config.hpp"
-#include "sim/scenario.hpp"
 
 namespace aerie::cli {
 namespace {
@@ -49,12 +49,12 @@ int detect_ch1(const DetectCh1Options& o) {
     fmt::print(stderr, "aerie detect --ch1: needs --camera FILE, --altitude M > 0 and images\n");
     return 2;
   }
-  sim::CameraParams cam;
+  hal::CameraParams cam;
   AgentConfig agent;
   try {
     const Config file = Config::load(o.camera);
     const auto c = file.child_if("camera");
-    cam = sim::CameraParams::from_config(c ? *c : file, sim::CameraParams::ch1());
+    cam = hal::CameraParams::from_config(c ? *c : file, hal::CameraParams::ch1());
     if (c) c->reject_unknown();
     file.reject_unknown();
     if (!o.params.empty()) agent = load_agent_params(o.params);

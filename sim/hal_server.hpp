@@ -14,7 +14,7 @@
 // that seq 1 starts a new agent session; gaps in header.seq are counted as lost.
 //
 // The camera is not served: frames are rendered in the agent process from the published ground
-// truth (sim::RemoteCamera, sim/remote_camera.hpp).
+// truth (hal::RemoteCamera, agent/hal/sim/remote_camera.hpp).
 #pragma once
 
 #include <cstdint>

@@ -18,6 +18,7 @@
 #include <memory>
 
 #include "aerie_msgs/header_t.hpp"
+#include "agent/hal/sim/derive_seed.hpp"
 #include "protocol/bus.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "protocol/signing.hpp"
@@ -35,12 +36,12 @@ class LockstepRig {
       : world_(std::move(scenario)),
         base_(world_.scenario().base.position, world_.scenario().base.station_id,
               world_.scenario().base.arp_period_s, world_.scenario().base.observation_period_s,
-              derive_seed(world_.scenario().seed, 50)) {
+              hal::derive_seed(world_.scenario().seed, 50)) {
     world_.start(ex);
     for (const MavStart& m : world_.scenario().mavs) {
       auto hal = std::make_unique<SimHal>(world_, ex, m.id);
       // The scenario's camera (renders only while the agent takes frames).
-      if (const CameraParams& c = world_.scenario().camera_for(m.id); c.enabled)
+      if (const hal::CameraParams& c = world_.scenario().camera_for(m.id); c.enabled)
         hal->enable_camera(c);
       hals_.emplace(m.id, std::move(hal));
     }

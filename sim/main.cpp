@@ -16,6 +16,7 @@
 
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/heartbeat_t.hpp"
+#include "agent/hal/sim/derive_seed.hpp"
 #include "protocol/command_line.hpp"
 #include "protocol/exit_codes.hpp"
 #include "protocol/heartbeat.hpp"
@@ -76,7 +77,7 @@ struct SimProcess {
       servers.emplace(m.id, std::make_unique<aerie::sim::HalServer>(world, sim, bus, m.id, o.hal));
     const auto& b = world.scenario().base;
     base.emplace(b.position, b.station_id, b.arp_period_s, b.observation_period_s,
-                 aerie::sim::derive_seed(world.scenario().seed, 50));
+                 aerie::hal::derive_seed(world.scenario().seed, 50));
     if (o.rtcm_port >= 0) {
       server.emplace(wall.io_context(), static_cast<std::uint16_t>(o.rtcm_port));
       spdlog::info("aerie-sim: RTCM 3 base stream on tcp://127.0.0.1:{}", server->port());

@@ -10,15 +10,12 @@
 #include <string>
 #include <vector>
 
-#include "agent/hal/hal.hpp"
+#include "agent/hal/sim/camera_params.hpp"
 #include "protocol/config.hpp"
 #include "protocol/geodesy.hpp"
 #include "protocol/params.hpp"
 
 namespace aerie::sim {
-
-// A seed for component `component` (and `index`) derived from the scenario seed (splitmix64).
-std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t component, std::uint64_t index = 0);
 
 // A time window in which a sensor delivers nothing (or, for GNSS, reports no fix).
 struct Outage {
@@ -58,47 +55,6 @@ struct Wind {
   double gust_tau_s = 2.0;    // [s] correlation time of the gusts (first-order filtered noise)
 };
 
-// How the camera sits on the MAV. The reference is the nadir mounting: optical axis along body -z,
-// image up (-y of the OpenCV camera frame) along body forward (+x). The angles rotate the camera
-// about the body axes (x forward, y left, z up) from there:
-// body_from_camera = Rz(yaw) Ry(pitch) Rx(roll) * nadir, so a negative pitch_deg tilts the view
-// forward (the optical axis toward body +x), a positive roll_deg toward body +y (left).
-struct CameraMount {
-  Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();  // [m] [body] optical centre
-  double roll_deg = 0, pitch_deg = 0, yaw_deg = 0;     // [deg] about body x, y, z
-};
-
-// The nadir camera of a MAV (issue 4). Presets: ch3() 2048 x 1536 pinhole with radial distortion
-// at 5 Hz; ch1() 752 x 480 equidistant fisheye at 50 Hz. Rendering happens only where a handler
-// takes frames (SimHal in lockstep, RemoteCamera in an agent process).
-struct CameraParams {
-  bool enabled = true;
-  double rate_hz = 5;                // [Hz] simulated time
-  hal::CameraIntrinsics intrinsics;  // model, resolution [px], fx fy cx cy [px], k1 k2 [-]
-  double max_view_angle_rad = 1.30;  // rays beyond this angle to the axis show the horizon
-  int ground_downsample = 4;         // ground sampled once per ds x ds pixel block, >= 1
-  bool lighting_variation = true;
-  double brightness_amplitude = 0.15;  // [-] relative
-  double white_balance_amplitude = 0.08;
-  double lighting_period_s = 60;   // [s]
-  double texture_m_per_px = 0.04;  // [m] ground texture resolution
-  int texture_size_px = 1024;      // ground texture tile side
-  CameraMount mount;
-
-  static CameraParams ch3();
-  static CameraParams ch1();
-  // The keys of a scenario's `camera` map (`c`) over `base` (a `preset` key replaces `base`
-  // first). Keys are marked read; the caller rejects unknown ones.
-  // @throws ConfigError naming file, line, column and key for a bad value.
-  static CameraParams from_config(const Config& c, const CameraParams& base);
-};
-
-// The camera keys of a scenario (`preset`, `model`, `resolution`, `intrinsics`, `distortion`,
-// ...; deploy/scenarios/ch3.yaml) read from the map `c` over `base`: what a scenario's `camera`
-// section, a MAV's own `camera`, and a camera file of `aerie detect` hold.
-// @throws ConfigError for a bad value; keys it does not know are the caller's reject_unknown().
-CameraParams read_camera_params(const Config& c, CameraParams base);
-
 struct MavStart {
   int id = 1;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // [m] [enu]
@@ -111,10 +67,11 @@ struct Objects {
   int large_count = 3;    // orange
   double moving_speed_max_mps = 5.0 / 3.6;
   double moving_speed_min_mps = 0.3;
-  double small_diameter_m = 0.2, small_mass_kg = 0.5, large_mass_kg = 2.0;
+  double small_diameter_m = hal::SceneSizes{}.small_diameter_m;
+  double small_mass_kg = 0.5, large_mass_kg = 2.0;
   double margin_m = 3.0;  // placement keeps this far from the arena edge and the drop box
-  Eigen::Vector2d dropbox = Eigen::Vector2d::Zero();  // [m] [enu] centre of the drop box
-  double dropbox_size_m = 1.0;                        // side of the square box opening
+  Eigen::Vector2d dropbox = Eigen::Vector2d::Zero();         // [m] [enu] centre of the drop box
+  double dropbox_size_m = hal::SceneSizes{}.dropbox_size_m;  // side of the square box opening
   // The dropping zone: a square of this side centred on the drop box (the arena's DZ keepout);
   // an object landing in it outside the box counts as dropped in the zone.
   double dropping_zone_size_m = 10.0;
@@ -147,7 +104,7 @@ struct Platform {
   Eigen::Vector2d centre_m = Eigen::Vector2d::Zero();  // [m] [enu] where the straights cross
   double heading_deg = 0;  // [deg] line through the circle centres, from east
   double deck_height_m = 1.5;
-  double size_m = 1.5;
+  double size_m = hal::SceneSizes{}.deck_size_m;
   std::vector<SpeedStep> schedule{{360, 15 / 3.6}, {720, 10 / 3.6}, {1200, 5 / 3.6}};
 };
 
@@ -274,16 +231,22 @@ struct Scenario {
   GripperParams gripper;
   BaseStation base;
   // Every MAV's camera unless its MavStart has its own. Default: the ch1() preset when the
-  // platform is enabled, ch3() otherwise (YAML key `camera`, see deploy/scenarios/ch3.yaml).
-  CameraParams camera = CameraParams::ch3();
+  // platform is enabled, ch3() otherwise (YAML key `camera`, see deploy/scenarios/ch3.yaml; read
+  // by hal::read_scenario_cameras, as an agent process reads it).
+  hal::CameraParams camera = hal::CameraParams::ch3();
   // Cameras of MAVs that differ from `camera` (YAML: `camera` in a `mavs` item), by MAV id.
-  std::map<int, CameraParams> mav_cameras;
+  std::map<int, hal::CameraParams> mav_cameras;
 
   // The camera of MAV `mav_id` (the scenario's for an id without its own, or not in the list).
-  const CameraParams& camera_for(int mav_id) const {
+  const hal::CameraParams& camera_for(int mav_id) const {
     const auto it = mav_cameras.find(mav_id);
     return it != mav_cameras.end() ? it->second : camera;
   }
+  // What the camera needs of the scenario besides the world's poses: the cameras and the sizes
+  // of the bodies it draws (equal to hal::load_scenario_cameras of the file this came from).
+  hal::ScenarioCameras cameras() const;
+  // The sizes the camera draws the bodies with (objects, drop box, platform deck).
+  hal::SceneSizes scene_sizes() const;
 
   // @throws ConfigError naming file, line, column and key for a bad or unknown key.
   static Scenario from_config(const Config& cfg);

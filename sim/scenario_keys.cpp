@@ -13,7 +13,7 @@ constexpr double kDeg = std::numbers::pi / 180;
 
 std::vector<params::Spec> scenario_keys() {
   const Scenario s;
-  const CameraParams cam = CameraParams::ch3();
+  const hal::CameraParams cam = hal::CameraParams::ch3();
   const auto n = params::format_number;
   const auto i = [](int v) { return std::to_string(v); };
   const auto b = [](bool v) { return std::string(v ? "true" : "false"); };

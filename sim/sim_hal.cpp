@@ -9,6 +9,7 @@
 #include "aerie_msgs/sim_clock_t.hpp"
 #include "aerie_msgs/sim_event_t.hpp"
 #include "aerie_msgs/sim_ground_truth_t.hpp"
+#include "agent/hal/sim/derive_seed.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/constants.hpp"
 #include "protocol/message_io.hpp"
@@ -47,11 +48,11 @@ SimHal::SimHal(World& world, Executor& ex, int mav_id)
     throw std::invalid_argument("sim hal: no MAV " + std::to_string(mav_id) + " in the scenario");
   const Scenario& s = world.scenario();
   const auto id = static_cast<std::uint64_t>(mav_id);
-  imu_rng_.seed(derive_seed(s.seed, kImu, id));
-  vio_rng_.seed(derive_seed(s.seed, kVio, id));
-  gnss_rng_.seed(derive_seed(s.seed, kGnss, id));
-  lidar_rng_.seed(derive_seed(s.seed, kLidar, id));
-  battery_rng_.seed(derive_seed(s.seed, kBattery, id));
+  imu_rng_.seed(hal::derive_seed(s.seed, kImu, id));
+  vio_rng_.seed(hal::derive_seed(s.seed, kVio, id));
+  gnss_rng_.seed(hal::derive_seed(s.seed, kGnss, id));
+  lidar_rng_.seed(hal::derive_seed(s.seed, kLidar, id));
+  battery_rng_.seed(hal::derive_seed(s.seed, kBattery, id));
   accel_bias_ = normal3(imu_rng_) * s.imu.accel_bias_std;
   gyro_bias_ = normal3(imu_rng_) * s.imu.gyro_bias_std;
   gnss_bias_ = normal3(gnss_rng_);
@@ -349,34 +350,35 @@ WorldPublisher::~WorldPublisher() = default;
 
 namespace aerie::sim {
 
-CameraScene scene_from_world(const World& world) {
-  CameraScene s;
+hal::CameraScene scene_from_world(const World& world) {
+  hal::CameraScene s;
   for (const ObjectState& ob : world.objects()) {
     if (ob.carried_by != 0) continue;
-    s.bodies.push_back(scene_body(ob.kind, ob.color, ob.position, ob.heading, world.scenario()));
+    s.bodies.push_back(hal::scene_body(ob.kind, ob.color, ob.position, ob.heading,
+                                       world.scenario().scene_sizes()));
   }
   if (const auto& p = world.platform()) {
-    s.bodies.push_back(scene_body(aerie_msgs::body_state_t::KIND_PLATFORM, 0, p->position,
-                                  p->heading, world.scenario()));
+    s.bodies.push_back(hal::scene_body(aerie_msgs::body_state_t::KIND_PLATFORM, 0, p->position,
+                                       p->heading, world.scenario().scene_sizes()));
   }
   return s;
 }
 
-void SimHal::enable_camera(const CameraParams& params) {
-  enable_camera(camera_config(params, 0), params.rate_hz, params.mount);
+void SimHal::enable_camera(const hal::CameraParams& params) {
+  enable_camera(hal::camera_config(params, 0), params.rate_hz, params.mount);
 }
 
-void SimHal::enable_camera(CameraConfig config, double rate_hz, CameraMount mount) {
+void SimHal::enable_camera(hal::CameraConfig config, double rate_hz, hal::CameraMount mount) {
   if (!(rate_hz > 0)) throw std::invalid_argument("enable_camera: rate_hz must be > 0");
-  config.seed = camera_seed(world_.scenario().seed, id_);
+  config.seed = hal::camera_seed(world_.scenario().seed, id_);
   camera_config_ = std::move(config);
   camera_mount_ = mount;
   camera_.reset();
   camera_timer_ = ex_.every(from_seconds(1.0 / rate_hz), [this] {
     if (!camera_handler_) return;
-    if (!camera_) camera_ = std::make_unique<CameraRenderer>(*camera_config_);
+    if (!camera_) camera_ = std::make_unique<hal::CameraRenderer>(*camera_config_);
     const MavState& m = mav();
-    const Eigen::Isometry3d pose = camera_pose(m.position, m.orientation(), camera_mount_);
+    const Eigen::Isometry3d pose = hal::camera_pose(m.position, m.orientation(), camera_mount_);
     const auto& k = camera_->config().intrinsics;
     // A fresh buffer per frame (frames are shared and immutable); rendered in place.
     auto bgr = std::make_shared<std::vector<std::uint8_t>>(static_cast<std::size_t>(k.width) *
@@ -389,7 +391,7 @@ void SimHal::enable_camera(CameraConfig config, double rate_hz, CameraMount moun
     f.stamp = stamp();
     f.intrinsics = k;
     f.bgr = std::move(bgr);
-    const Eigen::Isometry3d mount_pose = body_from_camera(camera_mount_);
+    const Eigen::Isometry3d mount_pose = hal::body_from_camera(camera_mount_);
     f.body_from_camera = Eigen::Quaterniond(mount_pose.linear());
     f.camera_in_body = mount_pose.translation();
     camera_handler_(f);

@@ -12,11 +12,11 @@
 #include <random>
 
 #include "agent/hal/hal.hpp"
+#include "agent/hal/sim/camera_renderer.hpp"
 #include "protocol/bus.hpp"
 #include "protocol/executor.hpp"
 #include "protocol/rtcm3.hpp"
 #include "protocol/signing.hpp"
-#include "sim/camera.hpp"
 #include "sim/world.hpp"
 
 namespace aerie::sim {
@@ -41,9 +41,9 @@ class SimHal final : public hal::Hal {
   // config.seed says; lighting follows the world's simulated time. Frames are stamped with the
   // executor's time (handlers run with now() == stamp). @throws std::invalid_argument unless
   // rate_hz > 0.
-  void enable_camera(CameraConfig config, double rate_hz, CameraMount mount = {});
+  void enable_camera(hal::CameraConfig config, double rate_hz, hal::CameraMount mount = {});
   // The same from a scenario camera (rate, renderer settings, mounting); ignores `enabled`.
-  void enable_camera(const CameraParams& params);
+  void enable_camera(const hal::CameraParams& params);
 
   void send_rtcm(std::span<const std::uint8_t> bytes) override;
   void command(const hal::AttitudeThrustCommand& cmd) override;
@@ -93,15 +93,15 @@ class SimHal final : public hal::Hal {
   Handler<hal::BatterySample> battery_handler_;
   Handler<hal::GripperState> gripper_handler_;
   Handler<hal::CameraFrame> camera_handler_;
-  std::optional<CameraConfig> camera_config_;
-  CameraMount camera_mount_;
-  std::unique_ptr<CameraRenderer> camera_;
+  std::optional<hal::CameraConfig> camera_config_;
+  hal::CameraMount camera_mount_;
+  std::unique_ptr<hal::CameraRenderer> camera_;
   TimerHandle camera_timer_;
   TimerHandle imu_timer_, vio_timer_, gnss_timer_, range_timer_, battery_timer_, gripper_timer_;
 };
 
 // The camera-visible bodies of a world (objects not carried, the drop box, the platform).
-CameraScene scene_from_world(const World& world);
+hal::CameraScene scene_from_world(const World& world);
 
 // Publishes sim_clock_t (AERIE_SIM_CLOCK) and sim_ground_truth_t (AERIE_SIM_TRUTH) of `world` on
 // the bus at the scenario's clock and truth rates, and each of the world's events as a

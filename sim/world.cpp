@@ -9,6 +9,7 @@
 
 #include "aerie_msgs/body_state_t.hpp"
 #include "aerie_msgs/object_color_t.hpp"
+#include "agent/hal/sim/derive_seed.hpp"
 #include "protocol/constants.hpp"
 #include "protocol/enum_names.hpp"
 
@@ -120,8 +121,8 @@ World::World(Scenario scenario)
       frame_(scenario_.origin),
       figure_eight_(scenario_.platform.radius_m, scenario_.platform.centre_distance_m,
                     scenario_.platform.centre_m, scenario_.platform.heading_deg * kPi / 180),
-      wind_rng_(derive_seed(scenario_.seed, 1)),
-      object_rng_(derive_seed(scenario_.seed, 2)) {
+      wind_rng_(hal::derive_seed(scenario_.seed, 1)),
+      object_rng_(hal::derive_seed(scenario_.seed, 2)) {
   period_ = from_seconds(1.0 / scenario_.physics_rate_hz);
   const MavModel& mm = scenario_.mav;
   for (const MavStart& st : scenario_.mavs) {
@@ -215,7 +216,7 @@ void World::place_objects() {
     objects_.push_back(s);
   }
   // Plates and paint from a generator of their own, so the layout does not depend on them.
-  std::mt19937_64 plate_rng(derive_seed(scenario_.seed, 3));
+  std::mt19937_64 plate_rng(hal::derive_seed(scenario_.seed, 3));
   std::uniform_real_distribution<double> unit(0, 1), paint(o.paint_min_m, o.paint_max_m);
   for (ObjectState& s : objects_) {
     if (s.kind == B::KIND_DROPBOX) continue;

@@ -14,7 +14,19 @@ add_library(aerie_hal_sim
 target_link_libraries(aerie_hal_sim PUBLIC aerie_hal aerie_protocol Eigen3::Eigen
                       PRIVATE aerie_warnings)
 
+# The simulator backend's camera driver: the scenario's camera settings, the renderer and
+# RemoteCamera (renders in the agent's process from the published world state). OpenCV core +
+# imgproc; still no world. aerie-sim's SimHal renders with the same renderer.
+find_package(OpenCV REQUIRED core imgproc)
+add_library(aerie_hal_sim_camera
+  sim/camera_params.cpp
+  sim/camera_renderer.cpp
+  sim/remote_camera.cpp)
+target_link_libraries(aerie_hal_sim_camera PUBLIC aerie_hal_sim aerie_protocol ${OpenCV_LIBS}
+                      PRIVATE aerie_warnings)
+target_include_directories(aerie_hal_sim_camera SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
 # Every backend behind one name-to-backend table (`aerie-agent --hal NAME`).
 add_library(aerie_hal_backends hal_factory.cpp)
 target_link_libraries(aerie_hal_backends PUBLIC aerie_hal aerie_protocol
-                      PRIVATE aerie_hal_sim aerie_warnings)
+                      PRIVATE aerie_hal_sim aerie_hal_sim_camera aerie_warnings)

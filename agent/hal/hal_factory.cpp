@@ -4,6 +4,9 @@
 #include <array>
 #include <stdexcept>
 
+#include <spdlog/spdlog.h>
+
+#include "agent/hal/sim/remote_camera.hpp"
 #include "agent/hal/sim/remote_hal.hpp"
 #include "protocol/sim_clock_executor.hpp"
 
@@ -16,18 +19,52 @@ struct HalContext {
   RealtimeExecutor& io;
   SimClockExecutor* sim_clock;  // set exactly when the backend's clock is kSimulator
   int mav_id;
+  const HalOptions& options;
+};
+
+// A backend's HAL and the drivers behind it (destroyed before the HAL).
+struct MadeHal {
+  std::unique_ptr<Hal> hal;
+  std::shared_ptr<void> drivers;
 };
 
 struct Backend {
   BackendInfo info;
-  std::unique_ptr<Hal> (*make)(const HalContext& c);
+  MadeHal (*make)(const HalContext& c);
 };
 
+// The sim backend's camera driver; says at the end what it rendered.
+struct SimCamera {
+  explicit SimCamera(std::unique_ptr<RemoteCamera> c) : camera(std::move(c)) {}
+  SimCamera(const SimCamera&) = delete;
+  SimCamera& operator=(const SimCamera&) = delete;
+  std::unique_ptr<RemoteCamera> camera;
+  ~SimCamera() {
+    const RemoteCamera::Stats& s = camera->stats();
+    spdlog::info(
+        "camera: {} frames ({} late, {} without the MAV in the truth), {} truth messages; "
+        "rendering {:.1f} ms per frame on average, {:.1f} ms at most",
+        s.frames, s.late, s.no_mav, s.truth_messages,
+        s.frames > 0 ? 1e3 * s.render_s / static_cast<double>(s.frames) : 0.0,
+        1e3 * s.render_max_s);
+  }
+};
+
+MadeHal make_sim(const HalContext& c) {
+  auto hal = std::make_unique<RemoteHal>(c.bus, *c.sim_clock, c.mav_id);
+  std::shared_ptr<SimCamera> camera;
+  if (!c.options.sim_cameras)
+    spdlog::warn("sim backend without --scenario: MAV {} has no camera", c.mav_id);
+  else if (!c.options.sim_cameras->camera_for(c.mav_id).enabled)
+    spdlog::info("sim backend: the scenario's camera of MAV {} is off", c.mav_id);
+  else
+    camera = std::make_shared<SimCamera>(
+        std::make_unique<RemoteCamera>(*hal, c.bus, *c.sim_clock, *c.options.sim_cameras));
+  return {std::move(hal), std::move(camera)};
+}
+
 const std::array<Backend, 1> kBackends = {{
-    {{"sim", "the MAV aerie-sim serves on the bus", ProcessClock::kSimulator},
-     [](const HalContext& c) -> std::unique_ptr<Hal> {
-       return std::make_unique<RemoteHal>(c.bus, *c.sim_clock, c.mav_id);
-     }},
+    {{"sim", "the MAV aerie-sim serves on the bus", ProcessClock::kSimulator}, make_sim},
 }};
 
 const std::array<BackendInfo, kBackends.size()> kInfos = [] {
@@ -64,18 +101,19 @@ std::string backends_help() {
   return help;
 }
 
-int run_on_hal(std::string_view name, const NodeProcessOptions& options, int mav_id,
-               const Roster& roster, const HalNodeSetup& setup) {
+int run_on_hal(std::string_view name, const NodeProcessOptions& options,
+               const HalOptions& hal_options, int mav_id, const Roster& roster,
+               const HalNodeSetup& setup) {
   const Backend& backend = find(name);
   auto fly = [&](Bus& bus, Executor& ex, RealtimeExecutor& io,
                  SimClockExecutor* sim_clock) -> std::shared_ptr<void> {
     struct Held {
-      std::unique_ptr<Hal> hal;
-      std::shared_ptr<void> nodes;  // destroyed before the HAL they fly on
+      MadeHal made;
+      std::shared_ptr<void> nodes;  // destroyed before the HAL they fly on and its drivers
     };
     auto held = std::make_shared<Held>();
-    held->hal = backend.make(HalContext{bus, io, sim_clock, mav_id});
-    held->nodes = setup(*held->hal, bus, ex, io);
+    held->made = backend.make(HalContext{bus, io, sim_clock, mav_id, hal_options});
+    held->nodes = setup(*held->made.hal, bus, ex, io);
     return held;
   };
   switch (backend.info.clock) {

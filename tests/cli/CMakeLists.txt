@@ -52,9 +52,10 @@ add_test(NAME cli.aerie.demo_lockstep
 set_tests_properties(cli.aerie.demo_lockstep PROPERTIES PASS_REGULAR_EXPRESSION "PASS" TIMEOUT 300)
 
 # aerie demo as separate processes over real LCM udpm (a private network namespace, as the
-# protocol udpm tests), the ground station killed mid-mission. Runs alone: five processes at
-# --rate 5 need the machine's two cores.
-add_executable(demo_udpm_test demo_udpm_test.cpp
+# protocol udpm tests): the ground station killed mid-mission; a short trial in which the agents'
+# cameras (rendered in each agent process) find a disc and pick it. Runs alone: five processes
+# at --rate 5 need the machine's two cores.
+add_executable(demo_udpm_test demo_udpm_test.cpp demo_udpm_pickup_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_main.cpp
  )
 target_link_libraries(demo_udpm_test PRIVATE aerie_udpm_sandbox aerie_groundstation GTest::gtest
@@ -82,5 +83,5 @@ add_dependencies(detect_ch1_test aerie)
 find_package(OpenCV REQUIRED imgcodecs)
 aerie_test(detect_test
   SOURCES detect_test.cpp
-  LIBS aerie_perception aerie_sim_camera_link nlohmann_json::nlohmann_json opencv_imgcodecs)
+  LIBS aerie_perception aerie_hal_sim_camera nlohmann_json::nlohmann_json opencv_imgcodecs)
 add_dependencies(detect_test aerie)

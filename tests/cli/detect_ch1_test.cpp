@@ -11,7 +11,7 @@
 #include <string>
 
 #include "aerie_msgs/body_state_t.hpp"
-#include "sim/camera.hpp"
+#include "agent/hal/sim/camera_renderer.hpp"
 
 namespace {
 
@@ -33,13 +33,13 @@ struct Dir {
 // A frame of the ch1 camera `height` metres over the deck at (0.8, -0.5) (or empty ground);
 // returns the deck centre's pixel.
 cv::Point2d save_frame(const fs::path& file, double height, bool platform) {
-  const aerie::sim::CameraRenderer cam(aerie::sim::ch1_camera());
-  aerie::sim::CameraScene scene;
+  const aerie::hal::CameraRenderer cam(aerie::hal::ch1_camera());
+  aerie::hal::CameraScene scene;
   if (platform)
     scene.bodies.push_back(
         {aerie_msgs::body_state_t::KIND_PLATFORM, 0, {0.8, -0.5, 1.5}, 0.5, 1.5, 0});
   const auto pose =
-      aerie::sim::nadir_camera_pose({0, 0, 1.5 + height}, Eigen::Quaterniond::Identity());
+      aerie::hal::nadir_camera_pose({0, 0, 1.5 + height}, Eigen::Quaterniond::Identity());
   cv::Mat img;
   cam.render(scene, pose, 3.0, img);
   cv::imwrite(file.string(), img);

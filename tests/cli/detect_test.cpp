@@ -10,9 +10,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
+#include "agent/hal/sim/camera_renderer.hpp"
 #include "agent/perception/detector.hpp"
 #include "agent/perception/object_observer.hpp"
-#include "sim/camera.hpp"
 #include "tests/agent/perception/rendered_scenes.hpp"
 
 namespace aerie {
@@ -51,8 +51,8 @@ void write_camera(const fs::path& file, const hal::CameraIntrinsics& k) {
 
 TEST(AerieDetect, SameDetectionsAsTheLibraryOnSavedFrames) {
   Dir dir("aerie_detect_test");
-  const sim::CameraConfig config = sim::ch3_camera();
-  const sim::CameraRenderer cam(config);
+  const hal::CameraConfig config = hal::ch3_camera();
+  const hal::CameraRenderer cam(config);
   write_camera(dir.path / "camera.yaml", config.intrinsics);
   const double altitude = 5;
   std::string images;
@@ -109,7 +109,7 @@ TEST(AerieDetect, SameDetectionsAsTheLibraryOnSavedFrames) {
 
 TEST(AerieDetect, RefusesBadInputAndWritesNothing) {
   Dir dir("aerie_detect_bad");
-  const sim::CameraConfig config = sim::ch3_camera();
+  const hal::CameraConfig config = hal::ch3_camera();
   const fs::path camera = dir.path / "camera.yaml", json = dir.path / "out.json";
   write_camera(camera, config.intrinsics);
   const fs::path small = dir.path / "small.png";

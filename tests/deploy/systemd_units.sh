@@ -35,15 +35,17 @@ mv "$etc/keys/fleet.yaml" "$etc/fleet.yaml"
 mv "$etc/keys/agent-1.key" "$etc/keys/agent.key"
 cp "$src/deploy/arenas/mbzirc_ch3.yaml" "$etc/arena.yaml"
 cp "$src/deploy/agent/params.yaml" "$etc/agent-params.yaml"
+cp "$src/deploy/scenarios/ch3.yaml" "$etc/scenario.yaml"
 # The site files, with this machine's differences: a bus port of the test's own, no RTK base
 # receiver, the RTK second link off, and the fleet on the simulator's clock (the MAV's hardware
-# is aerie-sim here, the agent's `sim` backend).
+# is aerie-sim here, the agent's `sim` backend, which renders its camera from aerie-sim's
+# scenario as aerie-agent.env says).
 bus="udpm://239.255.76.67:7791?ttl=1"
 sed -e "s#^AERIE_BUS=.*#AERIE_BUS=$bus#" \
     -e "s#^AERIE_GS_OPTIONS=.*#AERIE_GS_OPTIONS=--rtcm-no-udp --status-period 1 --sim-clock#" \
     "$src/deploy/site/aerie-gs.env" >"$etc/aerie-gs.env"
 sed -e "s#^AERIE_BUS=.*#AERIE_BUS=$bus#" \
-    -e "s#^AERIE_AGENT_OPTIONS=.*#AERIE_AGENT_OPTIONS=--rtcm-udp-port 0#" \
+    -e "s#^AERIE_AGENT_OPTIONS=.*#AERIE_AGENT_OPTIONS=--rtcm-udp-port 0 --scenario $etc/scenario.yaml#" \
     "$src/deploy/site/aerie-agent.env" >"$etc/aerie-agent.env"
 grep -q "^AERIE_HTTP=" "$etc/aerie-gs.env" || { echo "FAIL aerie-gs.env has no AERIE_HTTP"; fail=1; }
 sed -i "s#^AERIE_HTTP=.*#AERIE_HTTP=off#" "$etc/aerie-gs.env"
@@ -91,6 +93,7 @@ pids=()
 
 grep -q "$acked" "$tmp/gs.log" || { echo "FAIL the agent acknowledged no mission"; fail=1; }
 grep -q "agent 1 state (none) -> IDLE" "$tmp/gs.log" || { echo "FAIL the ground station never heard agent 1"; fail=1; }
+grep -q "has no camera" "$tmp/agent.log" && { echo "FAIL the agent's sim backend has no camera"; fail=1; }
 [ -s "$tmp/state/flight.db" ] || { echo "FAIL no flight log in the state directory"; fail=1; }
 [ -s "$tmp/state/semaphore.db" ] || { echo "FAIL no semaphore database in the state directory"; fail=1; }
 if [ $fail -ne 0 ]; then

@@ -13,6 +13,7 @@
 
 #include "aerie_msgs/body_state_t.hpp"
 #include "aerie_msgs/mission_state_t.hpp"
+#include "agent/hal/sim/derive_seed.hpp"
 #include "coverage/arena.hpp"
 #include "groundstation/fleet_config.hpp"
 #include "semaphore/lease_client.hpp"
@@ -65,7 +66,7 @@ TEST(LockstepMission, ThreeAgentsExploreLandAndTakeTurnsAtTheBox) {
       load_fleet(AERIE_SOURCE_DIR "/deploy/fleets/mbzirc3.yaml"));
   std::map<int, std::unique_ptr<DiscGiver>> givers;
   for (int id : mission.agent_ids())
-    givers[id] = std::make_unique<DiscGiver>(mission, id, sim::derive_seed(1, 900, id));
+    givers[id] = std::make_unique<DiscGiver>(mission, id, hal::derive_seed(1, 900, id));
   int max_holders = 0, queued = 0;
   long holding_samples = 0;
   TimerHandle watch = mission.executor().every(10ms, [&] {

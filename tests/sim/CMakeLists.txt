@@ -1,14 +1,10 @@
 aerie_test(sim_test
   SOURCES
-    camera_test.cpp
-    remote_camera_test.cpp
     rtcm_base_test.cpp
     scenario_test.cpp
     sim_hal_test.cpp
     world_test.cpp
   LIBS aerie_sim)
-find_package(OpenCV REQUIRED calib3d imgcodecs)
-target_link_libraries(sim_test PRIVATE opencv_calib3d opencv_imgcodecs)  # camera_test
 
 # aerie-sim in real time: 1 s of wall time at 10x on an in-process LCM URL, RTCM on a free port.
 add_test(NAME aerie_sim_realtime_smoke
@@ -20,10 +16,10 @@ set_tests_properties(aerie_sim_realtime_smoke PROPERTIES TIMEOUT 30
 
 # The real-time multi-process mode: the aerie-sim binary on LCM over UDP multicast in the test's
 # private network namespace (see tests/protocol/udpm_main.cpp), this process as the agent. Links
-# only aerie_hal_sim and aerie_sim_camera_link (no world), as an agent process with a camera does.
+# only aerie_hal_sim and aerie_hal_sim_camera (no world), as an agent process with a camera does.
 add_executable(sim_udpm_test multiprocess_test.cpp ${PROJECT_SOURCE_DIR}/tests/protocol/udpm_main.cpp
                             )
-target_link_libraries(sim_udpm_test PRIVATE aerie_hal_sim aerie_sim_camera_link aerie_udpm_sandbox GTest::gtest
+target_link_libraries(sim_udpm_test PRIVATE aerie_hal_sim aerie_hal_sim_camera aerie_udpm_sandbox GTest::gtest
                       aerie_warnings)
 target_include_directories(sim_udpm_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(sim_udpm_test PRIVATE

@@ -3,7 +3,7 @@
 // process as the agent: a SimClockExecutor following the simulated clock, a RemoteHal, the test
 // Pilot, and an RTCM relay from the simulator's TCP base stream to the HAL. Links only
 // aerie_hal_sim and, for the cameras rendered here from the published world state,
-// aerie_sim_camera_link (no world), as an agent process would.
+// aerie_hal_sim_camera (no world), as an agent process does.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -22,6 +22,8 @@
 
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/sim_ground_truth_t.hpp"
+#include "agent/hal/sim/camera_params.hpp"
+#include "agent/hal/sim/remote_camera.hpp"
 #include "agent/hal/sim/remote_hal.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/child_process.hpp"
@@ -33,7 +35,6 @@
 #include "protocol/sim_clock_executor.hpp"
 #include "protocol/udpm_sandbox.hpp"
 #include "sim/pilot.hpp"
-#include "sim/remote_camera.hpp"
 
 namespace aerie::sim {
 namespace {
@@ -386,7 +387,7 @@ TEST_P(MultiProcessCamera, FramesArriveAtTheirRateInSimulatedTime) {
   if (!test::udpm_skip_reason().empty()) GTEST_SKIP() << test::udpm_skip_reason();
   const double rate = GetParam();
   const std::string file = std::string(AERIE_SOURCE_DIR) + "/deploy/scenarios/ch3.yaml";
-  const Scenario scenario = Scenario::load(file);
+  const hal::ScenarioCameras cameras = hal::load_scenario_cameras(file);  // as aerie-agent reads it
   const std::string url = test::udpm_url(7650 + static_cast<int>(rate));
   char rate_arg[32];
   std::snprintf(rate_arg, sizeof rate_arg, "%g", rate);
@@ -398,7 +399,7 @@ TEST_P(MultiProcessCamera, FramesArriveAtTheirRateInSimulatedTime) {
   SimClockExecutor ex(driver, bus, sim_keys().roster);
   struct Mav {
     std::unique_ptr<RemoteHal> hal;
-    std::unique_ptr<RemoteCamera> camera;
+    std::unique_ptr<hal::RemoteCamera> camera;
     std::vector<Time> stamps;
     Duration max_delay{};
     bool sizes_ok = true;
@@ -407,7 +408,7 @@ TEST_P(MultiProcessCamera, FramesArriveAtTheirRateInSimulatedTime) {
   for (int id = 1; id <= 3; ++id) {
     Mav& m = mavs[static_cast<std::size_t>(id - 1)];
     m.hal = std::make_unique<RemoteHal>(bus, ex, id);
-    m.camera = std::make_unique<RemoteCamera>(*m.hal, bus, ex, scenario);
+    m.camera = std::make_unique<hal::RemoteCamera>(*m.hal, bus, ex, cameras);
     m.hal->on_camera([&m, &ex](const hal::CameraFrame& f) {
       m.stamps.push_back(f.stamp);
       m.max_delay = std::max(m.max_delay, ex.now() - f.stamp);

@@ -11,6 +11,7 @@
 #include "aerie_msgs/sim_clock_t.hpp"
 #include "aerie_msgs/sim_event_t.hpp"
 #include "aerie_msgs/sim_ground_truth_t.hpp"
+#include "agent/hal/sim/derive_seed.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/constants.hpp"
 #include "protocol/inprocess_bus.hpp"
@@ -341,7 +342,7 @@ std::string mission_log(std::uint64_t seed) {
   LockstepExecutor ex;
   World world(s);
   world.start(ex);
-  RtcmBase base(s.base.position, s.base.station_id, 5, 1, derive_seed(seed, 50));
+  RtcmBase base(s.base.position, s.base.station_id, 5, 1, hal::derive_seed(seed, 50));
   std::vector<std::unique_ptr<SimHal>> hals;
   std::vector<std::unique_ptr<Pilot>> pilots;
   for (const MavStart& m : s.mavs) hals.push_back(std::make_unique<SimHal>(world, ex, m.id));

@@ -20,8 +20,9 @@
 // agent that arms before aerie-sim is up, or whose request was lost, still arms.
 //
 // The camera: frames never cross the bus. A CameraSource attached with attach_camera() (a
-// sim::RemoteCamera, library aerie_sim_camera_link, which renders in this process from the
-// published world state) receives the on_camera() handler; without one no frame is delivered.
+// RemoteCamera, remote_camera.hpp, library aerie_hal_sim_camera, which renders in this process
+// from the published world state) receives the on_camera() handler; without one no frame is
+// delivered.
 #pragma once
 
 #include <array>
@@ -37,7 +38,8 @@
 
 namespace aerie::hal {
 
-// Something that delivers a HAL's camera frames (kept out of this library: it needs OpenCV).
+// Something that delivers a HAL's camera frames (kept out of this library, aerie_hal_sim, which
+// needs no OpenCV).
 class CameraSource {
  public:
   virtual ~CameraSource() = default;

@@ -19,8 +19,8 @@ namespace {
 
 using test::Shot;
 
-sim::CameraConfig camera_config() {
-  sim::CameraConfig c = sim::ch1_camera();
+hal::CameraConfig camera_config() {
+  hal::CameraConfig c = hal::ch1_camera();
   c.lighting_variation = true;
   c.brightness_amplitude = 0.35;
   c.white_balance_amplitude = 0.15;
@@ -28,7 +28,7 @@ sim::CameraConfig camera_config() {
   return c;
 }
 
-CameraModel model(const sim::CameraConfig& c) { return {c.intrinsics, c.max_view_angle_rad}; }
+CameraModel model(const hal::CameraConfig& c) { return {c.intrinsics, c.max_view_angle_rad}; }
 
 // [m] A detection this close to the deck centre lies on the deck: it is the platform (with the
 // reprojection error of the pose's errors, which grows with the range).
@@ -36,7 +36,7 @@ constexpr double kHit = 0.75;
 
 TEST(PlatformDetector, FindsTheCentredDeckAtEveryHeight) {
   const auto cfg = camera_config();
-  const sim::CameraRenderer cam(cfg);
+  const hal::CameraRenderer cam(cfg);
   PlatformDetector det(model(cfg), DetectorConfig{});
   for (double h : {1.5, 2.0, 3.0, 4.5, 6.0, 8.0, 10.0, 12.0}) {
     Shot s;
@@ -54,7 +54,7 @@ TEST(PlatformDetector, FindsTheCentredDeckAtEveryHeight) {
 
 TEST(PlatformDetector, EmptyGroundGivesNothing) {
   const auto cfg = camera_config();
-  const sim::CameraRenderer cam(cfg);
+  const hal::CameraRenderer cam(cfg);
   PlatformDetector det(model(cfg), DetectorConfig{});
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-40, 40), h(1.5, 12);
@@ -85,7 +85,7 @@ struct Sweep {
 
 Sweep sweep(int n, std::uint64_t seed) {
   const auto cfg = camera_config();
-  const sim::CameraRenderer cam(cfg);
+  const hal::CameraRenderer cam(cfg);
   PlatformDetector det(model(cfg), DetectorConfig{});
   const Track track = Track::figure_eight({});
   TrackPrior prior;

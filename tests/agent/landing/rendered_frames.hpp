@@ -14,7 +14,7 @@
 #include <random>
 
 #include "aerie_msgs/body_state_t.hpp"
-#include "sim/camera.hpp"
+#include "agent/hal/sim/camera_renderer.hpp"
 
 namespace aerie::landing::test {
 
@@ -39,11 +39,11 @@ struct Rendered {
   std::optional<Eigen::Vector2d> truth_pixel;  // deck centre, when in view
 };
 
-inline Rendered render(const sim::CameraRenderer& cam, const Shot& s, std::uint64_t seed = 1) {
+inline Rendered render(const hal::CameraRenderer& cam, const Shot& s, std::uint64_t seed = 1) {
   Rendered r;
-  sim::CameraScene scene;
+  hal::CameraScene scene;
   if (s.platform) {
-    sim::SceneBody b;
+    hal::SceneBody b;
     b.kind = aerie_msgs::body_state_t::KIND_PLATFORM;
     b.position = Eigen::Vector3d(s.deck.x(), s.deck.y(), kDeckHeight);
     b.heading = s.deck_heading;
@@ -55,7 +55,7 @@ inline Rendered render(const sim::CameraRenderer& cam, const Shot& s, std::uint6
                              Eigen::AngleAxisd(s.roll, Eigen::Vector3d::UnitX()));
   const Eigen::Vector3d p(s.deck.x() + s.offset.x(), s.deck.y() + s.offset.y(),
                           kDeckHeight + s.height_m);
-  r.world_from_camera = sim::nadir_camera_pose(p, q);
+  r.world_from_camera = hal::nadir_camera_pose(p, q);
   cam.render(scene, r.world_from_camera, s.t_s, r.image);
   cv::Point2d px;
   const Eigen::Vector3d c(s.deck.x(), s.deck.y(), kDeckHeight);

@@ -8,5 +8,5 @@ aerie_test(perception_test
     object_observer_test.cpp
     perception_params_test.cpp
     shape_test.cpp
-  LIBS aerie_perception aerie_sim_camera_link
+  LIBS aerie_perception aerie_hal_sim_camera
   PROPERTIES TIMEOUT 600)

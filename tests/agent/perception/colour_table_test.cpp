@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
-#include "sim/camera.hpp"
+#include "agent/hal/sim/camera_renderer.hpp"
 
 namespace aerie::perception {
 namespace {
@@ -51,7 +51,7 @@ TEST(ColourTable, EveryBinAgreesWithTheBoxes) {
 TEST(ColourTable, RendererColoursUnderItsLightingRange) {
   const ColourTable t(PerceptionConfig{});
   for (int c = 1; c <= 5; ++c) {
-    const cv::Vec3b base = sim::CameraRenderer::true_color(static_cast<std::int8_t>(c));
+    const cv::Vec3b base = hal::CameraRenderer::true_color(static_cast<std::int8_t>(c));
     for (double l : {0.8, 1.0, 1.2})
       for (double wb : {0.9, 1.0, 1.1})
         for (double wr : {0.9, 1.0, 1.1}) {
@@ -81,7 +81,7 @@ TEST(ColourTable, GroundAndDropBoxAreNoColour) {
 
 TEST(ColourTable, WhiteBalanceGainsApplyBeforeTheBoxes) {
   // Red seen through a strong blue cast is not red until the white balance undoes the cast.
-  const cv::Vec3b red = sim::CameraRenderer::true_color(1);
+  const cv::Vec3b red = hal::CameraRenderer::true_color(1);
   const auto b = static_cast<std::uint8_t>(std::min(255, red[0] * 3));
   const auto r = static_cast<std::uint8_t>(red[2] * 0.6);
   EXPECT_NE(ColourTable(PerceptionConfig{}).classify(b, red[1], r), Colour::kRed);

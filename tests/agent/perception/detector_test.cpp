@@ -12,8 +12,8 @@
 #include <functional>
 #include <string>
 
+#include "agent/hal/sim/camera_renderer.hpp"
 #include "agent/perception/object_observer.hpp"
-#include "sim/camera.hpp"
 #include "tests/agent/perception/rendered_scenes.hpp"
 
 namespace aerie::perception {
@@ -71,9 +71,9 @@ using Distort = std::function<void(cv::Mat&, const RenderedScene&, std::uint64_t
 
 // `frames` random scenes per altitude 3, 4, ..., 8 m, rendered with lighting variation (each at
 // another time of the lighting cycle), through `distort`, detected at `resolution`.
-Score run(const sim::CameraConfig& config, int frames, Resolution resolution,
+Score run(const hal::CameraConfig& config, int frames, Resolution resolution,
           const Distort& distort = {}, const PerceptionConfig& params = {}) {
-  const sim::CameraRenderer cam(config);
+  const hal::CameraRenderer cam(config);
   const Detector detector(params, config.intrinsics);
   Score sc;
   std::uint64_t seed = 1000;
@@ -99,17 +99,17 @@ void expect_targets(const Score& s) {
 }
 
 TEST(Detector, RenderedFramesFullResolution) {
-  const Score s = run(sim::ch3_camera(), 6, Resolution::kFull);
+  const Score s = run(hal::ch3_camera(), 6, Resolution::kFull);
   expect_targets(s);
   EXPECT_GE(s.large_found, s.large_frames * 8 / 10);
 }
 
 TEST(Detector, RenderedFramesQuarterResolution) {
-  expect_targets(run(sim::ch3_camera(), 6, Resolution::kQuarter));
+  expect_targets(run(hal::ch3_camera(), 6, Resolution::kQuarter));
 }
 
 TEST(Detector, StrongLightingAndWhiteBalanceVariation) {
-  sim::CameraConfig c = sim::ch3_camera();
+  hal::CameraConfig c = hal::ch3_camera();
   c.brightness_amplitude = 0.3;
   c.white_balance_amplitude = 0.15;
   c.lighting_period_s = 13;
@@ -117,7 +117,7 @@ TEST(Detector, StrongLightingAndWhiteBalanceVariation) {
 }
 
 TEST(Detector, BlurAndNoise) {
-  expect_targets(run(sim::ch3_camera(), 5, Resolution::kFull,
+  expect_targets(run(hal::ch3_camera(), 5, Resolution::kFull,
                      [](cv::Mat& img, const RenderedScene&, std::uint64_t seed) {
                        testing::blur(img, 1.5);
                        testing::add_noise(img, 8, seed);
@@ -125,7 +125,7 @@ TEST(Detector, BlurAndNoise) {
 }
 
 TEST(Detector, BlurAndNoiseQuarterResolution) {
-  expect_targets(run(sim::ch3_camera(), 5, Resolution::kQuarter,
+  expect_targets(run(hal::ch3_camera(), 5, Resolution::kQuarter,
                      [](cv::Mat& img, const RenderedScene&, std::uint64_t seed) {
                        testing::blur(img, 2.0);
                        testing::add_noise(img, 8, seed);
@@ -133,7 +133,7 @@ TEST(Detector, BlurAndNoiseQuarterResolution) {
 }
 
 TEST(Detector, DarkAndBrightExposure) {
-  expect_targets(run(sim::ch3_camera(), 3, Resolution::kFull,
+  expect_targets(run(hal::ch3_camera(), 3, Resolution::kFull,
                      [](cv::Mat& img, const RenderedScene&, std::uint64_t seed) {
                        const double g = seed % 2 == 0 ? 0.6 : 1.3;
                        testing::gains(img, g, g, g);
@@ -147,12 +147,12 @@ TEST(Detector, ColourCastCorrectedByTheWhiteBalanceParameter) {
   };
   PerceptionConfig tuned;
   tuned.white_balance = {1 / 1.25, 1.0, 1 / 0.8};
-  expect_targets(run(sim::ch3_camera(), 4, Resolution::kFull, cast, tuned));
+  expect_targets(run(hal::ch3_camera(), 4, Resolution::kFull, cast, tuned));
 }
 
 TEST(Detector, OtherGrounds) {
-  const sim::CameraConfig config = sim::ch3_camera();
-  const sim::CameraRenderer cam(config);
+  const hal::CameraConfig config = hal::ch3_camera();
+  const hal::CameraRenderer cam(config);
   const cv::Size size(config.intrinsics.width, config.intrinsics.height);
   const cv::Mat concrete = testing::concrete_ground(size, 5);
   const cv::Mat tiles = testing::tiled_ground(size, 150);
@@ -163,23 +163,23 @@ TEST(Detector, OtherGrounds) {
                        testing::replace_ground(img, bare, seed % 2 == 0 ? concrete : tiles);
                      }));
   // The renderer's own texture at other scales and seeds.
-  sim::CameraConfig fine = config;
+  hal::CameraConfig fine = config;
   fine.texture_m_per_px = 0.01;
   fine.seed = 77;
   expect_targets(run(fine, 3, Resolution::kFull));
-  sim::CameraConfig coarse = config;
+  hal::CameraConfig coarse = config;
   coarse.texture_m_per_px = 0.12;
   coarse.seed = 78;
   expect_targets(run(coarse, 3, Resolution::kFull));
 }
 
 TEST(Detector, OtherLensDistortion) {
-  sim::CameraConfig c = sim::ch3_camera();
+  hal::CameraConfig c = hal::ch3_camera();
   c.intrinsics.k1 = -0.22;
   c.intrinsics.k2 = 0.05;
   c.intrinsics.fx = c.intrinsics.fy = 900;
   expect_targets(run(c, 5, Resolution::kFull));
-  sim::CameraConfig pincushion = sim::ch3_camera();
+  hal::CameraConfig pincushion = hal::ch3_camera();
   pincushion.intrinsics.k1 = 0.05;
   pincushion.intrinsics.k2 = 0;
   expect_targets(run(pincushion, 4, Resolution::kFull));
@@ -188,8 +188,8 @@ TEST(Detector, OtherLensDistortion) {
 // 3-D error of the two-point inverse projection at 5 m, discs within 300 px of the image centre,
 // the plane normal from the true attitude.
 TEST(Detector, PositionErrorAt5mNearTheCentreWithin10cm) {
-  const sim::CameraConfig config = sim::ch3_camera();
-  const sim::CameraRenderer cam(config);
+  const hal::CameraConfig config = hal::ch3_camera();
+  const hal::CameraRenderer cam(config);
   const Detector detector({}, config.intrinsics);
   const auto& k = config.intrinsics;
   double worst = 0, sum = 0;
@@ -222,7 +222,7 @@ TEST(Detector, PositionErrorAt5mNearTheCentreWithin10cm) {
 }
 
 TEST(Detector, RefusesAWrongImageOrAltitude) {
-  const sim::CameraConfig config = sim::ch3_camera();
+  const hal::CameraConfig config = hal::ch3_camera();
   const Detector detector({}, config.intrinsics);
   EXPECT_THROW(detector.detect(cv::Mat(100, 100, CV_8UC3), 5), std::invalid_argument);
   EXPECT_THROW(detector.detect(cv::Mat(1536, 2048, CV_8UC1), 5), std::invalid_argument);

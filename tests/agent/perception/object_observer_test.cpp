@@ -8,20 +8,20 @@
 
 #include <cstring>
 
-#include "sim/camera.hpp"
+#include "agent/hal/sim/camera_renderer.hpp"
 #include "tests/agent/perception/rendered_scenes.hpp"
 
 namespace aerie::perception {
 namespace {
 
 TEST(ObjectObserver, FramesFromATiltedMavGiveDiscsInEnu) {
-  sim::CameraConfig config = sim::ch3_camera();
-  const sim::CameraRenderer cam(config);
-  sim::CameraMount mount;
+  hal::CameraConfig config = hal::ch3_camera();
+  const hal::CameraRenderer cam(config);
+  hal::CameraMount mount;
   mount.offset_m = {0.12, -0.03, -0.08};
   mount.pitch_deg = -4;
   mount.roll_deg = 2;
-  const Eigen::Isometry3d bc = sim::body_from_camera(mount);
+  const Eigen::Isometry3d bc = hal::body_from_camera(mount);
   ObjectObserver observer{PerceptionConfig{}};
   const auto& k = config.intrinsics;
   for (const Resolution res : {Resolution::kFull, Resolution::kQuarter}) {
@@ -68,7 +68,7 @@ TEST(ObjectObserver, FramesFromATiltedMavGiveDiscsInEnu) {
 TEST(ObjectObserver, RefusesBadFrames) {
   ObjectObserver observer{PerceptionConfig{}};
   hal::CameraFrame frame;
-  frame.intrinsics = sim::ch3_camera().intrinsics;
+  frame.intrinsics = hal::ch3_camera().intrinsics;
   const Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   EXPECT_THROW(observer.observe(frame, q, {0, 0, 5}, 0, Resolution::kFull), std::invalid_argument);
   frame.bgr = std::make_shared<const std::vector<std::uint8_t>>(100, 0);

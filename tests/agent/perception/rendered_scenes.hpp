@@ -15,7 +15,7 @@
 
 #include "aerie_msgs/body_state_t.hpp"
 #include "aerie_msgs/object_color_t.hpp"
-#include "sim/camera.hpp"
+#include "agent/hal/sim/camera_renderer.hpp"
 
 namespace aerie::perception::testing {
 
@@ -31,7 +31,7 @@ struct TruthDisc {
 
 struct RenderedScene {
   cv::Mat bgr;
-  sim::CameraScene scene;
+  hal::CameraScene scene;
   Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
   std::vector<TruthDisc> discs;
   double altitude_m = 0;  // [m] along the optical axis to the ground plane
@@ -49,7 +49,7 @@ struct SceneSpec {
 
 // Ground-plane point (z = 0) seen at pixel (u, v), by inverting the renderer's projection
 // numerically (a few Newton steps on the pinhole guess).
-inline Eigen::Vector3d ground_at(const sim::CameraRenderer& cam, const Eigen::Isometry3d& wfc,
+inline Eigen::Vector3d ground_at(const hal::CameraRenderer& cam, const Eigen::Isometry3d& wfc,
                                  double u, double v) {
   const auto& k = cam.config().intrinsics;
   Eigen::Vector2d n((u - k.cx) / k.fx, (v - k.cy) / k.fy);
@@ -64,7 +64,7 @@ inline Eigen::Vector3d ground_at(const sim::CameraRenderer& cam, const Eigen::Is
   return o + (-o.z() / d.z()) * d;
 }
 
-inline RenderedScene render_scene(const sim::CameraRenderer& cam, const SceneSpec& spec,
+inline RenderedScene render_scene(const hal::CameraRenderer& cam, const SceneSpec& spec,
                                   std::uint64_t seed, double t_s = 0) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u01(0, 1);
@@ -75,7 +75,7 @@ inline RenderedScene render_scene(const sim::CameraRenderer& cam, const SceneSpe
       Eigen::AngleAxisd(uni(-3.14, 3.14), Eigen::Vector3d::UnitZ()) *
       Eigen::AngleAxisd(uni(-1, 1) * spec.max_tilt_rad, Eigen::Vector3d::UnitY()) *
       Eigen::AngleAxisd(uni(-1, 1) * spec.max_tilt_rad, Eigen::Vector3d::UnitX()));
-  out.world_from_camera = sim::nadir_camera_pose({uni(-20, 20), uni(-20, 20), spec.height_m}, q);
+  out.world_from_camera = hal::nadir_camera_pose({uni(-20, 20), uni(-20, 20), spec.height_m}, q);
   const Eigen::Vector3d axis = out.world_from_camera.linear().col(2);
   out.altitude_m = spec.height_m / std::abs(axis.z());
   const Eigen::Isometry3d cam_from_world = out.world_from_camera.inverse();

@@ -1,4 +1,4 @@
-#include "sim/camera.hpp"
+#include "agent/hal/sim/camera_renderer.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,13 +10,14 @@
 
 #include "aerie_msgs/body_state_t.hpp"
 #include "aerie_msgs/object_color_t.hpp"
+#include "agent/hal/sim/derive_seed.hpp"
 
-namespace aerie::sim {
+namespace aerie::hal {
 namespace {
 
 using B = aerie_msgs::body_state_t;
 using C = aerie_msgs::object_color_t;
-using Model = hal::CameraIntrinsics::Model;
+using Model = CameraIntrinsics::Model;
 
 constexpr double kTwoPi = 2 * std::numbers::pi;
 const cv::Vec3d kHorizon(200, 190, 180);  // BGR beyond the maximum view angle
@@ -75,7 +76,7 @@ cv::Mat make_texture(int n, std::uint64_t seed) {
 }
 
 // Undistorted normalised coordinates of a distorted pixel (false beyond the view angle).
-bool undistort(const hal::CameraIntrinsics& k, double max_angle, double u, double v, double& x,
+bool undistort(const CameraIntrinsics& k, double max_angle, double u, double v, double& x,
                double& y) {
   const double xd = (u - k.cx) / k.fx, yd = (v - k.cy) / k.fy;
   if (k.model == Model::kEquidistant) {
@@ -122,21 +123,21 @@ CameraConfig ch3_camera() { return camera_config(CameraParams::ch3(), 1); }
 CameraConfig ch1_camera() { return camera_config(CameraParams::ch1(), 1); }
 
 SceneBody scene_body(std::int8_t kind, std::int8_t color, const Eigen::Vector3d& position,
-                     double heading, const Scenario& scenario) {
+                     double heading, const SceneSizes& sizes) {
   SceneBody b;
   b.kind = kind;
   b.color = color;
   b.position = position;
   b.heading = heading;
   if (kind == B::KIND_LARGE_OBJECT) {
-    b.size_m = 2.0;
-    b.width_m = 0.15;
+    b.size_m = sizes.large_length_m;
+    b.width_m = sizes.large_width_m;
   } else if (kind == B::KIND_DROPBOX) {
-    b.size_m = scenario.objects.dropbox_size_m;
+    b.size_m = sizes.dropbox_size_m;
   } else if (kind == B::KIND_PLATFORM) {
-    b.size_m = scenario.platform.size_m;
+    b.size_m = sizes.deck_size_m;
   } else {
-    b.size_m = scenario.objects.small_diameter_m;
+    b.size_m = sizes.small_diameter_m;
   }
   return b;
 }
@@ -432,4 +433,4 @@ void CameraRenderer::render(const CameraScene& scene, const Eigen::Isometry3d& w
   }
 }
 
-}  // namespace aerie::sim
+}  // namespace aerie::hal

@@ -1,6 +1,8 @@
-// Nadir camera renderer of the simulator. It renders one frame from the world state (the bodies
-// with their kinds, colours and positions, and the camera's pose) with a pinhole + radial (k1, k2)
-// or an equidistant fisheye model:
+// The simulated nadir camera's renderer: the sim backend's camera driver. SimHal (the
+// simulator's own HAL, sim/sim_hal.hpp) and RemoteCamera (an agent process's camera,
+// remote_camera.hpp) draw their frames with it. It renders one frame from the world state (the
+// bodies with their kinds, colours and positions, and the camera's pose) with a pinhole + radial
+// (k1, k2) or an equidistant fisheye model:
 //   * the ground: a seeded, tileable noise texture (cached at construction), sampled once per
 //     ds x ds pixel block (ground_downsample): the block centre's undistorted ray (precomputed)
 //     meets the plane z = 0 (the ground-plane homography), one bilinear cv::remap of the texture
@@ -21,12 +23,12 @@
 #include <vector>
 
 #include "agent/hal/hal.hpp"
-#include "sim/scenario.hpp"
+#include "agent/hal/sim/camera_params.hpp"
 
-namespace aerie::sim {
+namespace aerie::hal {
 
 struct CameraConfig {
-  hal::CameraIntrinsics intrinsics;
+  CameraIntrinsics intrinsics;
   std::uint64_t seed = 1;
   bool lighting_variation = true;
   double brightness_amplitude = 0.15;  // [-] relative
@@ -66,10 +68,10 @@ struct CameraScene {
 };
 
 // A renderable body of kind `kind` (body_state_t::KIND_*, not KIND_MAV) with its sizes from the
-// scenario (small disc diameter, drop box side, platform deck side; large objects 2 m x 0.15 m).
+// scenario's `sizes` (small disc diameter, drop box side, platform deck side, large objects).
 // `position`: [m] [enu] top face centre (deck centre); `heading`: [rad] about enu z.
 SceneBody scene_body(std::int8_t kind, std::int8_t color, const Eigen::Vector3d& position,
-                     double heading, const Scenario& scenario);
+                     double heading, const SceneSizes& sizes);
 // (scene_from_world(), the visible bodies of a World, is in sim/sim_hal.hpp.)
 
 // OpenCV camera frame (x right, y down, z forward) of a nadir camera on a MAV: image up is body
@@ -113,4 +115,4 @@ class CameraRenderer {
   double phase_b_ = 0, phase_r_ = 0, phase_l_ = 0;
 };
 
-}  // namespace aerie::sim
+}  // namespace aerie::hal

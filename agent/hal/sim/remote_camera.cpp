@@ -1,4 +1,4 @@
-#include "sim/remote_camera.hpp"
+#include "agent/hal/sim/remote_camera.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -8,7 +8,7 @@
 #include "aerie_msgs/body_state_t.hpp"
 #include "protocol/message_io.hpp"
 
-namespace aerie::sim {
+namespace aerie::hal {
 namespace {
 
 using B = aerie_msgs::body_state_t;
@@ -44,9 +44,9 @@ const B* find(const aerie_msgs::sim_ground_truth_t& m, std::size_t hint, std::in
 
 }  // namespace
 
-RemoteCamera::RemoteCamera(hal::RemoteHal& hal, Bus& bus, SimClockExecutor& ex,
-                           const Scenario& scenario, std::string truth_channel)
-    : hal_(hal), ex_(ex), scenario_(scenario), params_(scenario.camera_for(hal.mav_id())) {
+RemoteCamera::RemoteCamera(RemoteHal& hal, Bus& bus, SimClockExecutor& ex,
+                           const ScenarioCameras& cameras, std::string truth_channel)
+    : hal_(hal), ex_(ex), sizes_(cameras.sizes), params_(cameras.camera_for(hal.mav_id())) {
   if (!params_.enabled)
     throw std::invalid_argument("RemoteCamera: the scenario's camera of MAV " +
                                 std::to_string(hal.mav_id()) + " is not enabled");
@@ -58,9 +58,7 @@ RemoteCamera::RemoteCamera(hal::RemoteHal& hal, Bus& bus, SimClockExecutor& ex,
 
 RemoteCamera::~RemoteCamera() { hal_.attach_camera(nullptr); }
 
-void RemoteCamera::on_camera(hal::Hal::Handler<hal::CameraFrame> handler) {
-  handler_ = std::move(handler);
-}
+void RemoteCamera::on_camera(Hal::Handler<CameraFrame> handler) { handler_ = std::move(handler); }
 
 void RemoteCamera::on_truth(const aerie_msgs::sim_ground_truth_t& m) {
   ++stats_.truth_messages;
@@ -139,7 +137,7 @@ bool RemoteCamera::scene_at(Time t, CameraScene& scene,
     }
     if (body.carried_by != 0) continue;
     const double heading = 2 * std::atan2(q.z(), q.w());  // objects and deck: yaw only
-    scene.bodies.push_back(scene_body(body.kind, body.color.value, p, heading, scenario_));
+    scene.bodies.push_back(scene_body(body.kind, body.color.value, p, heading, sizes_));
   }
   return have_mav;
 }
@@ -166,7 +164,7 @@ void RemoteCamera::render(Time t) {
   const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   stats_.render_s += dt;
   stats_.render_max_s = std::max(stats_.render_max_s, dt);
-  hal::CameraFrame frame;
+  CameraFrame frame;
   frame.stamp = t;
   frame.intrinsics = k;
   frame.bgr = std::move(bgr);
@@ -177,4 +175,4 @@ void RemoteCamera::render(Time t) {
   handler_(frame);
 }
 
-}  // namespace aerie::sim
+}  // namespace aerie::hal

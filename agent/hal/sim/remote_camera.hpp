@@ -1,10 +1,11 @@
-// The nadir camera of a MAV in a multi-process SIL run, rendered in the agent's process (issue 4:
-// images never cross the network). It keeps a mirror of the world's renderable state from the
-// ground truth aerie-sim publishes (sim_ground_truth_t on AERIE_SIM_TRUTH: every body's kind,
-// colour, pose and carrier, the world's start time and seed) plus the static sizes from the same
-// scenario file the simulator loaded (small disc diameter, drop box and deck sides, the camera),
-// and renders the MAV's view with the CameraRenderer SimHal uses, so a frame equals the frame a
-// SimHal would render for the same world state (same seed, same lighting, same pixels).
+// The nadir camera of a MAV in a multi-process SIL run: the sim backend's camera driver, rendering
+// in the agent's process (images never cross the network). It keeps a mirror of the world's
+// renderable state from the ground truth aerie-sim publishes (sim_ground_truth_t on
+// AERIE_SIM_TRUTH: every body's kind, colour, pose and carrier, the world's start time and seed)
+// plus the static settings from the same scenario file the simulator loaded (the MAV's camera,
+// the small disc diameter, the drop box and deck sides: ScenarioCameras), and renders the MAV's
+// view with the CameraRenderer SimHal uses, so a frame equals the frame a SimHal would render for
+// the same world state (same seed, same lighting, same pixels).
 //
 // Time: frames are due every 1/rate_hz of simulated time at the simulator's own grid
 // (start_utime + k / rate_hz, as SimHal's timer from the world's start) on the agent's
@@ -25,15 +26,15 @@
 #include <vector>
 
 #include "aerie_msgs/sim_ground_truth_t.hpp"
+#include "agent/hal/sim/camera_params.hpp"
+#include "agent/hal/sim/camera_renderer.hpp"
 #include "agent/hal/sim/remote_hal.hpp"
 #include "protocol/bus.hpp"
 #include "protocol/sim_clock_executor.hpp"
-#include "sim/camera.hpp"
-#include "sim/scenario.hpp"
 
-namespace aerie::sim {
+namespace aerie::hal {
 
-class RemoteCamera final : public hal::CameraSource {
+class RemoteCamera final : public CameraSource {
  public:
   struct Stats {
     std::uint64_t truth_messages = 0;  // received
@@ -46,17 +47,18 @@ class RemoteCamera final : public hal::CameraSource {
     double setup_s = 0;                // [s] wall time building the renderer (once, 1st frame)
   };
 
-  // Camera of MAV hal.mav_id() as `scenario` (the file aerie-sim runs) describes it
-  // (Scenario::camera_for); attaches itself to `hal` (hal.on_camera reaches this camera).
+  // Camera of MAV hal.mav_id() as `cameras` (of the scenario file aerie-sim runs:
+  // load_scenario_cameras) describes it (camera_for); attaches itself to `hal` (hal.on_camera
+  // reaches this camera).
   // @pre hal, bus and ex outlive the camera; the bus dispatches on ex's driver, as for RemoteHal.
   // @throws std::invalid_argument when the scenario's camera for the MAV is not enabled.
-  RemoteCamera(hal::RemoteHal& hal, Bus& bus, SimClockExecutor& ex, const Scenario& scenario,
+  RemoteCamera(RemoteHal& hal, Bus& bus, SimClockExecutor& ex, const ScenarioCameras& cameras,
                std::string truth_channel = "AERIE_SIM_TRUTH");
   ~RemoteCamera() override;
   RemoteCamera(const RemoteCamera&) = delete;
   RemoteCamera& operator=(const RemoteCamera&) = delete;
 
-  void on_camera(hal::Hal::Handler<hal::CameraFrame> handler) override;
+  void on_camera(Hal::Handler<CameraFrame> handler) override;
 
   const Stats& stats() const { return stats_; }
   const CameraParams& params() const { return params_; }
@@ -72,11 +74,11 @@ class RemoteCamera final : public hal::CameraSource {
   void frame_due();
   void render(Time t);
 
-  hal::RemoteHal& hal_;
+  RemoteHal& hal_;
   SimClockExecutor& ex_;
-  Scenario scenario_;
+  SceneSizes sizes_;
   CameraParams params_;
-  hal::Hal::Handler<hal::CameraFrame> handler_;
+  Hal::Handler<CameraFrame> handler_;
   std::unique_ptr<CameraRenderer> renderer_;
   std::deque<aerie_msgs::sim_ground_truth_t> truth_;  // the newest few, oldest first
   std::vector<Time> pending_;                         // frame times awaiting their truth
@@ -87,4 +89,4 @@ class RemoteCamera final : public hal::CameraSource {
   Subscription sub_;
 };
 
-}  // namespace aerie::sim
+}  // namespace aerie::hal

@@ -1,7 +1,7 @@
 // Nadir camera renderer: projection of a disc against the pinhole model, cv::projectPoints
 // (radial k1, k2) and cv::fisheye::projectPoints (equidistant); true colours under neutral
 // lighting; seeded determinism; the platform's circle and cross.
-#include "sim/camera.hpp"
+#include "agent/hal/sim/camera_renderer.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,8 +19,15 @@
 #include "sim/sim_hal.hpp"
 #include "sim/world.hpp"
 
-namespace aerie::sim {
+namespace aerie::hal {
 namespace {
+
+using sim::MavStart;
+using sim::ObjectState;
+using sim::Scenario;
+using sim::scene_from_world;
+using sim::SimHal;
+using sim::World;
 
 using B = aerie_msgs::body_state_t;
 using C = aerie_msgs::object_color_t;
@@ -338,4 +345,4 @@ TEST(Camera, ExampleFrames) {
 }
 
 }  // namespace
-}  // namespace aerie::sim
+}  // namespace aerie::hal

@@ -2,7 +2,7 @@
 // camera directly, and a RemoteCamera renders the same MAV's view from the ground truth the
 // WorldPublisher puts on the bus. Frames at the same stamps agree: identical on the truth grid,
 // a disc on the same pixel within 1 px off it (interpolated poses).
-#include "sim/remote_camera.hpp"
+#include "agent/hal/sim/remote_camera.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,8 +20,16 @@
 #include "sim/sim_hal.hpp"
 #include "sim/world.hpp"
 
-namespace aerie::sim {
+namespace aerie::hal {
 namespace {
+
+using sim::MavStart;
+using sim::ObjectState;
+using sim::Pilot;
+using sim::Scenario;
+using sim::SimHal;
+using sim::World;
+using sim::WorldPublisher;
 
 // The simulator's signer (its simulation key), as aerie-sim signs its clock.
 const Signer& sim_signer() {
@@ -29,8 +37,6 @@ const Signer& sim_signer() {
                         simulation_key(aerie_msgs::header_t::SIMULATOR));
   return s;
 }
-
-using hal::RemoteHal;
 
 using namespace std::chrono_literals;
 using B = aerie_msgs::body_state_t;
@@ -84,7 +90,7 @@ struct Twin {
     publisher = std::make_unique<WorldPublisher>(*world, bus, ex, sim_signer(), 0);
     follower = std::make_unique<SimClockExecutor>(ex, bus, simulation_roster({1}));
     remote = std::make_unique<RemoteHal>(bus, *follower, 1);
-    camera = std::make_unique<RemoteCamera>(*remote, bus, *follower, scenario);
+    camera = std::make_unique<RemoteCamera>(*remote, bus, *follower, scenario.cameras());
     pilot = std::make_unique<Pilot>(*direct, std::vector<Eigen::Vector3d>{{0, 0, 5}, {0.5, 0.3, 6}},
                                     false, 1.0);
     direct->on_camera([this](const hal::CameraFrame& f) { direct_frames[f.stamp] = f; });
@@ -196,13 +202,13 @@ TEST(RemoteCamera, RefusesADisabledCameraAndDeliversNothingWithoutAHandler) {
   RemoteHal hal(bus, follower, 1);
   Scenario s;
   s.camera.enabled = false;
-  EXPECT_THROW(RemoteCamera(hal, bus, follower, s), std::invalid_argument);
+  EXPECT_THROW(RemoteCamera(hal, bus, follower, s.cameras()), std::invalid_argument);
   s.camera.enabled = true;
   s.objects.enabled = false;
   World world(s);
   world.start(ex);
   WorldPublisher pub(world, bus, ex, sim_signer(), 0);
-  RemoteCamera cam(hal, bus, follower, s);
+  RemoteCamera cam(hal, bus, follower, s.cameras());
   ex.run_for(1s);
   EXPECT_GT(cam.stats().truth_messages, 40u);
   EXPECT_EQ(cam.stats().frames, 0u);
@@ -213,4 +219,4 @@ TEST(RemoteCamera, RefusesADisabledCameraAndDeliversNothingWithoutAHandler) {
 }
 
 }  // namespace
-}  // namespace aerie::sim
+}  // namespace aerie::hal
