@@ -8,7 +8,7 @@
 #include "aerie_msgs/body_state_t.hpp"
 #include "agent/hal/sim/camera_renderer.hpp"
 
-namespace aerie::sim {
+namespace aerie::hal {
 namespace {
 
 using B = aerie_msgs::body_state_t;
@@ -65,6 +65,6 @@ void BM_Ch1Frame(benchmark::State& state) {
 BENCHMARK(BM_Ch1Frame)->Unit(benchmark::kMillisecond);
 
 }  // namespace
-}  // namespace aerie::sim
+}  // namespace aerie::hal
 
 BENCHMARK_MAIN();

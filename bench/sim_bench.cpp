@@ -30,6 +30,7 @@ const aerie::Signer& simulator_signer() {
 
 using namespace aerie;
 using namespace aerie::sim;
+using namespace aerie::hal;
 
 void BM_LockstepCh3ThreeMavs(benchmark::State& state) {
   const double sim_seconds = 60;

@@ -12,6 +12,8 @@
 namespace aerie::sim {
 namespace {
 
+using hal::CameraParams;
+
 TEST(SimScenario, ShippedScenariosLoad) {
   const Scenario ch3 = Scenario::load(AERIE_SOURCE_DIR "/deploy/scenarios/ch3.yaml");
   EXPECT_EQ(ch3.mavs.size(), 3u);
