@@ -2,7 +2,9 @@
 // processes over real LCM udpm (in this test's private network namespace), each agent's sim
 // backend rendering its camera from the ground truth aerie-sim publishes (`--scenario`, passed on
 // by the demo). A short trial must detect a disc and pick one: the whole Challenge 3 chain
-// (camera, detector, tracker, servo, gripper) across processes.
+// (camera, detector, tracker, servo, gripper) across processes. At --rate 2 (80 s of wall time)
+// to leave the shared machine's cores some room; the first disc of seed 1 is picked about 25 s
+// after START in lockstep.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -31,8 +33,8 @@ TEST(DemoMultiProcess, AgentsSeeDiscsAndPickThem) {
   const std::filesystem::path out =
       std::filesystem::temp_directory_path() / ("aerie_demo_pick_" + std::to_string(::getpid()));
   std::filesystem::remove_all(out);
-  ChildProcess demo({AERIE_BIN_DIR "/aerie", "demo", "--seed", "1", "--rate", "5", "--agents", "3",
-                     "--duration", "200", "--bus", test::udpm_url(7773), "--out", out.string()});
+  ChildProcess demo({AERIE_BIN_DIR "/aerie", "demo", "--seed", "1", "--rate", "2", "--agents", "3",
+                     "--duration", "160", "--bus", test::udpm_url(7773), "--out", out.string()});
   const std::optional<ExitStatus> rc = demo.wait_for(150s);
   ASSERT_TRUE(rc.has_value()) << "aerie demo did not finish in 150 s";
   std::ifstream in(out / "summary.json");
@@ -43,6 +45,8 @@ TEST(DemoMultiProcess, AgentsSeeDiscsAndPickThem) {
   EXPECT_EQ(s["crashes"], 0);
   EXPECT_GE(s["detections"].get<int>(), 1) << s.dump(2);
   EXPECT_GE(s["picks"].get<int>(), 1) << s.dump(2);
+  if (HasFailure())
+    std::printf("aerie-agent-1.log:\n%s\n", text_of(out / "aerie-agent-1.log").c_str());
   // Every agent rendered its camera (the sim backend logs its frames at exit).
   for (int id = 1; id <= 3; ++id) {
     const std::string log = text_of(out / ("aerie-agent-" + std::to_string(id) + ".log"));
