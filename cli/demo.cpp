@@ -38,6 +38,7 @@
 #include "protocol/realtime_executor.hpp"
 #include "protocol/signing.hpp"
 #include "protocol/sim_clock_executor.hpp"
+#include "sil/fault_plan.hpp"
 #include "sil/lockstep_mission.hpp"
 #include "sim/scenario.hpp"
 #include "web/http_server.hpp"
@@ -148,6 +149,29 @@ void print_summary(const Outcome& r) {
         a.points, a.picks, a.pick_attempts);
 }
 
+// The faults asked for, each with when it was injected (null if the run ended first).
+nlohmann::json faults_json(std::vector<sil::Fault> asked,
+                           const std::vector<sil::InjectedFault>& injected) {
+  nlohmann::json out = nlohmann::json::array();
+  std::vector<bool> used(injected.size(), false);
+  for (const sil::Fault& f : asked) {
+    nlohmann::json j = {{"spec", sil::to_spec(f)},
+                        {"kind", sil::fault_kind_name(f.kind)},
+                        {"at_s", f.at_s},
+                        {"injected_at_s", nullptr}};
+    for (std::size_t i = 0; i < injected.size(); ++i) {
+      const sil::Fault& g = injected[i].fault;
+      if (used[i] || g.kind != f.kind || g.at_s != f.at_s) continue;
+      used[i] = true;
+      j["spec"] = sil::to_spec(g);  // with the MAV chosen for mav-lost
+      j["injected_at_s"] = injected[i].t_s;
+      break;
+    }
+    out.push_back(j);
+  }
+  return out;
+}
+
 // The agents' trial (trial.duration_s, from the fleet's START): the run's duration less the time
 // before START (pre-flight checks, 10-30 s), so they search while it lasts and are on the ground
 // at their launch points before it ends.
@@ -157,7 +181,7 @@ double agent_trial_s(const DemoOptions& o) {
 }
 
 int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena arena,
-                 FleetConfig fleet) {
+                 FleetConfig fleet, std::vector<sil::Fault> faults) {
   std::filesystem::create_directories(o.out);
   const auto wall_start = std::chrono::steady_clock::now();
   sil::LockstepMissionOptions mo;
@@ -165,6 +189,10 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   std::filesystem::remove(lease_db);
   mo.semaphore_db = lease_db;
   mo.agent.trial.duration = from_seconds(agent_trial_s(o));
+  mo.faults = faults;
+  mo.on_fault = [](const sil::Fault& f, double t_s) {
+    fmt::print("t={:6.1f} s  fault {}\n", t_s, sil::to_spec(f));
+  };
   std::unique_ptr<Recorder> recorder;
   mo.on_gs_event = [&recorder](const aerie::Event& e) {
     if (recorder) recorder->record_event(e.agent, name_of(e.level), e.text);
@@ -225,8 +253,10 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
     mission.world().write_log(events);
     write_file_atomically(o.out / "events.log", events.str());
   }
-  write_file_atomically(o.out / "summary.json",
-                        summary_json(o, mission.world().scenario().seed, r).dump(2) + "\n");
+  nlohmann::json summary = summary_json(o, mission.world().scenario().seed, r);
+  summary["faults"] = faults_json(faults, mission.injected_faults());
+  summary["radio_messages_lost"] = mission.radio().dropped();
+  write_file_atomically(o.out / "summary.json", summary.dump(2) + "\n");
   print_summary(r);
   fmt::print("wrote {}\n", (o.out / "summary.json").string());
   return r.all_landed && r.collisions == 0 && r.crashes == 0 ? 0 : 1;
@@ -579,12 +609,34 @@ int run_demo(const DemoOptions& o) {
                "--lockstep\n");
     return 2;
   }
+  std::vector<sil::Fault> faults;
+  try {
+    for (const std::string& spec : o.faults) faults.push_back(sil::parse_fault(spec));
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "aerie demo: --fault: {}\n", e.what());
+    return 2;
+  }
+  if (!faults.empty() && !o.lockstep) {
+    fmt::print(stderr,
+               "aerie demo: --fault is for --lockstep (the multi-process mode has "
+               "--kill-gs-at)\n");
+    return 2;
+  }
+  for (const sil::Fault& f : faults) {
+    if (f.mav_id && *f.mav_id > o.agents) {
+      fmt::print(stderr, "aerie demo: --fault {}: MAV {} is not in 1..{} (--agents)\n",
+                 sil::to_spec(f), *f.mav_id, o.agents);
+      return 2;
+    }
+  }
   scenario.mavs.resize(static_cast<std::size_t>(o.agents));
   fleet.agents.resize(static_cast<std::size_t>(o.agents));
   if (o.seed) scenario.seed = *o.seed;
   spdlog::set_level(spdlog::level::warn);
   try {
-    if (o.lockstep) return run_lockstep(o, std::move(scenario), std::move(arena), std::move(fleet));
+    if (o.lockstep)
+      return run_lockstep(o, std::move(scenario), std::move(arena), std::move(fleet),
+                          std::move(faults));
     if (arena_file.extension() != ".yaml" && arena_file.extension() != ".yml") {
       fmt::print(stderr, "aerie demo: the agents take their frame from an arena YAML: {}\n",
                  arena_file.string());

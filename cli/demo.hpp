@@ -31,13 +31,17 @@
 //                       a side, up to objects.dropbox_airspace_height_m)
 // and agents: [{id, distance_m, final_state, rtk_fix_fraction, position_rmse_m, delivered,
 // points, picks, pick_attempts, touches, lost, detections}] (deliveries credited to the last MAV
-// that held the object). Figures are defined in sil/mission_score.hpp.
+// that held the object). Figures are defined in sil/mission_score.hpp. With --lockstep, also
+// faults: [{spec, kind, at_s, injected_at_s}] (injected_at_s [s] since the start, null when the
+// run ended before its time) and radio_messages_lost (packet-loss's drops). A lost MAV
+// (mav-lost) falls: its impact is one of the crashes, and all_landed counts the others only.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "protocol/constants.hpp"
 
@@ -54,6 +58,9 @@ struct DemoOptions {
   double duration_s = 1200;           // [s] simulated; stops earlier when every agent landed
   bool lockstep = false;
   std::optional<double> kill_gs_at_s;  // [s] simulated, after the start
+  // --lockstep: faults to inject, each `KIND@T[:ARG]` (sil/fault_plan.hpp); a bad one is refused
+  // with exit 2 before anything runs.
+  std::vector<std::string> faults;
   std::filesystem::path out = "build/demo";
   std::string bus_url = kDefaultBusUrl;  // multi-process mode
   // Multi-process mode: the ground station's web dashboard on ADDR:PORT, bound before the demo

@@ -355,6 +355,9 @@ int main(int argc, char** argv) {
                      "everything in this process on the simulated clock (deterministic)");
   demo_cmd->add_option("--kill-gs-at", demo.kill_gs_at_s,
                        "kill the ground station this many simulated seconds after START");
+  demo_cmd->add_option("--fault", demo.faults,
+                       "--lockstep: inject KIND@T[:ARG] (gs-killed, mav-lost[:ID], rtk-link-down, "
+                       "corrections-stopped, packet-loss[:P]; T after START); repeatable");
   demo_cmd->add_option("--out,-o", demo.out, "directory for summary.json, events.log, flight.db")
       ->capture_default_str();
   demo_cmd->add_option("--bus", demo.bus_url, "LCM URL of the multi-process run")

@@ -12,6 +12,6 @@ target_link_libraries(aerie_sil_score PUBLIC aerie_protocol aerie_coverage Eigen
                       PRIVATE aerie_warnings)
 
 # A whole mission in one lockstep process: world, agents and ground-station services.
-add_library(aerie_sil lockstep_mission.cpp)
+add_library(aerie_sil lockstep_mission.cpp fault_plan.cpp lossy_bus.cpp)
 target_link_libraries(aerie_sil PUBLIC aerie_sim aerie_sil_score aerie_agent aerie_groundstation
                       aerie_semaphore_server PRIVATE aerie_warnings)

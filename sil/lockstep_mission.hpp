@@ -9,6 +9,10 @@
 // against one roster of every node's public key (roster()). The scorer
 // (BusScorer) listens on the bus like any other node; only it and the scoring read ground
 // truth.
+//
+// Faults (fault_plan.hpp) are injected at their time after START while run_until_landed runs:
+// the agents and the ground station reach the bus through a LossyBus (radio()), which loses
+// nothing until a packet-loss fault.
 #pragma once
 
 #include <chrono>
@@ -35,6 +39,8 @@
 #include "protocol/signing.hpp"
 #include "semaphore/lease_server.hpp"
 #include "sil/bus_scorer.hpp"
+#include "sil/fault_plan.hpp"
+#include "sil/lossy_bus.hpp"
 #include "sim/lockstep_rig.hpp"
 
 namespace aerie::sil {
@@ -45,6 +51,16 @@ struct LockstepMissionOptions {
   std::filesystem::path semaphore_db;  // empty: no drop-box semaphore server
   // Every ground-station event as it is logged (e.g. into the telemetry recorder).
   std::function<void(const aerie::Event&)> on_gs_event;
+  // Injected by run_until_landed once their time after START has come, in time order.
+  std::vector<Fault> faults;
+  // Called as each fault is injected, with the simulated time [s] since the mission's start.
+  std::function<void(const Fault&, double t_s)> on_fault;
+};
+
+// A fault as it was injected: when [s] since the mission's start, and for mav-lost which MAV.
+struct InjectedFault {
+  Fault fault;
+  double t_s = 0;
 };
 
 // The drop box's airspace of a scenario (its objects' box, margin and height); unset without
@@ -54,7 +70,8 @@ std::optional<BoxAirspace> box_airspace(const sim::Scenario& scenario);
 class LockstepMission {
  public:
   // One agent per MAV of `scenario`. The ground station is not running until
-  // start_ground_station(). @throws as Scenario, World and AgentNode.
+  // start_ground_station(). @throws as Scenario, World and AgentNode; std::invalid_argument for
+  // a mav-lost fault naming a MAV the scenario does not have.
   explicit LockstepMission(sim::Scenario scenario, LockstepMissionOptions options = {});
   ~LockstepMission();
   LockstepMission(const LockstepMission&) = delete;
@@ -68,15 +85,28 @@ class LockstepMission {
   void kill_ground_station();
   bool ground_station_running() const { return gs_ != nullptr; }
 
-  // Runs until every agent is LANDED, or for at most `limit`; true if all landed.
+  // Runs until every agent not lost is LANDED, or for at most `limit`; true if all landed.
+  // Injects the options' faults as their time comes.
   bool run_until_landed(Duration limit);
+
+  // MAV `id` is lost: its agent node is destroyed (its HAL's handlers cleared) and the world
+  // disarms its motors, so it falls. @throws std::out_of_range for an id that is not an agent's.
+  void lose_agent(int id);
+  // Injects one fault now (see fault_plan.hpp).
+  void inject(const Fault& fault);
+  // The faults injected so far, in order.
+  const std::vector<InjectedFault>& injected_faults() const { return injected_; }
 
   LockstepExecutor& executor() { return ex_; }
   InProcessBus& bus() { return bus_; }
   sim::LockstepRig& rig() { return rig_; }
   sim::World& world() { return rig_.world(); }
+  // @pre `id` is one of agent_ids().
   AgentNode& agent(int id) { return *agents_.at(id).node; }
+  // The agents not lost, in id order.
   std::vector<int> agent_ids() const;
+  // The bus as the agents and the ground station reach it (the radio, lossy under packet-loss).
+  LossyBus& radio() { return radio_; }
   MissionManager* manager();
   LeaseServer* lease_server();
   EventLog* event_log();
@@ -102,11 +132,19 @@ class LockstepMission {
     std::unique_ptr<AgentNode> node;
   };
   void relay(std::span<const std::uint8_t> frame);
+  // The next fault not yet injected, if START was sent.
+  std::optional<Time> next_fault_time() const;
+  void inject_due_faults();
 
   LockstepMissionOptions options_;
   LockstepExecutor ex_;
   InProcessBus bus_;
   sim::LockstepRig rig_;
+  LossyBus radio_;
+  bool second_link_up_ = true;
+  bool corrections_flowing_ = true;
+  std::size_t next_fault_ = 0;  // into options_.faults, sorted by time
+  std::vector<InjectedFault> injected_;
   Roster roster_;
   std::map<int, Agent> agents_;
   std::unique_ptr<aerie::GroundStation> gs_;

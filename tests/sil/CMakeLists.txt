@@ -10,3 +10,8 @@ aerie_test(lockstep_mission_test
   SOURCES lockstep_mission_test.cpp
   LIBS aerie_sil
   PROPERTIES TIMEOUT 300)
+
+# Fault specs for lockstep runs (KIND@T[:ARG]) and the lossy radio view of the bus.
+aerie_test(fault_plan_test
+  SOURCES fault_plan_test.cpp lossy_bus_test.cpp
+  LIBS aerie_sil)
