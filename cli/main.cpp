@@ -19,6 +19,7 @@
 #include "aerie_msgs/command_t.hpp"
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/operator_reply_t.hpp"
+#include "cli/campaign.hpp"
 #include "cli/demo.hpp"
 #include "cli/detect.hpp"
 #include "cli/detect_ch1.hpp"
@@ -372,6 +373,32 @@ int main(int argc, char** argv) {
                      "do not start the mission automatically: the operator starts it (dashboard "
                      "or aerie command --fleet start; multi-process mode)");
 
+  aerie::cli::CampaignOptions campaign;
+  campaign.source_dir = AERIE_SOURCE_DIR;
+  auto* campaign_cmd = app.add_subcommand(
+      "campaign", "run seeded lockstep trials in parallel and aggregate them (or emit or merge)");
+  campaign_cmd
+      ->add_option("--scenario", campaign.scenario, "scenario file, or a name in deploy/scenarios/")
+      ->capture_default_str();
+  campaign_cmd->add_option("--seeds", campaign.seeds, "seeds: 1-100, 1,4,7-9");
+  campaign_cmd->add_option("--fault", campaign.faults,
+                           "every trial's fault KIND@T[:ARG] (see aerie demo --help); repeatable");
+  campaign_cmd->add_option("--jobs,-j", campaign.jobs, "trials at once (0: every core)")
+      ->capture_default_str();
+  campaign_cmd->add_option("--duration", campaign.duration_s, "simulated seconds per trial")
+      ->check(aerie::kFinitePositive)
+      ->capture_default_str();
+  campaign_cmd->add_option("--agents,-n", campaign.agents, "number of MAVs")->capture_default_str();
+  campaign_cmd->add_option("--arena", campaign.arena, "arena file (default: the demo's)");
+  campaign_cmd->add_option("--fleet", campaign.fleet, "fleet file (default: the demo's)");
+  campaign_cmd->add_option("--out,-o", campaign.out, "results folder (trials in OUT/trials/)")
+      ->capture_default_str();
+  campaign_cmd->add_option("--emit-jobs", campaign.emit_jobs,
+                           "write the trials' commands to FILE (GNU parallel) and FILE.sbatch "
+                           "(Slurm job array) instead of running them");
+  campaign_cmd->add_option("--merge", campaign.merge, "fold the trials in these folders into --out")
+      ->expected(1, -1);
+
   LogOptions lo;
   aerie::cli::DetectOptions detect;
   auto* detect_cmd = aerie::cli::add_detect_command(app, detect);
@@ -509,6 +536,10 @@ int main(int argc, char** argv) {
       }
     }
     if (demo_cmd->parsed()) return aerie::cli::run_demo(demo);
+    if (campaign_cmd->parsed()) {
+      campaign.aerie = std::filesystem::read_symlink("/proc/self/exe");
+      return aerie::cli::run_campaign(campaign);
+    }
     if (detect_cmd->parsed()) {
       if (!detect.ch1) return aerie::cli::run_detect(detect);
       return aerie::cli::detect_ch1({.camera = detect.camera,

@@ -26,6 +26,8 @@ packages=(
   iproute2
   # systemd-analyze: the deploy/systemd units are verified by the tests
   systemd
+  # GNU parallel: aerie campaign --emit-jobs writes a job file for it (tests/cli)
+  parallel
   # the dashboard's browser test: Debian's Chromium, driven by playwright-core from npm
   chromium
 )

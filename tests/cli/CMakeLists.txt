@@ -84,3 +84,14 @@ aerie_test(detect_test
   SOURCES detect_test.cpp
   LIBS aerie_perception aerie_sim_camera_link nlohmann_json::nlohmann_json opencv_imgcodecs)
 add_dependencies(detect_test aerie)
+
+# A campaign's results: seed lists, rows from demo summaries, percentiles, CSV, JSON and the page.
+aerie_test(campaign_results_test SOURCES campaign_results_test.cpp LIBS aerie_cli_campaign)
+
+# aerie campaign through GNU parallel on this host (--emit-jobs, parallel --sshlogin :, --merge),
+# the same seeds run by aerie campaign itself, the faults' effects and bad options.
+add_test(NAME cli.aerie.campaign_parallel
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/campaign_parallel.sh $<TARGET_FILE:aerie>
+          ${CMAKE_CURRENT_BINARY_DIR}/campaign_parallel)
+set_tests_properties(cli.aerie.campaign_parallel PROPERTIES PASS_REGULAR_EXPRESSION "PASS"
+                     TIMEOUT 900)
