@@ -61,8 +61,11 @@ std::string figure_svg(std::string_view figure, const std::vector<TrialRow>& row
     for (const TrialRow& r : rows)
       if (r.faults == sets[s])
         if (auto it = r.figures.find(key); it != r.figures.end()) values.push_back(it->second);
-    svg += fmt::format("<text x=\"{}\" y=\"{}\" class=\"strip\">{}</text>", kLeft - 8, y + 4,
-                       html_escape(label_of(sets[s])));
+    // Long fault sets are cut to what fits before the plot; the whole set is the tooltip.
+    const std::string label = label_of(sets[s]);
+    const std::string shown = label.size() > 26 ? label.substr(0, 25) + "\u2026" : label;
+    svg += fmt::format("<text x=\"{}\" y=\"{}\" class=\"strip\"><title>{}</title>{}</text>",
+                       kLeft - 8, y + 4, html_escape(label), html_escape(shown));
     if (values.empty()) continue;
     const Aggregate a = aggregate(values);
     svg += fmt::format(
