@@ -1,5 +1,5 @@
 # The operator's command line: plans, launches and inspects; not a node on the bus.
-add_executable(aerie main.cpp demo.cpp detect.cpp detect_ch1.cpp loopback_multicast.cpp)
+add_executable(aerie main.cpp demo.cpp detect.cpp detect_ch1.cpp loopback_multicast.cpp replay.cpp)
 find_package(OpenCV REQUIRED imgcodecs)
 target_link_libraries(aerie PRIVATE aerie_coverage aerie_protocol aerie_groundstation aerie_web
                       aerie_sil aerie_perception aerie_landing opencv_imgcodecs

@@ -22,6 +22,7 @@
 #include "cli/demo.hpp"
 #include "cli/detect.hpp"
 #include "cli/detect_ch1.hpp"
+#include "cli/replay.hpp"
 #include "coverage/arena.hpp"
 #include "coverage/coverage_check.hpp"
 #include "coverage/plan_io.hpp"
@@ -394,6 +395,9 @@ int main(int argc, char** argv) {
       ->check(aerie::kFinitePositive)
       ->capture_default_str();
 
+  aerie::cli::ReplayOptions ro;
+  auto* replay_cmd = aerie::cli::add_replay_command(app, ro);
+
   CommandOptions co;
   auto* command_cmd = app.add_subcommand(
       "command",
@@ -506,6 +510,7 @@ int main(int argc, char** argv) {
       }
     }
     if (demo_cmd->parsed()) return aerie::cli::run_demo(demo);
+    if (replay_cmd->parsed()) return aerie::cli::run_replay(ro);
     if (detect_cmd->parsed()) {
       if (!detect.ch1) return aerie::cli::run_detect(detect);
       return aerie::cli::detect_ch1({.camera = detect.camera,

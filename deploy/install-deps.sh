@@ -17,7 +17,7 @@ packages=(
   liblcm-dev liblcm-bin libglib2.0-dev
   # runtime libraries
   libboost-dev libssl-dev libgeographiclib-dev libeigen3-dev libyaml-cpp-dev
-  nlohmann-json3-dev libcli11-dev libspdlog-dev libsqlite3-dev
+  nlohmann-json3-dev libcli11-dev libspdlog-dev libsqlite3-dev sqlite3
   # planning, perception, operator console
   libcgal-dev libgmp-dev libmpfr-dev libopencv-dev libnanoflann-dev libimgui-dev libstb-dev
   # EDLines (cv::ximgproc::EdgeDrawing) for the Challenge 1 platform detector

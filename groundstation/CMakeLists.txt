@@ -6,6 +6,7 @@ add_library(aerie_groundstation
   fleet_view.cpp
   flight_log.cpp
   ground_station.cpp
+  logged_fleet.cpp
   mission_distribution.cpp
   mission_manager.cpp
   ntrip_caster.cpp

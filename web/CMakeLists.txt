@@ -22,7 +22,9 @@ add_library(aerie_web
   dashboard.cpp
   embedded_assets.cpp
   fleet_json.cpp
+  http_answers.cpp
   http_server.cpp
+  replay_dashboard.cpp
   ${aerie_web_embedded})
 target_include_directories(aerie_web PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerie_web

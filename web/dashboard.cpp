@@ -12,8 +12,8 @@
 #include "protocol/input_error.hpp"
 #include "web/access_token.hpp"
 #include "web/arena_setup.hpp"
-#include "web/embedded_assets.hpp"
 #include "web/fleet_json.hpp"
+#include "web/http_answers.hpp"
 
 namespace aerie::web {
 
@@ -24,52 +24,6 @@ using nlohmann::json;
 
 constexpr int kPlanTopic = 0;  // sent before the state when both wait
 constexpr int kStateTopic = 1;
-
-std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
-
-Response json_response(http::status status, const json& body) {
-  Response res{status, 11};
-  res.set(http::field::content_type, "application/json");
-  res.set(http::field::cache_control, "no-store");
-  res.body() = dump(body);
-  return res;
-}
-
-Response error(http::status status, std::string text) {
-  return json_response(status, json{{"error", std::move(text)}});
-}
-
-// A path the dashboard may look up: absolute, printable ASCII, no "..", no "//", no
-// backslash and no percent-escapes (nothing is decoded, so nothing can be smuggled past this).
-bool clean_path(std::string_view path) {
-  if (path.empty() || path.front() != '/') return false;
-  for (const char c : path)
-    if (c <= ' ' || c > '~' || c == '\\' || c == '%') return false;
-  return path.find("..") == std::string_view::npos && path.find("//") == std::string_view::npos;
-}
-
-// The value of `key` in a query string "a=1&b=2"; nullopt when absent.
-std::optional<std::string_view> query_value(std::string_view query, std::string_view key) {
-  while (!query.empty()) {
-    const auto amp = query.find('&');
-    const std::string_view pair = query.substr(0, amp);
-    const auto eq = pair.find('=');
-    if (pair.substr(0, eq) == key)
-      return eq == std::string_view::npos ? std::string_view{} : pair.substr(eq + 1);
-    if (amp == std::string_view::npos) break;
-    query.remove_prefix(amp + 1);
-  }
-  return std::nullopt;
-}
-
-Response file_response(const EmbeddedFile& file) {
-  Response res{http::status::ok, 11};
-  res.set(http::field::content_type, std::string(content_type_of(file.name)));
-  res.set(http::field::cache_control, "no-cache");
-  res.set("X-Content-Type-Options", "nosniff");
-  res.body() = std::string(file.bytes);
-  return res;
-}
 
 }  // namespace
 
@@ -107,7 +61,7 @@ bool Dashboard::refresh() {
     plan_ = plan_json(gs_.missions());
     ++plan_version_;
     plan_message_ = std::make_shared<const std::string>(
-        dump(json{{"type", "plan"}, {"plan_version", plan_version_}, {"plan", plan_}}));
+        dump_json(json{{"type", "plan"}, {"plan_version", plan_version_}, {"plan", plan_}}));
     plan_changed = true;
   }
   const auto snapshot = gs_.view().snapshot();
@@ -116,7 +70,7 @@ bool Dashboard::refresh() {
     state_ = fleet_state_json(*snapshot, options_.events_in_state);
     state_["type"] = "state";
     state_["plan_version"] = plan_version_;
-    state_message_ = std::make_shared<const std::string>(dump(state_));
+    state_message_ = std::make_shared<const std::string>(dump_json(state_));
   }
   return plan_changed;
 }
@@ -131,19 +85,16 @@ void Dashboard::handle(const Request& request, HttpServer::Reply reply) {
   const auto q = target.find('?');
   const std::string_view path = target.substr(0, q);
   const std::string_view query = q == std::string_view::npos ? "" : target.substr(q + 1);
-  if (!clean_path(path)) return reply(error(http::status::bad_request, "bad path"));
+  if (!clean_path(path)) return reply(error_response(http::status::bad_request, "bad path"));
 
   if (path == "/api/command" || path == "/api/arena" || path == "/api/plan" ||
       path == "/api/missions") {
-    if (request.method() != http::verb::post) {
-      Response res = error(http::status::method_not_allowed, "use POST");
-      res.set(http::field::allow, "POST");
-      return reply(std::move(res));
-    }
+    if (request.method() != http::verb::post) return reply(method_not_allowed("POST"));
     if (!authorized(request, reply)) return;
     if (path == "/api/command") return command(request, std::move(reply));
     if (gs_.missions() == nullptr)
-      return reply(error(http::status::service_unavailable,
+      return reply(
+          error_response(http::status::service_unavailable,
                          "this ground station runs no missions (no --arena): nothing to set up"));
     if (path == "/api/arena") return post_arena(request, std::move(reply));
     if (path == "/api/plan") return post_plan(request, std::move(reply));
@@ -151,16 +102,11 @@ void Dashboard::handle(const Request& request, HttpServer::Reply reply) {
   }
 
   const bool get = request.method() == http::verb::get;
-  const auto not_get = [&] {
-    Response res = error(http::status::method_not_allowed, "use GET");
-    res.set(http::field::allow, "GET");
-    return res;
-  };
+  const auto not_get = [] { return method_not_allowed("GET"); };
   if (path == "/" || path == "/index.html" || path.starts_with("/assets/")) {
     if (!get) return reply(not_get());
-    const std::string_view name = path.starts_with("/assets/") ? path.substr(8) : "index.html";
-    const EmbeddedFile* file = find_embedded_file(name);
-    if (file == nullptr) return reply(error(http::status::not_found, "no such file"));
+    const EmbeddedFile* file = page_file(path);
+    if (file == nullptr) return reply(error_response(http::status::not_found, "no such file"));
     return reply(file_response(*file));
   }
   if (path == "/api/state") {
@@ -173,7 +119,8 @@ void Dashboard::handle(const Request& request, HttpServer::Reply reply) {
   if (path == "/api/setup") {
     if (!get) return reply(not_get());
     if (gs_.missions() == nullptr)
-      return reply(error(http::status::service_unavailable,
+      return reply(
+          error_response(http::status::service_unavailable,
                          "this ground station runs no missions (no --arena): nothing to set up"));
     return reply(json_response(http::status::ok, setup_json()));
   }
@@ -183,11 +130,12 @@ void Dashboard::handle(const Request& request, HttpServer::Reply reply) {
     if (const auto text = query_value(query, "since")) {
       const auto [end, err] = std::from_chars(text->data(), text->data() + text->size(), since);
       if (text->empty() || err != std::errc{} || end != text->data() + text->size())
-        return reply(error(http::status::bad_request, "since must be a sequence number >= 0"));
+        return reply(
+            error_response(http::status::bad_request, "since must be a sequence number >= 0"));
     }
     return reply(json_response(http::status::ok, events_since_json(*gs_.view().snapshot(), since)));
   }
-  return reply(error(http::status::not_found, "no such route"));
+  return reply(error_response(http::status::not_found, "no such route"));
 }
 
 bool Dashboard::authorized(const Request& request, HttpServer::Reply& reply) {
@@ -196,7 +144,7 @@ bool Dashboard::authorized(const Request& request, HttpServer::Reply& reply) {
       bearer_matches(std::string_view(auth->value().data(), auth->value().size()), options_.token))
     return true;
   ++unauthorized_;
-  Response res = error(http::status::unauthorized, "missing or wrong token");
+  Response res = error_response(http::status::unauthorized, "missing or wrong token");
   res.set(http::field::www_authenticate, "Bearer");
   reply(std::move(res));
   return false;
@@ -219,10 +167,11 @@ void Dashboard::post_arena(const Request& request, HttpServer::Reply reply) {
   try {
     setup_arena_ = parse_arena_body(request.body(), "POST /api/arena");
   } catch (const InputError& e) {
-    return reply(error(http::status::bad_request, e.what()));
+    return reply(error_response(http::status::bad_request, e.what()));
   } catch (const std::exception& e) {
     // The readers' own libraries (YAML, JSON) may throw for input they cannot take either.
-    return reply(error(http::status::bad_request,
+    return reply(
+        error_response(http::status::bad_request,
                        std::string("POST /api/arena: cannot read the arena: ") + e.what()));
   }
   ++setup_version_;
@@ -232,14 +181,16 @@ void Dashboard::post_arena(const Request& request, HttpServer::Reply reply) {
 
 void Dashboard::post_plan(const Request& request, HttpServer::Reply reply) {
   if (planner_.busy())
-    return reply(error(http::status::conflict, "a plan is being made; ask again when it is done"));
+    return reply(
+        error_response(http::status::conflict, "a plan is being made; ask again when it is done"));
   const std::string& text = request.body();
   const json body = text.empty() ? json::object() : json::parse(text, nullptr, false);
   PlanRequest plan_request;
   try {
     plan_request = parse_plan_request(body, setup_arena(), gs_.missions()->fleet());
   } catch (const std::invalid_argument& e) {
-    return reply(error(http::status::bad_request, std::string("POST /api/plan: ") + e.what()));
+    return reply(
+        error_response(http::status::bad_request, std::string("POST /api/plan: ") + e.what()));
   }
   json asked = {{"fov_deg", plan_request.params.fov_deg},
                 {"overlap", plan_request.params.overlap},
@@ -255,8 +206,8 @@ void Dashboard::post_plan(const Request& request, HttpServer::Reply reply) {
       [this, arena, version, params, asked = std::move(asked),
        reply = std::move(reply)](BackgroundPlanner::Outcome outcome) mutable {
         if (auto* refusal = std::get_if<std::string>(&outcome))
-          return reply(
-              error(http::status::unprocessable_entity, "the planner refused: " + *refusal));
+          return reply(error_response(http::status::unprocessable_entity,
+                                      "the planner refused: " + *refusal));
         auto& plan = std::get<coverage::Plan>(outcome);
         json doc = planned_json(plan);
         doc["arena_version"] = version;
@@ -270,13 +221,13 @@ void Dashboard::post_plan(const Request& request, HttpServer::Reply reply) {
 
 void Dashboard::post_missions(HttpServer::Reply reply) {
   if (!setup_plan_)
-    return reply(error(http::status::conflict,
-                       "no plan of the arena being set up to send: POST /api/plan first"));
+    return reply(error_response(http::status::conflict,
+                                "no plan of the arena being set up to send: POST /api/plan first"));
   MissionManager& m = *gs_.missions();
   try {
     m.replace_plan(setup_plan_->arena, setup_plan_->params, setup_plan_->plan);
   } catch (const std::invalid_argument& e) {
-    return reply(error(http::status::conflict, e.what()));
+    return reply(error_response(http::status::conflict, e.what()));
   }
   json sent = json::array();
   for (const auto& [id, track] : m.missions())
@@ -291,11 +242,12 @@ void Dashboard::post_missions(HttpServer::Reply reply) {
 void Dashboard::command(const Request& request, HttpServer::Reply reply) {
   const json body = json::parse(request.body(), nullptr, false);
   if (body.is_discarded() || !body.is_object())
-    return reply(error(http::status::bad_request, "the body must be a JSON object"));
+    return reply(error_response(http::status::bad_request, "the body must be a JSON object"));
   const auto target_it = body.find("target");
   const auto command_it = body.find("command");
   if (target_it == body.end() || command_it == body.end() || !command_it->is_string())
-    return reply(error(http::status::bad_request,
+    return reply(
+        error_response(http::status::bad_request,
                        "needs \"target\" (\"fleet\" or a MAV id) and \"command\" (a string)"));
   std::int32_t target = 0;
   if (target_it->is_string() && *target_it == "fleet") {
@@ -303,19 +255,20 @@ void Dashboard::command(const Request& request, HttpServer::Reply reply) {
   } else if (target_it->is_number_integer() && *target_it >= 1 && *target_it <= 999) {
     target = target_it->get<std::int32_t>();
   } else {
-    return reply(
-        error(http::status::bad_request, "\"target\" must be \"fleet\" or a MAV id 1..999"));
+    return reply(error_response(http::status::bad_request,
+                                "\"target\" must be \"fleet\" or a MAV id 1..999"));
   }
   const std::string word = command_it->get<std::string>();
   std::int8_t kind = 0;
   try {
     kind = operator_command_kind(word);
   } catch (const std::invalid_argument& e) {
-    return reply(error(http::status::bad_request,
+    return reply(
+        error_response(http::status::bad_request,
                        std::string(e.what()) + " (start, pause, resume, abort, land or return)"));
   }
   if (!client_)
-    return reply(error(
+    return reply(error_response(
         http::status::service_unavailable,
         "this ground station runs no missions or has no operator key (--arena, --operator-key)"));
 
@@ -347,9 +300,9 @@ void Dashboard::command(const Request& request, HttpServer::Reply reply) {
     const auto p = weak.lock();
     if (!p || p->done) return;
     p->done = true;
-    p->reply(error(http::status::gateway_timeout,
-                   "no answer from the ground station's operator gateway to request " +
-                       std::to_string(request_id)));
+    p->reply(error_response(http::status::gateway_timeout,
+                            "no answer from the ground station's operator gateway to request " +
+                                std::to_string(request_id)));
   });
 }
 

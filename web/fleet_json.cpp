@@ -210,6 +210,26 @@ json plan_json(const MissionManager* manager) {
   return plan;
 }
 
+json plan_json(const std::optional<LoggedPlan>& plan) {
+  if (!plan) return nullptr;
+  json missions = json::array();
+  for (const auto& [id, m] : plan->missions) {
+    json regions = json::array();
+    for (const auto& r : m.regions) regions.push_back(ring_json(r));
+    missions.push_back({{"id", id},
+                        {"mission_id", m.mission_id},
+                        {"acked", m.acked},
+                        {"altitude_m", m.altitude_m},
+                        {"swath_m", nullptr},
+                        {"regions", std::move(regions)},
+                        {"path", ring_json(m.path)},
+                        {"launch", point_json(m.launch)}});
+  }
+  return {{"arena", arena_json(plan->arena)},
+          {"missions", std::move(missions)},
+          {"replans", plan->replans}};
+}
+
 std::uint64_t plan_signature(const MissionManager* manager) {
   if (manager == nullptr) return 0;
   // Mission ids are unique per mission (IdClock): any new mission, or a plan dropped, changes

@@ -10,6 +10,7 @@
 
 #include "groundstation/event_log.hpp"
 #include "groundstation/fleet_view.hpp"
+#include "groundstation/logged_fleet.hpp"
 #include "groundstation/mission_manager.hpp"
 
 namespace aerie::web {
@@ -33,6 +34,10 @@ nlohmann::json planned_json(const coverage::Plan& plan);
 // The plan: arena boundary, keep-outs, drop box, launch points and per MAV its current mission
 // (id, altitude, regions, path). `manager` null (a ground station without missions): null.
 nlohmann::json plan_json(const MissionManager* manager);
+
+// The plan of a flight log at a time (LoggedFleet::plan_at), in the same keys: "swath_m" null
+// and no "figures" (neither is in the log). nullopt: null.
+nlohmann::json plan_json(const std::optional<LoggedPlan>& plan);
 
 // Changes whenever plan_json() would: the missions' ids (0 without a manager).
 std::uint64_t plan_signature(const MissionManager* manager);

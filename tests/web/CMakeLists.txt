@@ -25,6 +25,12 @@ add_test(NAME web.browser.dashboard
           ${aerie_web_node_dir} ${aerie_web_node_dir}/artefacts)
 set_tests_properties(web.browser.dashboard PROPERTIES
   FIXTURES_REQUIRED web_browser SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
+# The replay in the same browser over a recorded lockstep flight: see replay_browser.sh.
+add_test(NAME web.browser.replay
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replay_browser.sh $<TARGET_FILE:aerie>
+          ${aerie_web_node_dir} ${aerie_web_node_dir}/artefacts/replay)
+set_tests_properties(web.browser.replay PROPERTIES
+  FIXTURES_REQUIRED web_browser TIMEOUT 300 RUN_SERIAL TRUE)
 if(NOT CHROMIUM OR NOT NPM OR NOT NODE)
   message(WARNING "chromium, npm or node missing (deploy/install-deps.sh installs them): "
                   "web.browser.* will fail")

@@ -2,7 +2,8 @@
 // drawn on a map in arena (enu) coordinates, a fleet table, the RTK relay's health and the event
 // log; mission commands POSTed to /api/command with the control token; the arena set-up (load an
 // arena, drag its corners and keep-outs, plan, send) through /api/arena, /api/plan and
-// /api/missions (web/README.md).
+// /api/missions (web/README.md). Over a recorded flight (`aerie replay`, states carrying
+// "replay"): play, pause, speed and a time slider through /api/replay, and no controls.
 'use strict';
 
 const COMMANDS = ['start', 'pause', 'resume', 'abort', 'land', 'return'];
@@ -24,6 +25,9 @@ const view = {
   socket: null,
   // The arena set-up (GET /api/setup): the arena being edited, its last plan, the defaults.
   setup: { arena: null, arenaVersion: 0, plan: null, defaults: null, show: false },
+  // The replay clock of the last state (null when live) and its count of jumps.
+  replay: null,
+  sliding: false,            // the slider is held: the states do not move it
 };
 window.aerieDashboard = view;
 
@@ -49,6 +53,12 @@ function takePlan(plan, version) {
 }
 
 function takeState(state) {
+  if (state.replay && (!view.replay || view.replay.seeks !== state.replay.seeks)) {
+    // A jump in the flight: trails and events start again from the new place.
+    view.trails.clear();
+    view.events.clear();
+  }
+  view.replay = state.replay || null;
   view.state = state;
   view.states += 1;
   for (const m of state.mavs) {
@@ -68,8 +78,10 @@ function takeState(state) {
 async function loadState() {
   const res = await fetch('/api/state', { cache: 'no-store' });
   const doc = await res.json();
+  if (doc.replay) startReplay(doc.replay);
   takePlan(doc.plan, doc.plan_version);
   takeState(doc);
+  return doc;
 }
 
 function connect() {
@@ -163,6 +175,7 @@ function setupFleetControls() {
 
 function render() {
   const s = view.state;
+  if (view.replay) renderReplay(view.replay);
   $('#clock').textContent = `t = ${new Date(s.t * 1000).toISOString().substring(11, 21)}`;
   const t = s.totals;
   $('#totals').textContent = `${t.mavs} MAVs · ${t.up} up · ${t.lost} lost · ` +
@@ -651,6 +664,59 @@ function setupArenaPanel() {
   setupMapEditing();
 }
 
+// --- replay -------------------------------------------------------------------------------------
+
+function clockText(t) {
+  return new Date(t * 1000).toISOString().substring(11, 21);
+}
+
+function startReplay(r) {
+  document.body.classList.add('replay');
+  $('#replay-bar').hidden = false;
+  $('#replay-source').textContent = `${r.source} · flight ${r.flight} (${r.flight_name})`;
+  const slider = $('#replay-slider');
+  slider.min = r.start;
+  slider.max = r.end;
+  slider.addEventListener('input', () => {
+    view.sliding = true;
+    $('#replay-time').textContent = `${clockText(Number(slider.value))} / ${clockText(r.end)}`;
+  });
+  slider.addEventListener('change', async () => {
+    await replayRequest({ t: Number(slider.value) });
+    view.sliding = false;
+  });
+  $('#replay-play').addEventListener('click', () => replayRequest({ playing: !view.replay.playing }));
+  $('#replay-speed').addEventListener('change', (ev) => replayRequest({ speed: Number(ev.target.value) }));
+}
+
+async function replayRequest(body) {
+  const out = $('#replay-reply');
+  try {
+    const r = await api('POST', '/api/replay', JSON.stringify(body));
+    out.className = r.ok ? 'reply' : 'reply refused';
+    out.textContent = r.ok ? '' : `replay: ${r.doc.error || r.status}`;
+  } catch (err) {
+    out.className = 'reply refused';
+    out.textContent = `replay: no answer (${err.message})`;
+  }
+}
+
+function renderReplay(r) {
+  $('#replay-play').textContent = r.playing ? 'Pause' : 'Play';
+  const speed = $('#replay-speed');
+  if (Number(speed.value) !== r.speed) {
+    if (![...speed.options].some((o) => Number(o.value) === r.speed))
+      speed.appendChild(el('option', { value: r.speed }, `${r.speed}×`));
+    speed.value = String(r.speed);
+  }
+  if (!view.sliding) {
+    $('#replay-slider').value = r.t;
+    $('#replay-time').textContent = `${clockText(r.t)} / ${clockText(r.end)}` +
+      ` (${fmt(r.t - r.start, 1)} s of ${fmt(r.end - r.start, 1)} s)`;
+  }
+  setLink(r.playing ? `replay ×${r.speed}` : 'replay paused', r.playing ? '' : 'stale');
+}
+
 // --- start --------------------------------------------------------------------------------------
 
 $('#token').value = sessionStorage.getItem('aerie-token') || '';
@@ -659,5 +725,7 @@ $('#event-filter').addEventListener('input', renderEvents);
 $('#event-level').addEventListener('change', renderEvents);
 setupFleetControls();
 setupArenaPanel();
-loadSetup().catch(() => setupReply('no set-up', 'refused'));
-loadState().catch(() => setLink('no state', 'fault')).finally(connect);
+loadState()
+  .then((doc) => { if (!doc.replay) return loadSetup().catch(() => setupReply('no set-up', 'refused')); })
+  .catch(() => setLink('no state', 'fault'))
+  .finally(connect);
