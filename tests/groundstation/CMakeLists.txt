@@ -47,6 +47,13 @@ aerie_test(recorder_test
   LIBS aerie_groundstation SQLite::SQLite3)
 add_dependencies(recorder_test aerie-test-recorder-writer)
 
+# The fleet rebuilt from a flight log (aerie replay's model): a synthetic flight recorded by the
+# real Recorder, and a recorded lockstep mission against the live fleet view.
+aerie_test(logged_fleet_test
+  SOURCES logged_fleet_test.cpp
+  LIBS aerie_groundstation aerie_sil
+  PROPERTIES TIMEOUT 300)
+
 # The recorder on real LCM udpm (a private network namespace, as the protocol udpm tests):
 # record, export for the stock lcm-logplayer, and `aerie log replay`.
 add_executable(recorder_udpm_test recorder_udpm_test.cpp
