@@ -62,3 +62,7 @@ add_executable(perception_bench perception_bench.cpp)
 target_link_libraries(perception_bench PRIVATE aerie_perception aerie_sim_camera_link
                       benchmark::benchmark aerie_warnings)
 target_include_directories(perception_bench PRIVATE ${PROJECT_SOURCE_DIR})
+# Seeking in a 20-minute flight log: aerie replay's index beside reading the rows from the start.
+add_executable(replay_bench replay_bench.cpp)
+target_link_libraries(replay_bench PRIVATE aerie_groundstation benchmark::benchmark aerie_warnings)
+target_include_directories(replay_bench PRIVATE ${PROJECT_SOURCE_DIR})
