@@ -8,6 +8,7 @@ aerie_test(web_test
     dashboard_test.cpp
     http_server_test.cpp
     raw_http.cpp
+    replay_dashboard_test.cpp
   LIBS aerie_web)
 
 # The dashboard in Debian's Chromium (headless, through playwright-core from npm; no browser
