@@ -147,47 +147,7 @@ aerie_msgs::rtcm_link_health_t to_link(const RtcmLinkHealth& l) {
   m.send_failures = static_cast<std::int64_t>(l.send_failures);
   return m;
 }
-
-std::optional<Duration> age_of(double seconds) {
-  if (!(seconds >= 0)) return std::nullopt;
-  return from_seconds(seconds);
-}
-
-std::uint64_t count_of(std::int64_t n) { return n > 0 ? static_cast<std::uint64_t>(n) : 0; }
-
-RtcmLinkHealth from_link(const aerie_msgs::rtcm_link_health_t& m) {
-  RtcmLinkHealth l;
-  l.enabled = m.enabled;
-  l.bytes_per_s = m.bytes_per_s;
-  l.frames_per_s = m.frames_per_s;
-  l.last_frame_age = age_of(m.last_frame_age);
-  l.bytes = count_of(m.bytes);
-  l.frames = count_of(m.frames);
-  l.send_failures = count_of(m.send_failures);
-  return l;
-}
 }  // namespace
-
-RtcmRelayHealth from_message(const aerie_msgs::rtcm_relay_health_t& m) {
-  using M = aerie_msgs::rtcm_relay_health_t;
-  RtcmRelayHealth h;
-  h.source.url = m.source_url;
-  h.source.state = enum_from_name<RtcmSourceState>(constant_name<M>(m.source_state))
-                       .value_or(RtcmSourceState::kConnecting);
-  h.source.last_error = m.last_error;
-  h.source.bytes_per_s = m.bytes_per_s;
-  h.source.frames_per_s = m.frames_per_s;
-  h.source.last_frame_age = age_of(m.last_frame_age);
-  h.source.bytes = count_of(m.bytes);
-  h.source.frames = count_of(m.frames);
-  h.source.crc_errors = count_of(m.crc_errors);
-  h.source.skipped_bytes = count_of(m.skipped_bytes);
-  h.source.reconnects = count_of(m.reconnects);
-  h.lcm = from_link(m.lcm);
-  h.udp = from_link(m.udp);
-  h.last_relay_seq = m.last_relay_seq;
-  return h;
-}
 
 aerie_msgs::rtcm_relay_health_t to_message(const RtcmRelayHealth& h) {
   using M = aerie_msgs::rtcm_relay_health_t;

@@ -151,9 +151,6 @@ class RtcmRelayCore {
 
 // The relay's health as a bus message (ages and rates in seconds; unset ages as -1).
 aerie_msgs::rtcm_relay_health_t to_message(const RtcmRelayHealth& health);
-// The inverse, for readers of the message (a flight log's replay): negative ages are unset, an
-// unknown source state reads as CONNECTING, negative counts as 0.
-RtcmRelayHealth from_message(const aerie_msgs::rtcm_relay_health_t& message);
 
 // Publishes the health that `health` returns as rtcm_relay_health_t on channels::kRtcmHealth
 // every `period` (first at one period after construction), on the executor.
