@@ -5,6 +5,7 @@ aerie_test(web_test
     arena_setup_test.cpp
     background_planner_test.cpp
     dashboard_fuzz_test.cpp
+    dashboard_load_test.cpp
     dashboard_test.cpp
     http_server_test.cpp
     raw_http.cpp

@@ -73,6 +73,16 @@ class Station {
   std::uint64_t unauthorized() {
     return on_station([this] { return dashboard_->unauthorized(); });
   }
+  // The fleet view's snapshots built so far (its status loop).
+  std::uint64_t snapshot_version() {
+    return on_station([this] { return gs_->view().snapshot()->version; });
+  }
+  std::size_t websocket_clients() {
+    return on_station([this] { return dashboard_->server().websocket_clients(); });
+  }
+  std::size_t dropped_clients() {
+    return on_station([this] { return dashboard_->server().dropped_clients(); });
+  }
 
  private:
   RealtimeExecutor ex_;
