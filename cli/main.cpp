@@ -23,6 +23,7 @@
 #include "cli/demo.hpp"
 #include "cli/detect.hpp"
 #include "cli/detect_ch1.hpp"
+#include "cli/replay.hpp"
 #include "coverage/arena.hpp"
 #include "coverage/coverage_check.hpp"
 #include "coverage/plan_io.hpp"
@@ -424,6 +425,9 @@ int main(int argc, char** argv) {
       ->check(aerie::kFinitePositive)
       ->capture_default_str();
 
+  aerie::cli::ReplayOptions ro;
+  auto* replay_cmd = aerie::cli::add_replay_command(app, ro);
+
   CommandOptions co;
   auto* command_cmd = app.add_subcommand(
       "command",
@@ -540,6 +544,7 @@ int main(int argc, char** argv) {
       campaign.aerie = std::filesystem::read_symlink("/proc/self/exe");
       return aerie::cli::run_campaign(campaign);
     }
+    if (replay_cmd->parsed()) return aerie::cli::run_replay(ro);
     if (detect_cmd->parsed()) {
       if (!detect.ch1) return aerie::cli::run_detect(detect);
       return aerie::cli::detect_ch1({.camera = detect.camera,
