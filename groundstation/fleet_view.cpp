@@ -46,7 +46,7 @@ FleetView::FleetView(Bus& bus, Executor& executor, EventLog& log, Verifier& veri
       options_(options),
       registry_(manager != nullptr
                     ? &manager->registry()
-                    : &own_registry_.emplace(bus, executor, log, verifier, std::vector<int>{},
+                    : &own_registry_.emplace(bus, executor, log, verifier, options.fleet,
                                              FleetRegistryOptions{options.lost_after})),
       snapshot_(std::make_shared<const FleetSnapshot>()) {
   timer_ = executor.every(options_.snapshot_period, [this] { rebuild(); });

@@ -38,6 +38,8 @@ struct FleetViewOptions {
   Duration snapshot_period = std::chrono::milliseconds(200);
   Duration lost_after = kLinkLossTimeout;  // of its own registry (no MissionManager)
   std::size_t event_capacity = 200;        // events copied into each snapshot
+  // The MAV ids its own registry expects (the fleet file's agents); empty: every MAV heard.
+  std::vector<int> fleet;
 };
 
 struct MavView {
@@ -124,8 +126,8 @@ class FleetView {
 
   // `manager` (its registry, missions, replan), `lease` (drop-box holder), `score` (the trial's
   // score) and `rtk` are optional.
-  // Without a manager the view follows the fleet with a FleetRegistry of its own (no fleet file:
-  // every MAV heard is shown).
+  // Without a manager the view follows the fleet with a FleetRegistry of its own, over
+  // `options.fleet` (empty, no fleet file: every MAV heard is shown).
   // @pre bus, executor, log, verifier, manager and lease outlive the view.
   FleetView(Bus& bus, Executor& executor, EventLog& log, Verifier& verifier,
             const MissionManager* manager = nullptr, const LeaseServer* lease = nullptr,

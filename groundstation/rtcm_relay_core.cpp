@@ -147,6 +147,25 @@ aerie_msgs::rtcm_link_health_t to_link(const RtcmLinkHealth& l) {
   m.send_failures = static_cast<std::int64_t>(l.send_failures);
   return m;
 }
+
+std::optional<Duration> age_from(double seconds) {
+  if (!(seconds >= 0)) return std::nullopt;
+  return from_seconds(seconds);
+}
+
+std::uint64_t count_from(std::int64_t n) { return n > 0 ? static_cast<std::uint64_t>(n) : 0; }
+
+RtcmLinkHealth from_link(const aerie_msgs::rtcm_link_health_t& m) {
+  RtcmLinkHealth l;
+  l.enabled = m.enabled;
+  l.bytes_per_s = m.bytes_per_s;
+  l.frames_per_s = m.frames_per_s;
+  l.last_frame_age = age_from(m.last_frame_age);
+  l.bytes = count_from(m.bytes);
+  l.frames = count_from(m.frames);
+  l.send_failures = count_from(m.send_failures);
+  return l;
+}
 }  // namespace
 
 aerie_msgs::rtcm_relay_health_t to_message(const RtcmRelayHealth& h) {
@@ -169,6 +188,27 @@ aerie_msgs::rtcm_relay_health_t to_message(const RtcmRelayHealth& h) {
   m.udp = to_link(h.udp);
   m.last_relay_seq = h.last_relay_seq;
   return m;
+}
+
+RtcmRelayHealth from_message(const aerie_msgs::rtcm_relay_health_t& m) {
+  using M = aerie_msgs::rtcm_relay_health_t;
+  RtcmRelayHealth h;
+  h.source.url = m.source_url;
+  h.source.state = enum_from_name<RtcmSourceState>(constant_name<M>(m.source_state))
+                       .value_or(RtcmSourceState::kConnecting);
+  h.source.last_error = m.last_error;
+  h.source.bytes_per_s = m.bytes_per_s;
+  h.source.frames_per_s = m.frames_per_s;
+  h.source.last_frame_age = age_from(m.last_frame_age);
+  h.source.bytes = count_from(m.bytes);
+  h.source.frames = count_from(m.frames);
+  h.source.crc_errors = count_from(m.crc_errors);
+  h.source.skipped_bytes = count_from(m.skipped_bytes);
+  h.source.reconnects = count_from(m.reconnects);
+  h.lcm = from_link(m.lcm);
+  h.udp = from_link(m.udp);
+  h.last_relay_seq = m.last_relay_seq;
+  return h;
 }
 
 RtcmHealthPublisher::RtcmHealthPublisher(Bus& bus, Executor& executor, HealthFn health,

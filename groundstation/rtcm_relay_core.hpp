@@ -151,6 +151,9 @@ class RtcmRelayCore {
 
 // The relay's health as a bus message (ages and rates in seconds; unset ages as -1).
 aerie_msgs::rtcm_relay_health_t to_message(const RtcmRelayHealth& health);
+// The inverse of to_message() (negative ages unset; an unknown source state is kConnecting): the
+// health as a listener on the bus receives it, its ages as they were when it was published.
+RtcmRelayHealth from_message(const aerie_msgs::rtcm_relay_health_t& message);
 
 // Publishes the health that `health` returns as rtcm_relay_health_t on channels::kRtcmHealth
 // every `period` (first at one period after construction), on the executor.

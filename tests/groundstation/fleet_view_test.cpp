@@ -70,5 +70,23 @@ TEST(FleetView, ShowsRelayHealthAndAgentsOutsideTheFleet) {
   EXPECT_GT(*view.snapshot()->mav(3)->link_age_s, 3.0);
 }
 
+TEST(FleetView, ShowsTheMavsOfItsFleetBeforeTheyAreHeard) {
+  LockstepExecutor ex;
+  InProcessBus bus(ex);
+  EventLog log;
+  Verifier verifier(roster());
+  FleetViewOptions options;
+  options.fleet = {1, 2};
+  FleetView view(bus, ex, log, verifier, nullptr, nullptr, nullptr, {}, options);
+  TestAgent a(bus, ex, 2);
+  TestAgent outsider(bus, ex, 3);
+  ex.run_for(1500ms);
+  const auto snap = view.snapshot();
+  ASSERT_EQ(snap->mavs.size(), 2u);
+  EXPECT_EQ(snap->mav(1)->link, LinkState::kNeverHeard);
+  EXPECT_EQ(snap->mav(2)->link, LinkState::kUp);
+  EXPECT_EQ(snap->mav(3), nullptr);
+}
+
 }  // namespace
 }  // namespace aerie::mission_test

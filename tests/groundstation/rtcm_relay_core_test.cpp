@@ -199,6 +199,14 @@ TEST(RtcmRelayCore, RatesAndAgesAreInSimulatedTime) {
   const auto m = to_message(h);
   EXPECT_NEAR(m.last_frame_age, to_seconds(r.ex.now() - last), 1e-9);
   EXPECT_EQ(m.source_state, aerie_msgs::rtcm_relay_health_t::CONNECTED);
+  // What a listener on the bus makes of the message is the health it was made of.
+  const RtcmRelayHealth back = from_message(m);
+  EXPECT_EQ(back.source.state, RtcmSourceState::kConnected);
+  EXPECT_EQ(back.source.frames, h.source.frames);
+  EXPECT_EQ(back.udp.frames, h.udp.frames);
+  ASSERT_TRUE(back.lcm.last_frame_age.has_value());
+  EXPECT_NEAR(to_seconds(*back.lcm.last_frame_age), to_seconds(*h.lcm.last_frame_age), 1e-6);
+  EXPECT_EQ(encode(to_message(back)), encode(m));
 }
 
 TEST(RtcmRelayCore, CrcGarbageIsCountedAndDroppedAndTheStreamResynchronises) {
