@@ -45,6 +45,7 @@ add_subdirectory(semaphore)
 add_subdirectory(agent)
 add_subdirectory(groundstation)
 add_subdirectory(web)
+add_subdirectory(console)
 add_subdirectory(sim)
 add_subdirectory(sil)
 add_subdirectory(cli)
@@ -54,7 +55,7 @@ add_subdirectory(bench)
 # `cmake --install build` (default prefix /usr/local): the programs, the systemd units where
 # systemd looks for a local administrator's units, and the example configuration the units and
 # deploy/README.md refer to.
-install(TARGETS aerie aerie-gs aerie-agent aerie-sim RUNTIME DESTINATION bin)
+install(TARGETS aerie aerie-gs aerie-agent aerie-sim aerie-console RUNTIME DESTINATION bin)
 install(FILES deploy/systemd/aerie-gs.service deploy/systemd/aerie-agent.service
         DESTINATION lib/systemd/system)
 install(FILES deploy/README.md DESTINATION share/aerie)

@@ -20,6 +20,8 @@ packages=(
   nlohmann-json3-dev libcli11-dev libspdlog-dev libsqlite3-dev
   # planning, perception, operator console
   libcgal-dev libgmp-dev libmpfr-dev libopencv-dev libnanoflann-dev libimgui-dev libstb-dev
+  # the console's window (GLFW) and its offscreen frames (Mesa EGL, surfaceless platform)
+  libglfw3-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
   # EDLines (cv::ximgproc::EdgeDrawing) for the Challenge 1 platform detector
   libopencv-contrib-dev
   # multicast route set-up for the udpm tests
