@@ -46,11 +46,14 @@ double yaw_of(const Eigen::Quaterniond& q) {
   return std::atan2(r(1, 0), r(0, 0));
 }
 
-// The delivery's time estimates use the navigator's speed and acceleration.
-delivery::DeliveryConfig with_navigation(delivery::DeliveryConfig d,
-                                         const navigation::NavigatorConfig& n) {
-  d.speed_mps = n.speed;
-  d.acceleration_mps2 = n.acceleration;
+// The delivery's time estimates use the navigator's speed and acceleration; a MAV is held off a
+// ring waypoint within the collision avoidance's planned clearance, slower than the navigator's
+// arrival speed.
+delivery::DeliveryConfig with_navigation(delivery::DeliveryConfig d, const AgentConfig& a) {
+  d.speed_mps = a.navigation.speed;
+  d.acceleration_mps2 = a.navigation.acceleration;
+  d.held_off_speed_mps = a.navigation.arrival_speed;
+  d.held_off_radius_m = a.avoidance.min_distance + a.avoidance.margin;
   return d;
 }
 
@@ -71,8 +74,7 @@ AgentNode::AgentNode(hal::Hal& hal, Bus& bus, Executor& executor, LocalFrame fra
       odometry_pub_(bus, executor, std::string(channels::kOdometry), config_.id, &signer),
       status_pub_(bus, executor, std::string(channels::kAgentStatus), config_.id, &signer),
       lease_(bus, executor, config_.id, signer, verifier, config_.lease),
-      delivery_(with_navigation(config_.delivery, config_.navigation), config_.id, lease_,
-                navigator_),
+      delivery_(with_navigation(config_.delivery, config_), config_.id, lease_, navigator_),
       drop_report_pub_(bus, executor, std::string(channels::kObjectReport), config_.id, &signer),
       search_(hal, bus, executor, config_.id, signer, verifier, config_.perception, config_.objects,
               [this] { return estimator_.latest(); }) {
@@ -629,7 +631,7 @@ void AgentNode::fly_next_pass(const estimation::Estimate& e) {
 double AgentNode::return_time_s(const Eigen::Vector3d& p) const {
   const Eigen::Vector3d home = vec(mission_->launch);
   const double cruise_z = std::max(p.z(), mission_->altitude);
-  const delivery::DeliveryConfig d = with_navigation(config_.delivery, config_.navigation);
+  const delivery::DeliveryConfig d = with_navigation(config_.delivery, config_);
   const double home_leg =
       delivery::leg_time_s(std::hypot((home - p).head<2>().norm(), cruise_z - p.z()), d);
   const double descent = std::max(cruise_z - takeoff_z_, 0.0) / config_.navigation.descent_speed;

@@ -593,6 +593,10 @@ params::Table<AgentConfig> build() {
   t.add("delivery.ring_step_deg", "deg", Range::between(1, 90),
         "Longest chord of the transit ring, as the angle it spans.", &A::delivery,
         &D::ring_step_deg);
+  t.add("delivery.held_off_s", "s", pos,
+        "Held this long by another MAV near a waypoint on the ring (within the collision "
+        "avoidance's clearance, slower than the arrival speed): on to the next one.",
+        &A::delivery, &D::held_off);
   t.add("delivery.drop_height_m", "m", Range::between(0.3, 20),
         "Height of the MAV over the box top (or the zone's ground) when it releases the disc.",
         &A::delivery, &D::drop_height_m);

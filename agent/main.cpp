@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
   int udp_port = aerie::kRtcmUdpPort;
   double fallback_s = aerie::to_seconds(config.link.fallback_after);
   double trial_s = aerie::to_seconds(config.trial.duration);
+  int max_passes = config.trial.max_passes;
   app.add_flag_callback(
          "--print-params",
          [] {
@@ -135,6 +136,12 @@ int main(int argc, char** argv) {
                      "(trial.duration_s)")
           ->check(aerie::kFinitePositive)
           ->capture_default_str();
+  auto* passes_opt =
+      app.add_option("--max-passes", max_passes,
+                     "passes over the region, then land at the launch point; 0: while the trial "
+                     "lasts (trial.max_passes)")
+          ->check(CLI::Range(0, 1000))
+          ->capture_default_str();
   bool no_preflight = false;
   app.add_flag("--no-preflight", no_preflight,
                "take off without the estimator's pre-flight check (bench tests only)");
@@ -152,6 +159,7 @@ int main(int argc, char** argv) {
       config.perception = aerie::perception::load_perception_params(perception_file);
     if (fallback_opt->count() > 0) config.link.fallback_after = aerie::from_seconds(fallback_s);
     if (trial_opt->count() > 0) config.trial.duration = aerie::from_seconds(trial_s);
+    if (passes_opt->count() > 0) config.trial.max_passes = max_passes;
     aerie::delivery::check_config(config.delivery);
     if (no_preflight) config.require_preflight = false;
     spdlog::info("aerie-agent {}: parameters from {}, perception from {}; fallback after {:.1f} s",

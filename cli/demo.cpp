@@ -165,6 +165,7 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   std::filesystem::remove(lease_db);
   mo.semaphore_db = lease_db;
   mo.agent.trial.duration = from_seconds(agent_trial_s(o));
+  mo.agent.trial.max_passes = o.passes;
   std::unique_ptr<Recorder> recorder;
   mo.on_gs_event = [&recorder](const aerie::Event& e) {
     if (recorder) recorder->record_event(e.agent, name_of(e.level), e.text);
@@ -468,7 +469,8 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
         std::vector<std::string>{
             (bin / "aerie-agent").string(), "--id", std::to_string(id), "--bus", o.bus_url, "--key",
             agent_keys[id].string(), "--fleet", fleet_used.string(), "--arena", arena_file.string(),
-            "--rtcm-udp-port", "0", "--trial-duration", fmt::format("{}", agent_trial_s(o))},
+            "--rtcm-udp-port", "0", "--trial-duration", fmt::format("{}", agent_trial_s(o)),
+            "--max-passes", std::to_string(o.passes)},
         o.out / fmt::format("aerie-agent-{}.log", id)));
   }
 

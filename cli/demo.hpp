@@ -52,6 +52,7 @@ struct DemoOptions {
   std::optional<std::uint64_t> seed;  // default: the scenario's
   double rate = 5;                    // real-time mode: simulated / wall time
   double duration_s = 1200;           // [s] simulated; stops earlier when every agent landed
+  int passes = 0;  // passes over its region each agent flies, then lands; 0: while time lasts
   bool lockstep = false;
   std::optional<double> kill_gs_at_s;  // [s] simulated, after the start
   std::filesystem::path out = "build/demo";

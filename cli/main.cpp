@@ -351,6 +351,11 @@ int main(int argc, char** argv) {
   demo_cmd->add_option("--duration", demo.duration_s, "simulated seconds at most")
       ->check(aerie::kFinitePositive)
       ->capture_default_str();
+  demo_cmd
+      ->add_option("--passes", demo.passes,
+                   "passes over its region each MAV flies, then lands (0: while time lasts)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
   demo_cmd->add_flag("--lockstep", demo.lockstep,
                      "everything in this process on the simulated clock (deterministic)");
   demo_cmd->add_option("--kill-gs-at", demo.kill_gs_at_s,

@@ -55,11 +55,13 @@ void check_config(const DeliveryConfig& c) {
       !positive(c.grant_timeout) || c.lease_reserve < Duration::zero() ||
       c.rerequest_after < Duration::zero() || !(c.zone_drop_radius_m >= 0) ||
       !finite(c.zone_drop_radius_m) || !positive(c.zone_slot) || c.zone_guard < Duration::zero() ||
-      !(c.speed_mps > 0) || !finite(c.speed_mps) || !(c.acceleration_mps2 > 0) ||
-      !finite(c.acceleration_mps2))
+      !(c.held_off_radius_m > 0) || !finite(c.held_off_radius_m) || !(c.held_off_speed_mps > 0) ||
+      !positive(c.held_off) || !(c.speed_mps > 0) || !finite(c.speed_mps) ||
+      !(c.acceleration_mps2 > 0) || !finite(c.acceleration_mps2))
     throw std::invalid_argument(
         "delivery: slots >= 1, 0 < wait radius < transit radius, ring step 1..90 deg, positive "
-        "drop height, tolerance, speeds, settle time-out, grant time-out and zone slot, "
+        "drop height, tolerance, speeds, held-off radius and time, settle time-out, grant "
+        "time-out and zone slot, "
         "non-negative release time, reserve, re-request delay, zone radius and guard");
 }
 
@@ -214,9 +216,26 @@ void Delivery::fly_route(Time now, const Eigen::Vector3d& from,
 
 bool Delivery::next_leg(Time now, const Eigen::Vector3d& from) {
   if (legs_.empty()) return false;
-  const Eigen::Vector3d to = legs_.front();
+  leg_end_ = legs_.front();
   legs_.erase(legs_.begin());
-  nav_.go_to(now, from, to);
+  held_off_since_.reset();
+  nav_.go_to(now, from, leg_end_);
+  return true;
+}
+
+bool Delivery::leg_done(Time now, const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
+  if (nav_.done()) return true;
+  const bool held = !legs_.empty() &&
+                    (p.head<2>() - leg_end_.head<2>()).norm() <= config_.held_off_radius_m &&
+                    v.norm() < config_.held_off_speed_mps;
+  if (!held) {
+    held_off_since_.reset();
+    return false;
+  }
+  if (!held_off_since_) held_off_since_ = now;
+  if (now - *held_off_since_ < config_.held_off) return false;
+  spdlog::info("agent {}: held off the ring waypoint ({:.1f}, {:.1f}) at {:.1f} m: on to the next",
+               agent_id_, leg_end_.x(), leg_end_.y(), (p - leg_end_).head<2>().norm());
   return true;
 }
 
@@ -278,7 +297,7 @@ std::optional<Dropped> Delivery::update(Time now, const Eigen::Vector3d& p,
   };
   switch (phase_) {
     case Phase::kToWait:
-      if (!nav_.done() || next_leg(now, p)) break;
+      if (!leg_done(now, p, v) || next_leg(now, p)) break;
       nav_.hold(now, w);
       waiting_since_ = now;
       set(Phase::kWaiting);
@@ -377,7 +396,7 @@ std::optional<Dropped> Delivery::update(Time now, const Eigen::Vector3d& p,
       break;
     }
     case Phase::kLeave:
-      if (!nav_.done() || next_leg(now, p)) break;
+      if (!leg_done(now, p, v) || next_leg(now, p)) break;
       return finish();
     case Phase::kDone:
     case Phase::kIdle:

@@ -10,7 +10,11 @@
 //                        flying radially to the ring, along it in chords of at most ring_step,
 //                        then radially in; it leaves the same way back to where it left
 //                        the exploration path. So it never crosses the box's airspace nor another
-//                        MAV's waiting point (transit_radius - wait_radius apart).
+//                        MAV's waiting point (transit_radius - wait_radius apart). The ring is a
+//                        band to fly along, not a string of points to reach: a MAV held off a
+//                        ring waypoint by another MAV's collision avoidance goes on to the next
+//                        (held_off_*), so two MAVs whose ring waypoints lie within each other's
+//                        avoidance distance never hold each other there.
 //   zone drop point Z_k  zone centre + zone_drop_radius (cos a_k, sin a_k), pulled towards the
 //                        centre until inside the dropping zone polygon.
 //
@@ -71,6 +75,14 @@ struct DeliveryConfig {
   double zone_drop_radius_m = 3.0;  // [m] zone drop points from the zone's centre
   Duration zone_slot = 25s;         // length of one MAV's time slot over the zone
   Duration zone_guard = 2s;         // clock disagreement and slack the slot must also cover
+  // A waypoint on the ring (not a waiting point, drop point or the way back's end) counts as
+  // passed once the MAV has been held off it, within held_off_radius and slower than
+  // held_off_speed, for held_off: another MAV's collision avoidance keeps it there, and the ring
+  // is a band to fly along, not a point to reach. The radius is the collision avoidance's
+  // planned clearance (min distance + margin, set by the agent).
+  double held_off_radius_m = 3.0;   // [m] > 0
+  double held_off_speed_mps = 0.3;  // [m/s] > 0
+  Duration held_off = 2s;           // > 0
   double speed_mps = 2.0;           // [m/s] the navigator's speed (for the time estimates)
   double acceleration_mps2 = 4.0;   // [m/s^2] the navigator's acceleration (ditto)
 };
@@ -158,6 +170,9 @@ class Delivery {
   void go(Time now, const Eigen::Vector3d& from, const Eigen::Vector3d& to);
   void fly_route(Time now, const Eigen::Vector3d& from, const std::vector<Eigen::Vector2d>& r);
   bool next_leg(Time now, const Eigen::Vector3d& from);
+  // The current route leg is done: the navigator arrived, or (a ring waypoint with more legs to
+  // follow) the MAV is held off it.
+  bool leg_done(Time now, const Eigen::Vector3d& p, const Eigen::Vector3d& v);
   void to_zone(std::string reason);
   // Time [s] the drop leg takes from the waiting point and back, with the settling and release.
   double drop_leg_s() const;
@@ -177,7 +192,9 @@ class Delivery {
   Eigen::Vector3d resume_to_ = Eigen::Vector3d::Zero();
   Phase phase_ = Phase::kIdle;
   Target target_ = Target::kDropBox;
-  std::vector<Eigen::Vector3d> legs_;  // what is left of the current route
+  std::vector<Eigen::Vector3d> legs_;                  // what is left of the current route
+  Eigen::Vector3d leg_end_ = Eigen::Vector3d::Zero();  // where the current route leg goes
+  std::optional<Time> held_off_since_;
   Time waiting_since_{}, phase_since_{}, next_request_{};
   std::int64_t token_ = 0;  // the grant the drop is under
   bool released_ = false;

@@ -448,6 +448,8 @@ delivery:
   transit_radius_m: 7
   # Longest chord of the transit ring, as the angle it spans. [deg] (1 .. 90)
   ring_step_deg: 45
+  # Held this long by another MAV near a waypoint on the ring (within the collision avoidance's clearance, slower than the arrival speed): on to the next one. [s] (> 0)
+  held_off_s: 2
   # Height of the MAV over the box top (or the zone's ground) when it releases the disc. [m] (0.3 .. 20)
   drop_height_m: 1
   # The disc is released within this horizontal distance of the drop point ... [m] (> 0)

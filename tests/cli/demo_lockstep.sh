@@ -40,10 +40,11 @@ for run, agents in (("a", 3), ("c", 2)):
     assert s["min_separation_m"] >= 2.0, (run, s["min_separation_m"])
 a = json.load(open(f"{out}/a/summary.json"))
 # Searching, picking and delivering within the run: discs in the box and most of the arena seen.
-# (Seed 1 delivers 6 in 400 s; two of the agents then wait in DROPOFF for the rest of the trial,
-# which keeps the coverage near 0.36: see agent/delivery/README.md.)
-assert a["discs_delivered"] >= 3 and a["picks"] >= 3, (a["discs_delivered"], a["picks"])
-assert a["coverage_ratio"] >= 0.3, a["coverage_ratio"]
+# (Seed 1 delivers 9 in 400 s, 11 picks, coverage 0.70: every agent picks, delivers and explores
+# on between its deliveries.)
+assert a["discs_delivered"] >= 6 and a["picks"] >= 6, (a["discs_delivered"], a["picks"])
+assert a["coverage_ratio"] >= 0.6, a["coverage_ratio"]
+assert all(x["delivered"] >= 1 for x in a["agents"]), a["agents"]
 c = json.load(open(f"{out}/c/summary.json"))
 assert c["ground_station_killed_at_s"] is not None
 assert all(x["rtk_fix_fraction"] < 1.0 for x in c["agents"]), c["agents"]

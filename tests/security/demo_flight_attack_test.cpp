@@ -117,6 +117,7 @@ void perform(FlightRun& r) {
   o.agents = kAgents;
   o.rate = 5;
   o.duration_s = 300;
+  o.passes = 1;  // one pass over each region, as planned, then home
   r.demo = std::make_unique<DemoRun>(o);
   DemoRun& demo = *r.demo;
   a.follow_sim_clock(demo.out() / "fleet.yaml");
@@ -265,9 +266,8 @@ class DemoFlightAttack : public ::testing::Test {
     EXPECT_TRUE(s["all_landed"].get<bool>()) << s.dump(1);
     EXPECT_EQ(s["collisions"], 0);
     EXPECT_EQ(s["crashes"], 0);
-    // The agents search their regions in passes until their trial's time is up; in this
-    // 300 s multi-process run the first pass has covered 0.81-1.0 of the arena.
-    EXPECT_GE(s["coverage_ratio"].get<double>(), 0.75);
+    // One pass over every region (aerie demo --passes 1) covers the arena.
+    EXPECT_GE(s["coverage_ratio"].get<double>(), 0.99);
     EXPECT_GE(s["min_separation_m"].get<double>(), 2.0);
   }
 };
@@ -278,12 +278,12 @@ TEST_F(DemoFlightAttack, PhantomOdometryDivertsNoMav) {
   const nlohmann::json& s = run->summary;
   expect_mission_flown(s);
   // MAV 3 is not pushed off its path (without the attack every MAV stays within 1.8 m of it on
-  // one pass; with the trial's passes up to 3.7 m has been seen).
+  // its one pass).
   for (int id = 1; id <= kAgents; ++id) {
     ASSERT_TRUE(run->watch->max_path_deviation_m.count(id)) << "no ground truth of MAV " << id;
     std::printf("MAV %d: at most %.2f m from its path while exploring\n", id,
                 run->watch->max_path_deviation_m.at(id));
-    EXPECT_LE(run->watch->max_path_deviation_m.at(id), 4.5) << "MAV " << id;
+    EXPECT_LE(run->watch->max_path_deviation_m.at(id), 3.0) << "MAV " << id;
   }
 }
 

@@ -21,6 +21,8 @@ DemoRun::DemoRun(DemoRunOptions options) : options_(std::move(options)) {
             fmt::format("{}", options_.rate),
             "--duration",
             fmt::format("{}", options_.duration_s),
+            "--passes",
+            std::to_string(options_.passes),
             "--bus",
             options_.bus_url,
             "--out",

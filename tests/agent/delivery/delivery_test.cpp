@@ -1,6 +1,7 @@
 // Delivery: the geometry (waiting points, transit ring, zone drop points), the zone's time slots,
-// and whole deliveries of MAVs that follow their navigator's reference exactly, against the real
-// lease server on the in-process bus (or without one).
+// and whole deliveries of MAVs that follow their navigator's reference exactly (or that
+// reference as their collision avoidance adjusts it, on each other's positions), against the
+// real lease server on the in-process bus (or without one).
 #include "agent/delivery/delivery.hpp"
 
 #include <gtest/gtest.h>
@@ -9,9 +10,11 @@
 #include <memory>
 #include <numbers>
 #include <optional>
+#include <random>
 #include <vector>
 
 #include "aerie_msgs/header_t.hpp"
+#include "agent/control/collision_avoidance.hpp"
 #include "protocol/inprocess_bus.hpp"
 #include "protocol/lockstep_executor.hpp"
 #include "semaphore/lease_server.hpp"
@@ -149,9 +152,13 @@ TEST(DeliveryConfig, RefusesNonsense) {
   c = {};
   c.zone_slot = 0s;
   EXPECT_THROW(Delivery(c, 1, lease, nav), std::invalid_argument);
+  c = {};
+  c.held_off = 0s;
+  EXPECT_THROW(Delivery(c, 1, lease, nav), std::invalid_argument);
 }
 
-// A MAV that is exactly where its navigator's reference says, with its delivery.
+// A MAV that is exactly where its navigator's reference says (after its collision avoidance,
+// when it has one), with its delivery.
 struct Mav {
   Mav(Bus& bus, LockstepExecutor& ex, std::int32_t id, Eigen::Vector3d at, DeliveryConfig c)
       : id(id),
@@ -165,7 +172,8 @@ struct Mav {
   void step(Time now, bool gs_gone) {
     nav.update(now, position, velocity);
     if (auto d = delivery.update(now, position, velocity, gs_gone)) done = d;
-    const navigation::Setpoint sp = nav.setpoint(now + 10ms);
+    navigation::Setpoint sp = nav.setpoint(now + 10ms);
+    if (avoidance) sp = avoidance->adjust(now + 10ms, position, velocity, sp);
     velocity = sp.velocity;
     position = sp.position;
   }
@@ -178,6 +186,7 @@ struct Mav {
   Eigen::Vector3d position, velocity = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> releases;
   std::optional<Dropped> done;
+  std::optional<control::CollisionAvoidance> avoidance;
 };
 
 class DeliveryFlight : public ::testing::Test {
@@ -332,6 +341,64 @@ TEST_F(DeliveryFlight, StoppingWithdrawsTheRequest) {
   ex.run_for(100ms);
   EXPECT_FALSE(server->holder());
   EXPECT_TRUE(server->queue().empty());
+}
+
+// Three MAVs that keep apart by collision avoidance alone (each sees the others' positions at
+// 5 Hz, as odometry), starting their deliveries a few seconds apart from all around the box and
+// going back to where they came from: every one of them gets back to exploring. (Two MAVs whose
+// ring waypoints lay within each other's avoidance distance, one on its way along the ring and
+// the other coming out of its waiting point or along the ring towards it, held each other off
+// them for good.)
+TEST_F(DeliveryFlight, MavsAvoidingEachOtherAllGetBackToExploring) {
+  start_server();
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> angle(-std::numbers::pi, std::numbers::pi), radius(12, 35),
+      delay(0, 15);
+  for (int round = 0; round < 12; ++round) {
+    mavs.clear();
+    std::vector<Eigen::Vector3d> from;
+    std::vector<Time> start_at;
+    for (int id = 1; id <= 3; ++id) {
+      const double a = angle(rng), r = radius(rng);
+      from.emplace_back(r * std::cos(a), r * std::sin(a), 4.0 + id);
+      start_at.push_back(ex.now() + from_seconds(delay(rng)));
+      add(id, from.back()).avoidance.emplace();
+    }
+    bool started[3] = {false, false, false};
+    double closest = 1e9;
+    TimerHandle odometry = ex.every(200ms, [&] {
+      for (auto& m : mavs)
+        for (auto& o : mavs)
+          if (o->id != m->id) m->avoidance->observe(o->id, ex.now(), o->position, o->velocity);
+    });
+    TimerHandle t = ex.every(10ms, [&] {
+      for (std::size_t i = 0; i < mavs.size(); ++i) {
+        Mav& m = *mavs[i];
+        if (!started[i] && ex.now() >= start_at[i]) {
+          m.delivery.start(ex.now(), m.position, site, m.position.z(), from[i]);
+          started[i] = true;
+        }
+        if (started[i] && !m.done) m.step(ex.now(), false);
+        for (std::size_t j = 0; j < i; ++j)
+          closest = std::min(closest, (mavs[j]->position - m.position).head<2>().norm());
+      }
+    });
+    const Time end = ex.now() + 6min;
+    bool all = false;
+    while (!all && ex.now() < end) {
+      ex.run_for(1s);
+      all = true;
+      for (auto& m : mavs) all = all && m->done.has_value();
+    }
+    for (auto& m : mavs) {
+      ASSERT_TRUE(m->done) << "round " << round << ": agent " << m->id << " stays in "
+                           << name_of(m->delivery.phase()) << " at (" << m->position.x() << ", "
+                           << m->position.y() << ")";
+      EXPECT_EQ(m->releases.size(), 1u);
+      EXPECT_LT((m->position - from[static_cast<std::size_t>(m->id - 1)]).norm(), 0.35);
+    }
+    EXPECT_GT(closest, control::AvoidanceConfig{}.min_distance) << "round " << round;
+  }
 }
 
 }  // namespace
