@@ -189,6 +189,7 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   std::filesystem::remove(lease_db);
   mo.semaphore_db = lease_db;
   mo.agent.trial.duration = from_seconds(agent_trial_s(o));
+  mo.agent.trial.max_passes = o.passes;
   mo.faults = faults;
   mo.on_fault = [](const sil::Fault& f, double t_s) {
     fmt::print("t={:6.1f} s  fault {}\n", t_s, sil::to_spec(f));
@@ -499,7 +500,7 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
             (bin / "aerie-agent").string(), "--id", std::to_string(id), "--bus", o.bus_url, "--key",
             agent_keys[id].string(), "--fleet", fleet_used.string(), "--arena", arena_file.string(),
             "--rtcm-udp-port", "0", "--trial-duration", fmt::format("{}", agent_trial_s(o)),
-            "--scenario", scenario_file.string()},
+            "--scenario", scenario_file.string(), "--max-passes", std::to_string(o.passes)},
         o.out / fmt::format("aerie-agent-{}.log", id)));
   }
 
