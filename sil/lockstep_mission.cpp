@@ -6,6 +6,7 @@
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/mission_state_t.hpp"
 #include "aerie_msgs/rtcm_t.hpp"
+#include "agent/hal/sim/derive_seed.hpp"
 #include "protocol/channels.hpp"
 #include "protocol/codec.hpp"
 #include "protocol/message_checks.hpp"
@@ -32,7 +33,7 @@ LockstepMission::LockstepMission(sim::Scenario scenario, LockstepMissionOptions 
     : options_(std::move(options)),
       bus_(ex_),
       rig_(std::move(scenario), ex_, bus_, /*direct_rtcm=*/false),
-      radio_(bus_, sim::derive_seed(rig_.world().scenario().seed, kRadioLossSeed),
+      radio_(bus_, hal::derive_seed(rig_.world().scenario().seed, kRadioLossSeed),
              std::string(kSimChannelPrefix)) {
   std::vector<std::int32_t> ids;
   for (const sim::MavStart& m : rig_.world().scenario().mavs) ids.push_back(m.id);
