@@ -12,6 +12,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstring>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -190,6 +191,7 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   mo.semaphore_db = lease_db;
   mo.agent.trial.duration = from_seconds(agent_trial_s(o));
   mo.agent.trial.max_passes = o.passes;
+  mo.agent.targets.enabled = o.pickup;
   mo.faults = faults;
   mo.on_fault = [](const sil::Fault& f, double t_s) {
     fmt::print("t={:6.1f} s  fault {}\n", t_s, sil::to_spec(f));
@@ -494,14 +496,35 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
     std::fflush(stdout);
     ::close(http_fd);
   }
+  const std::filesystem::path agent_params = o.out / "agent-params.yaml";
+  {
+    std::ofstream params(agent_params);
+    params << "# aerie demo: what it changes from the agents' defaults\npickup:\n  enabled: "
+           << (o.pickup ? "true" : "false") << "\n";
+  }
   for (int id = 1; id <= o.agents; ++id) {
-    agents.push_back(launch(
-        std::vector<std::string>{
-            (bin / "aerie-agent").string(), "--id", std::to_string(id), "--bus", o.bus_url, "--key",
-            agent_keys[id].string(), "--fleet", fleet_used.string(), "--arena", arena_file.string(),
-            "--rtcm-udp-port", "0", "--trial-duration", fmt::format("{}", agent_trial_s(o)),
-            "--scenario", scenario_file.string(), "--max-passes", std::to_string(o.passes)},
-        o.out / fmt::format("aerie-agent-{}.log", id)));
+    agents.push_back(launch(std::vector<std::string>{(bin / "aerie-agent").string(),
+                                                     "--id",
+                                                     std::to_string(id),
+                                                     "--bus",
+                                                     o.bus_url,
+                                                     "--key",
+                                                     agent_keys[id].string(),
+                                                     "--fleet",
+                                                     fleet_used.string(),
+                                                     "--arena",
+                                                     arena_file.string(),
+                                                     "--rtcm-udp-port",
+                                                     "0",
+                                                     "--trial-duration",
+                                                     fmt::format("{}", agent_trial_s(o)),
+                                                     "--scenario",
+                                                     scenario_file.string(),
+                                                     "--max-passes",
+                                                     std::to_string(o.passes),
+                                                     "--params",
+                                                     agent_params.string()},
+                            o.out / fmt::format("aerie-agent-{}.log", id)));
   }
 
   try {

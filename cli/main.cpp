@@ -358,6 +358,9 @@ int main(int argc, char** argv) {
                    "passes over its region each MAV flies, then lands (0: while time lasts)")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
+  demo_cmd->add_flag("--no-pickup{false}", demo.pickup,
+                     "the MAVs look, track and report objects but pick none (pickup.enabled off): "
+                     "the exploration alone");
   demo_cmd->add_flag("--lockstep", demo.lockstep,
                      "everything in this process on the simulated clock (deterministic)");
   demo_cmd->add_option("--kill-gs-at", demo.kill_gs_at_s,

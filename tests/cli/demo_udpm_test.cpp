@@ -37,8 +37,8 @@ TEST(DemoMultiProcess, ThreeAgentsFinishAndLandAfterTheGroundStationIsKilled) {
       std::filesystem::temp_directory_path() / ("aerie_demo_udpm_" + std::to_string(::getpid()));
   std::filesystem::remove_all(out);
   ChildProcess demo({AERIE_BIN_DIR "/aerie", "demo", "--rate", "5", "--agents", "3", "--kill-gs-at",
-                     "60", "--duration", "400", "--bus", test::udpm_url(7771), "--out",
-                     out.string()});
+                     "60", "--duration", "400", "--no-pickup", "--bus", test::udpm_url(7771),
+                     "--out", out.string()});
   const std::optional<ExitStatus> rc = demo.wait_for(240s);
   ASSERT_TRUE(rc.has_value()) << "aerie demo did not finish in 240 s";
   EXPECT_EQ(*rc, 0);
@@ -81,7 +81,7 @@ TEST(DemoMultiProcess, AtRate40TheSimulatorHoldsForItsAgentsAndTheMissionFlies) 
       std::filesystem::temp_directory_path() / ("aerie_demo_rate40_" + std::to_string(::getpid()));
   std::filesystem::remove_all(out);
   ChildProcess demo({AERIE_BIN_DIR "/aerie", "demo", "--rate", "40", "--agents", "3", "--duration",
-                     "300", "--bus", test::udpm_url(7775), "--out", out.string()});
+                     "300", "--no-pickup", "--bus", test::udpm_url(7775), "--out", out.string()});
   const std::optional<ExitStatus> rc = demo.wait_for(240s);
   ASSERT_TRUE(rc.has_value()) << "aerie demo did not finish in 240 s";
   EXPECT_EQ(*rc, 0);

@@ -27,6 +27,7 @@ DemoRun::DemoRun(DemoRunOptions options) : options_(std::move(options)) {
             options_.bus_url,
             "--out",
             options_.out.string()};
+  if (!options_.pickup) c.argv.push_back("--no-pickup");
   c.log = options_.out / "demo.log";
   demo_ = std::make_unique<ChildProcess>(std::move(c));
 }

@@ -23,6 +23,7 @@ struct DemoRunOptions {
   int agents = 3;
   double rate = 5;          // simulated / wall time
   double duration_s = 300;  // [s] simulated at most (it ends earlier once every MAV landed)
+  bool pickup = false;      // aerie demo without --no-pickup: the MAVs pick discs too
   int passes = 0;           // aerie demo --passes: each MAV's passes over its region, 0: no limit
 };
 
