@@ -87,48 +87,6 @@ void sort_by_time(V& v) {
   std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.at < b.at; });
 }
 
-std::optional<Duration> age_of(double seconds) {
-  if (!(seconds >= 0)) return std::nullopt;
-  return from_seconds(seconds);
-}
-
-std::uint64_t count_of(std::int64_t n) { return n > 0 ? static_cast<std::uint64_t>(n) : 0; }
-
-RtcmLinkHealth link_of(const aerie_msgs::rtcm_link_health_t& m) {
-  RtcmLinkHealth l;
-  l.enabled = m.enabled;
-  l.bytes_per_s = m.bytes_per_s;
-  l.frames_per_s = m.frames_per_s;
-  l.last_frame_age = age_of(m.last_frame_age);
-  l.bytes = count_of(m.bytes);
-  l.frames = count_of(m.frames);
-  l.send_failures = count_of(m.send_failures);
-  return l;
-}
-
-// The relay's health message read back (the inverse of rtcm_relay_core's to_message): negative
-// ages unset, an unknown source state CONNECTING, negative counts 0.
-RtcmRelayHealth health_of(const aerie_msgs::rtcm_relay_health_t& m) {
-  using M = aerie_msgs::rtcm_relay_health_t;
-  RtcmRelayHealth h;
-  h.source.url = m.source_url;
-  h.source.state = enum_from_name<RtcmSourceState>(constant_name<M>(m.source_state))
-                       .value_or(RtcmSourceState::kConnecting);
-  h.source.last_error = m.last_error;
-  h.source.bytes_per_s = m.bytes_per_s;
-  h.source.frames_per_s = m.frames_per_s;
-  h.source.last_frame_age = age_of(m.last_frame_age);
-  h.source.bytes = count_of(m.bytes);
-  h.source.frames = count_of(m.frames);
-  h.source.crc_errors = count_of(m.crc_errors);
-  h.source.skipped_bytes = count_of(m.skipped_bytes);
-  h.source.reconnects = count_of(m.reconnects);
-  h.lcm = link_of(m.lcm);
-  h.udp = link_of(m.udp);
-  h.last_relay_seq = m.last_relay_seq;
-  return h;
-}
-
 }  // namespace
 
 LoggedFleet::LoggedFleet(const TelemetryDb& db, LoggedFleetOptions options)
@@ -396,7 +354,7 @@ FleetSnapshot LoggedFleet::snapshot_at(Time t) const {
     snap.mavs.push_back(std::move(v));
   }
   if (const std::optional<LoggedPlan> plan = plan_at(t)) tot.replans = plan->replans;
-  if (const Health* h = newest(health_, t)) snap.rtk = health_of(h->msg);
+  if (const Health* h = newest(health_, t)) snap.rtk = from_message(h->msg);
   add_score(snap, t);
   const auto end = std::upper_bound(events_.begin(), events_.end(), t,
                                     [](Time x, const Event& e) { return x < e.at; });
