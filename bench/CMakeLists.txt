@@ -59,9 +59,14 @@ target_include_directories(landing_bench PRIVATE ${PROJECT_SOURCE_DIR})
 # Object detection: perception::Detector at full and quarter resolution beside the plain OpenCV
 # pipeline on the same rendered Challenge 3 frames, with the ratios.
 add_executable(perception_bench perception_bench.cpp)
-target_link_libraries(perception_bench PRIVATE aerie_perception aerie_sim_camera_link
+target_link_libraries(perception_bench PRIVATE aerie_perception aerie_hal_sim_camera
                       benchmark::benchmark aerie_warnings)
 target_include_directories(perception_bench PRIVATE ${PROJECT_SOURCE_DIR})
+# Seeking in a 20-minute flight log: aerie replay's index beside reading the rows from the start.
+add_executable(replay_bench replay_bench.cpp)
+target_link_libraries(replay_bench PRIVATE aerie_groundstation benchmark::benchmark aerie_warnings)
+target_include_directories(replay_bench PRIVATE ${PROJECT_SOURCE_DIR})
+
 # Challenge 1 figures: seeded lockstep landings and their distribution (not a Google Benchmark).
 add_executable(landing_runs landing_runs.cpp)
 target_link_libraries(landing_runs PRIVATE aerie_sil CLI11::CLI11 aerie_warnings)

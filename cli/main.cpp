@@ -19,9 +19,11 @@
 #include "aerie_msgs/command_t.hpp"
 #include "aerie_msgs/header_t.hpp"
 #include "aerie_msgs/operator_reply_t.hpp"
+#include "cli/campaign.hpp"
 #include "cli/demo.hpp"
 #include "cli/detect.hpp"
 #include "cli/detect_ch1.hpp"
+#include "cli/replay.hpp"
 #include "coverage/arena.hpp"
 #include "coverage/coverage_check.hpp"
 #include "coverage/plan_io.hpp"
@@ -351,10 +353,21 @@ int main(int argc, char** argv) {
   demo_cmd->add_option("--duration", demo.duration_s, "simulated seconds at most")
       ->check(aerie::kFinitePositive)
       ->capture_default_str();
+  demo_cmd
+      ->add_option("--passes", demo.passes,
+                   "passes over its region each MAV flies, then lands (0: while time lasts)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  demo_cmd->add_flag("--no-pickup{false}", demo.pickup,
+                     "the MAVs look, track and report objects but pick none (pickup.enabled off): "
+                     "the exploration alone");
   demo_cmd->add_flag("--lockstep", demo.lockstep,
                      "everything in this process on the simulated clock (deterministic)");
   demo_cmd->add_option("--kill-gs-at", demo.kill_gs_at_s,
                        "kill the ground station this many simulated seconds after START");
+  demo_cmd->add_option("--fault", demo.faults,
+                       "--lockstep: inject KIND@T[:ARG] (gs-killed, mav-lost[:ID], rtk-link-down, "
+                       "corrections-stopped, packet-loss[:P]; T after START); repeatable");
   demo_cmd->add_option("--out,-o", demo.out, "directory for summary.json, events.log, flight.db")
       ->capture_default_str();
   demo_cmd->add_option("--bus", demo.bus_url, "LCM URL of the multi-process run")
@@ -368,6 +381,32 @@ int main(int argc, char** argv) {
   demo_cmd->add_flag("!--no-auto-start", demo.auto_start,
                      "do not start the mission automatically: the operator starts it (dashboard "
                      "or aerie command --fleet start; multi-process mode)");
+
+  aerie::cli::CampaignOptions campaign;
+  campaign.source_dir = AERIE_SOURCE_DIR;
+  auto* campaign_cmd = app.add_subcommand(
+      "campaign", "run seeded lockstep trials in parallel and aggregate them (or emit or merge)");
+  campaign_cmd
+      ->add_option("--scenario", campaign.scenario, "scenario file, or a name in deploy/scenarios/")
+      ->capture_default_str();
+  campaign_cmd->add_option("--seeds", campaign.seeds, "seeds: 1-100, 1,4,7-9");
+  campaign_cmd->add_option("--fault", campaign.faults,
+                           "every trial's fault KIND@T[:ARG] (see aerie demo --help); repeatable");
+  campaign_cmd->add_option("--jobs,-j", campaign.jobs, "trials at once (0: every core)")
+      ->capture_default_str();
+  campaign_cmd->add_option("--duration", campaign.duration_s, "simulated seconds per trial")
+      ->check(aerie::kFinitePositive)
+      ->capture_default_str();
+  campaign_cmd->add_option("--agents,-n", campaign.agents, "number of MAVs")->capture_default_str();
+  campaign_cmd->add_option("--arena", campaign.arena, "arena file (default: the demo's)");
+  campaign_cmd->add_option("--fleet", campaign.fleet, "fleet file (default: the demo's)");
+  campaign_cmd->add_option("--out,-o", campaign.out, "results folder (trials in OUT/trials/)")
+      ->capture_default_str();
+  campaign_cmd->add_option("--emit-jobs", campaign.emit_jobs,
+                           "write the trials' commands to FILE (GNU parallel) and FILE.sbatch "
+                           "(Slurm job array) instead of running them");
+  campaign_cmd->add_option("--merge", campaign.merge, "fold the trials in these folders into --out")
+      ->expected(1, -1);
 
   LogOptions lo;
   aerie::cli::DetectOptions detect;
@@ -393,6 +432,9 @@ int main(int argc, char** argv) {
   log_replay_cmd->add_option("--speed", lo.speed, "time scale: 2 plays twice as fast")
       ->check(aerie::kFinitePositive)
       ->capture_default_str();
+
+  aerie::cli::ReplayOptions ro;
+  auto* replay_cmd = aerie::cli::add_replay_command(app, ro);
 
   CommandOptions co;
   auto* command_cmd = app.add_subcommand(
@@ -506,6 +548,11 @@ int main(int argc, char** argv) {
       }
     }
     if (demo_cmd->parsed()) return aerie::cli::run_demo(demo);
+    if (campaign_cmd->parsed()) {
+      campaign.aerie = std::filesystem::read_symlink("/proc/self/exe");
+      return aerie::cli::run_campaign(campaign);
+    }
+    if (replay_cmd->parsed()) return aerie::cli::run_replay(ro);
     if (detect_cmd->parsed()) {
       if (!detect.ch1) return aerie::cli::run_detect(detect);
       return aerie::cli::detect_ch1({.camera = detect.camera,

@@ -17,15 +17,19 @@ packages=(
   liblcm-dev liblcm-bin libglib2.0-dev
   # runtime libraries
   libboost-dev libssl-dev libgeographiclib-dev libeigen3-dev libyaml-cpp-dev
-  nlohmann-json3-dev libcli11-dev libspdlog-dev libsqlite3-dev
+  nlohmann-json3-dev libcli11-dev libspdlog-dev libsqlite3-dev sqlite3
   # planning, perception, operator console
   libcgal-dev libgmp-dev libmpfr-dev libopencv-dev libnanoflann-dev libimgui-dev libstb-dev
+  # the console's window (GLFW) and its offscreen frames (Mesa EGL, surfaceless platform)
+  libglfw3-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
   # EDLines (cv::ximgproc::EdgeDrawing) for the Challenge 1 platform detector
   libopencv-contrib-dev
   # multicast route set-up for the udpm tests
   iproute2
   # systemd-analyze: the deploy/systemd units are verified by the tests
   systemd
+  # GNU parallel: aerie campaign --emit-jobs writes a job file for it (tests/cli)
+  parallel
   # the dashboard's browser test: Debian's Chromium, driven by playwright-core from npm
   chromium
 )

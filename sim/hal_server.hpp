@@ -14,11 +14,12 @@
 // that seq 1 starts a new agent session; gaps in header.seq are counted as lost.
 //
 // The camera is not served: frames are rendered in the agent process from the published ground
-// truth (sim::RemoteCamera, sim/remote_camera.hpp).
+// truth (hal::RemoteCamera, agent/hal/sim/remote_camera.hpp).
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "protocol/bus.hpp"
 #include "protocol/executor.hpp"
@@ -58,6 +59,9 @@ class HalServer {
   // The served HAL (e.g. to feed it RTCM directly, or for tests to read its true biases).
   SimHal& hal();
   const Stats& stats() const;
+  // The header.utime of the newest attitude command applied while the MAV is armed: the agent's
+  // simulated time when it computed it (nullopt while disarmed or before the first command).
+  std::optional<Time> flying_command_stamp() const;
 
  private:
   struct Impl;

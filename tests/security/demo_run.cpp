@@ -21,10 +21,13 @@ DemoRun::DemoRun(DemoRunOptions options) : options_(std::move(options)) {
             fmt::format("{}", options_.rate),
             "--duration",
             fmt::format("{}", options_.duration_s),
+            "--passes",
+            std::to_string(options_.passes),
             "--bus",
             options_.bus_url,
             "--out",
             options_.out.string()};
+  if (!options_.pickup) c.argv.push_back("--no-pickup");
   c.log = options_.out / "demo.log";
   demo_ = std::make_unique<ChildProcess>(std::move(c));
 }
