@@ -22,8 +22,9 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev libopencv-dev libnanoflann-dev libimgui-dev libstb-dev
   # the console's window (GLFW) and its offscreen frames (Mesa EGL, surfaceless platform)
   libglfw3-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
-  # EDLines (cv::ximgproc::EdgeDrawing) for the Challenge 1 platform detector
-  libopencv-contrib-dev
+  # EDLines (cv::ximgproc::EdgeDrawing) for the Challenge 1 platform detector; PCG, the platform
+  # filter's random engine (a third of its step was std::mt19937_64)
+  libopencv-contrib-dev libpcg-cpp-dev
   # multicast route set-up for the udpm tests
   iproute2
   # systemd-analyze: the deploy/systemd units are verified by the tests

@@ -68,9 +68,10 @@ void PlatformFilter::update(const Eigen::Vector2d& z) {
   const double k = 0.5 / (config_.measurement_sigma_m * config_.measurement_sigma_m);
   log_l_.resize(particles_.size());
   positions_.resize(particles_.size());
+  tangents_.resize(particles_.size());
   double best = 1e300;
   for (std::size_t i = 0; i < particles_.size(); ++i) {
-    positions_[i] = track_.position(particles_[i].s, particles_[i].d);
+    positions_[i] = track_.position(particles_[i].s, particles_[i].d, tangents_[i]);
     const double e = (positions_[i] - z).squaredNorm() * k;
     log_l_[i] = e;
     best = std::min(best, e);
@@ -93,7 +94,7 @@ void PlatformFilter::update(const Eigen::Vector2d& z) {
       p.dir = j % 2 == 0 ? 1 : -1;
       p.v = prior_speed();
       p.weight = 1.0 / static_cast<double>(particles_.size());
-      positions_[i] = track_.position(p.s, p.d);
+      positions_[i] = track_.position(p.s, p.d, tangents_[i]);
       log_l_[i] = (positions_[i] - z).squaredNorm() * k;
     }
     best = *std::min_element(log_l_.begin(), log_l_.end());
@@ -120,6 +121,7 @@ void PlatformFilter::resample() {
   const std::size_t n = particles_.size();
   scratch_.resize(n);
   moved_.resize(n);
+  moved_tangents_.resize(n);
   std::uniform_real_distribution<double> u0(0, 1.0 / static_cast<double>(n));
   double u = u0(rng_), c = particles_[0].weight;
   std::size_t i = 0;
@@ -128,27 +130,33 @@ void PlatformFilter::resample() {
     scratch_[j] = particles_[i];
     scratch_[j].weight = 1.0 / static_cast<double>(n);
     moved_[j] = positions_[i];
+    moved_tangents_[j] = tangents_[i];
     u += 1.0 / static_cast<double>(n);
   }
   particles_.swap(scratch_);
   positions_.swap(moved_);
+  tangents_.swap(moved_tangents_);
 }
 
 PlatformEstimate PlatformFilter::estimate() const {
   PlatformEstimate e;
-  thread_local std::vector<Eigen::Vector2d> computed;
+  thread_local std::vector<Eigen::Vector2d> computed, computed_tangents;
   const std::vector<Eigen::Vector2d>* positions = &positions_;
+  const std::vector<Eigen::Vector2d>* tangents = &tangents_;
   if (!positions_valid_) {
     computed.resize(particles_.size());
+    computed_tangents.resize(particles_.size());
     for (std::size_t i = 0; i < particles_.size(); ++i)
-      computed[i] = track_.position(particles_[i].s, particles_[i].d);
+      computed[i] = track_.position(particles_[i].s, particles_[i].d, computed_tangents[i]);
     positions = &computed;
+    tangents = &computed_tangents;
   }
   const auto& pos = *positions;
+  const auto& tan = *tangents;
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     const Particle& p = particles_[i];
     e.position += p.weight * pos[i];
-    e.velocity += p.weight * p.dir * p.v * track_.tangent_unnormalised(p.s);
+    e.velocity += p.weight * p.dir * p.v * tan[i];
   }
   const double r2 = config_.convergence_radius_m * config_.convergence_radius_m;
   for (std::size_t i = 0; i < particles_.size(); ++i) {

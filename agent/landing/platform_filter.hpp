@@ -19,13 +19,15 @@
 // changes and a wrong nominal speed without lagging; the noise is the same two draws per
 // particle and step. Positions come from the track's cached tables, so a step never searches
 // for a nearest point.
-// Seeded (std::mt19937_64; Gaussian draws by Boost.Random's ziggurat, several times faster than
-// std::normal_distribution): a run is a function of (track, config, seed, inputs).
+// Seeded (PCG's pcg64, pcg-cpp; Gaussian draws by Boost.Random's ziggurat, several times faster
+// than std::normal_distribution; with std::mt19937_64 the engine alone took a fifth of a step): a
+// run is a function of (track, config, seed, inputs).
 #pragma once
 
 #include <Eigen/Core>
 #include <boost/random/normal_distribution.hpp>
 #include <cstdint>
+#include <pcg_random.hpp>
 #include <random>
 #include <vector>
 
@@ -105,11 +107,12 @@ class PlatformFilter {
 
   const Track& track_;
   FilterConfig config_;
-  std::mt19937_64 rng_;
+  pcg64 rng_;
   std::vector<Particle> particles_, scratch_;
   std::vector<double> log_l_;
-  // Particle positions of the last update (valid until the next predict or reset).
-  std::vector<Eigen::Vector2d> positions_, moved_;
+  // Particle positions and track tangents (unnormalised) of the last update (valid until the
+  // next predict or reset).
+  std::vector<Eigen::Vector2d> positions_, moved_, tangents_, moved_tangents_;
   bool positions_valid_ = false;
 };
 

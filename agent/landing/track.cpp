@@ -179,9 +179,14 @@ Eigen::Vector2d Track::tangent_unnormalised(double s) const {
 }
 
 Eigen::Vector2d Track::position(double s, double offset) const {
+  Eigen::Vector2d t;
+  return position(s, offset, t);
+}
+
+Eigen::Vector2d Track::position(double s, double offset, Eigen::Vector2d& tangent) const {
   const double x = wrap(s) / step_;
-  const Eigen::Vector2d t = lerp_table(tan_, x);
-  return lerp_table(pos_, x) + offset * Eigen::Vector2d(-t.y(), t.x());
+  tangent = lerp_table(tan_, x);
+  return lerp_table(pos_, x) + offset * Eigen::Vector2d(-tangent.y(), tangent.x());
 }
 
 std::optional<Track::Nearest> Track::nearest(const Eigen::Vector2d& q) const {

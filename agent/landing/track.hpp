@@ -69,6 +69,8 @@ class Track {
   Eigen::Vector2d tangent_unnormalised(double s) const;
   // point(s) + offset * left normal(s): the arena position of track coordinates (s, offset).
   Eigen::Vector2d position(double s, double offset) const;
+  // The same, and tangent_unnormalised(s) into `tangent` from the same table lookup.
+  Eigen::Vector2d position(double s, double offset, Eigen::Vector2d& tangent) const;
   // Nearest centre-line point of q through the grid; nullopt when q is farther than the grid's
   // band from the centre line.
   std::optional<Nearest> nearest(const Eigen::Vector2d& q) const;
