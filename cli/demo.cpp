@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <netinet/in.h>
+#include <spdlog/cfg/env.h>
 #include <spdlog/spdlog.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -136,10 +137,12 @@ nlohmann::json summary_json(const DemoOptions& o, std::uint64_t seed, const Outc
 void print_summary(const Outcome& r) {
   fmt::print(
       "summary: simulated {:.1f} s in {:.1f} s wall ({:.0f}x); coverage {:.3f}; exploration "
-      "makespan {:.1f} s (planned {:.1f} s); min separation {:.2f} m; collisions {}; crashes {}\n",
+      "makespan {:.1f} s (planned {:.1f} s); min separation {}; collisions {}; crashes {}\n",
       r.sim_time_s, r.wall_time_s, r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0,
       r.score.coverage_ratio, r.score.exploration_makespan_s, r.planned_makespan_s,
-      r.score.min_separation_m, r.collisions, r.crashes);
+      r.score.min_separation_m < 1e8 ? fmt::format("{:.2f} m", r.score.min_separation_m)
+                                     : std::string("- (no two MAVs airborne)"),
+      r.collisions, r.crashes);
   const sil::MissionScore& s = r.score;
   fmt::print(
       "trial: {} discs delivered ({} in the box, {} in the zone), {} points; {} detections, {} "
@@ -681,6 +684,7 @@ int run_demo(const DemoOptions& options) {
   fleet.agents.resize(static_cast<std::size_t>(o.agents));
   if (o.seed) scenario.seed = *o.seed;
   spdlog::set_level(spdlog::level::warn);
+  spdlog::cfg::load_env_levels();  // SPDLOG_LEVEL=info shows the nodes' info lines
   try {
     if (o.lockstep)
       return run_lockstep(o, std::move(scenario), std::move(arena), std::move(fleet),

@@ -18,6 +18,7 @@ namespace {
 constexpr std::int32_t kGroundStation = aerie_msgs::header_t::GROUND_STATION;
 // The radio's losses draw from their own stream of the scenario's seed.
 constexpr std::uint64_t kRadioLossSeed = 0x1055;
+constexpr Duration kDeliveryGrace = std::chrono::milliseconds(200);
 // The simulator's channels stand in for wires (sensors, truth, clock): never lost.
 constexpr std::string_view kSimChannelPrefix = "AERIE_SIM_";
 }  // namespace
@@ -148,7 +149,13 @@ bool LockstepMission::run_until_landed(Duration limit) {
     bool all = true;
     for (const auto& [id, a] : agents_)
       all = all && (!a.node || a.node->state() == aerie_msgs::mission_state_t::LANDED);
-    if (all) return true;
+    for (const sim::MavState& m : world().mavs())
+      all = all && !m.armed && (m.on_ground || m.on_deck || m.crashed);
+    if (all) {
+      // What the last steps published (the touchdown's events) reaches its subscribers.
+      ex_.run_for(kDeliveryGrace);
+      return true;
+    }
   }
   return false;
 }

@@ -85,8 +85,10 @@ class LockstepMission {
   void kill_ground_station();
   bool ground_station_running() const { return gs_ != nullptr; }
 
-  // Runs until every agent not lost is LANDED, or for at most `limit`; true if all landed.
-  // Injects the options' faults as their time comes.
+  // Runs until every agent not lost is LANDED and the world has every MAV at rest with its
+  // motors off (on the ground, on the deck or crashed), then 0.2 s more for the touchdown's
+  // events to reach their subscribers; or for at most `limit`. True if all landed. Injects the
+  // options' faults as their time comes.
   bool run_until_landed(Duration limit);
 
   // MAV `id` is lost: its agent node is destroyed (its HAL's handlers cleared) and the world

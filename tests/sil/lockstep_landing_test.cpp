@@ -23,7 +23,6 @@ TEST(LockstepLanding, OneSeededFlightLandsOnTheMovingPlatform) {
       coverage::load_arena(AERIE_SOURCE_DIR "/deploy/arenas/mbzirc_ch1.yaml"),
       load_fleet(AERIE_SOURCE_DIR "/deploy/fleets/mbzirc1.yaml"));
   const bool landed = mission.run_until_landed(150s);
-  mission.executor().run_for(3s);  // the world's touchdown and its events after the motors went off
   const AgentNode& agent = mission.agent(1);
   ASSERT_TRUE(agent.mission());
   EXPECT_EQ(agent.mission()->task, aerie_msgs::mission_t::TASK_LAND_ON_PLATFORM);
