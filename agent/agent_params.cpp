@@ -568,7 +568,8 @@ params::Table<AgentConfig> build() {
   tsk("max_view_angle_deg", "deg", Range::between(1, 179),
       "Camera: the fisheye's image circle, from the optical axis.", &TK::max_view_angle_deg);
   tsk("converged_seen_s", "s", pos,
-      "SEARCH -> FOLLOW: the tracker converged and saw the deck this recently.",
+      "SEARCH -> FOLLOW: the tracker converged and saw the deck this recently; the detector's "
+      "region of interest from the prediction only while the deck was seen this recently.",
       &TK::converged_seen_s);
   tsk("align_radius_m", "m", pos, "FOLLOW -> LAND: within this of the deck horizontally ...",
       &TK::align_radius_m);

@@ -18,7 +18,9 @@ namespace aerie::landing {
 // When the landing task (platform_landing.hpp) fires the landing machine's events.
 struct LandingTaskConfig {
   double max_view_angle_deg = 71.62;  // [deg] the fisheye's image circle (beyond: black)
-  // SEARCH -> FOLLOW: the tracker converged and saw the deck this recently.
+  // SEARCH -> FOLLOW: the tracker converged and saw the deck this recently. The detector
+  // searches a region of interest about the prediction only while the deck was seen this
+  // recently (else the whole frame).
   double converged_seen_s = 0.5;  // [s]
   // FOLLOW -> LAND: over the deck within align_radius_m, slower than align_speed_mps relative
   // to it, within align_height_m of the follow height and the deck seen at least

@@ -164,7 +164,11 @@ PlatformEstimate PlatformFilter::estimate() const {
     e.covariance += particles_[i].weight * r * r.transpose();
     if (r.squaredNorm() <= r2) e.mass_within += particles_[i].weight;
   }
-  e.converged = e.mass_within >= config_.convergence_mass;
+  double forward = 0;
+  for (const Particle& p : particles_) forward += p.dir > 0 ? p.weight : 0.0;
+  e.direction_mass = std::max(forward, 1 - forward);
+  e.converged =
+      e.mass_within >= config_.convergence_mass && e.direction_mass >= config_.convergence_mass;
   return e;
 }
 

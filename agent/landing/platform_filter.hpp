@@ -11,7 +11,9 @@
 //   resampling:  systematic (sampling importance resampling) when the effective sample size
 //                falls below resample_below * particles;
 //   convergence: at least convergence_mass of the weight within convergence_radius_m of the
-//                weighted mean position.
+//                weighted mean position, and at least convergence_mass of it driving one way
+//                (right after a reseed both directions sit at the detection: the first frames
+//                cannot tell them apart, and following the wrong one loses the deck).
 // A detection that no particle explains (every one farther than reseed_gate_sigma measurement
 // sigmas) reseeds reseed_fraction of the particles at its nearest track point, both directions:
 // the filter recovers from a wrong hypothesis instead of holding it.
@@ -63,7 +65,8 @@ struct PlatformEstimate {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();    // [m] [enu] weighted mean
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();    // [m/s] [enu] weighted mean
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  // [m^2] weighted, of the position
-  double mass_within = 0;  // [-] weight within convergence_radius_m of the mean
+  double mass_within = 0;     // [-] weight within convergence_radius_m of the mean
+  double direction_mass = 0;  // [-] weight of the direction most of it drives (>= 0.5)
   bool converged = false;
 };
 

@@ -129,7 +129,10 @@ void PlatformLanding::on_frame(const hal::CameraFrame& f) {
   prior.track = &*track_;
   prior.across_sigma_m = config_.tracker.across_sigma_m;
   prior.across_limit_m = config_.tracker.across_limit_m;
-  if (before.converged) {
+  // The region of interest only while the prediction is fresh from a sighting: a prediction
+  // that has lost the deck must not keep the detector from finding it elsewhere in the frame.
+  if (before.converged && last_seen_ &&
+      to_seconds(f.stamp - *last_seen_) <= config_.task.converged_seen_s) {
     prior.predicted = before.position;
     prior.predicted_radius_m = prior_radius(before);
   }

@@ -349,7 +349,7 @@ platform:
   task:
     # Camera: the fisheye's image circle, from the optical axis. [deg] (1 .. 179)
     max_view_angle_deg: 71.62
-    # SEARCH -> FOLLOW: the tracker converged and saw the deck this recently. [s] (> 0)
+    # SEARCH -> FOLLOW: the tracker converged and saw the deck this recently; the detector's region of interest from the prediction only while the deck was seen this recently. [s] (> 0)
     converged_seen_s: 0.5
     # FOLLOW -> LAND: within this of the deck horizontally ... [m] (> 0)
     align_radius_m: 0.3
