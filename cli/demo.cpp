@@ -173,6 +173,11 @@ nlohmann::json faults_json(std::vector<sil::Fault> asked,
   return out;
 }
 
+// An SQLite file of an earlier run in the output folder, with its WAL and shared-memory files.
+void remove_database(const std::filesystem::path& file) {
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(file.string() + suffix);
+}
+
 // The agents' trial (trial.duration_s, from the fleet's START): the run's duration less the time
 // before START (pre-flight checks, 10-30 s), so they search while it lasts and are on the ground
 // at their launch points before it ends.
@@ -187,7 +192,7 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   const auto wall_start = std::chrono::steady_clock::now();
   sil::LockstepMissionOptions mo;
   const std::filesystem::path lease_db = o.out / "semaphore.db";
-  std::filesystem::remove(lease_db);
+  remove_database(lease_db);
   mo.semaphore_db = lease_db;
   mo.agent.trial.duration = from_seconds(agent_trial_s(o));
   mo.agent.trial.max_passes = o.passes;
@@ -202,8 +207,7 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   };
   sil::LockstepMission mission(std::move(scenario), mo);
   const std::filesystem::path flight_db = o.out / "flight.db";
-  for (const char* suffix : {"", "-wal", "-shm"})
-    std::filesystem::remove(flight_db.string() + suffix);
+  remove_database(flight_db);
   RecorderOptions ro;
   ro.database = flight_db;
   ro.flight_name = "demo";
@@ -416,8 +420,10 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   const std::filesystem::path fleet_used = o.out / "fleet.yaml";
   write_fleet(fleet_used, fleet, o.agents, roster);
   const std::filesystem::path flight_db = o.out / "flight.db";
-  for (const char* suffix : {"", "-wal", "-shm"})
-    std::filesystem::remove(flight_db.string() + suffix);
+  remove_database(flight_db);
+  // The drop-box semaphore's file: every run's tokens start at 1.
+  const std::filesystem::path lease_db = o.out / "semaphore.db";
+  remove_database(lease_db);
   std::filesystem::remove(o.out / "events.log");
   const int rtcm_port = free_tcp_port();
   const std::string seed = std::to_string(scenario.seed);
@@ -476,7 +482,9 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
                                       fmt::format("tcp://127.0.0.1:{}", rtcm_port),
                                       "--rtcm-no-udp",
                                       "--record",
-                                      flight_db.string()};
+                                      flight_db.string(),
+                                      "--semaphore-db",
+                                      lease_db.string()};
   if (o.auto_start) gs_argv.push_back("--auto-start");
   const std::filesystem::path token_file = o.out / "http-token";
   std::filesystem::remove(token_file);

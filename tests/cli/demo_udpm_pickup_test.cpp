@@ -1,10 +1,11 @@
 // `aerie demo` in its multi-process mode sees and picks: aerie-sim, aerie-gs and three aerie-agent
 // processes over real LCM udpm (in this test's private network namespace), each agent's sim
 // backend rendering its camera from the ground truth aerie-sim publishes (`--scenario`, passed on
-// by the demo). A short trial must detect a disc and pick one: the whole Challenge 3 chain
-// (camera, detector, tracker, servo, gripper) across processes. At --rate 2 (80 s of wall time)
-// to leave the shared machine's cores some room; the first disc of seed 1 is picked about 25 s
-// after START in lockstep.
+// by the demo). A short trial must detect a disc, pick one and deliver one into the drop box:
+// the whole Challenge 3 chain (camera, detector, tracker, servo, gripper, the ground station's
+// drop-box semaphore) across processes, one MAV at a time in the box's airspace. At --rate 2
+// (80 s of wall time) to leave the shared machine's cores some room; the first disc of seed 1 is
+// picked about 25 s after START in lockstep.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -45,6 +46,9 @@ TEST(DemoMultiProcess, AgentsSeeDiscsAndPickThem) {
   EXPECT_EQ(s["crashes"], 0);
   EXPECT_GE(s["detections"].get<int>(), 1) << s.dump(2);
   EXPECT_GE(s["picks"].get<int>(), 1) << s.dump(2);
+  // With the ground station up a disc goes into the box under its lease, not into the zone.
+  EXPECT_GE(s["discs_in_box"].get<int>(), 1) << s.dump(2);
+  EXPECT_EQ(s["dropbox_violations"], 0);
   if (HasFailure())
     std::printf("aerie-agent-1.log:\n%s\n", text_of(out / "aerie-agent-1.log").c_str());
   // Every agent rendered its camera (the sim backend logs its frames at exit).
@@ -54,9 +58,11 @@ TEST(DemoMultiProcess, AgentsSeeDiscsAndPickThem) {
     EXPECT_NE(log.find("camera: "), std::string::npos) << "agent " << id << ":\n" << log;
   }
   std::printf(
-      "multi-process trial of %.0f s: %d detections, %d pick attempts, %d picks, %d delivered\n",
+      "multi-process trial of %.0f s: %d detections, %d pick attempts, %d picks, %d delivered "
+      "(%d in the box, %d in the zone)\n",
       s["sim_time_s"].get<double>(), s["detections"].get<int>(), s["pick_attempts"].get<int>(),
-      s["picks"].get<int>(), s["discs_delivered"].get<int>());
+      s["picks"].get<int>(), s["discs_delivered"].get<int>(), s["discs_in_box"].get<int>(),
+      s["discs_in_zone"].get<int>());
   std::filesystem::remove_all(out);
 }
 
