@@ -7,6 +7,7 @@ add_library(aerie_agent
   agent_node.cpp
   agent_params.cpp
   control/collision_avoidance.cpp
+  control/loop_timing.cpp
   control/tracking_controller.cpp
   delivery/delivery.cpp
   estimation/eskf.cpp

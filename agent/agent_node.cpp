@@ -297,6 +297,7 @@ void AgentNode::fly_mission_path(const estimation::Estimate& e, bool resume) {
 }
 
 void AgentNode::control_step() {
+  control_timing_.tick(control::LoopTiming::Clock::now());
   const auto& est = estimator_.latest();
   if (!est) return;
   const Time now = executor_.now();

@@ -53,6 +53,7 @@
 #include "aerie_msgs/object_report_t.hpp"
 #include "aerie_msgs/odometry_t.hpp"
 #include "agent/control/collision_avoidance.hpp"
+#include "agent/control/loop_timing.hpp"
 #include "agent/control/tracking_controller.hpp"
 #include "agent/delivery/delivery.hpp"
 #include "agent/estimation/estimator_node.hpp"
@@ -170,6 +171,8 @@ class AgentNode {
   const estimation::EstimatorNode& estimator() const { return estimator_; }
   const navigation::Navigator& navigator() const { return navigator_; }
   const control::CollisionAvoidance& avoidance() const { return avoidance_; }
+  // The control loop's ticks in wall time (measurement only).
+  const control::LoopTiming& control_timing() const { return control_timing_; }
   // The setpoint handed to the controller at the last control step.
   const std::optional<navigation::Setpoint>& last_setpoint() const { return last_setpoint_; }
   // Challenge 3: the object tracks and the fleet's reports; the target of the pick in progress
@@ -264,6 +267,7 @@ class AgentNode {
   int passes_ = 0;                               // passes over the region begun since START
   bool reversed_ = false;                        // the current pass flies the waypoints backwards
   int delivered_box_ = 0, dropped_zone_ = 0;
+  control::LoopTiming control_timing_;
   Subscription odometry_sub_;
   TimerHandle control_timer_, odometry_timer_, status_timer_;
 };

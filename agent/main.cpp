@@ -54,7 +54,8 @@ struct Agent {
   Agent() = default;
   Agent(const Agent&) = delete;
   Agent& operator=(const Agent&) = delete;
-  // Says what the object search made of the camera's frames.
+  // Says what the object search made of the camera's frames, and how regularly the control loop
+  // ran.
   ~Agent() {
     if (!node) return;
     const aerie::pickup::SearchStats& s = node->objects().stats();
@@ -62,6 +63,11 @@ struct Agent {
         "object search: {} camera frames, {} located, {} dropped while detection was busy, {} "
         "not located, {} observations; slowest frame {:.1f} ms",
         s.frames, s.processed, s.dropped, s.failed, s.observations, 1e3 * s.busy_max_s);
+    const aerie::control::LoopTiming::Summary t = node->control_timing().summary();
+    spdlog::info(
+        "control loop: {} ticks; wall time between ticks: median {:.2f} ms, 99th percentile "
+        "{:.2f} ms, max {:.1f} ms; {} stalls (> 5x the median)",
+        t.ticks, t.median_ms, t.p99_ms, t.max_ms, t.stalls);
   }
 };
 

@@ -8,6 +8,7 @@ aerie_test(agent_test
     ${PROJECT_SOURCE_DIR}/coverage/flight_time.cpp
     control/tracking_controller_test.cpp
     control/collision_avoidance_test.cpp
+    control/loop_timing_test.cpp
     delivery/delivery_test.cpp
   LIBS aerie_agent aerie_sim aerie_semaphore_server
   PROPERTIES TIMEOUT 300)
