@@ -332,7 +332,8 @@ std::string check_message(const aerie_msgs::sim_actuator_t& m) {
   using A = aerie_msgs::sim_actuator_t;
   Checker c;
   c.agent("mav_id", m.mav_id);
-  c.integer("kind", m.kind, A::KIND_ATTITUDE, A::KIND_RTCM);
+  // After KIND_RTCM: 4, the camera driver's progress (sim_actuator_t.lcm).
+  c.integer("kind", m.kind, A::KIND_ATTITUDE, A::KIND_RTCM + 1);
   if (m.kind == A::KIND_ATTITUDE) {
     c.finite("roll", m.roll);
     c.finite("pitch", m.pitch);

@@ -127,6 +127,9 @@ struct HalServer::Impl {
         hal.send_rtcm(std::span(m.rtcm.data(), m.rtcm.size()));
         stats.rtcm_bytes += m.rtcm.size();
         break;
+      case hal::sim_link::kKindCameraDone:
+        camera_done = std::max(camera_done.value_or(Time{}), from_utime(m.header.utime));
+        break;
       default:
         spdlog::warn("sim hal {}: unknown actuator kind {}", id, m.kind);
     }
@@ -140,6 +143,7 @@ struct HalServer::Impl {
   Stats stats;
   std::int64_t last_seq = 0;
   std::optional<Time> last_command;
+  std::optional<Time> camera_done;
   aerie_msgs::sim_imu_t imu_batch{};
   Publisher<aerie_msgs::sim_imu_t> imu;
   Publisher<aerie_msgs::sim_vio_t> vio;
@@ -159,6 +163,7 @@ HalServer::~HalServer() = default;
 int HalServer::mav_id() const { return impl_->id; }
 SimHal& HalServer::hal() { return impl_->hal; }
 const HalServer::Stats& HalServer::stats() const { return impl_->stats; }
+std::optional<Time> HalServer::camera_done_stamp() const { return impl_->camera_done; }
 std::optional<Time> HalServer::flying_command_stamp() const {
   if (!impl_->hal.armed()) return std::nullopt;
   return impl_->last_command;

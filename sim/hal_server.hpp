@@ -14,7 +14,8 @@
 // that seq 1 starts a new agent session; gaps in header.seq are counted as lost.
 //
 // The camera is not served: frames are rendered in the agent process from the published ground
-// truth (hal::RemoteCamera, agent/hal/sim/remote_camera.hpp).
+// truth (hal::RemoteCamera, agent/hal/sim/remote_camera.hpp), which reports how far it got
+// (sim_link::kKindCameraDone, camera_done_stamp()) so that the world can wait for it.
 #pragma once
 
 #include <cstdint>
@@ -62,6 +63,9 @@ class HalServer {
   // The header.utime of the newest attitude command applied while the MAV is armed: the agent's
   // simulated time when it computed it (nullopt while disarmed or before the first command).
   std::optional<Time> flying_command_stamp() const;
+  // The newest simulated time up to which the agent's camera driver is done with its frames
+  // (hal::sim_link::kKindCameraDone; nullopt before the first report: an agent without a camera).
+  std::optional<Time> camera_done_stamp() const;
 
  private:
   struct Impl;

@@ -108,8 +108,10 @@ struct SimProcess {
 
   // Back-pressure: the world holds while a follower (an agent, the ground station) lags its clock
   // by more than the bound, and says so (at the first hold, then every 10 s of wall time while it
-  // goes on). Agents' flight commands bound their lag finely; every follower's signed heartbeat
-  // (checked against the roster; a forged one could only slow the simulation) covers the rest.
+  // goes on). Agents' flight commands bound their lag finely, their camera drivers' reports
+  // (sim_link::kKindCameraDone) how far behind the frames drawn in the agent processes are; every
+  // follower's signed heartbeat (checked against the roster; a forged one could only slow the
+  // simulation) covers the rest.
   void hold_for_followers(aerie::Bus& bus, aerie::RealtimeExecutor& wall, const Options& o,
                           aerie::Roster roster) {
     lag.emplace(
@@ -127,12 +129,19 @@ struct SimProcess {
           lag->observe(name, aerie::from_utime(hb->header.utime), std::chrono::seconds(1),
                        std::chrono::steady_clock::now());
         });
-    for (const auto& [id, s] : servers)
+    for (const auto& [id, s] : servers) {
       command_stream[id] = "agent " + std::to_string(id) + " commands";
+      camera_stream[id] = "agent " + std::to_string(id) + " camera";
+      const aerie::hal::CameraParams c = world.scenario().camera_for(id);
+      camera_period[id] = aerie::from_seconds(c.enabled ? 1.0 / c.rate_hz : 0.0);
+    }
     pacer->hold_while([this] {
       const auto now = std::chrono::steady_clock::now();
-      for (const auto& [id, s] : servers)
+      for (const auto& [id, s] : servers) {
         lag->observe(command_stream[id], s->flying_command_stamp(), aerie::Duration::zero(), now);
+        // Frames are drawn in the agent process, off its control loop: the world waits for them.
+        lag->observe(camera_stream[id], s->camera_done_stamp(), camera_period[id], now);
+      }
       return lag->behind(sim.now(), now);
     });
     pacer->on_hold_change = [this, rate = o.rate](bool holding) {
@@ -197,7 +206,8 @@ struct SimProcess {
   std::optional<aerie::sim::FollowerLag> lag;
   std::optional<aerie::Verifier> verifier;
   aerie::Subscription heartbeats;
-  std::map<int, std::string> command_stream;
+  std::map<int, std::string> command_stream, camera_stream;
+  std::map<int, aerie::Duration> camera_period;  // [sim] between frames of each MAV's camera
   aerie::TimerHandle pressure_report;
   std::string log_path;
 };

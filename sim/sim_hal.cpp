@@ -371,30 +371,20 @@ void SimHal::enable_camera(const hal::CameraParams& params) {
 void SimHal::enable_camera(hal::CameraConfig config, double rate_hz, hal::CameraMount mount) {
   if (!(rate_hz > 0)) throw std::invalid_argument("enable_camera: rate_hz must be > 0");
   config.seed = hal::camera_seed(world_.scenario().seed, id_);
-  camera_config_ = std::move(config);
   camera_mount_ = mount;
-  camera_.reset();
+  camera_ = std::make_unique<hal::FrameRenderer>(ex_, std::move(config), mount,
+                                                 hal::RenderThreading::kCaller,
+                                                 [this](const hal::CameraFrame& f) {
+                                                   if (camera_handler_) camera_handler_(f);
+                                                 });
   camera_timer_ = ex_.every(from_seconds(1.0 / rate_hz), [this] {
     if (!camera_handler_) return;
-    if (!camera_) camera_ = std::make_unique<hal::CameraRenderer>(*camera_config_);
     const MavState& m = mav();
-    const Eigen::Isometry3d pose = hal::camera_pose(m.position, m.orientation(), camera_mount_);
-    const auto& k = camera_->config().intrinsics;
-    // A fresh buffer per frame (frames are shared and immutable); rendered in place.
-    auto bgr = std::make_shared<std::vector<std::uint8_t>>(static_cast<std::size_t>(k.width) *
-                                                           static_cast<std::size_t>(k.height) * 3);
-    cv::Mat img(k.height, k.width, CV_8UC3, bgr->data());
     // Lighting at the frame's time since the world's start (as RemoteCamera: header.utime -
     // start_utime of the truth), not the world's step count, which may lag by a step here.
-    camera_->render(scene_from_world(world_), pose, to_seconds(stamp() - world_epoch_), img);
-    hal::CameraFrame f;
-    f.stamp = stamp();
-    f.intrinsics = k;
-    f.bgr = std::move(bgr);
-    const Eigen::Isometry3d mount_pose = hal::body_from_camera(camera_mount_);
-    f.body_from_camera = Eigen::Quaterniond(mount_pose.linear());
-    f.camera_in_body = mount_pose.translation();
-    camera_handler_(f);
+    camera_->render(stamp(), scene_from_world(world_),
+                    hal::camera_pose(m.position, m.orientation(), camera_mount_),
+                    to_seconds(stamp() - world_epoch_));
   });
 }
 

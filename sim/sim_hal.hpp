@@ -13,6 +13,7 @@
 
 #include "agent/hal/hal.hpp"
 #include "agent/hal/sim/camera_renderer.hpp"
+#include "agent/hal/sim/frame_renderer.hpp"
 #include "protocol/bus.hpp"
 #include "protocol/executor.hpp"
 #include "protocol/rtcm3.hpp"
@@ -93,9 +94,8 @@ class SimHal final : public hal::Hal {
   Handler<hal::BatterySample> battery_handler_;
   Handler<hal::GripperState> gripper_handler_;
   Handler<hal::CameraFrame> camera_handler_;
-  std::optional<hal::CameraConfig> camera_config_;
   hal::CameraMount camera_mount_;
-  std::unique_ptr<hal::CameraRenderer> camera_;
+  std::unique_ptr<hal::FrameRenderer> camera_;  // in the timer's reaction (deterministic)
   TimerHandle camera_timer_;
   TimerHandle imu_timer_, vio_timer_, gnss_timer_, range_timer_, battery_timer_, gripper_timer_;
 };

@@ -21,9 +21,11 @@ find_package(OpenCV REQUIRED core imgproc)
 add_library(aerie_hal_sim_camera
   sim/camera_params.cpp
   sim/camera_renderer.cpp
+  sim/frame_renderer.cpp
   sim/remote_camera.cpp)
+find_package(Threads REQUIRED)
 target_link_libraries(aerie_hal_sim_camera PUBLIC aerie_hal_sim aerie_protocol ${OpenCV_LIBS}
-                      PRIVATE aerie_warnings)
+                      PRIVATE Threads::Threads aerie_warnings)
 target_include_directories(aerie_hal_sim_camera SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # Every backend behind one name-to-backend table (`aerie-agent --hal NAME`).

@@ -40,11 +40,12 @@ struct SimCamera {
   SimCamera& operator=(const SimCamera&) = delete;
   std::unique_ptr<RemoteCamera> camera;
   ~SimCamera() {
-    const RemoteCamera::Stats& s = camera->stats();
+    const RemoteCamera::Stats s = camera->stats();
     spdlog::info(
-        "camera: {} frames ({} late, {} without the MAV in the truth), {} truth messages; "
-        "rendering {:.1f} ms per frame on average, {:.1f} ms at most",
-        s.frames, s.late, s.no_mav, s.truth_messages,
+        "camera: {} frames ({} waited for the truth, {} without the MAV in the truth, {} dropped "
+        "while rendering), {} truth messages; rendering (on its own thread) {:.1f} ms per frame "
+        "on average, {:.1f} ms at most",
+        s.frames, s.late, s.no_mav, s.dropped, s.truth_messages,
         s.frames > 0 ? 1e3 * s.render_s / static_cast<double>(s.frames) : 0.0,
         1e3 * s.render_max_s);
   }
@@ -58,8 +59,8 @@ MadeHal make_sim(const HalContext& c) {
   else if (!c.options.sim_cameras->camera_for(c.mav_id).enabled)
     spdlog::info("sim backend: the scenario's camera of MAV {} is off", c.mav_id);
   else
-    camera = std::make_shared<SimCamera>(
-        std::make_unique<RemoteCamera>(*hal, c.bus, *c.sim_clock, *c.options.sim_cameras));
+    camera = std::make_shared<SimCamera>(std::make_unique<RemoteCamera>(
+        *hal, c.bus, *c.sim_clock, *c.options.sim_cameras, RenderThreading::kOwnThread));
   return {std::move(hal), std::move(camera)};
 }
 

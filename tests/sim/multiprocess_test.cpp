@@ -408,7 +408,8 @@ TEST_P(MultiProcessCamera, FramesArriveAtTheirRateInSimulatedTime) {
   for (int id = 1; id <= 3; ++id) {
     Mav& m = mavs[static_cast<std::size_t>(id - 1)];
     m.hal = std::make_unique<RemoteHal>(bus, ex, id);
-    m.camera = std::make_unique<hal::RemoteCamera>(*m.hal, bus, ex, cameras);
+    m.camera = std::make_unique<hal::RemoteCamera>(*m.hal, bus, ex, cameras,
+                                                   hal::RenderThreading::kCaller);
     m.hal->on_camera([&m, &ex](const hal::CameraFrame& f) {
       m.stamps.push_back(f.stamp);
       m.max_delay = std::max(m.max_delay, ex.now() - f.stamp);

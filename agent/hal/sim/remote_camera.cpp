@@ -1,7 +1,6 @@
 #include "agent/hal/sim/remote_camera.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -45,8 +44,13 @@ const B* find(const aerie_msgs::sim_ground_truth_t& m, std::size_t hint, std::in
 }  // namespace
 
 RemoteCamera::RemoteCamera(RemoteHal& hal, Bus& bus, SimClockExecutor& ex,
-                           const ScenarioCameras& cameras, std::string truth_channel)
-    : hal_(hal), ex_(ex), sizes_(cameras.sizes), params_(cameras.camera_for(hal.mav_id())) {
+                           const ScenarioCameras& cameras, RenderThreading threading,
+                           std::string truth_channel)
+    : hal_(hal),
+      ex_(ex),
+      sizes_(cameras.sizes),
+      params_(cameras.camera_for(hal.mav_id())),
+      threading_(threading) {
   if (!params_.enabled)
     throw std::invalid_argument("RemoteCamera: the scenario's camera of MAV " +
                                 std::to_string(hal.mav_id()) + " is not enabled");
@@ -57,6 +61,19 @@ RemoteCamera::RemoteCamera(RemoteHal& hal, Bus& bus, SimClockExecutor& ex,
 }
 
 RemoteCamera::~RemoteCamera() { hal_.attach_camera(nullptr); }
+
+RemoteCamera::Stats RemoteCamera::stats() const {
+  Stats s = stats_;
+  if (renderer_) {
+    const FrameRenderer::Stats& r = renderer_->stats();
+    s.frames = r.frames;
+    s.dropped = r.dropped;
+    s.render_s = r.render_s;
+    s.render_max_s = r.render_max_s;
+    s.setup_s = r.setup_s;
+  }
+  return s;
+}
 
 void RemoteCamera::on_camera(Hal::Handler<CameraFrame> handler) { handler_ = std::move(handler); }
 
@@ -72,7 +89,12 @@ void RemoteCamera::on_truth(const aerie_msgs::sim_ground_truth_t& m) {
   ex_.advance_to(t);  // fires frames due by t: the truth for them is in the mirror now
   if (!start_) {
     start_ = from_utime(m.start_utime);
-    seed_ = static_cast<std::uint64_t>(m.seed);
+    renderer_ = std::make_unique<FrameRenderer>(
+        ex_, camera_config(params_, camera_seed(static_cast<std::uint64_t>(m.seed), hal_.mav_id())),
+        params_.mount, threading_, [this](const CameraFrame& f) {
+          if (handler_) handler_(f);
+          hal_.camera_done(f.stamp);
+        });
     // The simulator's frame grid: start + k * period (SimHal's timer from the world's start).
     const Duration period = from_seconds(1.0 / params_.rate_hz);
     const Duration since = ex_.now() - *start_;
@@ -91,15 +113,21 @@ void RemoteCamera::on_truth(const aerie_msgs::sim_ground_truth_t& m) {
       pending_.push_back(f);
       continue;
     }
-    if (!handler_) continue;
+    if (!handler_) {
+      hal_.camera_done(f);
+      continue;
+    }
     if (f < ex_.now()) ++stats_.late;
     render(f);
   }
 }
 
 void RemoteCamera::frame_due() {
-  if (!handler_) return;
   const Time t = ex_.now();
+  if (!handler_) {  // nobody takes frames: nothing to draw, the camera keeps up
+    if (pending_.empty()) hal_.camera_done(t);
+    return;
+  }
   if (!truth_.empty() && from_utime(truth_.back().header.utime) >= t)
     render(t);
   else
@@ -147,32 +175,10 @@ void RemoteCamera::render(Time t) {
   Eigen::Isometry3d pose;
   if (!scene_at(t, scene, pose)) {
     ++stats_.no_mav;
+    hal_.camera_done(t);
     return;
   }
-  if (!renderer_) {  // once: the texture and the ray table (not counted as rendering)
-    const auto t0 = std::chrono::steady_clock::now();
-    renderer_ =
-        std::make_unique<CameraRenderer>(camera_config(params_, camera_seed(seed_, hal_.mav_id())));
-    stats_.setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-  const auto wall0 = std::chrono::steady_clock::now();
-  const auto& k = renderer_->config().intrinsics;
-  auto bgr = std::make_shared<std::vector<std::uint8_t>>(static_cast<std::size_t>(k.width) *
-                                                         static_cast<std::size_t>(k.height) * 3);
-  cv::Mat img(k.height, k.width, CV_8UC3, bgr->data());
-  renderer_->render(scene, pose, to_seconds(t - *start_), img);
-  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  stats_.render_s += dt;
-  stats_.render_max_s = std::max(stats_.render_max_s, dt);
-  CameraFrame frame;
-  frame.stamp = t;
-  frame.intrinsics = k;
-  frame.bgr = std::move(bgr);
-  const Eigen::Isometry3d mount = body_from_camera(params_.mount);
-  frame.body_from_camera = Eigen::Quaterniond(mount.linear());
-  frame.camera_in_body = mount.translation();
-  ++stats_.frames;
-  handler_(frame);
+  renderer_->render(t, std::move(scene), pose, to_seconds(t - *start_));
 }
 
 }  // namespace aerie::hal

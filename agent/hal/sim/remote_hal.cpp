@@ -146,6 +146,14 @@ void RemoteHal::attach_camera(CameraSource* source) {
   if (camera_ != nullptr) camera_->on_camera(camera_handler_);
 }
 
+void RemoteHal::camera_done(Time stamp) {
+  if (stamp <= camera_done_) return;
+  camera_done_ = stamp;
+  auto m = sim_link::camera_done_msg(id_);
+  ++sent_;
+  if (!impl_->actuator.publish_at(m, stamp)) ++send_failures_;
+}
+
 bool RemoteHal::send(aerie_msgs::sim_actuator_t& m) {
   ++sent_;
   const bool ok = impl_->actuator.publish(m);

@@ -79,6 +79,10 @@ class RemoteHal final : public hal::Hal {
   // Frames come from `source` from now on (nullptr: none); it gets the current handler.
   // @pre source outlives the HAL or is detached (attach_camera(nullptr)) before it goes.
   void attach_camera(CameraSource* source);
+  // The attached camera source is done with every frame up to simulated time `stamp` (drawn and
+  // handed over, or skipped): sim_actuator_t of kind sim_link::kKindCameraDone stamped `stamp`, for
+  // the simulator's back-pressure. Stamps not after the last one reported are not sent.
+  void camera_done(Time stamp);
 
   // Sent in chunks of at most kRtcmChunk bytes.
   void send_rtcm(std::span<const std::uint8_t> bytes) override;
@@ -124,6 +128,7 @@ class RemoteHal final : public hal::Hal {
   Handler<hal::GripperState> gripper_handler_;
   Handler<hal::CameraFrame> camera_handler_;
   CameraSource* camera_ = nullptr;
+  Time camera_done_{};
 };
 
 }  // namespace aerie::hal

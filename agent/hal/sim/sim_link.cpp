@@ -141,6 +141,13 @@ aerie_msgs::sim_actuator_t switch_msg(std::int8_t kind, bool on, std::int32_t ma
   return m;
 }
 
+aerie_msgs::sim_actuator_t camera_done_msg(std::int32_t mav_id) {
+  aerie_msgs::sim_actuator_t m{};
+  m.mav_id = mav_id;
+  m.kind = kKindCameraDone;
+  return m;
+}
+
 aerie_msgs::sim_actuator_t rtcm_msg(std::span<const std::uint8_t> bytes, std::int32_t mav_id) {
   aerie_msgs::sim_actuator_t m{};
   m.mav_id = mav_id;

@@ -43,4 +43,9 @@ aerie_msgs::sim_actuator_t switch_msg(std::int8_t kind, bool on, std::int32_t ma
 // @pre bytes.size() <= INT32_MAX.
 aerie_msgs::sim_actuator_t rtcm_msg(std::span<const std::uint8_t> bytes, std::int32_t mav_id);
 
+// Not a HAL call: the sim backend's camera driver (which renders in the agent process) is done
+// with every frame up to header.utime, for the simulator's back-pressure (sim_actuator_t.lcm).
+inline constexpr std::int8_t kKindCameraDone = aerie_msgs::sim_actuator_t::KIND_RTCM + 1;
+aerie_msgs::sim_actuator_t camera_done_msg(std::int32_t mav_id);
+
 }  // namespace aerie::hal::sim_link

@@ -1,11 +1,13 @@
 # The HAL's backends. The simulator backend: its wire form alone, RemoteHal against a SimHal and
 # HalServer of a twin world in the same process, the camera's settings from a scenario file
-# against the simulator's loader, the renderer against OpenCV's projections, and RemoteCamera
-# against SimHal's frames (this test links the simulator; the agent never does).
+# against the simulator's loader, the renderer against OpenCV's projections, the frame renderer
+# in the caller and on its own thread, and RemoteCamera against SimHal's frames (this test links
+# the simulator; the agent never does).
 aerie_test(hal_sim_test
   SOURCES
     sim/camera_params_test.cpp
     sim/camera_renderer_test.cpp
+    sim/frame_renderer_test.cpp
     sim/remote_camera_test.cpp
     sim/remote_hal_test.cpp
     sim/sim_link_test.cpp

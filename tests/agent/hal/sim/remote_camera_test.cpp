@@ -90,7 +90,8 @@ struct Twin {
     publisher = std::make_unique<WorldPublisher>(*world, bus, ex, sim_signer(), 0);
     follower = std::make_unique<SimClockExecutor>(ex, bus, simulation_roster({1}));
     remote = std::make_unique<RemoteHal>(bus, *follower, 1);
-    camera = std::make_unique<RemoteCamera>(*remote, bus, *follower, scenario.cameras());
+    camera = std::make_unique<RemoteCamera>(*remote, bus, *follower, scenario.cameras(),
+                                            RenderThreading::kCaller);
     pilot = std::make_unique<Pilot>(*direct, std::vector<Eigen::Vector3d>{{0, 0, 5}, {0.5, 0.3, 6}},
                                     false, 1.0);
     direct->on_camera([this](const hal::CameraFrame& f) { direct_frames[f.stamp] = f; });
@@ -202,13 +203,14 @@ TEST(RemoteCamera, RefusesADisabledCameraAndDeliversNothingWithoutAHandler) {
   RemoteHal hal(bus, follower, 1);
   Scenario s;
   s.camera.enabled = false;
-  EXPECT_THROW(RemoteCamera(hal, bus, follower, s.cameras()), std::invalid_argument);
+  EXPECT_THROW(RemoteCamera(hal, bus, follower, s.cameras(), RenderThreading::kCaller),
+               std::invalid_argument);
   s.camera.enabled = true;
   s.objects.enabled = false;
   World world(s);
   world.start(ex);
   WorldPublisher pub(world, bus, ex, sim_signer(), 0);
-  RemoteCamera cam(hal, bus, follower, s.cameras());
+  RemoteCamera cam(hal, bus, follower, s.cameras(), RenderThreading::kCaller);
   ex.run_for(1s);
   EXPECT_GT(cam.stats().truth_messages, 40u);
   EXPECT_EQ(cam.stats().frames, 0u);

@@ -215,6 +215,25 @@ TEST(RemoteHal, MagnetAndRtcmReachTheSimulator) {
   EXPECT_EQ(r.server->hal().rtcm_stats().crc_errors, 0u);
 }
 
+TEST(RemoteHal, TheCamerasProgressReachesTheSimulator) {
+  Rig r;
+  r.ex.run_for(1s);
+  EXPECT_EQ(r.server->camera_done_stamp(), std::nullopt);  // no camera yet
+  const Time t1 = r.follower->now() - 300ms;
+  r.remote->camera_done(t1);
+  r.ex.run_for(100ms);
+  EXPECT_EQ(r.server->camera_done_stamp(), t1);  // the frame's time, not the sending time
+  const std::uint64_t applied = r.server->stats().actuator_received;
+  r.remote->camera_done(t1 - 200ms);  // older: not sent
+  r.remote->camera_done(t1);          // the same: not sent
+  r.ex.run_for(100ms);
+  EXPECT_EQ(r.server->stats().actuator_received, applied);
+  r.remote->camera_done(t1 + 200ms);
+  r.ex.run_for(100ms);
+  EXPECT_EQ(r.server->camera_done_stamp(), t1 + 200ms);
+  EXPECT_EQ(r.server->stats().actuator_invalid, 0u);
+}
+
 // A bus that loses every `nth` message published on channels starting with `prefix`.
 class LossyBus final : public Bus {
  public:
