@@ -34,6 +34,7 @@ add_library(aerie_protocol
   heartbeat.cpp
   inprocess_bus.cpp
   lcm_bus.cpp
+  lcm_log_writer.cpp
   node_process.cpp
   lockstep_executor.cpp
   message_checks.cpp

@@ -8,6 +8,7 @@ aerie_test(protocol_test
     geodesy_test.cpp
     heartbeat_test.cpp
     inprocess_bus_test.cpp
+    lcm_log_writer_test.cpp
     lockstep_executor_test.cpp
     message_checks_test.cpp
     message_io_test.cpp
