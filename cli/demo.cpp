@@ -24,6 +24,7 @@
 #include "aerie_msgs/object_color_t.hpp"
 #include "aerie_msgs/sim_event_t.hpp"
 #include "cli/loopback_multicast.hpp"
+#include "cli/run_report_html.hpp"
 #include "coverage/arena.hpp"
 #include "coverage/planner.hpp"
 #include "groundstation/fleet_config.hpp"
@@ -34,6 +35,7 @@
 #include "protocol/config.hpp"
 #include "protocol/exit_codes.hpp"
 #include "protocol/lcm_bus.hpp"
+#include "protocol/lcm_log_writer.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/points_table.hpp"
 #include "protocol/realtime_executor.hpp"
@@ -150,6 +152,20 @@ void print_summary(const Outcome& r) {
         a.points, a.picks, a.pick_attempts);
 }
 
+// report.html from the run's flight log, and the summary table on the terminal. Returns false
+// (and says why) when the flight log cannot be read or the report not written.
+bool write_report(const std::filesystem::path& out, const nlohmann::json& summary,
+                  const sil::MissionScore& score) {
+  try {
+    const RunReport report = write_run_report(out, summary);
+    fmt::print("{}wrote {}\n", summary_table(report, score), (out / "report.html").string());
+    return true;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "aerie demo: report.html: {}\n", e.what());
+    return false;
+  }
+}
+
 // The faults asked for, each with when it was injected (null if the run ended first).
 nlohmann::json faults_json(std::vector<sil::Fault> asked,
                            const std::vector<sil::InjectedFault>& injected) {
@@ -213,6 +229,8 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   // The whole run is on the simulated clock: each row's stamp is its simulated time.
   ro.sim_time = [&mission]() -> std::optional<Time> { return mission.executor().now(); };
   recorder = std::make_unique<Recorder>(mission.bus(), mission.executor(), ro);
+  LcmLogWriter lcm_log(mission.bus(), o.out / "bus.lcmlog",
+                       [&mission] { return mission.executor().now(); });
   mission.start_ground_station(std::move(arena), std::move(fleet));
 
   Outcome r;
@@ -245,6 +263,7 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
     }
   }
   recorder.reset();
+  lcm_log.commit();
   r.sim_time_s = to_seconds(mission.executor().now() - t0);
   r.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -262,7 +281,8 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   write_file_atomically(o.out / "summary.json", summary.dump(2) + "\n");
   print_summary(r);
   fmt::print("wrote {}\n", (o.out / "summary.json").string());
-  return r.all_landed && r.collisions == 0 && r.crashes == 0 ? 0 : 1;
+  const bool reported = write_report(o.out, summary, r.score);
+  return reported && r.all_landed && r.collisions == 0 && r.crashes == 0 ? 0 : 1;
 }
 
 // A process of the demo, its output in `log`; SIGTERM then SIGKILL (after 5 s) end it when it
@@ -437,6 +457,7 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   });
   LcmBus bus(o.bus_url);
   bus.attach(driver);
+  LcmLogWriter lcm_log(bus, o.out / "bus.lcmlog", [&driver] { return driver.now(); });
   SimClockExecutor clock(driver, bus, roster);
   sil::BusScorer scorer(bus, arena, fleet.params, fleet.points, sil::box_airspace(scenario));
   std::map<int, std::int8_t> states;
@@ -578,6 +599,7 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   sim_proc.reset();  // SIGTERM: it writes its event log
   // The simulator's last events may still be in the socket's buffer.
   driver.run_for(std::chrono::milliseconds(200));
+  lcm_log.commit();
   r.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   r.score = scorer.score();
@@ -590,10 +612,12 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
                "later event of the same kind did)\n",
                sim_events.missed());
   }
-  write_file_atomically(o.out / "summary.json", summary_json(o, scenario.seed, r).dump(2) + "\n");
+  const nlohmann::json summary = summary_json(o, scenario.seed, r);
+  write_file_atomically(o.out / "summary.json", summary.dump(2) + "\n");
   print_summary(r);
   fmt::print("wrote {} (logs of every process beside it)\n", (o.out / "summary.json").string());
-  return r.all_landed && r.collisions == 0 && r.crashes == 0 ? 0 : 1;
+  const bool reported = write_report(o.out, summary, r.score);
+  return reported && r.all_landed && r.collisions == 0 && r.crashes == 0 ? 0 : 1;
 }
 
 }  // namespace
