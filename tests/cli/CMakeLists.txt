@@ -96,3 +96,17 @@ add_test(NAME cli.aerie.campaign_parallel
           ${CMAKE_CURRENT_BINARY_DIR}/campaign_parallel)
 set_tests_properties(cli.aerie.campaign_parallel PROPERTIES PASS_REGULAR_EXPRESSION "PASS"
                      TIMEOUT 900)
+
+# The run folder of a shortened lockstep demo, every artefact checked (demo_artefacts.sh): the
+# flight log passes PRAGMA integrity_check, lcm-logplayer replays the LCM log into a real
+# subscriber (lcm_channel_counter) that gets every message of every channel, report.html opens
+# in Debian's Chromium (playwright-core from the web.browser.setup fixture) without console
+# errors or requests and shows its figures. Screenshot: build/cli-test/artefacts/report.png.
+add_executable(lcm_channel_counter lcm_channel_counter.cpp)
+target_link_libraries(lcm_channel_counter PRIVATE aerie_msgs aerie_warnings)
+add_test(NAME cli.aerie.demo_artefacts
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/demo_artefacts.sh $<TARGET_FILE:aerie>
+          $<TARGET_FILE:lcm_channel_counter> ${LCM_LOGPLAYER} ${CMAKE_BINARY_DIR}/web-test
+          ${CMAKE_BINARY_DIR}/cli-test/artefacts)
+set_tests_properties(cli.aerie.demo_artefacts PROPERTIES
+  FIXTURES_REQUIRED web_browser SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
