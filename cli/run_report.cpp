@@ -61,9 +61,11 @@ const Odometry* newest(const std::vector<Odometry>& odom, double t, double max_a
   return t - it->t_s <= max_age ? &*it : nullptr;
 }
 
-std::string seconds(double s) {
-  if (s < 60) return fmt::format("{:.0f} s", s);
-  return fmt::format("{:.0f}:{:02.0f}", std::floor(s / 60), std::fmod(s, 60));
+// "42 s" under a minute, else "M:SS".
+std::string seconds(double t) {
+  const long s = std::lround(t);
+  if (s < 60) return fmt::format("{} s", s);
+  return fmt::format("{}:{:02}", s / 60, s % 60);
 }
 
 }  // namespace

@@ -89,6 +89,10 @@ add_dependencies(detect_test aerie)
 # A campaign's results: seed lists, rows from demo summaries, percentiles, CSV, JSON and the page.
 aerie_test(campaign_results_test SOURCES campaign_results_test.cpp LIBS aerie_cli_campaign)
 
+# report.html's figures and the end-of-run table from a made-up run (the demo's own run folder
+# is checked by cli.aerie.demo_artefacts).
+aerie_test(run_report_html_test SOURCES run_report_html_test.cpp LIBS aerie_cli_report)
+
 # aerie campaign through GNU parallel on this host (--emit-jobs, parallel --sshlogin :, --merge),
 # the same seeds run by aerie campaign itself, the faults' effects and bad options.
 add_test(NAME cli.aerie.campaign_parallel
