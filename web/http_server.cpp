@@ -82,6 +82,10 @@ class WebSocketSession final : public Connection,
 
   void accept(Request request) {
     beast::get_lowest_layer(ws_).expires_never();
+    error_code ignored;  // a socket that refuses the option keeps the kernel's buffer
+    beast::get_lowest_layer(ws_).socket().set_option(
+        asio::socket_base::send_buffer_size(static_cast<int>(core_->limits.websocket_send_buffer)),
+        ignored);
     auto timeouts = websocket::stream_base::timeout::suggested(beast::role_type::server);
     timeouts.idle_timeout = core_->limits.idle;
     timeouts.keep_alive_pings = true;  // a peer that answers no ping for `idle` is gone

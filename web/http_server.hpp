@@ -14,7 +14,8 @@
 //     sees it). Each client first gets the newest message of every topic broadcast so far, then
 //     each newer one. Per client at most one write is in flight; behind it, per topic only the
 //     newest message waits (older ones are dropped), so a slow client costs no memory. A client
-//     whose write has been in flight for longer than limits.stalled_write is dropped. Messages
+//     whose write has been in flight for longer than limits.stalled_write is dropped (at the
+//     next broadcast); its socket's send buffer is limits.websocket_send_buffer. Messages
 //     from clients are read (control frames answered) and discarded; at most 4 KiB each.
 //   - Destroying the server closes the listener and every connection; handler replies that
 //     arrive later are dropped.
@@ -40,6 +41,10 @@ struct HttpLimits {
   std::size_t body_bytes = 64 * 1024;
   std::chrono::steady_clock::duration idle = std::chrono::seconds(30);
   std::chrono::steady_clock::duration stalled_write = std::chrono::seconds(2);  // WebSocket
+  // The kernel's send buffer of each WebSocket client's socket (SO_SNDBUF; Linux doubles it and
+  // stops tuning it). Bounds what a client that stops reading holds, and so how soon its write
+  // stalls and it is dropped: without it the kernel grows the buffer to megabytes first.
+  std::size_t websocket_send_buffer = 64 * 1024;
   std::size_t max_connections = 256;
 };
 

@@ -2,7 +2,11 @@
 // of which never reads (its receive buffer shrunk to 4 KiB so its socket fills), and 20 GET
 // /api/state a second from another thread. Over a 5 s window the fleet view's status loop keeps
 // at least half its 5 Hz, every reading client gets at least 5 states a second (the push is
-// 10 Hz) and every GET is answered. Counts over a window, not timings of single events.
+// 10 Hz) and every GET is answered. Counts over a window, not timings of single events. The
+// client that never reads is dropped within the window: its socket's send buffer (the server's
+// 64 KiB, 128 KiB in the kernel) and receive buffer fill within a second or two of states, its
+// write then stays in flight, and the server drops it once that write is older than
+// limits.stalled_write (2 s).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -79,6 +83,7 @@ TEST(DashboardLoad, FiftyClientsOneStuckAndTwentyStateRequestsASecond) {
   std::vector<std::uint64_t> before;
   for (const auto& c : clients) before.push_back(c->states);
   const std::uint64_t version0 = s.snapshot_version();
+  const std::size_t dropped0 = s.dropped_clients();
   const int gets0 = gets;
   const auto t0 = std::chrono::steady_clock::now();
   io.run_for(5s);
@@ -99,11 +104,12 @@ TEST(DashboardLoad, FiftyClientsOneStuckAndTwentyStateRequestsASecond) {
   EXPECT_GE(slowest, 5.0) << "states per second of the slowest reading client";
   EXPECT_GE(gets1 - gets0, static_cast<int>(window * 20 / 2)) << "GET /api/state requests made";
   EXPECT_EQ(answered.load(), gets.load());
+  EXPECT_EQ(s.dropped_clients(), 1u) << "the client that never reads is dropped";
+  EXPECT_EQ(s.websocket_clients(), clients.size() - 1) << "and only that one";
   std::printf(
       "window %.2f s: status loop %.1f Hz, slowest reading client %.1f states/s, %d GET in "
-      "the window (%d answered in all), stuck client %s (%zu dropped)\n",
-      window, status_hz, slowest, gets1 - gets0, answered.load(),
-      s.dropped_clients() > 0 ? "dropped" : "still connected", s.dropped_clients());
+      "the window (%d answered in all), %zu dropped (%zu before the window)\n",
+      window, status_hz, slowest, gets1 - gets0, answered.load(), s.dropped_clients(), dropped0);
 }
 
 }  // namespace
