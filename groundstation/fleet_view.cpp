@@ -34,6 +34,71 @@ std::string FleetSnapshot::summary() const {
   return s;
 }
 
+void set_status(MavView& row, const aerie_msgs::agent_status_t& s) {
+  row.mission_state = name_of(s.mission_state);
+  row.mission_id = s.mission_id;
+  row.battery_voltage = s.battery_voltage;
+  row.battery_remaining = s.battery_remaining;
+  row.rtk_fix = name_of(s.rtk_fix);
+  row.rtk_satellites = s.rtk_satellites;
+  row.rtk_correction_age_s = s.rtk_correction_age;
+  row.estimator_health = name_of(s.estimator_health);
+  row.waypoint_index = s.waypoint_index;
+  row.waypoint_count = s.waypoint_count;
+  row.objects_carried = s.objects_carried;
+  row.objects_delivered = s.objects_delivered;
+  row.autonomous_fallback = s.autonomous_fallback;
+  row.detail = s.detail;
+}
+
+void set_score(MavView& row, const TrialScore& score) {
+  const auto it = score.mavs().find(row.id);
+  if (it == score.mavs().end()) return;
+  row.score_delivered = score.of(it->second).delivered;
+  row.score_points = score.of(it->second).points;
+  row.reported_delivered = it->second.reported.delivered;
+  row.reported_points = it->second.reported.points;
+}
+
+ScoreView score_view(const TrialScore& score) {
+  ScoreView sv;
+  const DeliveryCount& t = score.total();
+  sv.source = score.box_sensing() ? "box" : "reports";
+  sv.delivered = t.delivered;
+  sv.points = t.points;
+  sv.in_box = t.in_box;
+  sv.in_zone = t.in_zone;
+  for (std::size_t c = 0; c < t.by_colour.size(); ++c)
+    if (t.by_colour[c] > 0)
+      sv.by_colour[PointsTable::key(static_cast<std::int8_t>(c))] = t.by_colour[c];
+  sv.reported_delivered = score.reported().delivered;
+  sv.reported_points = score.reported().points;
+  return sv;
+}
+
+void add_to_totals(FleetTotals& tot, const MavView& v) {
+  static const std::string explore =
+      name_of(aerie_msgs::mission_state_t{aerie_msgs::mission_state_t::EXPLORE});
+  ++tot.mavs;
+  switch (v.link) {
+    case LinkState::kUp:
+      ++tot.up;
+      break;
+    case LinkState::kLost:
+      ++tot.lost;
+      break;
+    case LinkState::kNeverHeard:
+      ++tot.never_heard;
+      break;
+  }
+  if (v.mission_state == explore) ++tot.exploring;
+  if (v.mission_acked) ++tot.missions_acked;
+  tot.objects_carried += v.objects_carried;
+  tot.objects_delivered += v.objects_delivered;
+  tot.waypoints_done += v.waypoint_index;
+  tot.waypoints_total += v.waypoint_count;
+}
+
 FleetView::FleetView(Bus& bus, Executor& executor, EventLog& log, Verifier& verifier,
                      const MissionManager* manager, const LeaseServer* lease,
                      const TrialScore* score, RtkHealthFn rtk, FleetViewOptions options)
@@ -81,51 +146,10 @@ void FleetView::rebuild() {
       v.position = m.position;
       v.velocity = m.velocity;
     }
-    if (m.status) {
-      const aerie_msgs::agent_status_t& s = *m.status;
-      v.mission_state = name_of(s.mission_state);
-      v.mission_id = s.mission_id;
-      v.battery_voltage = s.battery_voltage;
-      v.battery_remaining = s.battery_remaining;
-      v.rtk_fix = name_of(s.rtk_fix);
-      v.rtk_satellites = s.rtk_satellites;
-      v.rtk_correction_age_s = s.rtk_correction_age;
-      v.estimator_health = name_of(s.estimator_health);
-      v.waypoint_index = s.waypoint_index;
-      v.waypoint_count = s.waypoint_count;
-      v.objects_carried = s.objects_carried;
-      v.objects_delivered = s.objects_delivered;
-      v.autonomous_fallback = s.autonomous_fallback;
-      v.detail = s.detail;
-      if (s.mission_state.value == aerie_msgs::mission_state_t::EXPLORE) ++tot.exploring;
-    }
+    if (m.status) set_status(v, *m.status);
     v.semaphore_holder = snap->semaphore_holder == id;
-    if (score_ != nullptr) {
-      const auto it = score_->mavs().find(id);
-      if (it != score_->mavs().end()) {
-        v.score_delivered = score_->of(it->second).delivered;
-        v.score_points = score_->of(it->second).points;
-        v.reported_delivered = it->second.reported.delivered;
-        v.reported_points = it->second.reported.points;
-      }
-    }
-    ++tot.mavs;
-    switch (v.link) {
-      case LinkState::kUp:
-        ++tot.up;
-        break;
-      case LinkState::kLost:
-        ++tot.lost;
-        break;
-      case LinkState::kNeverHeard:
-        ++tot.never_heard;
-        break;
-    }
-    if (v.mission_acked) ++tot.missions_acked;
-    tot.objects_carried += v.objects_carried;
-    tot.objects_delivered += v.objects_delivered;
-    tot.waypoints_done += v.waypoint_index;
-    tot.waypoints_total += v.waypoint_count;
+    if (score_ != nullptr) set_score(v, *score_);
+    add_to_totals(tot, v);
     snap->mavs.push_back(std::move(v));
   }
   const DropCounter& drops = registry_->drops();
@@ -142,21 +166,7 @@ void FleetView::rebuild() {
     snap->replan_enabled = manager_->replan_enabled();
   }
   if (rtk_) snap->rtk = rtk_();
-  if (score_ != nullptr) {
-    ScoreView sv;
-    const DeliveryCount& t = score_->total();
-    sv.source = score_->box_sensing() ? "box" : "reports";
-    sv.delivered = t.delivered;
-    sv.points = t.points;
-    sv.in_box = t.in_box;
-    sv.in_zone = t.in_zone;
-    for (std::size_t c = 0; c < t.by_colour.size(); ++c)
-      if (t.by_colour[c] > 0)
-        sv.by_colour[PointsTable::key(static_cast<std::int8_t>(c))] = t.by_colour[c];
-    sv.reported_delivered = score_->reported().delivered;
-    sv.reported_points = score_->reported().points;
-    snap->score = std::move(sv);
-  }
+  if (score_ != nullptr) snap->score = score_view(*score_);
   const auto& ev = log_.events();
   const std::size_t n = std::min(ev.size(), options_.event_capacity);
   snap->events.assign(ev.end() - static_cast<std::ptrdiff_t>(n), ev.end());

@@ -120,6 +120,20 @@ struct FleetSnapshot {
   std::string summary() const;
 };
 
+// Building a snapshot's rows, the same for the live view (FleetView) and a recorded flight
+// (LoggedFleet).
+// The row's fields that the agent's own status carries (mission state and id, battery, RTK,
+// estimator, waypoints, objects, fallback, detail).
+void set_status(MavView& row, const aerie_msgs::agent_status_t& status);
+// The row's score fields: what `score` credits the MAV with and what its reports claim
+// (unchanged when the score has not heard of it).
+void set_score(MavView& row, const TrialScore& score);
+// The fleet's score as the snapshot shows it.
+ScoreView score_view(const TrialScore& score);
+// Counts a finished row into the totals (MAVs, links, exploring, missions acked, objects,
+// waypoints); the fleet-wide fields (replans, refused messages) are the caller's.
+void add_to_totals(FleetTotals& totals, const MavView& row);
+
 class FleetView {
  public:
   using RtkHealthFn = std::function<RtcmRelayHealth()>;

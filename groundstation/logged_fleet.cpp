@@ -261,27 +261,8 @@ void LoggedFleet::add_score(FleetSnapshot& snap, Time t) const {
     if (e.at > t) break;
     score.box_event(e.msg);
   }
-  for (MavView& v : snap.mavs) {
-    const auto it = score.mavs().find(v.id);
-    if (it == score.mavs().end()) continue;
-    v.score_delivered = score.of(it->second).delivered;
-    v.score_points = score.of(it->second).points;
-    v.reported_delivered = it->second.reported.delivered;
-    v.reported_points = it->second.reported.points;
-  }
-  ScoreView sv;
-  const DeliveryCount& total = score.total();
-  sv.source = score.box_sensing() ? "box" : "reports";
-  sv.delivered = total.delivered;
-  sv.points = total.points;
-  sv.in_box = total.in_box;
-  sv.in_zone = total.in_zone;
-  for (std::size_t c = 0; c < total.by_colour.size(); ++c)
-    if (total.by_colour[c] > 0)
-      sv.by_colour[PointsTable::key(static_cast<std::int8_t>(c))] = total.by_colour[c];
-  sv.reported_delivered = score.reported().delivered;
-  sv.reported_points = score.reported().points;
-  snap.score = std::move(sv);
+  for (MavView& v : snap.mavs) set_score(v, score);
+  snap.score = score_view(score);
 }
 
 FleetSnapshot LoggedFleet::snapshot_at(Time t) const {
@@ -315,42 +296,9 @@ FleetSnapshot LoggedFleet::snapshot_at(Time t) const {
       v.velocity = odo->velocity;
     }
     if (last_message) v.link_age_s = to_seconds(t - *last_message);
-    if (const Status* st = newest(m.status, t)) {
-      const aerie_msgs::agent_status_t& s = st->msg;
-      v.mission_state = name_of(s.mission_state);
-      v.mission_id = s.mission_id;
-      v.battery_voltage = s.battery_voltage;
-      v.battery_remaining = s.battery_remaining;
-      v.rtk_fix = name_of(s.rtk_fix);
-      v.rtk_satellites = s.rtk_satellites;
-      v.rtk_correction_age_s = s.rtk_correction_age;
-      v.estimator_health = name_of(s.estimator_health);
-      v.waypoint_index = s.waypoint_index;
-      v.waypoint_count = s.waypoint_count;
-      v.objects_carried = s.objects_carried;
-      v.objects_delivered = s.objects_delivered;
-      v.autonomous_fallback = s.autonomous_fallback;
-      v.detail = s.detail;
-      if (s.mission_state.value == aerie_msgs::mission_state_t::EXPLORE) ++tot.exploring;
-    }
+    if (const Status* st = newest(m.status, t)) set_status(v, st->msg);
     v.semaphore_holder = snap.semaphore_holder == id;
-    ++tot.mavs;
-    switch (v.link) {
-      case LinkState::kUp:
-        ++tot.up;
-        break;
-      case LinkState::kLost:
-        ++tot.lost;
-        break;
-      case LinkState::kNeverHeard:
-        ++tot.never_heard;
-        break;
-    }
-    if (v.mission_acked) ++tot.missions_acked;
-    tot.objects_carried += v.objects_carried;
-    tot.objects_delivered += v.objects_delivered;
-    tot.waypoints_done += v.waypoint_index;
-    tot.waypoints_total += v.waypoint_count;
+    add_to_totals(tot, v);
     snap.mavs.push_back(std::move(v));
   }
   if (const std::optional<LoggedPlan> plan = plan_at(t)) tot.replans = plan->replans;
