@@ -20,6 +20,7 @@ add_library(aerie_web
   arena_setup.cpp
   background_planner.cpp
   dashboard.cpp
+  dashboard_feed.cpp
   embedded_assets.cpp
   fleet_json.cpp
   http_answers.cpp

@@ -2,7 +2,6 @@
 
 #include <boost/beast/http/field.hpp>
 #include <boost/beast/http/status.hpp>
-#include <charconv>
 #include <stdexcept>
 #include <string_view>
 #include <variant>
@@ -22,9 +21,6 @@ namespace {
 namespace http = boost::beast::http;
 using nlohmann::json;
 
-constexpr int kPlanTopic = 0;  // sent before the state when both wait
-constexpr int kStateTopic = 1;
-
 }  // namespace
 
 Dashboard::Dashboard(GroundStation& gs, Bus& bus, Executor& executor, RealtimeExecutor& io,
@@ -34,12 +30,7 @@ Dashboard::Dashboard(GroundStation& gs, Bus& bus, Executor& executor, RealtimeEx
       io_(io),
       options_(std::move(options)),
       planner_(io.io_context()),
-      server_(
-          io.io_context(), options_.listen, "/ws",
-          [this](const Request& request, HttpServer::Reply reply) {
-            handle(request, std::move(reply));
-          },
-          options_.limits) {
+      feed_(*this, io, FeedOptions{options_.listen, options_.limits, options_.push_period}) {
   if (options_.token.empty()) throw std::invalid_argument("the dashboard needs a token");
   if (operator_key && gs_.missions() != nullptr) {
     signer_.emplace(aerie_msgs::header_t::OPERATOR, std::move(*operator_key));
@@ -47,95 +38,62 @@ Dashboard::Dashboard(GroundStation& gs, Bus& bus, Executor& executor, RealtimeEx
     client_ = std::make_unique<OperatorClient>(bus, executor, *signer_, *verifier_);
   }
   gs_.view().rebuild();  // the first page load sees the fleet, not an empty snapshot
-  refresh();
-  server_.broadcast(kPlanTopic, plan_message_);
-  server_.broadcast(kStateTopic, state_message_);
-  push_timer_ = io_.every(options_.push_period, [this] { push(); });
+  feed_.start();
 }
 
-bool Dashboard::refresh() {
-  bool plan_changed = false;
-  const std::uint64_t signature = plan_signature(gs_.missions());
-  if (!plan_message_ || signature != plan_signature_) {
-    plan_signature_ = signature;
-    plan_ = plan_json(gs_.missions());
-    ++plan_version_;
-    plan_message_ = std::make_shared<const std::string>(
-        dump_json(json{{"type", "plan"}, {"plan_version", plan_version_}, {"plan", plan_}}));
-    plan_changed = true;
-  }
+std::uint64_t Dashboard::plan_signature() const {
+  return aerie::web::plan_signature(gs_.missions());
+}
+
+json Dashboard::plan_document() const { return plan_json(gs_.missions()); }
+
+bool Dashboard::state_changed() const { return gs_.view().snapshot()->version != state_version_; }
+
+json Dashboard::state_document() {
   const auto snapshot = gs_.view().snapshot();
-  if (!state_message_ || snapshot->version != state_version_ || plan_changed) {
-    state_version_ = snapshot->version;
-    state_ = fleet_state_json(*snapshot, options_.events_in_state);
-    state_["type"] = "state";
-    state_["plan_version"] = plan_version_;
-    state_message_ = std::make_shared<const std::string>(dump_json(state_));
-  }
-  return plan_changed;
+  state_version_ = snapshot->version;
+  return fleet_state_json(*snapshot, options_.events_in_state);
 }
 
-void Dashboard::push() {
-  if (refresh()) server_.broadcast(kPlanTopic, plan_message_);
-  server_.broadcast(kStateTopic, state_message_);
+json Dashboard::events_document(std::uint64_t since) const {
+  return events_since_json(*gs_.view().snapshot(), since);
 }
 
-void Dashboard::handle(const Request& request, HttpServer::Reply reply) {
-  const std::string_view target(request.target().data(), request.target().size());
-  const auto q = target.find('?');
-  const std::string_view path = target.substr(0, q);
-  const std::string_view query = q == std::string_view::npos ? "" : target.substr(q + 1);
-  if (!clean_path(path)) return reply(error_response(http::status::bad_request, "bad path"));
-
+bool Dashboard::route(std::string_view path, std::string_view, const Request& request,
+                      HttpServer::Reply& reply) {
+  const auto no_missions = [] {
+    return error_response(http::status::service_unavailable,
+                          "this ground station runs no missions (no --arena): nothing to set up");
+  };
   if (path == "/api/command" || path == "/api/arena" || path == "/api/plan" ||
       path == "/api/missions") {
-    if (request.method() != http::verb::post) return reply(method_not_allowed("POST"));
-    if (!authorized(request, reply)) return;
-    if (path == "/api/command") return command(request, std::move(reply));
-    if (gs_.missions() == nullptr)
-      return reply(
-          error_response(http::status::service_unavailable,
-                         "this ground station runs no missions (no --arena): nothing to set up"));
-    if (path == "/api/arena") return post_arena(request, std::move(reply));
-    if (path == "/api/plan") return post_plan(request, std::move(reply));
-    return post_missions(std::move(reply));
-  }
-
-  const bool get = request.method() == http::verb::get;
-  const auto not_get = [] { return method_not_allowed("GET"); };
-  if (path == "/" || path == "/index.html" || path.starts_with("/assets/")) {
-    if (!get) return reply(not_get());
-    const EmbeddedFile* file = page_file(path);
-    if (file == nullptr) return reply(error_response(http::status::not_found, "no such file"));
-    return reply(file_response(*file));
-  }
-  if (path == "/api/state") {
-    if (!get) return reply(not_get());
-    refresh();
-    json doc = state_;
-    doc["plan"] = plan_;
-    return reply(json_response(http::status::ok, doc));
+    if (request.method() != http::verb::post) {
+      reply(method_not_allowed("POST"));
+      return true;
+    }
+    if (!authorized(request, reply)) return true;
+    if (path == "/api/command")
+      command(request, std::move(reply));
+    else if (gs_.missions() == nullptr)
+      reply(no_missions());
+    else if (path == "/api/arena")
+      post_arena(request, std::move(reply));
+    else if (path == "/api/plan")
+      post_plan(request, std::move(reply));
+    else
+      post_missions(std::move(reply));
+    return true;
   }
   if (path == "/api/setup") {
-    if (!get) return reply(not_get());
-    if (gs_.missions() == nullptr)
-      return reply(
-          error_response(http::status::service_unavailable,
-                         "this ground station runs no missions (no --arena): nothing to set up"));
-    return reply(json_response(http::status::ok, setup_json()));
+    if (request.method() != http::verb::get)
+      reply(method_not_allowed("GET"));
+    else if (gs_.missions() == nullptr)
+      reply(no_missions());
+    else
+      reply(json_response(http::status::ok, setup_json()));
+    return true;
   }
-  if (path == "/api/events") {
-    if (!get) return reply(not_get());
-    std::uint64_t since = 0;
-    if (const auto text = query_value(query, "since")) {
-      const auto [end, err] = std::from_chars(text->data(), text->data() + text->size(), since);
-      if (text->empty() || err != std::errc{} || end != text->data() + text->size())
-        return reply(
-            error_response(http::status::bad_request, "since must be a sequence number >= 0"));
-    }
-    return reply(json_response(http::status::ok, events_since_json(*gs_.view().snapshot(), since)));
-  }
-  return reply(error_response(http::status::not_found, "no such route"));
+  return false;
 }
 
 bool Dashboard::authorized(const Request& request, HttpServer::Reply& reply) {

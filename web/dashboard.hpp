@@ -44,6 +44,7 @@
 #include "protocol/roster.hpp"
 #include "protocol/signing.hpp"
 #include "web/background_planner.hpp"
+#include "web/dashboard_feed.hpp"
 #include "web/http_server.hpp"
 
 namespace aerie::web {
@@ -57,7 +58,7 @@ struct DashboardOptions {
   std::size_t events_in_state = 50;                       // newest events in each state
 };
 
-class Dashboard {
+class Dashboard : private FeedSource {
  public:
   // `operator_key`: the operator's private key (node header_t::OPERATOR of `roster`, the
   // ground station's roster); commands are signed with it and the replies verified against the
@@ -70,13 +71,21 @@ class Dashboard {
   Dashboard& operator=(const Dashboard&) = delete;
 
   // Where it listens.
-  boost::asio::ip::tcp::endpoint local_endpoint() const { return server_.local_endpoint(); }
-  const HttpServer& server() const { return server_; }
+  boost::asio::ip::tcp::endpoint local_endpoint() const { return feed_.local_endpoint(); }
+  const HttpServer& server() const { return feed_.server(); }
   // POST requests refused for a missing or wrong token.
   std::uint64_t unauthorized() const { return unauthorized_; }
 
  private:
-  void handle(const Request& request, HttpServer::Reply reply);
+  // FeedSource: the plan of the mission manager, the state of the fleet view's snapshot.
+  std::uint64_t plan_signature() const override;
+  nlohmann::json plan_document() const override;
+  bool state_changed() const override;
+  nlohmann::json state_document() override;
+  nlohmann::json events_document(std::uint64_t since) const override;
+  // POST /api/command, /api/arena, /api/plan, /api/missions and GET /api/setup.
+  bool route(std::string_view path, std::string_view query, const Request& request,
+             HttpServer::Reply& reply) override;
   void command(const Request& request, HttpServer::Reply reply);
   void post_arena(const Request& request, HttpServer::Reply reply);
   void post_plan(const Request& request, HttpServer::Reply reply);
@@ -85,9 +94,6 @@ class Dashboard {
   bool authorized(const Request& request, HttpServer::Reply& reply);
   nlohmann::json setup_json() const;
   const coverage::Arena& setup_arena() const;
-  // Brings the cached plan and state documents up to date; true when the plan changed.
-  bool refresh();
-  void push();
 
   GroundStation& gs_;
   RealtimeExecutor& io_;
@@ -97,13 +103,7 @@ class Dashboard {
   std::unique_ptr<OperatorClient> client_;
   std::uint64_t unauthorized_ = 0;
 
-  std::uint64_t plan_signature_ = 0;
-  std::uint64_t plan_version_ = 0;
-  nlohmann::json plan_;
-  std::shared_ptr<const std::string> plan_message_;
-  std::uint64_t state_version_ = 0;
-  nlohmann::json state_;
-  std::shared_ptr<const std::string> state_message_;
+  std::uint64_t state_version_ = 0;  // of the snapshot the last state document was made of
 
   // The arena set-up: the arena being edited (unset: the running one), and its last plan.
   struct SetupPlan {
@@ -118,8 +118,7 @@ class Dashboard {
   std::optional<SetupPlan> setup_plan_;
   BackgroundPlanner planner_;
 
-  HttpServer server_;
-  TimerHandle push_timer_;
+  DashboardFeed feed_;
 };
 
 }  // namespace aerie::web

@@ -16,9 +16,6 @@ namespace {
 namespace http = boost::beast::http;
 using nlohmann::json;
 
-constexpr int kPlanTopic = 0;  // sent before the state when both wait
-constexpr int kStateTopic = 1;
-
 bool valid_speed(double s) { return s > 0 && s <= ReplayDashboard::kMaxSpeed; }
 
 // A time in seconds of the flight log's base ("12.5", "1e3"); nullopt when not a finite number.
@@ -41,19 +38,12 @@ ReplayDashboard::ReplayDashboard(const LoggedFleet& fleet, RealtimeExecutor& io,
       anchor_wall_(std::chrono::steady_clock::now()),
       playing_(options_.playing),
       speed_(options_.speed),
-      server_(
-          io.io_context(), options_.listen, "/ws",
-          [this](const Request& request, HttpServer::Reply reply) {
-            handle(request, std::move(reply));
-          },
-          options_.limits) {
+      at_(anchor_),
+      feed_(*this, io, FeedOptions{options_.listen, options_.limits, options_.push_period}) {
   if (!valid_speed(speed_))
     throw std::invalid_argument("replay speed must be in (0, " + std::to_string(kMaxSpeed) +
                                 "], not " + std::to_string(speed_));
-  refresh();
-  server_.broadcast(kPlanTopic, plan_message_);
-  server_.broadcast(kStateTopic, state_message_);
-  push_timer_ = io_.every(options_.push_period, [this] { push(); });
+  feed_.start();
 }
 
 Time ReplayDashboard::position() const {
@@ -88,101 +78,77 @@ json ReplayDashboard::state_json(Time at, std::uint64_t version) const {
   return doc;
 }
 
-bool ReplayDashboard::refresh() {
-  Time at = position();
-  if (playing_ && at >= fleet_.end()) {  // played to the end: stop there
-    anchor_ = at = fleet_.end();
+void ReplayDashboard::settle() {
+  at_ = position();
+  if (playing_ && at_ >= fleet_.end()) {  // played to the end: stop there
+    anchor_ = at_ = fleet_.end();
     playing_ = false;
   }
-  bool plan_changed = false;
-  const std::optional<LoggedPlan> plan = fleet_.plan_at(at);
-  const std::uint64_t signature = plan ? plan->signature : 0;
-  if (!plan_message_ || signature != plan_signature_) {
-    plan_signature_ = signature;
-    plan_ = plan_json(plan);
-    ++plan_version_;
-    plan_message_ = std::make_shared<const std::string>(
-        dump_json(json{{"type", "plan"}, {"plan_version", plan_version_}, {"plan", plan_}}));
-    plan_changed = true;
-  }
-  if (!state_message_ || shown_ != at || shown_seeks_ != seeks_ || plan_changed ||
-      state_["replay"]["playing"] != playing_ || state_["replay"]["speed"] != speed_) {
-    shown_ = at;
-    shown_seeks_ = seeks_;
-    state_ = state_json(at, ++state_version_);
-    state_["plan_version"] = plan_version_;
-    state_message_ = std::make_shared<const std::string>(dump_json(state_));
-  }
-  return plan_changed;
+  plan_at_ = fleet_.plan_at(at_);
 }
 
-void ReplayDashboard::push() {
-  if (refresh()) server_.broadcast(kPlanTopic, plan_message_);
-  server_.broadcast(kStateTopic, state_message_);
+std::uint64_t ReplayDashboard::plan_signature() const { return plan_at_ ? plan_at_->signature : 0; }
+
+json ReplayDashboard::plan_document() const { return plan_json(plan_at_); }
+
+bool ReplayDashboard::state_changed() const {
+  return shown_ != at_ || shown_seeks_ != seeks_ || shown_playing_ != playing_ ||
+         shown_speed_ != speed_;
 }
 
-void ReplayDashboard::handle(const Request& request, HttpServer::Reply reply) {
-  const std::string_view target(request.target().data(), request.target().size());
-  const auto q = target.find('?');
-  const std::string_view path = target.substr(0, q);
-  const std::string_view query = q == std::string_view::npos ? "" : target.substr(q + 1);
-  if (!clean_path(path)) return reply(error_response(http::status::bad_request, "bad path"));
+json ReplayDashboard::state_document() {
+  shown_ = at_;
+  shown_seeks_ = seeks_;
+  shown_playing_ = playing_;
+  shown_speed_ = speed_;
+  return state_json(at_, ++state_version_);
+}
+
+json ReplayDashboard::events_document(std::uint64_t since) const {
+  return events_since_json(fleet_.snapshot_at(position()), since);
+}
+
+bool ReplayDashboard::route(std::string_view path, std::string_view query, const Request& request,
+                            HttpServer::Reply& reply) {
   const bool get = request.method() == http::verb::get;
-
   if (path == "/api/command" || path == "/api/arena" || path == "/api/plan" ||
       path == "/api/missions" || path == "/api/setup") {
-    return reply(error_response(http::status::forbidden,
-                                "read-only: this dashboard replays " + options_.source +
-                                    " (flight " + std::to_string(fleet_.info().id) +
-                                    "); nothing can be commanded or set up from a replay"));
+    reply(error_response(http::status::forbidden,
+                         "read-only: this dashboard replays " + options_.source + " (flight " +
+                             std::to_string(fleet_.info().id) +
+                             "); nothing can be commanded or set up from a replay"));
+    return true;
   }
-  if (path == "/" || path == "/index.html" || path.starts_with("/assets/")) {
-    if (!get) return reply(method_not_allowed("GET"));
-    const EmbeddedFile* file = page_file(path);
-    if (file == nullptr) return reply(error_response(http::status::not_found, "no such file"));
-    return reply(file_response(*file));
-  }
-  if (path == "/api/state") {
-    if (!get) return reply(method_not_allowed("GET"));
-    if (const auto text = query_value(query, "t")) {
-      const std::optional<double> t = parse_seconds(*text);
-      const double start = seconds(fleet_.start()), end = seconds(fleet_.end());
-      if (!t || *t < start || *t > end)
-        return reply(error_response(http::status::bad_request,
-                                    "t must be a time in seconds within the flight, " +
-                                        std::to_string(start) + " .. " + std::to_string(end)));
-      const Time at = from_utime(std::llround(*t * 1e6));
-      json doc = state_json(at, 0);
-      doc["plan"] = plan_json(fleet_.plan_at(at));
-      return reply(json_response(http::status::ok, doc));
+  if (path == "/api/state" && get) {
+    const auto text = query_value(query, "t");
+    if (!text) return false;  // at the replay's position: the feed's
+    const std::optional<double> t = parse_seconds(*text);
+    const double start = seconds(fleet_.start()), end = seconds(fleet_.end());
+    if (!t || *t < start || *t > end) {
+      reply(error_response(http::status::bad_request,
+                           "t must be a time in seconds within the flight, " +
+                               std::to_string(start) + " .. " + std::to_string(end)));
+      return true;
     }
-    refresh();
-    json doc = state_;
-    doc["plan"] = plan_;
-    return reply(json_response(http::status::ok, doc));
-  }
-  if (path == "/api/events") {
-    if (!get) return reply(method_not_allowed("GET"));
-    std::uint64_t since = 0;
-    if (const auto text = query_value(query, "since")) {
-      const auto [end, err] = std::from_chars(text->data(), text->data() + text->size(), since);
-      if (text->empty() || err != std::errc{} || end != text->data() + text->size())
-        return reply(
-            error_response(http::status::bad_request, "since must be a sequence number >= 0"));
-    }
-    return reply(
-        json_response(http::status::ok, events_since_json(fleet_.snapshot_at(position()), since)));
+    const Time at = from_utime(std::llround(*t * 1e6));
+    json doc = state_json(at, 0);
+    doc["plan"] = plan_json(fleet_.plan_at(at));
+    reply(json_response(http::status::ok, doc));
+    return true;
   }
   if (path == "/api/replay") {
-    if (request.method() == http::verb::post) return post_replay(request, std::move(reply));
-    if (!get) {
+    if (request.method() == http::verb::post) {
+      post_replay(request, std::move(reply));
+    } else if (!get) {
       Response res = error_response(http::status::method_not_allowed, "use GET or POST");
       res.set(boost::beast::http::field::allow, "GET, POST");
-      return reply(std::move(res));
+      reply(std::move(res));
+    } else {
+      reply(json_response(http::status::ok, replay_json(position())));
     }
-    return reply(json_response(http::status::ok, replay_json(position())));
+    return true;
   }
-  return reply(error_response(http::status::not_found, "no such route"));
+  return false;
 }
 
 void ReplayDashboard::post_replay(const Request& request, HttpServer::Reply reply) {
@@ -237,7 +203,7 @@ void ReplayDashboard::post_replay(const Request& request, HttpServer::Reply repl
       ++seeks_;
     }
   }
-  push();
+  feed_.push();
   reply(json_response(http::status::ok, replay_json(position())));
 }
 

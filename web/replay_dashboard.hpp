@@ -27,6 +27,7 @@
 
 #include "groundstation/logged_fleet.hpp"
 #include "protocol/realtime_executor.hpp"
+#include "web/dashboard_feed.hpp"
 #include "web/http_server.hpp"
 
 namespace aerie::web {
@@ -41,7 +42,7 @@ struct ReplayDashboardOptions {
   std::string source;  // what is replayed, shown on the page (the file's name)
 };
 
-class ReplayDashboard {
+class ReplayDashboard : private FeedSource {
  public:
   static constexpr double kMaxSpeed = 1000;
 
@@ -52,8 +53,8 @@ class ReplayDashboard {
   ReplayDashboard(const ReplayDashboard&) = delete;
   ReplayDashboard& operator=(const ReplayDashboard&) = delete;
 
-  boost::asio::ip::tcp::endpoint local_endpoint() const { return server_.local_endpoint(); }
-  const HttpServer& server() const { return server_; }
+  boost::asio::ip::tcp::endpoint local_endpoint() const { return feed_.local_endpoint(); }
+  const HttpServer& server() const { return feed_.server(); }
 
   // The replay's position now, in [fleet.start(), fleet.end()].
   Time position() const;
@@ -61,11 +62,17 @@ class ReplayDashboard {
   double speed() const { return speed_; }
 
  private:
-  void handle(const Request& request, HttpServer::Reply reply);
+  // FeedSource: the documents at the replay's position, taken by settle().
+  void settle() override;
+  std::uint64_t plan_signature() const override;
+  nlohmann::json plan_document() const override;
+  bool state_changed() const override;
+  nlohmann::json state_document() override;
+  nlohmann::json events_document(std::uint64_t since) const override;
+  // /api/replay, GET /api/state?t=S, and 403 for what a replay cannot do.
+  bool route(std::string_view path, std::string_view query, const Request& request,
+             HttpServer::Reply& reply) override;
   void post_replay(const Request& request, HttpServer::Reply reply);
-  // Brings the plan and state documents to the position; true when the plan changed.
-  bool refresh();
-  void push();
   nlohmann::json replay_json(Time at) const;
   nlohmann::json state_json(Time at, std::uint64_t version) const;
   double seconds(Time t) const;
@@ -82,18 +89,17 @@ class ReplayDashboard {
   double speed_ = 1.0;
   std::uint64_t seeks_ = 0;  // jumps made (the page starts its trails again at each)
 
-  std::optional<Time> shown_;  // the position of the cached state
+  // The position settle() took, and its plan.
+  Time at_;
+  std::optional<LoggedPlan> plan_at_;
+  // What the last state document showed.
+  std::optional<Time> shown_;
   std::uint64_t shown_seeks_ = 0;
-  std::uint64_t plan_signature_ = 0;
-  std::uint64_t plan_version_ = 0;
-  nlohmann::json plan_;
-  std::shared_ptr<const std::string> plan_message_;
+  bool shown_playing_ = false;
+  double shown_speed_ = 0;
   std::uint64_t state_version_ = 0;
-  nlohmann::json state_;
-  std::shared_ptr<const std::string> state_message_;
 
-  HttpServer server_;
-  TimerHandle push_timer_;
+  DashboardFeed feed_;
 };
 
 }  // namespace aerie::web
