@@ -9,44 +9,19 @@
 // usage: node dashboard_browser.mjs NODE_DIR URL TOKEN_FILE OUT_DIR ARENA_FILE
 //   NODE_DIR: where `npm install --prefix NODE_DIR playwright-core` put it
 //   ARENA_FILE: the MBZIRC arena (deploy/arenas/mbzirc_ch3.yaml)
-import { mkdtempSync, readFileSync, mkdirSync, rmSync } from 'node:fs';
-import { createRequire } from 'node:module';
-import { tmpdir } from 'node:os';
-import { join, resolve } from 'node:path';
+import { readFileSync, mkdirSync } from 'node:fs';
+import { join } from 'node:path';
+
+import { runBrowserTest } from './browser.mjs';
 
 const [nodeDir, url, tokenFile, outDir, arenaFile] = process.argv.slice(2);
 if (!nodeDir || !url || !tokenFile || !outDir || !arenaFile) {
   console.error('usage: node dashboard_browser.mjs NODE_DIR URL TOKEN_FILE OUT_DIR ARENA_FILE');
   process.exit(2);
 }
-const { chromium } = createRequire(join(resolve(nodeDir), 'package.json'))('playwright-core');
 mkdirSync(outDir, { recursive: true });
-const profile = mkdtempSync(join(tmpdir(), 'aerie-chromium-'));
-let failures = 0;
-const check = (ok, what) => {
-  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
-  if (!ok) failures += 1;
-};
 
-const context = await chromium.launchPersistentContext(profile, {
-  executablePath: '/usr/bin/chromium',
-  headless: true,
-  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-         '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-  viewport: { width: 1280, height: 1300 },
-});
-try {
-  const page = context.pages()[0] || await context.newPage();
-  const consoleErrors = [];
-  let expect401 = false;
-  page.on('console', (msg) => {
-    if (msg.type() !== 'error') return;
-    // The refused command's 401 is logged by Chromium as a failed resource; it is the point.
-    if (expect401 && msg.text().includes('401')) return;
-    consoleErrors.push(`${msg.text()} (${msg.location().url})`);
-  });
-  page.on('pageerror', (err) => consoleErrors.push(`page error: ${err.message}`));
-
+await runBrowserTest(nodeDir, async ({ page, check, allowStatus }) => {
   const response = await page.goto(url, { waitUntil: 'load' });
   check(response && response.status() === 200, `page loads (${response && response.status()})`);
   await page.waitForFunction(() => document.querySelectorAll('#fleet tbody tr').length === 3,
@@ -135,7 +110,7 @@ try {
   check(idle0.every((s) => s === 'IDLE'), `the mission has not started: ${idle0}`);
 
   // Fleet START without the token: from the page (with its confirmation step) and by fetch.
-  expect401 = true;
+  allowStatus(401);  // the refused command's failed request is the point
   await page.fill('#token', '');
   await page.click('#fleet-controls button[data-command="start"]');
   check(await page.isVisible('#fleet-controls .confirm'), 'a fleet-wide command asks for confirmation');
@@ -155,7 +130,7 @@ try {
   check(idle1.every((s) => s === 'IDLE'), `nothing started without the token: ${idle1}`);
   const started0 = await page.evaluate(() => [...window.aerieDashboard.events.values()].some((e) => /START to FLEET/.test(e.text)));
   check(!started0, 'no START was logged by the ground station');
-  expect401 = false;
+  allowStatus(null);
 
   // With the token.
   await page.fill('#token', token);
@@ -177,13 +152,4 @@ try {
   const after = await mavsAt();
   check(true, `every MAV moved on the map: ${JSON.stringify(after)}`);
   await page.screenshot({ path: join(outDir, 'dashboard-flying.png'), fullPage: true });
-  check(consoleErrors.length === 0, `no console errors${consoleErrors.length ? ': ' + consoleErrors.join('; ') : ''}`);
-} catch (err) {
-  console.log(`FAIL ${err.message}`);
-  failures += 1;
-} finally {
-  await context.close();
-  rmSync(profile, { recursive: true, force: true });
-}
-console.log(failures === 0 ? 'PASS' : `${failures} check(s) failed`);
-process.exit(failures === 0 ? 0 : 1);
+});

@@ -6,23 +6,17 @@
 // the time on, Pause stops it; a command is refused (403, read-only). Screenshots go to OUT_DIR.
 //
 // usage: node replay_browser.mjs NODE_DIR URL ODOMETRY_CSV OUT_DIR
-import { mkdtempSync, readFileSync, mkdirSync, rmSync } from 'node:fs';
-import { createRequire } from 'node:module';
-import { tmpdir } from 'node:os';
-import { join, resolve } from 'node:path';
+import { readFileSync, mkdirSync } from 'node:fs';
+import { join } from 'node:path';
+
+import { runBrowserTest } from './browser.mjs';
 
 const [nodeDir, url, odometryCsv, outDir] = process.argv.slice(2);
 if (!nodeDir || !url || !odometryCsv || !outDir) {
   console.error('usage: node replay_browser.mjs NODE_DIR URL ODOMETRY_CSV OUT_DIR');
   process.exit(2);
 }
-const { chromium } = createRequire(join(resolve(nodeDir), 'package.json'))('playwright-core');
 mkdirSync(outDir, { recursive: true });
-let failures = 0;
-const check = (ok, what) => {
-  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
-  if (!ok) failures += 1;
-};
 
 // odometry_t as LCM encodes it: 8-byte fingerprint, header (int64 utime, int32 sender, int64
 // seq), int32 agent_id, position (3 doubles), all big-endian.
@@ -36,26 +30,8 @@ const ids = [...new Set(rows.map((r) => r.id))].sort((a, b) => a - b);
 // The newest row of MAV `id` at or before t [s].
 const loggedAt = (id, t) => rows.filter((r) => r.id === id && r.t <= t + 1e-9).pop();
 
-const profile = mkdtempSync(join(tmpdir(), 'aerie-chromium-'));
-const context = await chromium.launchPersistentContext(profile, {
-  executablePath: '/usr/bin/chromium',
-  headless: true,
-  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-         '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-  viewport: { width: 1280, height: 1300 },
-});
-try {
+await runBrowserTest(nodeDir, async ({ page, check, allowStatus }) => {
   check(ids.length === 3 && rows.length > 100, `the log has odometry of three MAVs: ${ids} (${rows.length} rows)`);
-  const page = context.pages()[0] || await context.newPage();
-  const consoleErrors = [];
-  let expect403 = false;
-  page.on('console', (msg) => {
-    if (msg.type() !== 'error') return;
-    if (expect403 && msg.text().includes('403')) return;  // the refused command is the point
-    consoleErrors.push(`${msg.text()} (${msg.location().url})`);
-  });
-  page.on('pageerror', (err) => consoleErrors.push(`page error: ${err.message}`));
-
   const response = await page.goto(url, { waitUntil: 'load' });
   check(response && response.status() === 200, `page loads (${response && response.status()})`);
   await page.waitForFunction(() => window.aerieDashboard.replay && document.querySelectorAll('#fleet tbody tr').length === 3,
@@ -114,21 +90,12 @@ try {
   const later = await page.evaluate(() => new Promise((done) => setTimeout(() => done(window.aerieDashboard.replay.t), 600)));
   check(later === paused, `Pause stops it at ${paused.toFixed(2)} s`);
 
-  expect403 = true;
+  allowStatus(403);  // the refused command's failed request is the point
   const refused = await page.evaluate(async () => {
     const r = await fetch('/api/command', { method: 'POST', headers: { 'Content-Type': 'application/json' },
                                             body: JSON.stringify({ target: 'fleet', command: 'start' }) });
     return { status: r.status, doc: await r.json() };
   });
   check(refused.status === 403 && /read-only/.test(refused.doc.error), `a command is refused: ${refused.status} ${refused.doc.error}`);
-  expect403 = false;
-  check(consoleErrors.length === 0, `no console errors${consoleErrors.length ? ': ' + consoleErrors.join('; ') : ''}`);
-} catch (err) {
-  console.log(`FAIL ${err.message}`);
-  failures += 1;
-} finally {
-  await context.close();
-  rmSync(profile, { recursive: true, force: true });
-}
-console.log(failures === 0 ? 'PASS' : `${failures} check(s) failed`);
-process.exit(failures === 0 ? 0 : 1);
+  allowStatus(null);
+});
