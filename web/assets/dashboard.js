@@ -72,8 +72,13 @@ function takeState(state) {
   }
   for (const e of state.events) view.events.set(e.seq, e);
   while (view.events.size > MAX_EVENTS) view.events.delete(view.events.keys().next().value);
-  render();
+  // Drawn at the next frame, once however many states came before it.
+  if (!renderQueued) {
+    renderQueued = true;
+    requestAnimationFrame(() => { renderQueued = false; render(); });
+  }
 }
+let renderQueued = false;
 
 async function loadState() {
   const res = await fetch('/api/state', { cache: 'no-store' });
@@ -187,6 +192,12 @@ function render() {
   drawMap();
 }
 
+// Sets an element's text and class, each only when it differs.
+function setText(e, text, cls) {
+  if (e.textContent !== text) e.textContent = text;
+  if (cls !== undefined && e.className !== cls) e.className = cls;
+}
+
 function cell(text, cls = '') {
   return el('td', { class: cls }, text);
 }
@@ -224,13 +235,11 @@ function renderTable(s) {
       [`${m.objects_carried} / ${m.objects_delivered}`, 'num'],
       [m.semaphore_holder ? 'holder' : '', m.semaphore_holder ? 'good' : ''],
     ];
-    cells.forEach(([text, cls], i) => {
-      const td = row.children[i];
-      td.textContent = String(text);
-      td.className = cls;
-    });
-    row.className = stale ? 'stale' : '';
-    row.children[0].style.color = colour(m.id);
+    // Only what changed is written: every write makes the browser lay the table out again.
+    cells.forEach(([text, cls], i) => setText(row.children[i], String(text), cls));
+    const rowClass = stale ? 'stale' : '';
+    if (row.className !== rowClass) row.className = rowClass;
+    if (!row.children[0].style.color) row.children[0].style.color = colour(m.id);
   }
   for (const row of [...body.children]) if (!seen.has(row.dataset.id)) row.remove();
 }
@@ -416,13 +425,24 @@ function drawMap() {
 
   const drawn = [];
   if (view.state) {
+    // The trails, one path per colour: a stroke each costs far more than its segments.
+    const trails = new Map();
+    for (const m of view.state.mavs) {
+      const trail = view.trails.get(m.id) || [];
+      if (!m.has_odometry || trail.length < 2) continue;
+      if (!trails.has(colour(m.id))) trails.set(colour(m.id), []);
+      trails.get(colour(m.id)).push(trail);
+    }
+    g.lineWidth = 1.5;
+    for (const [c, list] of trails) {
+      g.beginPath();
+      for (const trail of list) {
+        trail.forEach((q, i) => { const [x, y] = px(q); if (i) g.lineTo(x, y); else g.moveTo(x, y); });
+      }
+      g.strokeStyle = c + 'bb'; g.stroke();
+    }
     for (const m of view.state.mavs) {
       if (!m.has_odometry) continue;
-      const trail = view.trails.get(m.id) || [];
-      if (trail.length > 1) {
-        line(trail);
-        g.strokeStyle = colour(m.id) + 'bb'; g.lineWidth = 1.5; g.stroke();
-      }
       const [x, y] = px(m.position);
       const speed = Math.hypot(m.velocity[0], m.velocity[1]);
       const heading = speed > 0.1 ? Math.atan2(m.velocity[1], m.velocity[0]) : Math.PI / 2;
@@ -440,13 +460,21 @@ function drawMap() {
   }
   // What the map shows, for scripts and tests: the MAVs drawn and where (canvas pixels).
   canvas.dataset.mavs = JSON.stringify(drawn);
-  $('#map-legend').replaceChildren(...drawn.map((d) => {
-    const m = view.state.mavs.find((v) => v.id === d.id);
-    const s = el('span', { 'data-id': d.id });
-    const i = el('i'); i.style.background = colour(d.id);
-    s.append(i, `MAV ${d.id} (${fmt(m.position[0], 1)}, ${fmt(m.position[1], 1)}) m, ${fmt(m.position[2], 1)} m up`);
-    return s;
-  }));
+  // The legend's entries are kept and their text rewritten where it changed.
+  const legend = $('#map-legend');
+  const byId = new Map(view.state ? view.state.mavs.map((m) => [m.id, m]) : []);
+  drawn.forEach((d, k) => {
+    let entry = legend.children[k];
+    if (!entry || entry.dataset.id !== String(d.id)) {
+      entry = el('span', { 'data-id': d.id });
+      const i = el('i'); i.style.background = colour(d.id);
+      entry.append(i, document.createTextNode(''));
+      legend.insertBefore(entry, legend.children[k] || null);
+    }
+    const m = byId.get(d.id);
+    setText(entry.lastChild, `MAV ${d.id} (${fmt(m.position[0], 1)}, ${fmt(m.position[1], 1)}) m, ${fmt(m.position[2], 1)} m up`);
+  });
+  while (legend.children.length > drawn.length) legend.lastChild.remove();
 }
 
 // --- arena set-up -------------------------------------------------------------------------------
