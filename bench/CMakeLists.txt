@@ -66,3 +66,11 @@ target_include_directories(perception_bench PRIVATE ${PROJECT_SOURCE_DIR})
 add_executable(replay_bench replay_bench.cpp)
 target_link_libraries(replay_bench PRIVATE aerie_groundstation benchmark::benchmark aerie_warnings)
 target_include_directories(replay_bench PRIVATE ${PROJECT_SOURCE_DIR})
+# The web dashboard with 100 simulated MAVs beside 3: CPU of the HTTP/WebSocket side per second of
+# traffic, and the page's frame rate in headless Chromium (dashboard_frame_rate.mjs, through the
+# playwright-core that the web.browser.setup test installs into build/web-test).
+add_executable(dashboard_bench dashboard_bench.cpp)
+target_link_libraries(dashboard_bench PRIVATE aerie_web benchmark::benchmark aerie_warnings)
+target_include_directories(dashboard_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(dashboard_bench PRIVATE
+  AERIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AERIE_BINARY_DIR="${CMAKE_BINARY_DIR}")
