@@ -298,6 +298,7 @@ BENCHMARK(BM_PageFrameRate)
     ->Arg(3)
     ->Arg(100)
     ->Iterations(1)
+    ->Repetitions(1)  // the median is the script's, over its windows
     ->Unit(benchmark::kSecond);
 
 }  // namespace
