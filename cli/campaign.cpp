@@ -74,7 +74,8 @@ std::vector<std::string> trial_argv(const CampaignOptions& o, const std::filesys
                                    "--scenario",
                                    scenario.string(),
                                    "--out",
-                                   folder.string()};
+                                   folder.string(),
+                                   "--no-bus-log"};
   if (!o.arena.empty()) argv.insert(argv.end(), {"--arena", std::filesystem::absolute(o.arena)});
   if (!o.fleet.empty()) argv.insert(argv.end(), {"--fleet", std::filesystem::absolute(o.fleet)});
   for (const std::string& f : o.faults) argv.insert(argv.end(), {"--fault", f});

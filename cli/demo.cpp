@@ -233,8 +233,10 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   // The whole run is on the simulated clock: each row's stamp is its simulated time.
   ro.sim_time = [&mission]() -> std::optional<Time> { return mission.executor().now(); };
   recorder = std::make_unique<Recorder>(mission.bus(), mission.executor(), ro);
-  LcmLogWriter lcm_log(mission.bus(), o.out / "bus.lcmlog",
-                       [&mission] { return mission.executor().now(); });
+  std::optional<LcmLogWriter> lcm_log;
+  if (o.bus_log)
+    lcm_log.emplace(mission.bus(), o.out / "bus.lcmlog",
+                    [&mission] { return mission.executor().now(); });
   mission.start_ground_station(std::move(arena), std::move(fleet));
 
   Outcome r;
@@ -267,7 +269,7 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
     }
   }
   recorder.reset();
-  lcm_log.commit();
+  if (lcm_log) lcm_log->commit();
   r.sim_time_s = to_seconds(mission.executor().now() - t0);
   r.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -463,7 +465,8 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   });
   LcmBus bus(o.bus_url);
   bus.attach(driver);
-  LcmLogWriter lcm_log(bus, o.out / "bus.lcmlog", [&driver] { return driver.now(); });
+  std::optional<LcmLogWriter> lcm_log;
+  if (o.bus_log) lcm_log.emplace(bus, o.out / "bus.lcmlog", [&driver] { return driver.now(); });
   SimClockExecutor clock(driver, bus, roster);
   sil::BusScorer scorer(bus, arena, fleet.params, fleet.points, sil::box_airspace(scenario));
   std::map<int, std::int8_t> states;
@@ -607,7 +610,7 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   sim_proc.reset();  // SIGTERM: it writes its event log
   // The simulator's last events may still be in the socket's buffer.
   driver.run_for(std::chrono::milliseconds(200));
-  lcm_log.commit();
+  if (lcm_log) lcm_log->commit();
   r.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   r.score = scorer.score();

@@ -56,8 +56,9 @@ struct DemoOptions {
   std::optional<std::uint64_t> seed;  // default: the scenario's
   double rate = 5;                    // real-time mode: simulated / wall time
   double duration_s = 1200;           // [s] simulated; stops earlier when every agent landed
-  bool pickup = true;  // false: the agents look, track and report but pick nothing (exploration)
-  int passes = 0;      // passes over its region each agent flies, then lands; 0: while time lasts
+  bool pickup = true;   // false: the agents look, track and report but pick nothing (exploration)
+  bool bus_log = true;  // OUT/bus.lcmlog: every message on the bus (about 0.1 GB per 20 min)
+  int passes = 0;       // passes over its region each agent flies, then lands; 0: while time lasts
   bool lockstep = false;
   std::optional<double> kill_gs_at_s;  // [s] simulated, after the start
   // --lockstep: faults to inject, each `KIND@T[:ARG]` (sil/fault_plan.hpp); a bad one is refused

@@ -361,6 +361,10 @@ int main(int argc, char** argv) {
   demo_cmd->add_flag("--no-pickup{false}", demo.pickup,
                      "the MAVs look, track and report objects but pick none (pickup.enabled off): "
                      "the exploration alone");
+  demo_cmd->add_flag(
+      "--no-bus-log{false}", demo.bus_log,
+      "write no OUT/bus.lcmlog (flight.db stays; `aerie log export` makes an LCM log "
+      "of what it recorded)");
   demo_cmd->add_flag("--lockstep", demo.lockstep,
                      "everything in this process on the simulated clock (deterministic)");
   demo_cmd->add_option("--kill-gs-at", demo.kill_gs_at_s,

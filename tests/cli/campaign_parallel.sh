@@ -62,6 +62,9 @@ assert radio["radio_messages_lost"] > 0, radio["radio_messages_lost"]
 assert radio["collisions"] == 0, radio
 PY
 for f in campaign.html aggregates.csv campaign.json; do test -s "$OUT/grid/$f"; done
+# Trials keep their flight log but write no bus log (0.1 GB per 20 minutes each).
+test -s "$OUT/grid/trials/seed-2/flight.db"
+test ! -e "$OUT/grid/trials/seed-2/bus.lcmlog"
 # Bad options: exit 2, the reason, nothing written.
 for bad in "--seeds 3-1" "--seeds 1 --fault meteor@3" "--seeds 1 --scenario nosuch" "--jobs 2"; do
   # shellcheck disable=SC2086
