@@ -26,6 +26,7 @@
 #include "aerie_msgs/sim_event_t.hpp"
 #include "cli/demo_landing.hpp"
 #include "cli/loopback_multicast.hpp"
+#include "cli/run_report_html.hpp"
 #include "coverage/arena.hpp"
 #include "coverage/planner.hpp"
 #include "groundstation/fleet_config.hpp"
@@ -36,6 +37,7 @@
 #include "protocol/config.hpp"
 #include "protocol/exit_codes.hpp"
 #include "protocol/lcm_bus.hpp"
+#include "protocol/lcm_log_writer.hpp"
 #include "protocol/message_io.hpp"
 #include "protocol/points_table.hpp"
 #include "protocol/realtime_executor.hpp"
@@ -165,6 +167,20 @@ int exit_code(const Outcome& r) {
   return ok ? 0 : 1;
 }
 
+// report.html from the run's flight log, and the summary table on the terminal. Returns false
+// (and says why) when the flight log cannot be read or the report not written.
+bool write_report(const std::filesystem::path& out, const nlohmann::json& summary,
+                  const sil::MissionScore& score) {
+  try {
+    const RunReport report = write_run_report(out, summary);
+    fmt::print("{}wrote {}\n", summary_table(report, score), (out / "report.html").string());
+    return true;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "aerie demo: report.html: {}\n", e.what());
+    return false;
+  }
+}
+
 // The faults asked for, each with when it was injected (null if the run ended first).
 nlohmann::json faults_json(std::vector<sil::Fault> asked,
                            const std::vector<sil::InjectedFault>& injected) {
@@ -188,6 +204,11 @@ nlohmann::json faults_json(std::vector<sil::Fault> asked,
   return out;
 }
 
+// An SQLite file of an earlier run in the output folder, with its WAL and shared-memory files.
+void remove_database(const std::filesystem::path& file) {
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(file.string() + suffix);
+}
+
 // The agents' trial (trial.duration_s, from the fleet's START): the run's duration less the time
 // before START (pre-flight checks, 10-30 s), so they search while it lasts and are on the ground
 // at their launch points before it ends.
@@ -202,7 +223,7 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   const auto wall_start = std::chrono::steady_clock::now();
   sil::LockstepMissionOptions mo;
   const std::filesystem::path lease_db = o.out / "semaphore.db";
-  std::filesystem::remove(lease_db);
+  remove_database(lease_db);
   mo.semaphore_db = lease_db;
   mo.agent.trial.duration = from_seconds(agent_trial_s(o));
   mo.agent.trial.max_passes = o.passes;
@@ -217,8 +238,7 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   };
   sil::LockstepMission mission(std::move(scenario), mo);
   const std::filesystem::path flight_db = o.out / "flight.db";
-  for (const char* suffix : {"", "-wal", "-shm"})
-    std::filesystem::remove(flight_db.string() + suffix);
+  remove_database(flight_db);
   RecorderOptions ro;
   ro.database = flight_db;
   ro.flight_name = "demo";
@@ -228,6 +248,10 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   // The whole run is on the simulated clock: each row's stamp is its simulated time.
   ro.sim_time = [&mission]() -> std::optional<Time> { return mission.executor().now(); };
   recorder = std::make_unique<Recorder>(mission.bus(), mission.executor(), ro);
+  std::optional<LcmLogWriter> lcm_log;
+  if (o.bus_log)
+    lcm_log.emplace(mission.bus(), o.out / "bus.lcmlog",
+                    [&mission] { return mission.executor().now(); });
   mission.start_ground_station(std::move(arena), std::move(fleet));
 
   Outcome r;
@@ -260,6 +284,7 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
     }
   }
   recorder.reset();
+  if (lcm_log) lcm_log->commit();
   r.sim_time_s = to_seconds(mission.executor().now() - t0);
   r.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -282,7 +307,8 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   write_file_atomically(o.out / "summary.json", summary.dump(2) + "\n");
   print_summary(r);
   fmt::print("wrote {}\n", (o.out / "summary.json").string());
-  return exit_code(r);
+  const bool reported = write_report(o.out, summary, r.score);
+  return reported ? exit_code(r) : 1;
 }
 
 // A process of the demo, its output in `log`; SIGTERM then SIGKILL (after 5 s) end it when it
@@ -436,8 +462,10 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   const std::filesystem::path fleet_used = o.out / "fleet.yaml";
   write_fleet(fleet_used, fleet, o.agents, roster);
   const std::filesystem::path flight_db = o.out / "flight.db";
-  for (const char* suffix : {"", "-wal", "-shm"})
-    std::filesystem::remove(flight_db.string() + suffix);
+  remove_database(flight_db);
+  // The drop-box semaphore's file: every run's tokens start at 1.
+  const std::filesystem::path lease_db = o.out / "semaphore.db";
+  remove_database(lease_db);
   std::filesystem::remove(o.out / "events.log");
   const int rtcm_port = free_tcp_port();
   const std::string seed = std::to_string(scenario.seed);
@@ -457,6 +485,8 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   });
   LcmBus bus(o.bus_url);
   bus.attach(driver);
+  std::optional<LcmLogWriter> lcm_log;
+  if (o.bus_log) lcm_log.emplace(bus, o.out / "bus.lcmlog", [&driver] { return driver.now(); });
   SimClockExecutor clock(driver, bus, roster);
   sil::BusScorer scorer(bus, arena, fleet.params, fleet.points, sil::box_airspace(scenario));
   std::map<int, std::int8_t> states;
@@ -496,7 +526,9 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
                                       fmt::format("tcp://127.0.0.1:{}", rtcm_port),
                                       "--rtcm-no-udp",
                                       "--record",
-                                      flight_db.string()};
+                                      flight_db.string(),
+                                      "--semaphore-db",
+                                      lease_db.string()};
   if (o.auto_start) gs_argv.push_back("--auto-start");
   const std::filesystem::path token_file = o.out / "http-token";
   std::filesystem::remove(token_file);
@@ -598,6 +630,7 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   sim_proc.reset();  // SIGTERM: it writes its event log
   // The simulator's last events may still be in the socket's buffer.
   driver.run_for(std::chrono::milliseconds(200));
+  if (lcm_log) lcm_log->commit();
   r.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   r.score = scorer.score();
@@ -611,10 +644,12 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
                "later event of the same kind did)\n",
                sim_events.missed());
   }
-  write_file_atomically(o.out / "summary.json", summary_json(o, scenario.seed, r).dump(2) + "\n");
+  const nlohmann::json summary = summary_json(o, scenario.seed, r);
+  write_file_atomically(o.out / "summary.json", summary.dump(2) + "\n");
   print_summary(r);
   fmt::print("wrote {} (logs of every process beside it)\n", (o.out / "summary.json").string());
-  return exit_code(r);
+  const bool reported = write_report(o.out, summary, r.score);
+  return reported ? exit_code(r) : 1;
 }
 
 }  // namespace
