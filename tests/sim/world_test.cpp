@@ -504,7 +504,14 @@ TEST(SimPlatform, SoftTouchdownOnTheMovingDeckRidesItRigidly) {
   EXPECT_LT((offset() - start).norm(), 1e-6);
   EXPECT_GT(std::abs(std::remainder(w.platform()->heading - heading0, 2 * std::numbers::pi)), 0.5);
   EXPECT_NEAR(w.mavs()[0].position.z(), 1.5 + w.scenario().mav.leg_height_m, 1e-9);
-  EXPECT_NEAR((w.mavs()[0].velocity - w.platform()->velocity).norm(), 0, 0.05);
+  // A point of the turning deck: the deck's velocity plus its turn rate times the offset.
+  const double h1 = w.platform()->heading;
+  run(w, 0.01);
+  const double rate = std::remainder(w.platform()->heading - h1, 2 * std::numbers::pi) / 0.01;
+  const Eigen::Vector3d r = w.mavs()[0].position - w.platform()->position;
+  const Eigen::Vector3d point =
+      w.platform()->velocity + Eigen::Vector3d(-rate * r.y(), rate * r.x(), 0);
+  EXPECT_NEAR((w.mavs()[0].velocity - point).norm(), 0, 0.01);
   EXPECT_EQ(w.event_count(K::CRASH), 0);
 }
 
