@@ -1,6 +1,7 @@
 #include "agent/hal/sim/frame_renderer.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <utility>
 
@@ -59,19 +60,30 @@ FrameRenderer::Rendered FrameRenderer::produce(const Job& job) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   const CameraIntrinsics& k = renderer_->config().intrinsics;
-  // A fresh buffer per frame (frames are shared and immutable); rendered in place.
-  auto bgr = std::make_shared<std::vector<std::uint8_t>>(static_cast<std::size_t>(k.width) *
-                                                         static_cast<std::size_t>(k.height) * 3);
+  const std::shared_ptr<std::vector<std::uint8_t>> bgr =
+      free_buffer(static_cast<std::size_t>(k.width) * static_cast<std::size_t>(k.height) * 3);
   cv::Mat img(k.height, k.width, CV_8UC3, bgr->data());
   renderer_->render(job.scene, job.world_from_camera, job.t_s, img);
   r.render_s = seconds_since(t0);
   r.frame.stamp = job.stamp;
   r.frame.intrinsics = k;
-  r.frame.bgr = std::move(bgr);
+  r.frame.bgr = bgr;
   const Eigen::Isometry3d mount = body_from_camera(mount_);
   r.frame.body_from_camera = Eigen::Quaterniond(mount.linear());
   r.frame.camera_in_body = mount.translation();
   return r;
+}
+
+std::shared_ptr<std::vector<std::uint8_t>> FrameRenderer::free_buffer(std::size_t bytes) {
+  for (auto& b : buffers_)
+    if (b.use_count() == 1 && b->size() == bytes) {
+      // The last receiver's reads of these pixels happen before they are drawn over.
+      std::atomic_thread_fence(std::memory_order_acquire);
+      return b;
+    }
+  auto b = std::make_shared<std::vector<std::uint8_t>>(bytes);
+  if (buffers_.size() < kBuffers) buffers_.push_back(b);
+  return b;
 }
 
 void FrameRenderer::take(const Rendered& r) {

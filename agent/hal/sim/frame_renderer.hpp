@@ -25,6 +25,7 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "agent/hal/hal.hpp"
 #include "agent/hal/sim/camera_params.hpp"
@@ -91,6 +92,13 @@ class FrameRenderer {
   RenderThreading threading_;
   Deliver deliver_;
   std::unique_ptr<CameraRenderer> renderer_;  // used by the rendering thread only
+  // Frames are shared and immutable: a frame's pixels are rendered over (render() writes every
+  // pixel) only once no receiver holds that frame. A fresh zeroed image per frame, with its page
+  // faults, cost a fifth of a lockstep trial. Rendering thread only; a use_count() of 1 means no
+  // other thread holds the buffer, so none can copy it any more.
+  static constexpr std::size_t kBuffers = 4;
+  std::vector<std::shared_ptr<std::vector<std::uint8_t>>> buffers_;
+  std::shared_ptr<std::vector<std::uint8_t>> free_buffer(std::size_t bytes);
   Stats stats_;
 
   // kOwnThread. `life_` is shared with the frames posted back, so one arriving after the renderer

@@ -1,12 +1,14 @@
 // FrameRenderer: in the caller's reaction a frame is the CameraRenderer's pixels with the mount
 // and stamp filled in; on its own thread the same pixels arrive later through the executor, on
 // the executor's thread, in stamp order, every frame either delivered or counted dropped, never
-// during the render() call; nothing is delivered after the renderer is gone.
+// during the render() call; a frame let go is rendered over, one held is not; nothing is delivered
+// after the renderer is gone.
 #include "agent/hal/sim/frame_renderer.hpp"
 
 #include <gtest/gtest.h>
 
 #include <map>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -88,6 +90,37 @@ TEST(FrameRenderer, InTheCallerAFrameIsTheRenderersPixelsWithMountAndStamp) {
   EXPECT_GT(r.stats().setup_s, 0.0);
   EXPECT_GT(r.stats().render_s, 0.0);
   EXPECT_GE(r.stats().render_s, r.stats().render_max_s);
+}
+
+// A receiver that lets each frame go gets the next one in the same pixels, rendered over
+// completely; a frame still held is never drawn over.
+TEST(FrameRenderer, AFrameLetGoIsRenderedOverAndAFrameHeldIsNot) {
+  LockstepExecutor ex{kT0};
+  std::optional<CameraFrame> newest;
+  FrameRenderer r(ex, small_camera(), tilted_mount(), RenderThreading::kCaller,
+                  [&](const CameraFrame& f) { newest = f; });
+  const CameraRenderer direct(small_camera());
+  const auto expected = [&](int k) {
+    const Job j = job(k);
+    cv::Mat e;
+    direct.render(j.scene, j.pose, j.t_s, e);
+    return e;
+  };
+  const auto render = [&](int k) {
+    const Job j = job(k);
+    r.render(j.stamp, j.scene, j.pose, j.t_s);
+  };
+  render(0);
+  const std::uint8_t* first = newest->bgr->data();
+  newest.reset();  // let go: the next frame reuses the pixels
+  render(1);
+  EXPECT_EQ(newest->bgr->data(), first);
+  EXPECT_EQ(cv::norm(pixels(*newest), expected(1), cv::NORM_INF), 0.0);
+  const CameraFrame held = *newest;  // held: the next frame gets new pixels
+  render(2);
+  EXPECT_NE(newest->bgr->data(), held.bgr->data());
+  EXPECT_EQ(cv::norm(pixels(held), expected(1), cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(pixels(*newest), expected(2), cv::NORM_INF), 0.0);
 }
 
 TEST(FrameRenderer, OnItsOwnThreadTheSameFramesComeBackThroughTheExecutor) {
