@@ -51,6 +51,7 @@ add_subdirectory(sil)
 add_subdirectory(cli)
 add_subdirectory(tests)
 add_subdirectory(bench)
+add_subdirectory(fuzz)
 
 # `cmake --install build` (default prefix /usr/local): the programs, the systemd units where
 # systemd looks for a local administrator's units, and the example configuration the units and

@@ -6,7 +6,7 @@ CMAKE_FLAGS ?=
 # ccache keys on paths relative to the checkout, so clones in other folders share the cache.
 export CCACHE_BASEDIR ?= $(CURDIR)
 
-.PHONY: all deps configure build test demo bench format clean
+.PHONY: all deps configure build test demo bench fuzz format clean
 
 all: build
 
@@ -32,6 +32,21 @@ test: build
 HTTP ?= 127.0.0.1:8080
 demo: build
 	$(BUILD)/bin/aerie demo --out $(BUILD)/demo --http $(HTTP)
+
+# Every fuzz target under libFuzzer with ASan and UBSan (clang, its own build folder) for
+# FUZZ_SECONDS each, FUZZ_JOBS at a time; `make test` runs the same targets over their corpora
+# (fuzz/README.md).
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 600
+FUZZ_JOBS ?= $(JOBS)
+fuzz: deps
+	@if [ ! -f $(FUZZ_BUILD)/build.ninja ]; then \
+	  cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	        -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DAERIE_LIBFUZZER=ON \
+	        -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined"; \
+	fi
+	cmake --build $(FUZZ_BUILD) --target aerie_fuzz -j $(JOBS)
+	bash fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_JOBS)
 
 bench: build
 	$(BUILD)/bin/protocol_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true

@@ -9,6 +9,8 @@ packages=(
   build-essential cmake ninja-build pkg-config ccache clang-format
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # make fuzz: clang with libFuzzer and the sanitizers' runtimes
+  clang libclang-rt-14-dev
   # RTKLIB str2str: the RTCM relay is tested and benchmarked against it
   rtklib
   # gpsd's gpsdecode: the simulated base's RTCM 3 stream is checked with it (tests/sim)
