@@ -57,6 +57,14 @@ struct Reader {
   }
 };
 
+// obj[key] when obj is an object holding a string there, else "" (json::value() throws for a
+// value of another type).
+std::string string_at(const json& obj, const char* key) {
+  if (!obj.is_object()) return "";
+  const auto it = obj.find(key);
+  return it != obj.end() && it->is_string() ? it->get<std::string>() : "";
+}
+
 std::string describe(std::size_t index, const json& props) {
   std::string s = "feature " + std::to_string(index);
   if (props.is_object() && props.contains("role") && props["role"].is_string()) {
@@ -83,10 +91,10 @@ Arena parse_arena_geojson(const std::string& text, const std::string& source) {
   json doc;
   try {
     doc = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // a syntax error, or a number out of range (406)
     rd.fail("", std::string("not valid JSON: ") + e.what());
   }
-  if (!doc.is_object() || doc.value("type", "") != "FeatureCollection" ||
+  if (!doc.is_object() || string_at(doc, "type") != "FeatureCollection" ||
       !doc.contains("features") || !doc["features"].is_array()) {
     rd.fail("", "expected a GeoJSON FeatureCollection with a \"features\" array");
   }
@@ -105,7 +113,7 @@ Arena parse_arena_geojson(const std::string& text, const std::string& source) {
     const json& f = features[i];
     const json props = f.is_object() ? f.value("properties", json::object()) : json();
     const std::string where = describe(i, props);
-    if (!f.is_object() || f.value("type", "") != "Feature" || !f.contains("geometry") ||
+    if (!f.is_object() || string_at(f, "type") != "Feature" || !f.contains("geometry") ||
         !f["geometry"].is_object()) {
       rd.fail(where, "expected a Feature with a geometry");
     }
@@ -114,7 +122,7 @@ Arena parse_arena_geojson(const std::string& text, const std::string& source) {
     }
     const std::string role = props["role"];
     const json& geom = f["geometry"];
-    const std::string type = geom.value("type", "");
+    const std::string type = string_at(geom, "type");
     if (!geom.contains("coordinates")) rd.fail(where, "geometry has no coordinates");
     const json& coords = geom["coordinates"];
     if (role == "arena" || role == "keepout") {

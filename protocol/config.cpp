@@ -129,7 +129,9 @@ std::vector<Config> Config::children(std::string_view key) const {
 void Config::check_unknown(const YAML::Node& node, const std::string& path) const {
   if (node.IsMap()) {
     for (const auto& kv : node) {
-      const std::string k = kv.first.as<std::string>();
+      if (!kv.first.IsScalar())  // a list or map as a key ({[1, 2]: x}): no key can match it
+        throw error_at(kv.first, path, "a key must be a name, not " + text_of(kv.first));
+      const std::string k = kv.first.Scalar();
       const std::string p = path.empty() ? k : path + "." + k;
       if (!doc_->read.contains(p)) {
         const std::string prefix = path.empty() ? "" : path + ".";

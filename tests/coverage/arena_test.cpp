@@ -96,6 +96,25 @@ TEST(Arena, BadInputSaysWhatAndWhere) {
       std::string::npos);
 }
 
+// Found by fuzz/arena_geojson: JSON that parses but is not of the expected types, or a number
+// beyond a double, is an ArenaError naming the input like any other bad input (before, nlohmann's
+// own exception escaped, and `aerie plan` or aerie-gs exited without naming the file).
+TEST(Arena, JsonOfTheWrongTypesOrOutOfRangeIsAnArenaError) {
+  EXPECT_EQ(error_of(R"({"type":["FeatureCollection"],"features":[]})"),
+            "in.geojson: expected a GeoJSON FeatureCollection with a \"features\" array");
+  EXPECT_EQ(
+      error_of(
+          R"({"type":"FeatureCollection","features":[{"type":7,"properties":{"role":"arena"}}]})"),
+      "in.geojson: feature 0 (arena): expected a Feature with a geometry");
+  EXPECT_EQ(
+      error_of(
+          R"({"type":"FeatureCollection","features":[{"type":"Feature","properties":{"role":"dropbox"},"geometry":{"type":{},"coordinates":[1,2]}}]})"),
+      "in.geojson: feature 0 (dropbox): a dropbox must be a Point, not ''");
+  EXPECT_NE(error_of(R"({"type":"FeatureCollection","features":[1e400]})")
+                .find("in.geojson: not valid JSON"),
+            std::string::npos);
+}
+
 class ArenaYaml : public ::testing::Test {
  protected:
   void SetUp() override {

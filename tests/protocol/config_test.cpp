@@ -69,6 +69,17 @@ TEST(Config, MissingKeyAndWrongTypeAreClear) {
   EXPECT_EQ(error_of([&] { c.children("camera"); }), "c.yaml:2:3: key 'camera': expected a list");
 }
 
+// Found by fuzz/arena_yaml: a list or a map written where a key goes (a flow map's stray
+// bracket) is a ConfigError at that key, not yaml-cpp's own conversion error.
+TEST(Config, AListOrMapAsAKeyIsAnError) {
+  const Config c = Config::parse("dropbox: {enu: [1, 2], [3, 4]: x}\n", "t.yaml");
+  c.child("dropbox").get<std::vector<double>>("enu");
+  EXPECT_EQ(error_of([&] { c.reject_unknown(); }),
+            "t.yaml:1:24: key 'dropbox': a key must be a name, not a list");
+  const Config top = Config::parse("? {a: 1}\n: 2\n", "m.yaml");
+  EXPECT_EQ(error_of([&] { top.reject_unknown(); }), "m.yaml:1:3: a key must be a name, not a map");
+}
+
 TEST(Config, SyntaxErrorsAndBadDocuments) {
   EXPECT_EQ(error_of([] { Config::parse("a: [1, 2\n", "s.yaml"); }).substr(0, 7), "s.yaml:");
   EXPECT_EQ(error_of([] { Config::parse("- 1\n- 2\n", "l.yaml"); }),
