@@ -55,13 +55,61 @@ std::filesystem::path scenario_file(const CampaignOptions& o) {
                                           (o.source_dir / "deploy/scenarios").string()));
 }
 
-std::filesystem::path trial_folder(const std::filesystem::path& out, std::uint64_t seed) {
-  return out / "trials" / fmt::format("seed-{}", seed);
+// One trial: a seed with a fault set, and where its demo writes.
+struct Trial {
+  std::uint64_t seed = 0;
+  std::vector<std::string> faults;  // canonical specs (sil::to_spec)
+  std::filesystem::path folder;
+};
+
+// The specs of a fault set ("none", or specs joined by ','), canonical: mav-lost gets its MAV.
+// @throws std::invalid_argument for a bad spec.
+std::vector<std::string> canonical_faults(const std::vector<std::string>& specs, int agents) {
+  std::vector<std::string> out;
+  for (const std::string& spec : specs) {
+    sil::Fault f = sil::parse_fault(spec);
+    if (f.kind == sil::FaultKind::kMavLost && !f.mav_id) f.mav_id = agents;
+    out.push_back(sil::to_spec(f));
+  }
+  return out;
+}
+
+std::vector<std::string> split_set(const std::string& set) {
+  std::vector<std::string> specs;
+  if (set == "none") return specs;
+  std::size_t at = 0;
+  while (at <= set.size()) {
+    const std::size_t comma = std::min(set.find(',', at), set.size());
+    if (comma == at)
+      throw std::invalid_argument(
+          fmt::format("--fault-set '{}': an empty fault (\"none\", or KIND@T[:ARG],...)", set));
+    specs.push_back(set.substr(at, comma - at));
+    at = comma + 1;
+  }
+  return specs;
+}
+
+// Every seed with every fault set, set by set; the folders seed-S (one set) or seed-S-FAULTS.
+std::vector<Trial> plan_trials(const std::vector<std::uint64_t>& seeds,
+                               const std::vector<std::vector<std::string>>& sets,
+                               const std::filesystem::path& out) {
+  std::vector<Trial> trials;
+  for (const auto& set : sets)
+    for (std::uint64_t seed : seeds) {
+      std::string name = fmt::format("seed-{}", seed);
+      if (sets.size() > 1)
+        name = fmt::format("{}-{}", name,
+                           set.empty() ? "none" : fmt::format("{}", fmt::join(set, "+")));
+      trials.push_back({seed, set, out / "trials" / name});
+    }
+  return trials;
 }
 
 // The trial's `aerie demo` command line.
 std::vector<std::string> trial_argv(const CampaignOptions& o, const std::filesystem::path& scenario,
-                                    std::uint64_t seed, const std::filesystem::path& folder) {
+                                    const Trial& trial) {
+  const std::uint64_t seed = trial.seed;
+  const std::filesystem::path& folder = trial.folder;
   std::vector<std::string> argv = {o.aerie.string(),
                                    "demo",
                                    "--lockstep",
@@ -78,31 +126,39 @@ std::vector<std::string> trial_argv(const CampaignOptions& o, const std::filesys
                                    "--no-bus-log"};
   if (!o.arena.empty()) argv.insert(argv.end(), {"--arena", std::filesystem::absolute(o.arena)});
   if (!o.fleet.empty()) argv.insert(argv.end(), {"--fleet", std::filesystem::absolute(o.fleet)});
-  for (const std::string& f : o.faults) argv.insert(argv.end(), {"--fault", f});
+  for (const std::string& f : trial.faults) argv.insert(argv.end(), {"--fault", f});
   return argv;
 }
 
 nlohmann::json meta_json(const CampaignOptions& o, const std::filesystem::path& scenario,
-                         const std::vector<std::uint64_t>& seeds) {
+                         const std::vector<Trial>& trials,
+                         const std::vector<std::vector<std::string>>& sets) {
   nlohmann::json m;
   m["scenario"] = scenario.string();
   m["seeds"] = o.seeds;
-  m["trials_asked"] = seeds.size();
+  m["trials_asked"] = trials.size();
   m["faults"] = o.faults;
+  if (sets.size() > 1) {
+    nlohmann::json js = nlohmann::json::array();
+    for (const auto& set : sets) js.push_back(set);
+    m["fault_sets"] = js;
+  }
   m["duration_s"] = o.duration_s;
   m["agents"] = o.agents;
   return m;
 }
 
 int emit_jobs(const CampaignOptions& o, const std::filesystem::path& scenario,
-              const std::vector<std::uint64_t>& seeds) {
+              const std::vector<std::uint64_t>& seeds,
+              const std::vector<std::vector<std::string>>& sets) {
   const std::filesystem::path out = std::filesystem::absolute(o.out);
   const std::filesystem::path file = std::filesystem::absolute(*o.emit_jobs);
+  const std::vector<Trial> trials = plan_trials(seeds, sets, out);
   std::string lines;
-  for (std::uint64_t seed : seeds) {
-    const std::filesystem::path folder = trial_folder(out, seed);
+  for (const Trial& trial : trials) {
+    const std::filesystem::path& folder = trial.folder;
     std::string cmd;
-    for (const std::string& a : trial_argv(o, scenario, seed, folder)) {
+    for (const std::string& a : trial_argv(o, scenario, trial)) {
       if (!cmd.empty()) cmd += ' ';
       cmd += shell_quote(a);
     }
@@ -130,15 +186,16 @@ int emit_jobs(const CampaignOptions& o, const std::filesystem::path& scenario,
       "set -euo pipefail\n"
       "line=$(sed -n \"${{SLURM_ARRAY_TASK_ID}}p\" {5})\n"
       "exec bash -c \"$line\"\n",
-      seeds.size(), scenario.filename().string(), shell_quote(file.string() + ".sbatch"), merge,
+      trials.size(), scenario.filename().string(), shell_quote(file.string() + ".sbatch"), merge,
       out.string(), shell_quote(file.string()));
   write_file_atomically(file.string() + ".sbatch", sbatch);
   std::filesystem::permissions(file.string() + ".sbatch", std::filesystem::perms::owner_exec,
                                std::filesystem::perm_options::add);
   std::filesystem::create_directories(out);
-  write_file_atomically(out / "campaign-meta.json", meta_json(o, scenario, seeds).dump(2) + "\n");
+  write_file_atomically(out / "campaign-meta.json",
+                        meta_json(o, scenario, trials, sets).dump(2) + "\n");
   fmt::print("wrote {} ({} trials, one command a line) and {}.sbatch\n", file.string(),
-             seeds.size(), file.string());
+             trials.size(), file.string());
   fmt::print("run them:   parallel --sshlogin : < {}   (or sbatch {}.sbatch)\n", file.string(),
              file.string());
   fmt::print("then merge: {}\n", merge);
@@ -212,24 +269,29 @@ class Progress {
 };
 
 int run_here(const CampaignOptions& o, const std::filesystem::path& scenario,
-             const std::vector<std::uint64_t>& seeds) {
+             const std::vector<std::uint64_t>& seeds,
+             const std::vector<std::vector<std::string>>& sets) {
   const int jobs =
       o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::filesystem::create_directories(o.out / "trials");
+  const std::vector<Trial> trials = plan_trials(seeds, sets, o.out);
   struct Running {
-    std::uint64_t seed;
-    std::filesystem::path folder;
+    const Trial* trial;
     std::unique_ptr<ChildProcess> child;
   };
-  std::deque<std::uint64_t> pending(seeds.begin(), seeds.end());
+  std::deque<const Trial*> pending;
+  for (const Trial& t : trials) pending.push_back(&t);
   std::vector<Running> running;
   CampaignResults results;
-  results.meta = meta_json(o, scenario, seeds);
+  results.meta = meta_json(o, scenario, trials, sets);
   results.meta["jobs"] = jobs;
+  std::string what;
+  if (sets.size() > 1)
+    what = fmt::format(", {} seeds x {} fault sets", seeds.size(), sets.size());
+  else if (!sets.front().empty())
+    what = ", faults " + fmt::format("{}", fmt::join(sets.front(), " "));
   fmt::print("aerie campaign: {} trials of {} ({} simulated s each{}), {} at a time\n",
-             seeds.size(), scenario.filename().string(), o.duration_s,
-             o.faults.empty() ? "" : ", faults " + fmt::format("{}", fmt::join(o.faults, " ")),
-             jobs);
+             trials.size(), scenario.filename().string(), o.duration_s, what, jobs);
   std::fflush(stdout);
   g_stop_signal = 0;
   struct sigaction sa {};
@@ -238,24 +300,23 @@ int run_here(const CampaignOptions& o, const std::filesystem::path& scenario,
   }, old_term{};
   ::sigaction(SIGINT, &sa, &old_int);
   ::sigaction(SIGTERM, &sa, &old_term);
-  Progress progress(seeds.size());
+  Progress progress(trials.size());
   const auto finish = [&](Running& r) {
-    TrialRow row = read_trial(r.folder);
-    if (row.status == "failed") row.faults = fmt::format("{}", fmt::join(o.faults, " "));
+    TrialRow row = read_trial(r.trial->folder);
+    if (row.status == "failed") row.faults = fmt::format("{}", fmt::join(r.trial->faults, " "));
     results.trials.push_back(row);
     progress.trial_done(row, results.trials.size(), running.size() - 1);
   };
   while ((!pending.empty() || !running.empty()) && g_stop_signal == 0) {
     while (!pending.empty() && static_cast<int>(running.size()) < jobs) {
-      const std::uint64_t seed = pending.front();
+      const Trial* trial = pending.front();
       pending.pop_front();
-      const std::filesystem::path folder = trial_folder(o.out, seed);
-      std::filesystem::remove_all(folder);
-      std::filesystem::create_directories(folder);
+      std::filesystem::remove_all(trial->folder);
+      std::filesystem::create_directories(trial->folder);
       ChildOptions co;
-      co.argv = trial_argv(o, scenario, seed, folder);
-      co.log = folder / "trial.log";
-      running.push_back({seed, folder, std::make_unique<ChildProcess>(std::move(co))});
+      co.argv = trial_argv(o, scenario, *trial);
+      co.log = trial->folder / "trial.log";
+      running.push_back({trial, std::make_unique<ChildProcess>(std::move(co))});
     }
     progress.bar(results.trials.size(), running.size());
     bool any = false;
@@ -284,17 +345,26 @@ int run_here(const CampaignOptions& o, const std::filesystem::path& scenario,
   ::sigaction(SIGINT, &old_int, nullptr);
   ::sigaction(SIGTERM, &old_term, nullptr);
   progress.end();
-  // In the seed list's order, whichever ended first.
-  std::map<std::uint64_t, std::size_t> order;
-  for (std::size_t i = 0; i < seeds.size(); ++i) order[seeds[i]] = i;
-  std::stable_sort(
-      results.trials.begin(), results.trials.end(),
-      [&](const TrialRow& a, const TrialRow& b) { return order.at(a.seed) < order.at(b.seed); });
+  // In the planned order (set by set, seeds as listed), whichever ended first.
+  std::map<std::pair<std::string, std::uint64_t>, std::size_t> order;
+  for (std::size_t i = 0; i < trials.size(); ++i)
+    order[{fmt::format("{}", fmt::join(trials[i].faults, " ")), trials[i].seed}] = i;
+  const auto rank = [&](const TrialRow& r) {
+    const auto it = order.find({r.faults, r.seed});
+    return it == order.end() ? trials.size() : it->second;
+  };
+  std::stable_sort(results.trials.begin(), results.trials.end(),
+                   [&](const TrialRow& a, const TrialRow& b) { return rank(a) < rank(b); });
   results.meta["wall_time_s"] = progress.elapsed();
   results.meta["interrupted"] = stopped_by != 0;
   write_results(results, o.out);
   int failed = 0;
   for (const TrialRow& r : results.trials) failed += r.status == "failed";
+  if (sets.size() > 1) {
+    const std::string table = fault_table_markdown(results.trials);
+    write_file_atomically(o.out / "fault-table.md", table);
+    fmt::print("\n{}\n", table);
+  }
   fmt::print("{} trials in {} ({} failed); wrote {}\n", results.trials.size(),
              duration_text(progress.elapsed()), failed, (o.out / "campaign.html").string());
   return failed == 0 && stopped_by == 0 ? 0 : 1;
@@ -305,27 +375,36 @@ int run_here(const CampaignOptions& o, const std::filesystem::path& scenario,
 int run_campaign(const CampaignOptions& o) {
   try {
     if (!o.merge.empty()) {
-      if (!o.seeds.empty() || !o.faults.empty() || o.emit_jobs)
+      if (!o.seeds.empty() || !o.faults.empty() || !o.fault_sets.empty() || o.fault_table ||
+          o.emit_jobs)
         throw std::invalid_argument("--merge takes folders and --out only");
       return merge(o);
     }
     if (o.seeds.empty()) throw std::invalid_argument("--seeds is required (e.g. --seeds 1-20)");
     const std::vector<std::uint64_t> seeds = parse_seed_list(o.seeds);
+    if (!o.faults.empty() && (o.fault_table || !o.fault_sets.empty()))
+      throw std::invalid_argument(
+          "--fault gives every trial's faults; --fault-set and --fault-table give sets: not both");
     // Every trial gets the faults written out (mav-lost with its MAV), as its summary names them.
-    CampaignOptions c = o;
-    c.faults.clear();
-    for (const std::string& spec : o.faults) {
-      sil::Fault f = sil::parse_fault(spec);
-      if (f.kind == sil::FaultKind::kMavLost && !f.mav_id) f.mav_id = o.agents;
-      c.faults.push_back(sil::to_spec(f));
+    std::vector<std::vector<std::string>> sets;
+    std::vector<std::string> set_texts = o.fault_table ? kFaultTable : std::vector<std::string>{};
+    set_texts.insert(set_texts.end(), o.fault_sets.begin(), o.fault_sets.end());
+    for (const std::string& text : set_texts) {
+      std::vector<std::string> set = canonical_faults(split_set(text), o.agents);
+      if (std::find(sets.begin(), sets.end(), set) != sets.end())
+        throw std::invalid_argument(fmt::format("--fault-set '{}' is given twice", text));
+      sets.push_back(std::move(set));
     }
+    if (sets.empty()) sets.push_back(canonical_faults(o.faults, o.agents));
+    CampaignOptions c = o;
+    c.faults = sets.size() == 1 ? sets.front() : std::vector<std::string>{};
     if (!std::isfinite(o.duration_s) || o.duration_s <= 0)
       throw std::invalid_argument("--duration must be finite and positive");
     if (o.agents < 1) throw std::invalid_argument("--agents must be at least 1");
     if (o.jobs < 0) throw std::invalid_argument("--jobs must be >= 0 (0: every core)");
     const std::filesystem::path scenario = scenario_file(c);
-    if (c.emit_jobs) return emit_jobs(c, scenario, seeds);
-    return run_here(c, scenario, seeds);
+    if (c.emit_jobs) return emit_jobs(c, scenario, seeds, sets);
+    return run_here(c, scenario, seeds, sets);
   } catch (const std::invalid_argument& e) {
     fmt::print(stderr, "aerie campaign: {}\n", e.what());
     return 2;

@@ -6,6 +6,10 @@
 // rows (wall_time_s aside) wherever and in whatever order they run.
 //
 //   aerie campaign --seeds 1-100 [--fault KIND@T ...] [--jobs N] --out DIR   run them here
+//   aerie campaign --seeds 1-5 --fault-set none --fault-set gs-killed@60,packet-loss@0:0.3 ...
+//       every seed once per fault set (trials/seed-S-FAULTS), and a table of the sets side by
+//       side (fault-table.md, printed at the end); --fault-table: none and each fault kind alone
+//       (kFaultTable)
 //   aerie campaign --seeds 1-100 ... --out DIR --emit-jobs FILE   write the trials' commands,
 //       one per line (its status: whether the trial wrote its summary), for GNU parallel (`parallel
 //       --sshlogin HOSTS < FILE`: the paths must be the same on every host), and FILE.sbatch, a
@@ -30,13 +34,26 @@ struct CampaignOptions {
   std::filesystem::path fleet;      // empty: the demo's default
   std::string seeds;                // parse_seed_list
   std::vector<std::string> faults;  // every trial's, KIND@T[:ARG] (sil/fault_plan.hpp)
-  int jobs = 0;                     // trials at once; 0: every core
-  double duration_s = 1200;         // [s] simulated per trial
+  // Each a fault set every seed runs with: "none", or KIND@T[:ARG] specs joined by ','. Not
+  // with `faults`.
+  std::vector<std::string> fault_sets;
+  bool fault_table = false;  // the sets of kFaultTable before `fault_sets`
+  int jobs = 0;              // trials at once; 0: every core
+  double duration_s = 1200;  // [s] simulated per trial
   int agents = 3;
   std::filesystem::path out = "build/campaign";
   std::optional<std::filesystem::path> emit_jobs;
   std::vector<std::filesystem::path> merge;
 };
+
+// The fault sets of --fault-table: no fault, then each kind alone, injected once the mission
+// flies (60 s after START; packet loss from the start).
+inline const std::vector<std::string> kFaultTable = {"none",
+                                                     "gs-killed@60",
+                                                     "mav-lost@60",
+                                                     "rtk-link-down@60",
+                                                     "corrections-stopped@60",
+                                                     "packet-loss@0:0.3"};
 
 // Runs, emits or merges as the options say, printing progress on stdout (a bar with ETA on a
 // terminal, a line per trial otherwise). SIGINT and SIGTERM stop the running trials and write

@@ -96,10 +96,12 @@ TrialRow read_trial(const std::filesystem::path& folder) {
   const std::filesystem::path file = folder / "summary.json";
   if (!std::filesystem::exists(file)) {
     const std::string name = folder.filename().string();
-    const auto seed = name.starts_with("seed-") ? parse_seed(name.substr(5)) : std::nullopt;
+    // seed-S, or seed-S-FAULTS for a trial of a fault set
+    const auto seed = name.starts_with("seed-") ? parse_seed(name.substr(5, name.find('-', 5) - 5))
+                                                : std::nullopt;
     if (!seed)
-      throw std::invalid_argument(
-          fmt::format("{}: no summary.json, and not a trial folder named seed-S", folder.string()));
+      throw std::invalid_argument(fmt::format(
+          "{}: no summary.json, and not a trial folder named seed-S[-FAULTS]", folder.string()));
     row.seed = *seed;
     row.status = "failed";
     return row;
@@ -182,6 +184,66 @@ std::vector<std::string> fault_sets(const std::vector<TrialRow>& rows) {
   for (const TrialRow& r : rows)
     if (std::find(sets.begin(), sets.end(), r.faults) == sets.end()) sets.push_back(r.faults);
   return sets;
+}
+
+std::string fault_table_markdown(const std::vector<TrialRow>& rows) {
+  // Per seed, the discs the no-fault trial delivered: the baseline of "vs no fault".
+  std::map<std::uint64_t, double> baseline;
+  for (const TrialRow& r : rows)
+    if (r.faults.empty() && r.figures.count("discs_delivered"))
+      baseline[r.seed] = r.figures.at("discs_delivered");
+  std::string md =
+      "| faults | trials | completed | delivered mean (worst) | vs no fault | points mean | "
+      "coverage mean | min separation worst [m] | collisions | crashes | drop-box violations | "
+      "RTK fixed mean |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const std::string& set : fault_sets(rows)) {
+    std::map<std::string, std::vector<double>> v;
+    int n = 0, completed = 0;
+    double delivered = 0, base = 0;
+    bool paired = !baseline.empty();
+    for (const TrialRow& r : rows) {
+      if (r.faults != set) continue;
+      ++n;
+      completed += r.status == "completed";
+      for (const auto& [k, x] : r.figures) v[k].push_back(x);
+      if (r.figures.count("discs_delivered") && baseline.count(r.seed)) {
+        delivered += r.figures.at("discs_delivered");
+        base += baseline.at(r.seed);
+      } else {
+        paired = false;
+      }
+    }
+    const auto stat = [&](const std::string& k, auto f) -> std::string {
+      const auto it = v.find(k);
+      return it == v.end() || it->second.empty() ? "-" : f(it->second);
+    };
+    const auto mean = [](const std::vector<double>& x) {
+      double sum = 0;
+      for (double e : x) sum += e;
+      return sum / static_cast<double>(x.size());
+    };
+    const auto sum = [](const std::vector<double>& x) {
+      double t = 0;
+      for (double e : x) t += e;
+      return fmt::format("{:g}", t);
+    };
+    const auto lowest = [](const std::vector<double>& x) {
+      return *std::min_element(x.begin(), x.end());
+    };
+    md += fmt::format(
+        "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+        set.empty() ? "none" : set, n, completed,
+        stat("discs_delivered",
+             [&](const auto& x) { return fmt::format("{:.1f} ({:g})", mean(x), lowest(x)); }),
+        paired && base > 0 ? fmt::format("{:.3f}", delivered / base) : "-",
+        stat("points", [&](const auto& x) { return fmt::format("{:.1f}", mean(x)); }),
+        stat("coverage_ratio", [&](const auto& x) { return fmt::format("{:.3f}", mean(x)); }),
+        stat("min_separation_m", [&](const auto& x) { return fmt::format("{:.2f}", lowest(x)); }),
+        stat("collisions", sum), stat("crashes", sum), stat("dropbox_violations", sum),
+        stat("rtk_fix_fraction", [&](const auto& x) { return fmt::format("{:.3f}", mean(x)); }));
+  }
+  return md;
 }
 
 void write_results(const CampaignResults& results, const std::filesystem::path& dir) {

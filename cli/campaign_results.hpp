@@ -71,6 +71,12 @@ struct CampaignResults {
 // The fault sets of `rows`, in order of appearance.
 std::vector<std::string> fault_sets(const std::vector<TrialRow>& rows);
 
+// The fault sets side by side, one markdown table row per set in order of appearance: trials,
+// completed, discs delivered (mean and worst), delivered over what the no-fault trials of the
+// same seeds delivered (when every seed has one), points, coverage, the worst minimum
+// separation, collisions, crashes and drop-box violations summed, the RTK fixed fraction.
+std::string fault_table_markdown(const std::vector<TrialRow>& rows);
+
 // Writes trials.csv, aggregates.csv, campaign.json and campaign.html (campaign_html.hpp) into
 // `dir` (created), each atomically. @throws std::runtime_error naming the file on an I/O error.
 void write_results(const CampaignResults& results, const std::filesystem::path& dir);

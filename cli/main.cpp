@@ -396,6 +396,13 @@ int main(int argc, char** argv) {
   campaign_cmd->add_option("--seeds", campaign.seeds, "seeds: 1-100, 1,4,7-9");
   campaign_cmd->add_option("--fault", campaign.faults,
                            "every trial's fault KIND@T[:ARG] (see aerie demo --help); repeatable");
+  campaign_cmd->add_option(
+      "--fault-set", campaign.fault_sets,
+      "a fault set every seed runs with: none, or KIND@T[:ARG],... ; repeatable (a table of the "
+      "sets side by side at the end, OUT/fault-table.md)");
+  campaign_cmd->add_flag("--fault-table", campaign.fault_table,
+                         "fault sets none, gs-killed@60, mav-lost@60, rtk-link-down@60, "
+                         "corrections-stopped@60 and packet-loss@0:0.3 (before any --fault-set)");
   campaign_cmd->add_option("--jobs,-j", campaign.jobs, "trials at once (0: every core)")
       ->capture_default_str();
   campaign_cmd->add_option("--duration", campaign.duration_s, "simulated seconds per trial")

@@ -4,7 +4,8 @@
 # `aerie campaign` itself give the same rows (wall time aside). The faults change what they
 # should: corrections stopped lowers the RTK fix, the lost MAV falls (a crash) while the others
 # land, the second link down alone costs nothing (the bus copy arrives), packet loss loses
-# messages. Bad options exit 2 with nothing written.
+# messages. Fault sets run every seed once per set, side by side in fault-table.md. Bad options
+# exit 2 with nothing written.
 set -eu
 AERIE=$1
 OUT=$2
@@ -26,8 +27,12 @@ parallel --will-cite --sshlogin : --jobs 2 < "$OUT/jobs.txt"
 grep -q "merged 3 trials (0 failed)" "$OUT/merge.txt"
 # shellcheck disable=SC2086
 "$AERIE" campaign --seeds 1-3 --duration 150 $FAULTS --jobs 2 --out "$OUT/here" > "$OUT/here.txt"
-"$AERIE" campaign --seeds 1 --duration 150 --fault rtk-link-down@0 --out "$OUT/link" > /dev/null
-"$AERIE" campaign --seeds 1 --duration 150 --fault packet-loss@0:0.3 --out "$OUT/radio" > /dev/null
+"$AERIE" campaign --seeds 1 --duration 150 --fault-set rtk-link-down@0 \
+  --fault-set packet-loss@0:0.3 --jobs 2 --out "$OUT/sets" > "$OUT/sets.txt"
+grep -q "2 trials of ch3.yaml (150 simulated s each, 1 seeds x 2 fault sets)" "$OUT/sets.txt"
+grep -q "^| rtk-link-down@0 | 1 | " "$OUT/sets/fault-table.md"
+grep -q "^| packet-loss@0:0.3 | 1 | " "$OUT/sets/fault-table.md"
+grep -q "^| packet-loss@0:0.3 | 1 | " "$OUT/sets.txt"
 python3 - "$OUT" <<'PY'
 import csv, json, sys
 out = sys.argv[1]
@@ -54,10 +59,12 @@ assert j["aggregates"]["points"]["min"] == pts[0] and j["aggregates"]["points"][
 assert j["seeds"] == "1-3" and j["merged_from"], j
 s = json.load(open(f"{out}/grid/trials/seed-2/summary.json"))
 assert [f["injected_at_s"] is not None for f in s["faults"]] == [True, True], s["faults"]
-link = json.load(open(f"{out}/link/trials/seed-1/summary.json"))
+link = json.load(open(f"{out}/sets/trials/seed-1-rtk-link-down@0/summary.json"))
 assert all(a["rtk_fix_fraction"] == 1.0 for a in link["agents"]), link["agents"]
 assert link["radio_messages_lost"] == 0, link
-radio = json.load(open(f"{out}/radio/trials/seed-1/summary.json"))
+radio = json.load(open(f"{out}/sets/trials/seed-1-packet-loss@0:0.3/summary.json"))
+sets = rows("sets")
+assert [r["faults"] for r in sets] == ["rtk-link-down@0", "packet-loss@0:0.3"], sets
 assert radio["radio_messages_lost"] > 0, radio["radio_messages_lost"]
 assert radio["collisions"] == 0, radio
 PY
@@ -66,7 +73,9 @@ for f in campaign.html aggregates.csv campaign.json; do test -s "$OUT/grid/$f"; 
 test -s "$OUT/grid/trials/seed-2/flight.db"
 test ! -e "$OUT/grid/trials/seed-2/bus.lcmlog"
 # Bad options: exit 2, the reason, nothing written.
-for bad in "--seeds 3-1" "--seeds 1 --fault meteor@3" "--seeds 1 --scenario nosuch" "--jobs 2"; do
+for bad in "--seeds 3-1" "--seeds 1 --fault meteor@3" "--seeds 1 --scenario nosuch" "--jobs 2" \
+    "--seeds 1 --fault gs-killed@5 --fault-set none" "--seeds 1 --fault-set none --fault-set none" \
+    "--seeds 1 --fault-set gs-killed@5,,"; do
   # shellcheck disable=SC2086
   if "$AERIE" campaign $bad --out "$OUT/bad" 2> "$OUT/bad.err"; then echo "accepted: $bad"; exit 1; fi
   test -s "$OUT/bad.err"

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -145,6 +146,36 @@ TEST(CampaignResults, CollectsTrialsFromFoldersAndRefusesDuplicates) {
   EXPECT_EQ(collect_trials({a, b}).size(), 4u);
   EXPECT_THROW((void)collect_trials({fresh_dir("empty")}), std::invalid_argument);
   EXPECT_THROW((void)collect_trials({a / "none"}), std::invalid_argument);
+}
+
+TEST(CampaignResults, FaultTableSetsTheFaultSetsSideBySide) {
+  const fs::path d = fresh_dir("fault_table");
+  write_summary(d / "seed-1-none", 1, 10, true);
+  write_summary(d / "seed-2-none", 2, 12, true);
+  write_summary(d / "seed-1-gs-killed@60", 1, 9, true, "gs-killed@60");
+  write_summary(d / "seed-2-gs-killed@60", 2, 6, false, "gs-killed@60");
+  write_summary(d / "seed-1-mav-lost@60:3", 1, 4, true, "mav-lost@60:3");
+  std::vector<TrialRow> rows = collect_trials({d});
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const TrialRow& a, const TrialRow& b) { return a.faults < b.faults; });
+  const std::string md = fault_table_markdown(rows);
+  std::vector<std::string> lines;
+  std::stringstream in(md);
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  ASSERT_EQ(lines.size(), 5u) << md;
+  EXPECT_EQ(lines[0].substr(0, 36), "| faults | trials | completed | deli");
+  // Sorted by faults: "" (none), gs-killed, mav-lost. 15 of the 22 discs of the same seeds;
+  // mav-lost's one seed delivered 4 of seed 1's 10.
+  EXPECT_EQ(lines[2],
+            "| none | 2 | 2 | 11.0 (10) | 1.000 | 22.0 | 0.500 | 3.50 | 0 | 0 | 0 | 0.750 |");
+  EXPECT_EQ(lines[3],
+            "| gs-killed@60 | 2 | 1 | 7.5 (6) | 0.682 | 15.0 | 0.500 | 3.50 | 0 | 0 | 0 | 0.750 |");
+  EXPECT_EQ(lines[4],
+            "| mav-lost@60:3 | 1 | 1 | 4.0 (4) | 0.400 | 8.0 | 0.500 | 3.50 | 0 | 0 | 0 | 0.750 |");
+  // Without no-fault trials there is nothing to compare with.
+  rows.erase(rows.begin(), rows.begin() + 2);
+  EXPECT_NE(fault_table_markdown(rows).find("| gs-killed@60 | 2 | 1 | 7.5 (6) | - |"),
+            std::string::npos);
 }
 
 TEST(CampaignResults, WritesRowsAggregatesAndThePage) {
