@@ -34,19 +34,20 @@ demo: build
 	$(BUILD)/bin/aerie demo --out $(BUILD)/demo --http $(HTTP)
 
 # Every fuzz target under libFuzzer with ASan and UBSan (clang, its own build folder) for
-# FUZZ_SECONDS each, FUZZ_JOBS at a time; `make test` runs the same targets over their corpora
-# (fuzz/README.md).
+# FUZZ_SECONDS each, FUZZ_JOBS at a time (FUZZ_TARGETS: some of them, e.g. "rtcm_framer"); `make
+# test` runs the same targets over their corpora (fuzz/README.md).
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 600
 FUZZ_JOBS ?= $(JOBS)
+FUZZ_TARGETS ?=
 fuzz: deps
 	@if [ ! -f $(FUZZ_BUILD)/build.ninja ]; then \
 	  cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	        -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DAERIE_LIBFUZZER=ON \
 	        -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined"; \
 	fi
-	cmake --build $(FUZZ_BUILD) --target aerie_fuzz -j $(JOBS)
-	bash fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_JOBS)
+	cmake --build $(FUZZ_BUILD) --target $(if $(FUZZ_TARGETS),$(addsuffix _fuzz,$(FUZZ_TARGETS)),aerie_fuzz) -j $(JOBS)
+	bash fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_JOBS) "$(FUZZ_TARGETS)"
 
 bench: build
 	$(BUILD)/bin/protocol_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
