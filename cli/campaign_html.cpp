@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cli/html_escape.hpp"
+
 namespace aerie::cli {
 
 namespace {
@@ -91,32 +93,6 @@ std::string figure_svg(std::string_view figure, const std::vector<TrialRow>& row
 }
 
 }  // namespace
-
-std::string html_escape(std::string_view s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 std::string campaign_html(const CampaignResults& results) {
   const std::vector<TrialRow>& rows = results.trials;

@@ -11,7 +11,4 @@ namespace aerie::cli {
 
 std::string campaign_html(const CampaignResults& results);
 
-// `s` with &, <, >, " and ' escaped for HTML text and attribute values.
-std::string html_escape(std::string_view s);
-
 }  // namespace aerie::cli

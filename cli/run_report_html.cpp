@@ -9,6 +9,7 @@
 #include <map>
 #include <set>
 
+#include "cli/html_escape.hpp"
 #include "protocol/atomic_file.hpp"
 
 namespace aerie::cli {
@@ -43,29 +44,6 @@ const char* state_colour(const std::string& s) {
                                                              {"NONE", "#636363"}};
   const auto it = colours.find(s);
   return it != colours.end() ? it->second : "#bcbd22";
-}
-
-std::string esc(std::string_view s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 // A tick step of 1, 2 or 5 times a power of ten giving about `n` ticks over `span`.
@@ -132,7 +110,7 @@ std::string line_chart(const std::string& name, const std::string& y_label,
   s += fmt::format(
       "<text x=\"12\" y=\"{:.1f}\" transform=\"rotate(-90 12 {:.1f})\" "
       "text-anchor=\"middle\">{}</text>",
-      (kH - kBottom) / 2, (kH - kBottom) / 2, esc(y_label));
+      (kH - kBottom) / 2, (kH - kBottom) / 2, html_escape(y_label));
   for (const Series& se : series) {
     std::string d;
     bool pen = false;
@@ -176,14 +154,15 @@ std::string span_rows(const std::string& name, const RunReport& r,
           "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.2f}\" height=\"{}\" fill=\"{}\">"
           "<title>MAV {} {} {:.0f}-{:.0f} s</title></rect>",
           axis.x(sp.t0_s), y + 2, std::max(axis.x(sp.t1_s) - axis.x(sp.t0_s), 0.5), kRow - 4,
-          state_colour(sp.name), m.id, esc(sp.name), sp.t0_s, sp.t1_s);
+          state_colour(sp.name), m.id, html_escape(sp.name), sp.t0_s, sp.t1_s);
     }
     s += "</g>";
   }
   s += axis.draw(kTop, kTop + kRow * static_cast<double>(r.mavs.size()));
   s += "</svg>\n<p class=\"legend\">";
   for (const std::string& n : seen)
-    s += fmt::format("<span><i style=\"background:{}\"></i>{}</span>", state_colour(n), esc(n));
+    s += fmt::format("<span><i style=\"background:{}\"></i>{}</span>", state_colour(n),
+                     html_escape(n));
   return s + "</p>\n";
 }
 
@@ -220,7 +199,7 @@ std::string map_svg(const RunReport& r) {
       s += fmt::format("<polygon class=\"keepout\" points=\"{}\"/>", points(hole));
     for (const coverage::Keepout& k : a.keepouts)
       s += fmt::format("<polygon class=\"{}\" points=\"{}\"><title>{}</title></polygon>",
-                       k.name == "DZ" ? "zone" : "keepout", points(k.ring), esc(k.name));
+                       k.name == "DZ" ? "zone" : "keepout", points(k.ring), html_escape(k.name));
     for (const auto& [id, m] : r.plan->missions) {
       for (const auto& region : m.regions)
         s += fmt::format("<polygon class=\"region\" points=\"{}\" fill=\"{}\" data-region=\"{}\"/>",
@@ -246,8 +225,8 @@ std::string map_svg(const RunReport& r) {
   for (const PlacedEvent& e : r.events) {
     if (!e.at) continue;
     const double x = X(e.at->x()), y = Y(e.at->y());
-    const std::string title =
-        fmt::format("<title>{:.0f} s MAV {} {} {}</title>", e.t_s, e.mav, e.kind, esc(e.detail));
+    const std::string title = fmt::format("<title>{:.0f} s MAV {} {} {}</title>", e.t_s, e.mav,
+                                          e.kind, html_escape(e.detail));
     if (e.kind == "PICKUP") {
       s += fmt::format(
           "<circle class=\"ev pickup\" cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4\" stroke=\"{}\">{}"
@@ -385,10 +364,10 @@ std::string run_report_html(const RunReport& r, const nlohmann::json& summary) {
 
   std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">";
   h += fmt::format("<title>Aerie run report: {}</title><style>{}</style></head><body>\n",
-                   esc(r.flight.name), kStyle);
+                   html_escape(r.flight.name), kStyle);
   h += fmt::format("<h1>Aerie run report</h1>\n<p>Flight {} \"{}\"{}{}. {:.0f} s, {} MAVs.</p>\n",
-                   r.flight.id, esc(r.flight.name), r.flight.notes.empty() ? "" : ": ",
-                   esc(r.flight.notes), r.duration_s, r.mavs.size());
+                   r.flight.id, html_escape(r.flight.name), r.flight.notes.empty() ? "" : ": ",
+                   html_escape(r.flight.notes), r.duration_s, r.mavs.size());
   h += headline(summary);
   h += "<h2>Map: regions, planned paths, flown trajectories, pickups and deliveries</h2>\n";
   h += map_svg(r);

@@ -91,6 +91,9 @@ add_dependencies(detect_test aerie)
 # A campaign's results: seed lists, rows from demo summaries, percentiles, CSV, JSON and the page.
 aerie_test(campaign_results_test SOURCES campaign_results_test.cpp LIBS aerie_cli_campaign)
 
+# The pages' escaping.
+aerie_test(html_escape_test SOURCES html_escape_test.cpp LIBS aerie_cli_html)
+
 # report.html's figures and the end-of-run table from a made-up run (the demo's own run folder
 # is checked by cli.aerie.demo_artefacts).
 aerie_test(run_report_html_test SOURCES run_report_html_test.cpp LIBS aerie_cli_report)

@@ -185,9 +185,5 @@ TEST(CampaignResults, WritesRowsAggregatesAndThePage) {
   EXPECT_EQ(figures, kFigures.size());
 }
 
-TEST(CampaignResults, EscapesHtml) {
-  EXPECT_EQ(html_escape("a<b>&\"'"), "a&lt;b&gt;&amp;&quot;&#39;");
-}
-
 }  // namespace
 }  // namespace aerie::cli
