@@ -3,14 +3,15 @@
 // request but the file itself (self-contained), and shows its figures: the map with MAVS
 // flown trajectories, regions and one square per delivered disc of summary.json; altitude,
 // mission-state, RTK fix and correction-age figures with a line or row per MAV; the separation
-// figure with a line. Saves a full-page screenshot to OUT_DIR/report.png.
+// figure with a line. Saves a full-page screenshot to OUT_DIR/report.png. The browser and the
+// verdict are the browser tests' (tests/web/browser.mjs).
 //
 // usage: node demo_artefacts.mjs NODE_DIR REPORT_HTML SUMMARY_JSON MAVS OUT_DIR
-import { mkdtempSync, readFileSync, mkdirSync, rmSync } from 'node:fs';
-import { createRequire } from 'node:module';
-import { tmpdir } from 'node:os';
+import { readFileSync, mkdirSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import { pathToFileURL } from 'node:url';
+
+import { runBrowserTest } from '../web/browser.mjs';
 
 const [nodeDir, report, summaryFile, mavsArg, outDir] = process.argv.slice(2);
 if (!nodeDir || !report || !summaryFile || !mavsArg || !outDir) {
@@ -19,29 +20,11 @@ if (!nodeDir || !report || !summaryFile || !mavsArg || !outDir) {
 }
 const mavs = Number(mavsArg);
 const summary = JSON.parse(readFileSync(summaryFile, 'utf8'));
-const { chromium } = createRequire(join(resolve(nodeDir), 'package.json'))('playwright-core');
 mkdirSync(outDir, { recursive: true });
-let failures = 0;
-const check = (ok, what) => {
-  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
-  if (!ok) failures += 1;
-};
 
-const profile = mkdtempSync(join(tmpdir(), 'aerie-chromium-'));
-const context = await chromium.launchPersistentContext(profile, {
-  executablePath: '/usr/bin/chromium',
-  headless: true,
-  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-         '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-  viewport: { width: 1100, height: 1000 },
-});
-try {
-  const page = context.pages()[0] || await context.newPage();
-  const consoleErrors = [];
+await runBrowserTest(nodeDir, async ({ page, check }) => {
   const requests = [];
   const url = pathToFileURL(resolve(report)).href;
-  page.on('console', (msg) => { if (msg.type() === 'error') consoleErrors.push(msg.text()); });
-  page.on('pageerror', (err) => consoleErrors.push(`page error: ${err.message}`));
   page.on('request', (r) => { if (r.url() !== url) requests.push(r.url()); });
 
   const response = await page.goto(url, { waitUntil: 'load' });
@@ -87,11 +70,5 @@ try {
         'separation: a line');
   check(await count('table tr') === mavs + 1, 'the per-MAV table has a row per MAV');
   await page.screenshot({ path: join(outDir, 'report.png'), fullPage: true });
-  check(consoleErrors.length === 0, `no console errors${consoleErrors.length ? ': ' + consoleErrors.join('; ') : ''}`);
   check(requests.length === 0, `no request beyond the file${requests.length ? ': ' + requests.join(' ') : ''}`);
-} finally {
-  await context.close();
-  rmSync(profile, { recursive: true, force: true });
-}
-console.log(failures === 0 ? 'PASS' : `FAIL (${failures})`);
-process.exit(failures === 0 ? 0 : 1);
+}, { width: 1100, height: 1000 });
