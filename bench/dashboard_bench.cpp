@@ -20,8 +20,9 @@
 // BM_PageFrameRate/mavs: the page in Debian's Chromium (headless, --disable-gpu) through
 // playwright-core, driven by bench/dashboard_frame_rate.mjs, which counts requestAnimationFrame
 // callbacks over windows of 2 s after the fleet is on the map and prints their median (target:
-// at least 30 frames/s). Needs node and playwright-core in build/web-test (installed by the
-// web.browser.setup test); skipped with an error without them.
+// at least 30 frames/s), and Chromium's main thread over those windows (counters per second of
+// them: task_ms, script_ms, layout_ms, layouts, style_ms). Needs node and playwright-core in
+// build/web-test (installed by the web.browser.setup test); skipped with an error without them.
 #include <benchmark/benchmark.h>
 #include <pthread.h>
 #include <spdlog/spdlog.h>
@@ -273,6 +274,7 @@ void BM_PageFrameRate(benchmark::State& state) {
       "node " + std::string(AERIE_SOURCE_DIR) + "/bench/dashboard_frame_rate.mjs " + node_dir +
       " http://127.0.0.1:" + std::to_string(fleet.port()) + "/ " + std::to_string(mavs) + " 5";
   double fps = 0, windows = 0;
+  double task_ms = 0, script_ms = 0, layout_ms = 0, layouts = 0, style_ms = 0;
   for (auto _ : state) {
     FILE* out = popen(command.c_str(), "r");
     if (out == nullptr) {
@@ -284,6 +286,10 @@ void BM_PageFrameRate(benchmark::State& state) {
     while (std::fgets(line, sizeof line, out) != nullptr) {
       all += line;
       std::sscanf(line, "frames_per_s median %lf of %lf windows", &fps, &windows);
+      std::sscanf(line,
+                  "main_thread task_ms_per_s %lf script_ms_per_s %lf layout_ms_per_s %lf "
+                  "layouts_per_s %lf style_ms_per_s %lf",
+                  &task_ms, &script_ms, &layout_ms, &layouts, &style_ms);
     }
     if (pclose(out) != 0 || windows == 0) {
       state.SkipWithError(("dashboard_frame_rate.mjs failed: " + all).c_str());
@@ -292,6 +298,11 @@ void BM_PageFrameRate(benchmark::State& state) {
   }
   state.counters["frames_per_s"] = fps;
   state.counters["windows"] = windows;
+  state.counters["task_ms_per_s"] = task_ms;
+  state.counters["script_ms_per_s"] = script_ms;
+  state.counters["layout_ms_per_s"] = layout_ms;
+  state.counters["layouts_per_s"] = layouts;
+  state.counters["style_ms_per_s"] = style_ms;
 }
 BENCHMARK(BM_PageFrameRate)
     ->ArgNames({"mavs"})

@@ -181,11 +181,11 @@ function setupFleetControls() {
 function render() {
   const s = view.state;
   if (view.replay) renderReplay(view.replay);
-  $('#clock').textContent = `t = ${new Date(s.t * 1000).toISOString().substring(11, 21)}`;
+  setText($('#clock'), `t = ${new Date(s.t * 1000).toISOString().substring(11, 21)}`);
   const t = s.totals;
-  $('#totals').textContent = `${t.mavs} MAVs · ${t.up} up · ${t.lost} lost · ` +
+  setText($('#totals'), `${t.mavs} MAVs · ${t.up} up · ${t.lost} lost · ` +
     `waypoints ${t.waypoints_done}/${t.waypoints_total} · objects ${t.objects_carried} carried, ` +
-    `${t.objects_delivered} delivered · drop box ${s.semaphore_holder ?? 'free'}`;
+    `${t.objects_delivered} delivered · drop box ${s.semaphore_holder ?? 'free'}`);
   renderTable(s);
   renderRtk(s.rtk);
   renderEvents();
@@ -198,8 +198,15 @@ function setText(e, text, cls) {
   if (cls !== undefined && e.className !== cls) e.className = cls;
 }
 
-function cell(text, cls = '') {
-  return el('td', { class: cls }, text);
+// A fleet table cell: its class, and the text of its fixed box (also its title, as the box cuts
+// a long text). Only what changed is written; a write lays out that box alone.
+function setCell(td, text, cls) {
+  if (td.className !== cls) td.className = cls;
+  const box = td.firstChild;
+  if (box.textContent !== text) {
+    box.textContent = text;
+    box.title = text;
+  }
 }
 
 function renderTable(s) {
@@ -209,12 +216,14 @@ function renderTable(s) {
     seen.add(String(m.id));
     let row = body.querySelector(`tr[data-id="${m.id}"]`);
     if (!row) {
+      // Each cell's content in a box of fixed size (dashboard.css): see setCell.
       row = el('tr', { 'data-id': m.id });
-      for (let i = 0; i < 11; ++i) row.appendChild(el('td'));
+      for (let i = 0; i < 11; ++i) row.appendChild(el('td')).appendChild(el('div', { class: 'c' }));
       const actions = el('td', { class: 'actions' });
+      const box = actions.appendChild(el('div', { class: 'c' }));
       const reply = el('span', { class: 'reply' });
-      actions.appendChild(commandButtons(m.id, reply, null));
-      actions.appendChild(reply);
+      box.appendChild(commandButtons(m.id, reply, null));
+      box.appendChild(reply);
       row.appendChild(actions);
       body.appendChild(row);
     }
@@ -235,8 +244,7 @@ function renderTable(s) {
       [`${m.objects_carried} / ${m.objects_delivered}`, 'num'],
       [m.semaphore_holder ? 'holder' : '', m.semaphore_holder ? 'good' : ''],
     ];
-    // Only what changed is written: every write makes the browser lay the table out again.
-    cells.forEach(([text, cls], i) => setText(row.children[i], String(text), cls));
+    cells.forEach(([text, cls], i) => setCell(row.children[i], String(text), cls));
     const rowClass = stale ? 'stale' : '';
     if (row.className !== rowClass) row.className = rowClass;
     if (!row.children[0].style.color) row.children[0].style.color = colour(m.id);
@@ -253,16 +261,32 @@ function dl(pairs) {
   return d;
 }
 
+// Shows `blocks` ([[title, pairs]...], pairs as dl's) in `box`: built again only when the titles
+// or keys change, otherwise only the values that changed are written.
+function renderBlocks(box, blocks) {
+  const shape = JSON.stringify(blocks.map(([title, pairs]) => [title, pairs.map((p) => p[0])]));
+  if (box.dataset.shape !== shape) {
+    box.replaceChildren(...blocks.flatMap(([title, pairs]) => [el('h3', {}, title), dl(pairs)]));
+    box.dataset.shape = shape;
+    return;
+  }
+  blocks.forEach(([, pairs], b) => {
+    const values = box.children[2 * b + 1].querySelectorAll('dd');
+    pairs.forEach(([, v, cls], i) => setText(values[i], v, cls || ''));
+  });
+}
+
 function renderRtk(rtk) {
   const box = $('#rtk-body');
-  box.replaceChildren();
   if (!rtk) {
-    box.textContent = 'no relay on this ground station';
+    if (box.dataset.shape !== 'none') {
+      box.textContent = 'no relay on this ground station';
+      box.dataset.shape = 'none';
+    }
     return;
   }
   const s = rtk.source;
-  box.appendChild(el('h3', {}, `source ${s.url}`));
-  box.appendChild(dl([
+  const blocks = [[`source ${s.url}`, [
     ['state', s.state, s.state === 'CONNECTED' ? 'good' : 'fault'],
     ['rate', `${fmt(s.bytes_per_s, 0)} B/s · ${fmt(s.frames_per_s, 1)} frames/s`],
     ['newest frame', s.last_frame_age_s === null ? 'none yet' : `${fmt(s.last_frame_age_s, 1)} s ago`,
@@ -271,16 +295,16 @@ function renderRtk(rtk) {
      s.crc_errors > 0 ? 'warn' : ''],
     ['reconnects', String(s.reconnects)],
     ...(s.last_error ? [['last error', s.last_error, s.state === 'CONNECTED' ? 'warn' : 'fault']] : []),
-  ]));
+  ]]];
   for (const [name, l] of Object.entries(rtk.links)) {
-    box.appendChild(el('h3', {}, `link ${name}`));
-    box.appendChild(dl(l.enabled ? [
+    blocks.push([`link ${name}`, l.enabled ? [
       ['rate', `${fmt(l.bytes_per_s, 0)} B/s · ${fmt(l.frames_per_s, 1)} frames/s`],
       ['newest frame', l.last_frame_age_s === null ? 'none yet' : `${fmt(l.last_frame_age_s, 1)} s ago`],
       ['sent', `${l.frames} frames, ${l.bytes} bytes`],
       ['send failures', String(l.send_failures), l.send_failures > 0 ? 'fault' : ''],
-    ] : [['state', 'disabled', 'stale']]));
+    ] : [['state', 'disabled', 'stale']]]);
   }
+  renderBlocks(box, blocks);
 }
 
 function renderPlan() {
@@ -307,6 +331,12 @@ function renderEvents() {
   const list = $('#events');
   const text = $('#event-filter').value.trim().toLowerCase();
   const level = $('#event-level').value;
+  // Built again only when an event came or the filter changed.
+  let newest = 0;
+  for (const seq of view.events.keys()) newest = Math.max(newest, seq);
+  const shown = `${newest} ${view.events.size} ${level} ${text}`;
+  if (list.dataset.shown === shown) return;
+  list.dataset.shown = shown;
   const levels = level === 'WARNING' ? new Set(['WARNING', 'ERROR']) : level ? new Set([level]) : null;
   const rows = [...view.events.values()].sort((a, b) => b.seq - a.seq).filter((e) =>
     (!levels || levels.has(e.level)) &&
