@@ -15,6 +15,8 @@ add_library(aerie_console
   offscreen_renderer.cpp
   palette.cpp
   rtk_view.cpp
+  setup_client.cpp
+  setup_view.cpp
   table_view.cpp)
 target_include_directories(aerie_console PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerie_console

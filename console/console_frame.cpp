@@ -14,11 +14,26 @@ nlohmann::json layout_json(const FrameLayout& l) {
     rows.push_back({{"id", r.id}, {"x0", r.x0}, {"y0", r.y0}, {"x1", r.x1}, {"y1", r.y1}});
   nlohmann::json mavs = nlohmann::json::array();
   for (const MavMark& m : l.map_mavs) mavs.push_back({{"id", m.id}, {"x", m.x}, {"y", m.y}});
-  return {{"width", l.width}, {"height", l.height}, {"table_rows", rows}, {"map_mavs", mavs}};
+  const auto rect = [](const PixelRect& r) {
+    return nlohmann::json{{"x0", r.x0}, {"y0", r.y0}, {"x1", r.x1}, {"y1", r.y1}};
+  };
+  nlohmann::json map = rect(l.map);
+  if (const auto& t = l.map_transform) {
+    map["pixels_per_metre"] = t->pixels_per_metre();
+    map["world_centre"] = {t->world_centre().x(), t->world_centre().y()};
+    map["pixel_centre"] = {t->pixel_centre().x(), t->pixel_centre().y()};
+  }
+  return {{"width", l.width},
+          {"height", l.height},
+          {"table_rows", rows},
+          {"map_mavs", mavs},
+          {"map", map},
+          {"setup_window", l.setup_window ? rect(*l.setup_window) : nlohmann::json(nullptr)},
+          {"setup_on_map", l.setup_on_map}};
 }
 
-ConsoleFrame::ConsoleFrame(ConsoleModel& model, MissionControls* controls)
-    : model_(model), controls_(controls) {}
+ConsoleFrame::ConsoleFrame(ConsoleModel& model, MissionControls* controls, SetupPanel* setup)
+    : model_(model), controls_(controls), setup_(setup) {}
 
 namespace {
 
@@ -63,14 +78,34 @@ FrameLayout ConsoleFrame::draw() {
   }
   ImGui::End();
 
-  if (window("Map", 0, status_h, left, top)) layout.map_mavs = draw_map(model_, *snap);
+  if (window("Map", 0, status_h, left, top)) {
+    const auto overlay = setup_ != nullptr ? setup_->overlay() : std::nullopt;
+    const MapDrawn drawn = draw_map(model_, *snap, overlay ? &*overlay : nullptr);
+    if (overlay) setup_->edit_on_map(drawn);
+    layout.map_mavs = drawn.mavs;
+    layout.map = {drawn.x0, drawn.y0, drawn.x1, drawn.y1};
+    layout.map_transform = drawn.transform;
+    layout.setup_on_map = overlay.has_value();
+  }
   ImGui::End();
-  const float table_h = controls_ != nullptr ? std::floor(top * 0.55f) : top;
+  const bool below = controls_ != nullptr || setup_ != nullptr;
+  const float table_h = below ? std::floor(top * 0.55f) : top;
   if (window("Fleet", left, status_h, w - left, table_h)) layout.table_rows = draw_table(*snap);
   ImGui::End();
+  // Mission control and the set-up side by side under the table (either alone takes it all).
+  const float below_y = status_h + table_h, below_h = top - table_h;
+  const float split = controls_ != nullptr && setup_ != nullptr
+                          ? std::floor(left + (w - left) * 0.5f)
+                      : controls_ != nullptr ? w
+                                             : left;
   if (controls_ != nullptr) {
-    if (window("Mission control", left, status_h + table_h, w - left, top - table_h))
+    if (window("Mission control", left, below_y, split - left, below_h))
       draw_controls(*controls_, *snap);
+    ImGui::End();
+  }
+  if (setup_ != nullptr) {
+    if (window("Arena set-up", split, below_y, w - split, below_h)) setup_->draw();
+    layout.setup_window = PixelRect{split, below_y, w, below_y + below_h};
     ImGui::End();
   }
   if (window("RTK", 0, status_h + top, left, h - top)) draw_rtk(*snap, model_.rtk_health_age_s());

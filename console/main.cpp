@@ -15,6 +15,8 @@
 #include "console/console_window.hpp"
 #include "console/controls.hpp"
 #include "console/offscreen_renderer.hpp"
+#include "console/setup_client.hpp"
+#include "console/setup_view.hpp"
 #include "protocol/atomic_file.hpp"
 #include "protocol/command_line.hpp"
 #include "protocol/lcm_bus.hpp"
@@ -34,6 +36,9 @@ struct Options {
   double after_s = 5;
   std::filesystem::path layout;
   std::string size = "1600x900";
+  std::string gs_http;
+  std::filesystem::path gs_token_file;
+  std::filesystem::path setup_arena;
 };
 
 std::pair<int, int> parse_size(const std::string& text) {
@@ -52,8 +57,18 @@ int run(const Options& o) {
   aerie::Roster roster;
   std::optional<aerie::Signer> signer;
   std::pair<int, int> size;
+  std::optional<aerie::console::GroundStationApi> api;
   try {
     size = parse_size(o.size);
+    if (!o.gs_http.empty()) {
+      api = aerie::console::parse_api_url(o.gs_http);
+      if (!o.gs_token_file.empty()) {
+        std::ifstream in(o.gs_token_file);
+        if (!(in >> api->token))
+          throw std::invalid_argument("--gs-token-file " + o.gs_token_file.string() +
+                                      ": cannot read a token from it");
+      }
+    }
     roster = aerie::Roster::load(o.fleet_file);
     if (!o.key_file.empty()) {
       aerie::PrivateKey key = aerie::PrivateKey::load(o.key_file);
@@ -96,7 +111,17 @@ int run(const Options& o) {
   for (std::int32_t id : roster.agent_ids()) mo.fleet.push_back(id);
   aerie::console::ConsoleModel model(bus, *fleet_ex, roster, mo);
   aerie::console::MissionControls controls(bus, *fleet_ex, roster, std::move(signer), model.log());
-  aerie::console::ConsoleFrame frame(model, &controls);
+  std::optional<aerie::console::SetupClient> setup_client;
+  std::optional<aerie::console::SetupPanel> setup;
+  if (api) {
+    setup_client.emplace(io.io_context(), *api);
+    setup.emplace(*setup_client);
+    if (!o.setup_arena.empty())
+      setup->open(o.setup_arena, true);
+    else
+      setup_client->refresh();
+  }
+  aerie::console::ConsoleFrame frame(model, &controls, setup ? &*setup : nullptr);
 
   bool stop = false;
   boost::asio::signal_set signals(io.io_context(), SIGINT, SIGTERM);
@@ -107,7 +132,7 @@ int run(const Options& o) {
 
   if (offscreen) {
     int code = aerie::kExitOk;
-    aerie::TimerHandle shot = io.after(aerie::from_seconds(o.after_s), [&] {
+    const auto take = [&] {
       try {
         aerie::console::FrameLayout layout;
         const aerie::console::Image image = offscreen->render([&] { layout = frame.draw(); });
@@ -123,6 +148,18 @@ int run(const Options& o) {
         code = aerie::kExitFailure;
       }
       io.stop();
+    };
+    // After --after, and once no set-up request is in flight (its answer is part of the view),
+    // for at most the set-up client's time-out more.
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                              aerie::from_seconds(o.after_s + 10));
+    aerie::TimerHandle wait;
+    aerie::TimerHandle shot = io.after(aerie::from_seconds(o.after_s), [&] {
+      if (!setup_client || !setup_client->busy()) return take();
+      wait = io.every(std::chrono::milliseconds(50), [&] {
+        if (!setup_client->busy() || std::chrono::steady_clock::now() >= deadline) take();
+      });
     });
     io.run();
     if (stop && code == aerie::kExitOk) {
@@ -168,7 +205,20 @@ int main(int argc, char** argv) {
                  "with --snapshot: also write where the table's rows and the map's MAVs were "
                  "drawn (JSON, frame pixels)");
   app.add_option("--size", o.size, "frame or window size, WIDTHxHEIGHT")->capture_default_str();
+  app.add_option("--gs-http", o.gs_http,
+                 "the ground station's dashboard, http://HOST:PORT (aerie-gs --http): the arena "
+                 "set-up with plan preview goes through its API (without: no set-up window)");
+  app.add_option("--gs-token-file", o.gs_token_file,
+                 "the file holding the dashboard's control token (aerie-gs --http-token-file): "
+                 "loading, planning and sending need it");
+  app.add_option("--setup-arena", o.setup_arena,
+                 "with --gs-http: load this arena file (GeoJSON or arena YAML) into the set-up at "
+                 "start and plan it with the ground station's defaults (nothing is sent)");
   if (const auto code = aerie::parse_command_line(app, argc, argv)) return *code;
+  if ((!o.gs_token_file.empty() || !o.setup_arena.empty()) && o.gs_http.empty()) {
+    fmt::print(stderr, "aerie-console: --gs-token-file and --setup-arena need --gs-http\n");
+    return aerie::kExitBadInput;
+  }
   if (!o.layout.empty() && o.snapshot.empty()) {
     fmt::print(stderr, "aerie-console: --layout needs --snapshot (see --help)\n");
     return aerie::kExitBadInput;

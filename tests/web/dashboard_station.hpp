@@ -4,6 +4,7 @@
 #pragma once
 
 #include <future>
+#include <map>
 #include <memory>
 #include <string>
 #include <thread>
@@ -76,6 +77,14 @@ class Station {
   // The fleet view's snapshots built so far (its status loop).
   std::uint64_t snapshot_version() {
     return on_station([this] { return gs_->view().snapshot()->version; });
+  }
+  // The mission id of each MAV's newest mission, by MAV id.
+  std::map<int, std::int64_t> mission_ids() {
+    return on_station([this] {
+      std::map<int, std::int64_t> ids;
+      for (const auto& [id, track] : gs_->missions()->missions()) ids[id] = track.mission_id;
+      return ids;
+    });
   }
   std::size_t websocket_clients() {
     return on_station([this] { return dashboard_->server().websocket_clients(); });
