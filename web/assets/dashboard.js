@@ -140,6 +140,7 @@ async function sendCommand(target, command, replyEl) {
   }
   replyEl.className = `reply ${cls}`;
   replyEl.textContent = text;
+  replyEl.title = text;  // whole, where a table cell cuts it
 }
 
 function commandButtons(target, replyEl, confirm) {
