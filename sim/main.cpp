@@ -2,12 +2,14 @@
 // sim/README.md). The world, every MAV's simulated HAL (served over LCM by a HalServer), the
 // clock and ground-truth publisher, the base receiver and the heartbeat all run on a simulated
 // clock (a LockstepExecutor) that a PacedLockstep advances at `--rate` times the wall clock; the
-// real-time executor underneath runs the LCM bus and the base's RTCM 3 TCP server on 127.0.0.1.
+// real-time executor underneath runs the LCM bus and the base's RTCM 3 TCP server (on 127.0.0.1
+// unless --rtcm-address says otherwise).
 // Agents follow the simulated clock with a SimClockExecutor and fly through a RemoteHal.
 // (Lockstep runs put World, SimHal and the agents in one process instead: sim/lockstep_rig.hpp.)
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <boost/asio/ip/address.hpp>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -43,6 +45,7 @@ struct Options {
   double clock_rate_hz = 100;  // followers need a fine clock; the scenarios' 10 Hz is coarse
   std::optional<double> sim_duration_s;
   int rtcm_port = 7701;
+  boost::asio::ip::address rtcm_address = boost::asio::ip::address_v4::loopback();
   bool direct_rtcm = false;
   double max_agent_lag_s = 0.1;  // 0: no back-pressure
   aerie::sim::HalServerOptions hal;
@@ -83,8 +86,9 @@ struct SimProcess {
     base.emplace(b.position, b.station_id, b.arp_period_s, b.observation_period_s,
                  aerie::hal::derive_seed(world.scenario().seed, 50));
     if (o.rtcm_port >= 0) {
-      server.emplace(wall.io_context(), static_cast<std::uint16_t>(o.rtcm_port));
-      spdlog::info("aerie-sim: RTCM 3 base stream on tcp://127.0.0.1:{}", server->port());
+      server.emplace(wall.io_context(), static_cast<std::uint16_t>(o.rtcm_port), o.rtcm_address);
+      spdlog::info("aerie-sim: RTCM 3 base stream on tcp://{}:{}", o.rtcm_address.to_string(),
+                   server->port());
     }
     base->on_frame([this, direct = o.direct_rtcm](std::span<const std::uint8_t> f) {
       if (server) server->send(f);
@@ -255,9 +259,14 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(aerie::kFiniteNonNegative);
   app.add_option("--rtcm-port", o.rtcm_port,
-                 "TCP port on 127.0.0.1 for the base's RTCM 3 stream (0: any free, -1: off)")
+                 "TCP port for the base's RTCM 3 stream (0: any free, -1: off)")
       ->capture_default_str()
       ->check(CLI::Range(-1, 65535));
+  std::string rtcm_address = o.rtcm_address.to_string();
+  app.add_option("--rtcm-address", rtcm_address,
+                 "numeric local address the base's RTCM 3 stream listens on (another host's "
+                 "ground station reaches it on this host's field-network address)")
+      ->capture_default_str();
   app.add_option("--event-log", o.event_log, "write the event log (crashes, pickups, ...) here");
   std::filesystem::path key_file, fleet_file;
   app.add_option("--key", key_file,
@@ -268,6 +277,13 @@ int main(int argc, char** argv) {
                  "fleet file whose nodes section holds the simulator's public key")
       ->required();
   if (const auto code = aerie::parse_command_line(app, argc, argv)) return *code;
+  boost::system::error_code bad_address;
+  o.rtcm_address = boost::asio::ip::make_address(rtcm_address, bad_address);
+  if (bad_address) {
+    spdlog::error("aerie-sim: --rtcm-address '{}' is not a numeric IPv4 or IPv6 address",
+                  rtcm_address);
+    return aerie::kExitBadInput;
+  }
   std::optional<aerie::PrivateKey> key;
   std::optional<aerie::Roster> roster;
   try {

@@ -211,8 +211,8 @@ struct RtcmTcpServer::Client : std::enable_shared_from_this<RtcmTcpServer::Clien
   }
 };
 
-RtcmTcpServer::RtcmTcpServer(asio::io_context& io, std::uint16_t port)
-    : acceptor_(io, tcp::endpoint(asio::ip::make_address_v4("127.0.0.1"), port)),
+RtcmTcpServer::RtcmTcpServer(asio::io_context& io, std::uint16_t port, asio::ip::address address)
+    : acceptor_(io, tcp::endpoint(address, port)),
       port_(acceptor_.local_endpoint().port()),
       alive_(std::make_shared<bool>(true)) {
   accept();

@@ -3,8 +3,9 @@
 // arp_period_s, and MSM7 observations (1077 GPS, 1087 GLONASS, 1097 Galileo) every
 // observation_period_s, about 0.8 kB/s in all. The observations have a plausible header,
 // satellite and signal masks and ranges; they are not a physically exact constellation.
-// Frames go to a callback (lockstep) and, in real time, to every client of a TCP server on
-// 127.0.0.1 (RtcmTcpServer), as a real base behind str2str would serve them.
+// Frames go to a callback (lockstep) and, in real time, to every client of a TCP server
+// (RtcmTcpServer, on 127.0.0.1 unless told otherwise), as a real base behind str2str would serve
+// them.
 #pragma once
 
 #include <Eigen/Core>
@@ -80,14 +81,17 @@ class RtcmBase {
   std::uint64_t frames_ = 0, bytes_ = 0;
 };
 
-// A TCP server on 127.0.0.1:port that writes every frame it is given to every connected client
-// (a client that cannot keep up, >1 MB queued, is dropped). Runs on the real-time executor's
-// io_context; no threads.
+// A TCP server on address:port (127.0.0.1 by default) that writes every frame it is given to
+// every connected client (a client that cannot keep up, >1 MB queued, is dropped). Runs on the
+// real-time executor's io_context; no threads.
 class RtcmTcpServer {
  public:
   // @param port 0 picks a free port (see port()).
+  // @param address the local address to listen on (a base on the field network: that network's
+  //   own address of this host, or 0.0.0.0 for every interface).
   // @throws boost::system::system_error when the port cannot be bound.
-  RtcmTcpServer(boost::asio::io_context& io, std::uint16_t port);
+  RtcmTcpServer(boost::asio::io_context& io, std::uint16_t port,
+                boost::asio::ip::address address = boost::asio::ip::address_v4::loopback());
   ~RtcmTcpServer();
   std::uint16_t port() const { return port_; }
   void send(std::span<const std::uint8_t> frame);
