@@ -8,10 +8,12 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <boost/asio/ip/address.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -311,13 +313,29 @@ int run_lockstep(const DemoOptions& o, sim::Scenario scenario, coverage::Arena a
   return reported ? exit_code(r) : 1;
 }
 
+// The full path of `name` on PATH (then /usr/sbin and /sbin, where Debian keeps iproute2's `ip`
+// for root). @throws std::runtime_error when there is none.
+std::string program_on_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(std::string(path != nullptr ? path : "") + ":/usr/sbin:/sbin");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    if (dir.empty()) continue;
+    const std::filesystem::path candidate = std::filesystem::path(dir) / name;
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
+  }
+  throw std::runtime_error("no '" + name + "' program on PATH (iproute2, for --netns)");
+}
+
 // A process of the demo, its output in `log`; SIGTERM then SIGKILL (after 5 s) end it when it
 // is destroyed, and the kernel sends it SIGKILL when the demo dies without doing so (kill -9).
 // SIGINT, SIGTERM and SIGHUP of the demo are handled (run_processes), so they reach the children
-// only this way: stopped in order, the summary written.
+// only this way: stopped in order, the summary written. `host` goes before the command line
+// (`ip netns exec NAME`, which execs it in the same process), empty for this host.
 std::unique_ptr<ChildProcess> launch(std::vector<std::string> argv,
-                                     const std::filesystem::path& log) {
+                                     const std::filesystem::path& log,
+                                     const std::vector<std::string>& host) {
   ChildOptions o;
+  argv.insert(argv.begin(), host.begin(), host.end());
   o.argv = std::move(argv);
   o.log = log;
   return std::make_unique<ChildProcess>(std::move(o));
@@ -431,7 +449,7 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   // The dashboard's socket first, in this host's network namespace; then LCM's namespace.
   int http_fd = -1;
   if (o.http) http_fd = listen_on(*o.http);
-  if (o.bus_url.starts_with("udpm://")) {
+  if (o.bus_url.starts_with("udpm://") && o.netns_prefix.empty()) {
     const std::string why = keep_multicast_on_loopback();
     if (!why.empty()) {
       if (http_fd >= 0) ::close(http_fd);
@@ -468,6 +486,15 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   remove_database(lease_db);
   std::filesystem::remove(o.out / "events.log");
   const int rtcm_port = free_tcp_port();
+  const bool rtcm_v6 = boost::asio::ip::make_address(o.rtcm_address).is_v6();
+  const std::string rtcm_host = rtcm_v6 ? "[" + o.rtcm_address + "]" : o.rtcm_address;
+  // Each process on its host: with --netns, `ip netns exec PREFIX-HOST` before its command line.
+  const std::string ip = o.netns_prefix.empty() ? std::string() : program_on_path("ip");
+  const auto on_host = [&](const std::string& host) {
+    return o.netns_prefix.empty()
+               ? std::vector<std::string>{}
+               : std::vector<std::string>{ip, "netns", "exec", o.netns_prefix + "-" + host};
+  };
   const std::string seed = std::to_string(scenario.seed);
   const std::string rate = fmt::format("{}", o.rate);
 
@@ -505,13 +532,28 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
 
   const auto wall_start = std::chrono::steady_clock::now();
   std::vector<std::unique_ptr<ChildProcess>> agents;
-  auto sim_proc = launch(
-      std::vector<std::string>{(bin / "aerie-sim").string(), "--bus", o.bus_url, "--scenario",
-                               scenario_file.string(), "--seed", seed, "--rate", rate,
-                               "--rtcm-port", std::to_string(rtcm_port), "--imu-batch", "4",
-                               "--event-log", (o.out / "events.log").string(), "--key",
-                               sim_key.string(), "--fleet", fleet_used.string()},
-      o.out / "aerie-sim.log");
+  auto sim_proc = launch(std::vector<std::string>{(bin / "aerie-sim").string(),
+                                                  "--bus",
+                                                  o.bus_url,
+                                                  "--scenario",
+                                                  scenario_file.string(),
+                                                  "--seed",
+                                                  seed,
+                                                  "--rate",
+                                                  rate,
+                                                  "--rtcm-port",
+                                                  std::to_string(rtcm_port),
+                                                  "--rtcm-address",
+                                                  o.rtcm_address,
+                                                  "--imu-batch",
+                                                  "4",
+                                                  "--event-log",
+                                                  (o.out / "events.log").string(),
+                                                  "--key",
+                                                  sim_key.string(),
+                                                  "--fleet",
+                                                  fleet_used.string()},
+                         o.out / "aerie-sim.log", on_host("sim"));
   std::vector<std::string> gs_argv = {(bin / "aerie-gs").string(),
                                       "--bus",
                                       o.bus_url,
@@ -523,7 +565,7 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
                                       "--key",
                                       gs_key.string(),
                                       "--rtcm-source",
-                                      fmt::format("tcp://127.0.0.1:{}", rtcm_port),
+                                      fmt::format("tcp://{}:{}", rtcm_host, rtcm_port),
                                       "--rtcm-no-udp",
                                       "--record",
                                       flight_db.string(),
@@ -542,7 +584,7 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
   } else {
     gs_argv.insert(gs_argv.end(), {"--http", "off"});
   }
-  auto gs_proc = launch(std::move(gs_argv), o.out / "aerie-gs.log");
+  auto gs_proc = launch(std::move(gs_argv), o.out / "aerie-gs.log", on_host("gs"));
   if (http_fd >= 0) {
     fmt::print("dashboard: {} (control token in {})\n", url_of(http_fd), token_file.string());
     std::fflush(stdout);
@@ -576,7 +618,8 @@ int run_processes(const DemoOptions& o, const sim::Scenario& scenario,
                                                      std::to_string(o.passes),
                                                      "--params",
                                                      agent_params.string()},
-                            o.out / fmt::format("aerie-agent-{}.log", id)));
+                            o.out / fmt::format("aerie-agent-{}.log", id),
+                            on_host(fmt::format("mav{}", id))));
   }
 
   try {
@@ -688,6 +731,29 @@ int run_demo(const DemoOptions& options) {
         "aerie demo: --duration and --rate must be finite and positive, --kill-gs-at finite and "
         ">= 0\n");
     return 2;
+  }
+  if (o.lockstep && (!o.netns_prefix.empty() || o.rtcm_address != DemoOptions{}.rtcm_address)) {
+    fmt::print(stderr,
+               "aerie demo: --netns and --rtcm-address are for the multi-process mode, not "
+               "--lockstep\n");
+    return 2;
+  }
+  if (o.netns_prefix.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                       "0123456789._-") != std::string::npos) {
+    fmt::print(stderr,
+               "aerie demo: --netns '{}': a namespace prefix is letters, digits, '.', '_' and "
+               "'-'\n",
+               o.netns_prefix);
+    return 2;
+  }
+  {
+    boost::system::error_code bad;
+    boost::asio::ip::make_address(o.rtcm_address, bad);
+    if (bad) {
+      fmt::print(stderr, "aerie demo: --rtcm-address '{}' is not a numeric IPv4 or IPv6 address\n",
+                 o.rtcm_address);
+      return 2;
+    }
   }
   if (o.lockstep && (o.http || !o.auto_start)) {
     fmt::print(stderr,

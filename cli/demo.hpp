@@ -8,7 +8,9 @@
 //
 // Multi-process mode keeps LCM's multicast on this host: as is when the multicast route goes
 // through loopback, else (as root) in a private network namespace it enters itself
-// (loopback_multicast.hpp); --http ADDR:PORT serves the ground station's dashboard there.
+// (loopback_multicast.hpp); --http ADDR:PORT serves the ground station's dashboard there. With
+// --netns PREFIX the processes run on "hosts" instead, network namespaces made beforehand
+// (deploy/netns-fleet.sh), and the bus goes where their routes send it.
 //
 // DIR receives summary.json (keys below), events.log (the simulator's world events, one line
 // each: byte-identical for identical lockstep runs), flight.db (the telemetry recorder's SQLite
@@ -76,6 +78,14 @@ struct DemoOptions {
   // Multi-process mode: the ground station starts the mission once every MAV is ready; off, the
   // operator starts it (the dashboard's START, or `aerie command --fleet start`).
   bool auto_start = true;
+  // Multi-process mode across hosts made of network namespaces: aerie-sim runs in PREFIX-sim,
+  // aerie-gs in PREFIX-gs, aerie-agent N in PREFIX-mavN (through iproute2's `ip netns exec`, so
+  // as root; the namespaces must exist), the demo itself where it was started (it must reach
+  // the bus from there). No namespace of the demo's own then. Empty: every process here.
+  std::string netns_prefix;
+  // Multi-process mode: the numeric address aerie-sim serves its base's RTCM 3 stream on and
+  // aerie-gs reads it from (with netns_prefix: the simulator's address on the field network).
+  std::string rtcm_address = "127.0.0.1";
 };
 
 // Runs the demo, printing progress on stdout. Returns the exit code: 0 when every agent landed

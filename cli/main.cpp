@@ -382,6 +382,14 @@ int main(int argc, char** argv) {
   demo_cmd->add_option("--http", demo.http,
                        "serve the ground station's web dashboard on ADDR:PORT (multi-process "
                        "mode; the control token goes to OUT/http-token)");
+  demo_cmd->add_option("--netns", demo.netns_prefix,
+                       "run aerie-sim, aerie-gs and agent N in the network namespaces PREFIX-sim, "
+                       "PREFIX-gs, PREFIX-mavN (as root; deploy/netns-fleet.sh makes them)");
+  demo_cmd
+      ->add_option("--rtcm-address", demo.rtcm_address,
+                   "where aerie-sim serves the simulated base's RTCM stream and aerie-gs reads "
+                   "it (across namespaces: the simulator's address)")
+      ->capture_default_str();
   demo_cmd->add_flag("!--no-auto-start", demo.auto_start,
                      "do not start the mission automatically: the operator starts it (dashboard "
                      "or aerie command --fleet start; multi-process mode)");
