@@ -25,8 +25,9 @@ packages=(
   # EDLines (cv::ximgproc::EdgeDrawing) for the Challenge 1 platform detector; PCG, the platform
   # filter's random engine (a third of its step was std::mt19937_64)
   libopencv-contrib-dev libpcg-cpp-dev
-  # multicast route set-up for the udpm tests
-  iproute2
+  # multicast route set-up for the udpm tests; the hosts of deploy/netns-fleet.sh (ip netns,
+  # a bridge, veth pairs) and its radio faults (nftables' bridge filter: cut links, frame loss)
+  iproute2 nftables
   # systemd-analyze: the deploy/systemd units are verified by the tests
   systemd
   # GNU parallel: aerie campaign --emit-jobs writes a job file for it (tests/cli)
