@@ -36,6 +36,8 @@ packages=(
   parallel
   # the dashboard's browser test: Debian's Chromium, driven by playwright-core from npm
   chromium
+  # the tests' scripts read summary.json and CSV files with Python
+  python3
 )
 # npm (with Debian's nodejs) unless a node installation already brings its own npm.
 if ! command -v npm >/dev/null 2>&1; then packages+=(npm); fi
