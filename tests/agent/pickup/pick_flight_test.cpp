@@ -12,7 +12,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <random>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -39,6 +41,7 @@ struct Outcome {
   bool touched = false;    // the magnet touched the disc
   bool held = false;       // the disc held after the lift
   double offset_m = -1;    // [m] pad to disc centre at the first touch (world truth)
+  std::string cause;       // why an attempt did not end with the disc held (empty if held)
   std::string detail;
   std::string trace;  // the pick's last state seen while it ran
 };
@@ -58,6 +61,13 @@ Outcome fly_attempt(std::uint64_t seed, bool moving) {
   sil::LockstepMissionOptions options;
   options.agent.targets.enabled = true;
   sil::LockstepMission fleet(s, options);
+  // The disc waits far outside the arena, still, until it is put ahead of the exploring MAV: a
+  // MAV taking off or flying in must not find and pick it where the scenario dropped it.
+  for (sim::ObjectState& o : fleet.world().objects())
+    if (o.kind == aerie_msgs::body_state_t::KIND_SMALL_OBJECT) {
+      o.position.head<2>() = Eigen::Vector2d(0, 500);
+      o.moving = false;
+    }
   FleetConfig cfg = load_fleet(kFleet);
   cfg.agents.resize(1);
   cfg.agents[0].altitude_m = 5;
@@ -121,20 +131,44 @@ Outcome fly_attempt(std::uint64_t seed, bool moving) {
           (mav.position.head<2>() - disc->position.head<2>()).norm(),
           t != nullptr ? (t->position().head<2>() - disc->position.head<2>()).norm() : -1.0);
     }
-    if (!out.touched) {
-      for (std::size_t e = events_before; e < world.events().size(); ++e) {
-        const sim::Event& ev = world.events()[e];
-        if (ev.kind == K::PICKUP || ev.kind == K::PICKUP_FAILED) {
-          out.touched = true;
-          out.offset_m = ev.value;  // the misalignment the simulator logs
-        }
-      }
-    }
     if (picking && agent.state() != mission_state_t::PICKUP) break;
+  }
+  // The simulator's verdicts on the touches: latched, refused (its reason) or lost in flight.
+  bool latched = false, dropped = false;
+  std::string refused;
+  for (std::size_t e = events_before; e < world.events().size(); ++e) {
+    const sim::Event& ev = world.events()[e];
+    if (ev.kind == K::PICKUP || ev.kind == K::PICKUP_FAILED) {
+      if (!out.touched) out.offset_m = ev.value;  // the misalignment the simulator logs
+      out.touched = true;
+    }
+    if (ev.kind == K::PICKUP) latched = true;
+    if (ev.kind == K::PICKUP_FAILED) refused = ev.detail;
+    if (ev.kind == K::LOST) dropped = true;
   }
   out.attempted = agent.picks().attempts > 0;
   out.held = agent.state() == mission_state_t::DROPOFF && world.mavs()[0].carrying >= 0;
   out.detail = agent.detail();
+  const std::string& reason = agent.detail();
+  if (out.held) {
+    out.cause.clear();
+  } else if (!out.attempted) {
+    out.cause = "no attempt";
+  } else if (agent.state() == mission_state_t::DROPOFF || dropped) {
+    out.cause = "slip after lift";
+  } else if (reason.find("target lost") != std::string::npos) {
+    out.cause = out.touched ? "lost track after a touch" : "lost track";
+  } else if (reason.find("time-out") != std::string::npos) {
+    out.cause = "time-out";
+  } else if (latched) {
+    out.cause = "gripped, Hall contact missed";
+  } else if (!refused.empty()) {
+    out.cause = "touched, not gripped (" + refused.substr(0, refused.find(' ')) + ")";
+  } else if (reason.find("not held") != std::string::npos) {
+    out.cause = "missed contact";
+  } else {
+    out.cause = "other";
+  }
   EXPECT_EQ(fleet.count_events(K::CRASH), 0) << "seed " << seed;
   return out;
 }
@@ -142,43 +176,77 @@ Outcome fly_attempt(std::uint64_t seed, bool moving) {
 struct Tally {
   int runs = 0, attempted = 0, touched = 0, held = 0;
   double worst_offset_m = 0;
+  std::map<std::string, int> causes;  // why attempts (and runs without one) did not hold
   void add(const Outcome& o) {
     ++runs;
     attempted += o.attempted;
     touched += o.attempted && o.touched;
     held += o.attempted && o.held;
     if (o.touched) worst_offset_m = std::max(worst_offset_m, o.offset_m);
+    if (!o.held) ++causes[o.cause];
+  }
+  void add(const Tally& t) {
+    runs += t.runs;
+    attempted += t.attempted;
+    touched += t.touched;
+    held += t.held;
+    worst_offset_m = std::max(worst_offset_m, t.worst_offset_m);
+    for (const auto& [c, n] : t.causes) causes[c] += n;
   }
 };
 
-Tally fly(int attempts, std::uint64_t first_seed) {
-  Tally all, still, moving;
-  for (int i = 0; i < attempts; ++i) {
-    const bool mv = i % 2 == 1;
-    const Outcome o = fly_attempt(first_seed + static_cast<std::uint64_t>(i), mv);
-    (mv ? moving : still).add(o);
-    all.add(o);
-    if (!o.held)
-      std::printf("  seed %llu %s: attempted %d touched %d held %d (%s; last: %s)\n",
-                  static_cast<unsigned long long>(first_seed + i), mv ? "moving" : "static",
-                  o.attempted, o.touched, o.held, o.detail.c_str(), o.trace.c_str());
+struct Tallies {
+  Tally still, moving;
+  Tally all() const {
+    Tally a = still;
+    a.add(moving);
+    return a;
   }
+};
+
+void print(const Tallies& t) {
   auto line = [](const char* what, const Tally& t) {
+    std::string causes;
+    for (const auto& [c, n] : t.causes)
+      causes += fmt::format("{}{} {}", causes.empty() ? "" : ", ", n, c);
     std::printf(
-        "%s: %d runs, %d pick attempts, servoing %d/%d (%.1f %%), gripping %d/%d (%.1f %%), "
-        "worst touch offset %.3f m\n",
+        "%s: %d runs, %d pick attempts, servoing (touched) %d/%d (%.1f %%), gripping (held) %d/%d "
+        "(%.1f %%), worst touch offset %.3f m; not held: %s\n",
         what, t.runs, t.attempted, t.touched, t.attempted,
         100.0 * t.touched / std::max(t.attempted, 1), t.held, t.attempted,
-        100.0 * t.held / std::max(t.attempted, 1), t.worst_offset_m);
+        100.0 * t.held / std::max(t.attempted, 1), t.worst_offset_m,
+        causes.empty() ? "none" : causes.c_str());
   };
-  line("static discs", still);
-  line("moving discs (5 km/h)", moving);
-  line("all", all);
-  return all;
+  line("static discs", t.still);
+  line("moving discs (5 km/h)", t.moving);
+  line("all", t.all());
+  std::fflush(stdout);
+}
+
+// Attempts on seeds first_seed.. (even offsets static, odd moving), one line each.
+Tallies fly(int attempts, std::uint64_t first_seed) {
+  Tallies t;
+  for (int i = 0; i < attempts; ++i) {
+    const std::uint64_t seed = first_seed + static_cast<std::uint64_t>(i);
+    const bool mv = seed % 2 == 0;
+    const Outcome o = fly_attempt(seed, mv);
+    (mv ? t.moving : t.still).add(o);
+    if (o.held)
+      std::printf("  seed %llu %s: held, touch offset %.3f m\n",
+                  static_cast<unsigned long long>(seed), mv ? "moving" : "static", o.offset_m);
+    else
+      std::printf("  seed %llu %s: %s (touched %d; %s; last: %s)\n",
+                  static_cast<unsigned long long>(seed), mv ? "moving" : "static", o.cause.c_str(),
+                  o.touched, o.detail.c_str(), o.trace.c_str());
+    std::fflush(stdout);
+  }
+  return t;
 }
 
 TEST(PickFlight, TenAttemptsOnStaticAndMovingDiscsInWind) {
-  const Tally t = fly(10, 1);
+  const Tallies ts = fly(10, 1);
+  print(ts);
+  const Tally t = ts.all();
   // A moving disc may drive out of sight before the MAV comes close enough to choose it. The
   // servoing and gripping targets (98 %, 90 %) are measured over the hundred attempts; these ten
   // show the pick works at all: on the simulator's contact-geometry gripper, with delivery and
@@ -188,12 +256,34 @@ TEST(PickFlight, TenAttemptsOnStaticAndMovingDiscsInWind) {
   EXPECT_GE(t.held, t.attempted / 2);
 }
 
-TEST(PickFlight, DISABLED_HundredAttempts) {
-  const Tally t = fly(100, 1001);
-  EXPECT_GE(t.attempted, 90);
-  EXPECT_GE(t.touched, 0.98 * t.attempted);
-  EXPECT_GE(t.held, 0.90 * t.attempted);
+// The hundred, seeds 1001-1100 in ten blocks of ten (so a subset or gtest's sharding can run
+// part of them: --gtest_filter='*Hundred*/3'); the figures over every block that ran, and the
+// targets checked once all ten have.
+class HundredAttempts : public ::testing::TestWithParam<int> {
+ public:
+  static void TearDownTestSuite() {
+    std::printf("hundred attempts, %d of 10 blocks:\n", blocks_);
+    print(total_);
+    if (blocks_ < 10) return;
+    const Tally t = total_.all();
+    EXPECT_GE(t.attempted, 90);
+    EXPECT_GE(t.touched, 0.98 * t.attempted);
+    EXPECT_GE(t.held, 0.90 * t.attempted);
+  }
+
+ protected:
+  static inline Tallies total_;
+  static inline int blocks_ = 0;
+};
+
+TEST_P(HundredAttempts, TenSeeds) {
+  const Tallies t = fly(10, 1001 + 10 * static_cast<std::uint64_t>(GetParam()));
+  total_.still.add(t.still);
+  total_.moving.add(t.moving);
+  ++blocks_;
 }
+
+INSTANTIATE_TEST_SUITE_P(DISABLED_Block, HundredAttempts, ::testing::Range(0, 10));
 
 }  // namespace
 }  // namespace aerie
