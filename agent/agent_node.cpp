@@ -407,8 +407,9 @@ void AgentNode::look_for_target(const estimation::Estimate& e) {
   area.regions = mission_->regions;
   area.dropping_zone = mission_->arena.dropping_zone;
   area.dropbox = {mission_->arena.dropbox.x, mission_->arena.dropbox.y};
-  const std::optional<int> id = pickup::choose_target(search_.tracks(), e.position, area, attempts_,
-                                                      search_.taken(), config_.targets);
+  const std::optional<int> id = pickup::choose_target(
+      search_.tracks(), e.position, to_seconds(executor_.now().time_since_epoch()), area, attempts_,
+      search_.taken(), config_.targets);
   if (!id) return;
   target_ = id;
   fire(Event::kObjectSeen);

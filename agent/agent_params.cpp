@@ -461,7 +461,9 @@ params::Table<AgentConfig> build() {
   t.add("pickup.reacquire_radius_m", "m", pos,
         "A lost target's successor track lies this close to its predicted position ...",
         &A::targets, &TR::reacquire_radius_m);
-  t.add("pickup.reacquire_after_s", "s", pos, "... once the target is not detected for this long.",
+  t.add("pickup.reacquire_after_s", "s", pos,
+        "... once the target is not detected for this long; a track not detected for this long is "
+        "never chosen as a target.",
         &A::targets, &TR::reacquire_after);
 
   // Challenge 3: the servo of the pick (agent/pickup/servo.hpp).

@@ -44,7 +44,7 @@ TargetVerdict judge(const tracking::Track& track, const TargetArea& area,
 }
 
 std::optional<int> choose_target(const std::vector<tracking::Track>& tracks,
-                                 const Eigen::Vector3d& mav, const TargetArea& area,
+                                 const Eigen::Vector3d& mav, double now_s, const TargetArea& area,
                                  const std::map<int, int>& attempts,
                                  const std::vector<Eigen::Vector2d>& taken,
                                  const TargetRules& rules) {
@@ -53,6 +53,7 @@ std::optional<int> choose_target(const std::vector<tracking::Track>& tracks,
   for (const tracking::Track& t : tracks) {
     if (judge(t, area, attempts, taken, rules) != TargetVerdict::kValid) continue;
     if (t.moving && t.hits < rules.moving_min_hits) continue;
+    if (now_s - t.seen_s >= to_seconds(rules.reacquire_after)) continue;
     const double d = (t.position().head<2>() - mav.head<2>()).norm();
     if (d > rules.max_distance_m) continue;
     if (d < best_d) {

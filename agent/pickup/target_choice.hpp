@@ -29,7 +29,10 @@ struct TargetRules {
   double max_distance_m = 3.5;  // [m]
   int moving_min_hits = 6;      // ... and a moving one after this many detections (its velocity)
   double reacquire_radius_m = 1.0;  // [m] a lost target's successor lies this close to it
-  Duration reacquire_after = std::chrono::milliseconds(400);  // the target unseen this long
+  // A track not detected for this long is not live: never chosen as a target (a pick would start
+  // on a disc out of sight, and the servo give it up at once as lost), and when it is the target,
+  // its successor is looked for.
+  Duration reacquire_after = std::chrono::milliseconds(400);
 };
 
 // Where the MAV may pick.
@@ -54,10 +57,11 @@ TargetVerdict judge(const tracking::Track& track, const TargetArea& area,
                     const std::map<int, int>& attempts, const std::vector<Eigen::Vector2d>& taken,
                     const TargetRules& rules);
 
-// The id of the valid track closest (horizontally) to `mav`, if any, within max_distance_m of
-// it (moving ones with moving_min_hits detections).
+// The id of the valid live track (detected within reacquire_after of `now_s` [s], the tracker's
+// clock) closest (horizontally) to `mav`, if any, within max_distance_m of it (moving ones with
+// moving_min_hits detections).
 std::optional<int> choose_target(const std::vector<tracking::Track>& tracks,
-                                 const Eigen::Vector3d& mav, const TargetArea& area,
+                                 const Eigen::Vector3d& mav, double now_s, const TargetArea& area,
                                  const std::map<int, int>& attempts,
                                  const std::vector<Eigen::Vector2d>& taken,
                                  const TargetRules& rules);

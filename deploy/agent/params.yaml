@@ -414,7 +414,7 @@ pickup:
   moving_min_hits: 6
   # A lost target's successor track lies this close to its predicted position ... [m] (> 0)
   reacquire_radius_m: 1
-  # ... once the target is not detected for this long. [s] (> 0)
+  # ... once the target is not detected for this long; a track not detected for this long is never chosen as a target. [s] (> 0)
   reacquire_after_s: 0.4
   servo:
     # The gripper's magnet pad below the body origin (body -z). [m] (0 .. 5)

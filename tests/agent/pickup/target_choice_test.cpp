@@ -1,5 +1,5 @@
 // Target choice: region, holes, dropping zone, drop box, attempts, other agents' objects, class
-// and confirmation, and the closest of the valid ones.
+// and confirmation, and the closest of the valid live ones.
 #include "agent/pickup/target_choice.hpp"
 
 #include <gtest/gtest.h>
@@ -83,21 +83,37 @@ TEST(TargetChoice, ClosestValidTrack) {
   const Eigen::Vector3d mav(10, 10, 5);
   TargetRules rules_far = rules;
   rules_far.max_distance_m = 100;
-  EXPECT_EQ(choose_target(tracks, mav, a, {}, {}, rules_far), 3);  // 2 unconfirmed, 4 in the zone
-  EXPECT_EQ(choose_target(tracks, mav, a, {{3, 3}}, {}, rules_far), 1);
-  EXPECT_EQ(choose_target(tracks, mav, a, {{3, 3}}, {{15, 10}}, rules_far), 5);
-  EXPECT_EQ(choose_target(tracks, mav, a, {{3, 3}, {5, 9}}, {{15, 10}}, rules_far), std::nullopt);
-  EXPECT_EQ(choose_target({}, mav, a, {}, {}, rules), std::nullopt);
-  // Too far from the MAV (beyond max_distance_m): not yet.
-  EXPECT_EQ(choose_target({disc(6, 15, 10)}, Eigen::Vector3d(10, 10, 5), a, {}, {}, rules),
+  EXPECT_EQ(choose_target(tracks, mav, 0, a, {}, {}, rules_far),
+            3);  // 2 unconfirmed, 4 in the zone
+  EXPECT_EQ(choose_target(tracks, mav, 0, a, {{3, 3}}, {}, rules_far), 1);
+  EXPECT_EQ(choose_target(tracks, mav, 0, a, {{3, 3}}, {{15, 10}}, rules_far), 5);
+  EXPECT_EQ(choose_target(tracks, mav, 0, a, {{3, 3}, {5, 9}}, {{15, 10}}, rules_far),
             std::nullopt);
-  EXPECT_EQ(choose_target({disc(6, 13, 10)}, Eigen::Vector3d(10, 10, 5), a, {}, {}, rules), 6);
+  EXPECT_EQ(choose_target({}, mav, 0, a, {}, {}, rules), std::nullopt);
+  // Too far from the MAV (beyond max_distance_m): not yet.
+  EXPECT_EQ(choose_target({disc(6, 15, 10)}, Eigen::Vector3d(10, 10, 5), 0, a, {}, {}, rules),
+            std::nullopt);
+  EXPECT_EQ(choose_target({disc(6, 13, 10)}, Eigen::Vector3d(10, 10, 5), 0, a, {}, {}, rules), 6);
   // A moving disc only once its velocity had time to settle.
   tracking::Track moving = disc(8, 11, 10);
   moving.moving = true;
-  EXPECT_EQ(choose_target({moving}, mav, a, {}, {}, rules), std::nullopt);
+  EXPECT_EQ(choose_target({moving}, mav, 0, a, {}, {}, rules), std::nullopt);
   moving.hits = rules.moving_min_hits;
-  EXPECT_EQ(choose_target({moving}, mav, a, {}, {}, rules), 8);
+  EXPECT_EQ(choose_target({moving}, mav, 0, a, {}, {}, rules), 8);
+}
+
+TEST(TargetChoice, OnlyALiveTrackIsChosen) {
+  const TargetArea a = area();
+  const TargetRules rules;  // reacquire_after 0.4 s
+  const Eigen::Vector3d mav(10, 10, 5);
+  // A static disc seen from afar that nobody has detected since, closer than the one in view.
+  tracking::Track out_of_sight = disc(1, 11, 10);
+  out_of_sight.seen_s = 100.0;
+  tracking::Track in_view = disc(2, 12, 10);
+  in_view.seen_s = 102.1;
+  EXPECT_EQ(choose_target({out_of_sight, in_view}, mav, 102.2, a, {}, {}, rules), 2);
+  EXPECT_EQ(choose_target({out_of_sight}, mav, 102.2, a, {}, {}, rules), std::nullopt);
+  EXPECT_EQ(choose_target({out_of_sight}, mav, 100.3, a, {}, {}, rules), 1);
 }
 
 TEST(TargetChoice, ReacquiresAMovingTargetUnderANewId) {
