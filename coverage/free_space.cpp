@@ -209,7 +209,9 @@ std::vector<Point> FreeSpace::search_path(const Point& a, const Point& b,
     queue.emplace(0, src);
     auto point = [&](std::size_t i) { return i == src ? a : i == dst ? b : nodes_[i]; };
     while (!queue.empty()) {
-      const auto [d, u] = queue.top();
+      // Not a structured binding: clang before 16 does not let the lambda below capture one.
+      const double d = queue.top().first;
+      const std::size_t u = queue.top().second;
       queue.pop();
       if (d > dist[u]) continue;
       if (u == dst) break;
