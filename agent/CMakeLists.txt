@@ -38,6 +38,7 @@ add_library(aerie_landing
   landing/cross_detector.cpp
   landing/deck_plane.cpp
   landing/deck_segments.cpp
+  landing/detection_footprint.cpp
   landing/interception_planner.cpp
   landing/landing_machine.cpp
   landing/lidar_safety.cpp
@@ -46,6 +47,7 @@ add_library(aerie_landing
   landing/outlier_rejection.cpp
   landing/platform_detector.cpp
   landing/platform_filter.cpp
+  landing/platform_search.cpp
   landing/quad_detector.cpp
   landing/track.cpp)
 target_include_directories(aerie_landing PUBLIC ${PROJECT_SOURCE_DIR})

@@ -55,7 +55,7 @@ std::vector<std::pair<double, KinematicState>> InterceptionPlanner::targets(
   std::vector<std::pair<double, KinematicState>> out;
   if (r.mode == PlannerMode::kSearch) {
     KinematicState hover;
-    hover.position = {r.track_centre.x(), r.track_centre.y(), c.search_altitude_m};
+    hover.position = {r.search_xy.x(), r.search_xy.y(), c.search_altitude_m};
     const int n = static_cast<int>(std::floor(c.search_horizon_s / c.node_step_s + 1e-9));
     for (int k = 1; k <= n; ++k) out.emplace_back(k * c.node_step_s, hover);
     return out;

@@ -15,7 +15,7 @@
 //
 // The targets by mode (enu; the platform's position, velocity and acceleration at t_k from the
 // prediction by finite differences, the first from the current estimate):
-//   kSearch         hover search_altitude_m over the track's centre, at rest;
+//   kSearch         hover search_altitude_m over the request's search point, at rest;
 //   kFollow         follow_height_m above the deck, the deck's velocity and acceleration;
 //   kFinalApproach  over the deck (relative position and velocity zero horizontally), the
 //                   height above the deck falling from the MAV's present one, its speed
@@ -43,9 +43,9 @@ namespace aerie::landing {
 AERIE_ENUM(PlannerMode, std::int8_t, kSearch, kFollow, kFinalApproach);
 
 struct PlannerConfig {
-  double search_altitude_m = 10;        // [m] [enu z] search hover over the track centre
+  double search_altitude_m = 8;         // [m] [enu z] search hover over the search point
   double follow_height_m = 2.0;         // [m] above the deck
-  double descent_speed_mps = 0.5;       // [m/s] final approach, < max_descent_speed_mps
+  double descent_speed_mps = 0.7;       // [m/s] final approach, < max_descent_speed_mps
   double max_descent_speed_mps = 0.75;  // [m/s] the paper's descent limit
   double descent_ramp_s = 0.5;          // [s] time constant of the descent's start
   double node_step_s = 0.2;             // [s] targets every step ...
@@ -63,7 +63,7 @@ struct PlannerConfig {
 struct PlanRequest {
   PlannerMode mode = PlannerMode::kSearch;
   KinematicState mav;                                           // [enu] now
-  Eigen::Vector2d track_centre = Eigen::Vector2d::Zero();       // [m] [enu]
+  Eigen::Vector2d search_xy = Eigen::Vector2d::Zero();          // [m] [enu] search hover point
   double deck_z_m = 1.5;                                        // [m] [enu z]
   Eigen::Vector2d platform_position = Eigen::Vector2d::Zero();  // [m] [enu] now
   Eigen::Vector2d platform_velocity = Eigen::Vector2d::Zero();  // [m/s] [enu] now

@@ -117,6 +117,38 @@ void PlatformFilter::update(const Eigen::Vector2d& z) {
   if (1.0 / sum2 < config_.resample_below * static_cast<double>(particles_.size())) resample();
 }
 
+double PlatformFilter::unseen(const DetectionFootprint& footprint, double detection_probability) {
+  const double keep = 1 - std::clamp(detection_probability, 0.0, 1.0);
+  if (!(keep > 0))
+    throw std::invalid_argument("platform filter: detection_probability must be < 1");
+  const std::size_t n = particles_.size();
+  positions_.resize(n);
+  tangents_.resize(n);
+  const Eigen::Vector2d camera = footprint.camera_position().head<2>();
+  // Beyond the reach (and the road's half width) no particle can be inside.
+  const double reach = footprint.reach_m() + config_.across_limit_m;
+  double inside = 0, sum = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    Particle& p = particles_[i];
+    positions_[i] = track_.position(p.s, p.d, tangents_[i]);
+    if ((positions_[i] - camera).squaredNorm() <= reach * reach &&
+        footprint.contains(positions_[i])) {
+      inside += p.weight;
+      p.weight *= keep;
+    }
+    sum += p.weight;
+  }
+  positions_valid_ = true;
+  if (inside == 0) return 0;
+  double sum2 = 0;
+  for (Particle& p : particles_) {
+    p.weight /= sum;
+    sum2 += p.weight * p.weight;
+  }
+  if (1.0 / sum2 < config_.resample_below * static_cast<double>(n)) resample();
+  return inside;
+}
+
 void PlatformFilter::resample() {
   const std::size_t n = particles_.size();
   scratch_.resize(n);

@@ -8,6 +8,9 @@
 //                noise n_phi zero-mean Gaussian, d reflected at the truncation (the platform
 //                never leaves the road), v kept >= 0;
 //   measurement: a 2-D Gaussian about the detected deck centre (enu);
+//   negative information: a frame without a detection multiplies the weight of every particle
+//                whose deck would have been detected in it (DetectionFootprint) by
+//                1 - detection_probability;
 //   resampling:  systematic (sampling importance resampling) when the effective sample size
 //                falls below resample_below * particles;
 //   convergence: at least convergence_mass of the weight within convergence_radius_m of the
@@ -33,6 +36,7 @@
 #include <random>
 #include <vector>
 
+#include "agent/landing/detection_footprint.hpp"
 #include "agent/landing/track.hpp"
 
 namespace aerie::landing {
@@ -88,6 +92,10 @@ class PlatformFilter {
   void predict(double dt);
   // Weights by a detection at `xy` [m] [enu] (measurement_sigma_m); resamples when needed.
   void update(const Eigen::Vector2d& xy);
+  // A frame in which nothing was detected: the particles inside `footprint` lose weight by the
+  // factor 1 - detection_probability; resamples when needed. Returns the weight that was
+  // inside. @pre 0 <= detection_probability < 1.
+  double unseen(const DetectionFootprint& footprint, double detection_probability);
   // The nominal speed of later resets and reseeds (the speed schedule's current step).
   // @pre speed >= 0.
   void set_speed(double speed_mps) { config_.speed_mps = speed_mps; }

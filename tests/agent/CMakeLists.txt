@@ -34,12 +34,14 @@ set_tests_properties(agent.aerie-agent.params PROPERTIES PASS_REGULAR_EXPRESSION
 # Challenge 1 perception and tracking (agent/landing/) on frames of the simulator's renderer.
 aerie_test(landing_test
   SOURCES
+    landing/detection_footprint_test.cpp
     landing/interception_planner_test.cpp
     landing/landing_machine_test.cpp
     landing/lidar_safety_test.cpp
     landing/motion_primitive_test.cpp
     landing/platform_detector_test.cpp
     landing/platform_filter_test.cpp
+    landing/platform_search_test.cpp
     landing/track_test.cpp
   LIBS aerie_landing aerie_sim
   PROPERTIES TIMEOUT 300)

@@ -51,7 +51,7 @@ TEST(InterceptionPlanner, SearchHoversOverTheTrackCentre) {
   const InterceptionPlanner planner;
   PlanRequest r;
   r.mode = PlannerMode::kSearch;
-  r.track_centre = {5, -3};
+  r.search_xy = {5, -3};
   r.mav.position = {0, -28, 2};
   const Plan p = planner.plan(r);
   ASSERT_TRUE(p.feasible);

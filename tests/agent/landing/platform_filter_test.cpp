@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "agent/hal/sim/camera_renderer.hpp"
 #include "sim/world.hpp"
 
 namespace aerie::landing {
@@ -170,6 +171,48 @@ TEST(PlatformFilter, CovarianceShrinksFromThePriorToTheDetections) {
   EXPECT_LT(e.covariance.trace(), 0.2);
   EXPECT_NEAR(e.covariance(0, 1), e.covariance(1, 0), 1e-12);
   EXPECT_GE(e.covariance.determinant(), 0);
+}
+
+// A level camera 6 m over the deck plane above track point s = 60 m: the simulator's fisheye.
+DetectionFootprint footprint_over(const CameraModel& cam, const Eigen::Vector2d& xy) {
+  Eigen::Matrix3d mount;
+  mount << 0, -1, 0, -1, 0, 0, 0, 0, -1;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = mount;
+  pose.translation() = Eigen::Vector3d(xy.x(), xy.y(), 7.5);
+  return DetectionFootprint(cam, pose, 1.5, FootprintConfig{});
+}
+
+TEST(PlatformFilter, UnseenFramesMoveTheWeightOutOfTheFootprint) {
+  const Track track = Track::figure_eight({});
+  PlatformFilter f(track, FilterConfig{}, 4);
+  const hal::CameraConfig cc = hal::ch1_camera();
+  const CameraModel cam(cc.intrinsics, cc.max_view_angle_rad);
+  const DetectionFootprint fp = footprint_over(cam, track.point(60));
+  const auto weight_inside = [&] {
+    double w = 0;
+    for (const Particle& p : f.particles())
+      if (fp.contains(track.position(p.s, p.d))) w += p.weight;
+    return w;
+  };
+  const double before = weight_inside();
+  EXPECT_GT(before, 0.02);  // some 10 m of the 266 m lap
+  const double first = f.unseen(fp, 0.3);
+  EXPECT_NEAR(first, before, 1e-9);
+  for (int k = 0; k < 20; ++k) f.unseen(fp, 0.3);
+  EXPECT_LT(weight_inside(), 1e-3);
+  double sum = 0;
+  for (const Particle& p : f.particles()) sum += p.weight;
+  EXPECT_NEAR(sum, 1, 1e-9);
+  EXPECT_FALSE(f.estimate().converged);
+  // The deck found there after all: a detection no particle explains reseeds them.
+  for (int k = 0; k < 25; ++k) {
+    f.predict(kDt);
+    f.update(track.point(60 + 15 / 3.6 * kDt * (k + 1)));
+  }
+  EXPECT_TRUE(f.estimate().converged);
+  EXPECT_LT((f.estimate().position - track.point(60 + 15 / 3.6 * kDt * 25)).norm(), 0.5);
+  EXPECT_THROW(f.unseen(fp, 1.0), std::invalid_argument);
 }
 
 }  // namespace
