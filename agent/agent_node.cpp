@@ -220,7 +220,9 @@ void AgentNode::enter(mission::State from, mission::State to, Event e) {
   if (from == S::PICKUP && to != S::PICKUP) end_pick(to);
   if (from == S::DROPOFF) delivery_.stop();
   if (from == S::EXPLORE && to != S::EXPLORE) left_path_at_ = p;
-  if (to != S::EXPLORE) landing_.stop();
+  // Challenge 1: the landing task looks for the platform from the take-off on (it flies from
+  // EXPLORE on).
+  if (to != S::EXPLORE && !(to == S::TAKEOFF && lands_on_platform(mission_))) landing_.stop();
   // Frames are looked at while exploring (full resolution) and picking (quarter).
   search_.set_active(
       (to == S::EXPLORE && !lands_on_platform(mission_)) || to == S::PICKUP,
@@ -237,13 +239,17 @@ void AgentNode::enter(mission::State from, mission::State to, Event e) {
           spdlog::error("agent {}: {}", config_.id, detail_);
         }
       }
+      if (lands_on_platform(mission_)) {
+        navigator_.takeoff(now, p, mission_->altitude, yaw, config_.platform.task.climb_speed_mps);
+        if (!landing_.active()) start_platform_landing();
+        break;
+      }
       navigator_.takeoff(now, p, mission_->altitude, yaw);
       break;
     case S::EXPLORE:
       if (!explore_started_) explore_started_ = now;
       if (lands_on_platform(mission_)) {
-        landing_.start(Eigen::Vector2d(mission_->track_centre[0], mission_->track_centre[1]),
-                       mission_->track_heading_deg);
+        if (!landing_.active()) start_platform_landing();
         break;
       }
       if (e == Event::kPassDone) {
@@ -291,6 +297,11 @@ void AgentNode::enter(mission::State from, mission::State to, Event e) {
   publish_status();
 }
 
+void AgentNode::start_platform_landing() {
+  landing_.start(Eigen::Vector2d(mission_->track_centre[0], mission_->track_centre[1]),
+                 mission_->track_heading_deg);
+}
+
 void AgentNode::fly_mission_path(const estimation::Estimate& e, bool resume) {
   const Time now = executor_.now();
   if (resume && !path_stale_) {
@@ -328,10 +339,11 @@ void AgentNode::control_step() {
           ? servo_->horizon()
           : navigator_.horizon(now, from_seconds(config_.control.horizon_step_s),
                                controller_.steps() + 1);
-  if (std::vector<navigation::Setpoint> l = landing_.horizon(
-          now, from_seconds(config_.control.horizon_step_s), controller_.steps() + 1);
-      !l.empty())
-    planned = std::move(l);
+  if (state() == S::EXPLORE)
+    if (std::vector<navigation::Setpoint> l = landing_.horizon(
+            now, from_seconds(config_.control.horizon_step_s), controller_.steps() + 1);
+        !l.empty())
+      planned = std::move(l);
   const std::vector<navigation::Setpoint> reference =
       avoidance_.adjust(now, est->position, est->velocity, planned);
   last_setpoint_ = reference.front();

@@ -206,6 +206,8 @@ class AgentNode {
   void enter(mission::State from, mission::State to, mission::Event e);
   void control_step();
   void check_progress(const estimation::Estimate& e);
+  // Challenge 1: the landing task on the mission's track (from the take-off on).
+  void start_platform_landing();
   void fly_mission_path(const estimation::Estimate& e, bool resume);
   void publish_odometry();
   void publish_status();

@@ -410,6 +410,39 @@ params::Table<AgentConfig> build() {
   trk("reseed_fraction", "-", fraction, "... this share of the particles at it.",
       &FC::reseed_fraction);
 
+  auto fpt = [&](const char* name, const char* unit, Range r, const char* what, auto member) {
+    t.add(std::string("platform.footprint.") + name, unit, r, what, &A::platform, &PC::footprint,
+          member);
+  };
+  using FP = landing::FootprintConfig;
+  fpt("max_range_m", "m", pos,
+      "Detection footprint: the deck is found at most this far from the camera ...",
+      &FP::max_range_m);
+  fpt("max_off_axis_deg", "deg", Range::between(1, 179), "... this far off the optical axis ...",
+      &FP::max_off_axis_deg);
+  fpt("min_height_m", "m", nonneg, "... with the camera at least this high over the deck ...",
+      &FP::min_height_m);
+  fpt("edge_margin_px", "px", nonneg, "... and its centre this far inside the image's border.",
+      &FP::edge_margin_px);
+  auto sea = [&](const char* name, const char* unit, Range r, const char* what, auto member) {
+    t.add(std::string("platform.search.") + name, unit, r, what, &A::platform, &PC::search, member);
+  };
+  using SE = landing::SearchConfig;
+  sea("candidate_step_m", "m", pos, "Search: hover candidates along the track this far apart.",
+      &SE::candidate_step_m);
+  sea("samples", "-", Range::between(1, 100000), "Search: particles drawn by weight to score them.",
+      &SE::samples);
+  sea("window_s", "s", pos,
+      "Search: a candidate's mass enters its footprint within this long after arrival ...",
+      &SE::window_s);
+  sea("window_step_s", "s", pos, "... tested this often.", &SE::window_step_s);
+  sea("reach_accel_mps2", "m/s^2", pos,
+      "Search: arrival times from the minimum-jerk reach at this peak acceleration ...",
+      &SE::reach_accel_mps2);
+  sea("reach_speed_mps", "m/s", pos, "... and this peak speed.", &SE::reach_speed_mps);
+  sea("switch_ratio", "-", Range::between(1, 100),
+      "Search: a new hover point must score this many times the current one.", &SE::switch_ratio);
+
   // Challenge 3: the object search (agent/pickup/object_search.hpp) and its tracker
   // (agent/tracking/object_tracker.hpp).
   t.add("objects.worker_thread", "-", Range::any(),
@@ -511,7 +544,7 @@ params::Table<AgentConfig> build() {
   };
   using PL = landing::PlannerConfig;
   using IL = landing::InputLimits;
-  pln("search_altitude_m", "m", nonneg, "Search: hover this high (enu z) over the track centre.",
+  pln("search_altitude_m", "m", nonneg, "Search: hover this high (enu z) over the search point.",
       &PL::search_altitude_m);
   pln("follow_height_m", "m", nonneg, "Follow: ride this high above the deck.",
       &PL::follow_height_m);
@@ -595,6 +628,15 @@ params::Table<AgentConfig> build() {
       &TK::unsafe_samples);
   tsk("climbed_margin_m", "m", nonneg,
       "ABORT -> SEARCH: climbed to within this of the follow height.", &TK::climbed_margin_m);
+  tsk("detection_probability", "-", Range::between(0, 0.99),
+      "SEARCH: a frame without a detection keeps this share less of the weight inside the "
+      "detection footprint.",
+      &TK::detection_probability);
+  tsk("search_period_s", "s", pos, "SEARCH: the hover point is chosen again this often.",
+      &TK::search_period_s);
+  tsk("climb_speed_mps", "m/s", pos,
+      "Take-off climb speed of a landing mission (the task watches from the take-off on).",
+      &TK::climb_speed_mps);
 
   // Ground link.
   t.add("link.fallback_after_s", "s", pos,

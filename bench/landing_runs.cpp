@@ -5,7 +5,10 @@
 // unsafe descents, crashes, aborts, touchdown offset and relative speed).
 //
 //   landing_runs [--runs 20] [--first-seed 1] [--speed-kmh 15] [--centre X Y --heading DEG]
-//                [--limit-s 120]
+//                [--limit-s 120] [--timeline]
+//
+// --timeline prints each run's milestones in seconds after arming: take-off done, first
+// detection, FOLLOW, LAND, motors off (the run is stepped 20 ms at a time to watch them).
 //
 // Success: landed on the deck (motors off there), no crash, no unsafe descent. A run that does
 // not land within --limit-s simulated seconds fails.
@@ -48,6 +51,8 @@ int main(int argc, char** argv) {
   app.add_option("--centre", centre)->expected(2);
   app.add_option("--heading", heading)->check(CLI::Range(-360.0, 360.0));
   app.add_option("--limit-s", limit_s)->check(CLI::PositiveNumber);
+  bool timeline = false;
+  app.add_flag("--timeline", timeline);
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::err);
 
@@ -66,7 +71,34 @@ int main(int argc, char** argv) {
     const auto wall = std::chrono::steady_clock::now();
     sil::LockstepMission mission(std::move(scenario));
     mission.start_ground_station(std::move(arena), std::move(fleet));
-    mission.run_until_landed(from_seconds(limit_s));
+    if (!timeline) {
+      mission.run_until_landed(from_seconds(limit_s));
+    } else {
+      // Milestones [s] after arming: take-off done, first detection, FOLLOW, LAND, motors off.
+      std::optional<double> armed, explore, seen, follow, land, off;
+      const auto since = [&](const std::optional<double>& t) {
+        return t && armed ? fmt::format("{:5.1f}", *t - *armed) : std::string("    -");
+      };
+      const Time end = mission.executor().now() + from_seconds(limit_s);
+      bool done = false;
+      while (!done && mission.executor().now() < end) {
+        done = mission.run_until_landed(std::chrono::milliseconds(20));
+        const double t = to_seconds(mission.executor().now().time_since_epoch());
+        const sim::MavState& m = mission.world().mavs().front();
+        AgentNode& a = mission.agent(1);
+        const landing::PlatformLanding& pl = a.platform_landing();
+        if (!armed && m.armed) armed = t;
+        if (!explore && a.state() == aerie_msgs::mission_state_t::EXPLORE) explore = t;
+        if (!seen && pl.detections() > 0) seen = t;
+        if (!follow && pl.state() == landing::LandingState::kFollow) follow = t;
+        if (!land && pl.state() == landing::LandingState::kLand) land = t;
+        if (!off && armed && !m.armed) off = t;
+      }
+      fmt::print(
+          "seed {:3} timeline: take-off done {}  first detection {}  FOLLOW {}  LAND {}  "
+          "motors off {}\n",
+          seed, since(explore), since(seen), since(follow), since(land), since(off));
+    }
     const sil::LandingScore s = mission.landing_score();
     const int a = mission.agent(1).platform_landing().aborts();
     const bool success = s.landed && s.crashes == 0 && s.unsafe_descents == 0;

@@ -66,9 +66,12 @@ void PlatformLanding::start(const Eigen::Vector2d& centre_m, double heading_deg)
   shape.centre_m = centre_m;
   shape.heading_deg = heading_deg;
   filter_.reset();
+  search_.reset();
   track_centre_ = centre_m;
   track_.emplace(Track::figure_eight(shape));
   filter_ = std::make_unique<PlatformFilter>(*track_, config_.tracker, config_.task.seed);
+  search_.emplace(*track_, config_.search);
+  searched_at_.reset();
   machine_.reset();
   last_frame_.reset();
   last_seen_.reset();
@@ -109,9 +112,16 @@ void PlatformLanding::on_frame(const hal::CameraFrame& f) {
     return a.model == k.model && a.width == k.width && a.height == k.height && a.fx == k.fx &&
            a.fy == k.fy && a.cx == k.cx && a.cy == k.cy && a.k1 == k.k1 && a.k2 == k.k2;
   };
-  if (!detector_ || !same(detector_->camera().intrinsics()))
+  if (!detector_ || !same(detector_->camera().intrinsics())) {
     detector_.emplace(CameraModel(k, config_.task.max_view_angle_deg * kPi / 180),
                       config_.detector);
+    hover_footprint_.reset();
+  }
+  // The search's footprint: level at the search altitude, at the heading the plans keep.
+  if (!hover_footprint_)
+    hover_footprint_.emplace(detector_->camera(), f.body_from_camera.toRotationMatrix(),
+                             config_.planner.search_altitude_m - config_.deck_height_m,
+                             plan_ ? plan_yaw_ : yaw_of(est->orientation), config_.footprint);
   filter_->predict(last_frame_ ? std::max(to_seconds(f.stamp - *last_frame_), 0.0) : 0.0);
   last_frame_ = f.stamp;
   ++frames_;
@@ -145,6 +155,11 @@ void PlatformLanding::on_frame(const hal::CameraFrame& f) {
     filter_->update(found.front().position);
     last_seen_ = f.stamp;
     ++detections_;
+  } else if (machine_.state() == LandingState::kSearch && !prior.predicted) {
+    // The whole frame was searched: where the deck would have been found, it is not.
+    filter_->unseen(DetectionFootprint(detector_->camera(), world_from_body * body_from_camera,
+                                       config_.deck_height_m, config_.footprint),
+                    config_.task.detection_probability);
   }
   window_.emplace_back(now, seen);
   const Duration window = from_seconds(config_.task.aligned_for_s);
@@ -253,7 +268,17 @@ void PlatformLanding::replan(Time now, const estimation::Estimate& e,
       req.mav.velocity = on.velocity;
     }
   }
-  req.track_centre = track_centre_;
+  req.search_xy = track_centre_;
+  if (req.mode == PlannerMode::kSearch) {
+    if (!searched_at_ || to_seconds(now - *searched_at_) >= config_.task.search_period_s ||
+        !search_->current()) {
+      search_->choose(*filter_, e.position.head<2>(), e.velocity.head<2>(), *hover_footprint_);
+      searched_at_ = now;
+    }
+    req.search_xy = search_->current()->xy;
+  } else {
+    search_->reset();
+  }
   req.deck_z_m = config_.deck_height_m;
   req.platform_position = deck.position;
   req.platform_velocity = deck.velocity;
@@ -272,6 +297,11 @@ void PlatformLanding::replan(Time now, const estimation::Estimate& e,
   } catch (const std::invalid_argument& x) {
     spdlog::warn("platform landing: no plan: {}", x.what());
   }
+}
+
+const std::optional<SearchPoint>& PlatformLanding::search_point() const {
+  static const std::optional<SearchPoint> none;
+  return search_ ? search_->current() : none;
 }
 
 std::vector<navigation::Setpoint> PlatformLanding::horizon(Time now, Duration step,

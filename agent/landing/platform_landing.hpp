@@ -5,8 +5,11 @@
 // descending; contact turns the motors off. The agent's controller flies horizon(), the plan
 // sampled from now.
 //
-//   SEARCH  plan kSearch (hover over the track centre) until the tracker converged and saw the
-//           deck within converged_seen_s: CONVERGED.
+//   SEARCH  plan kSearch (hover over PlatformSearch's point, chosen again every
+//           search_period_s) until the tracker converged and saw the deck within
+//           converged_seen_s: CONVERGED. A frame without a detection (the detector having
+//           searched the whole frame) is negative information for the tracker: the particles in
+//           its DetectionFootprint lose weight.
 //   FOLLOW  plan kFollow (follow height over the predicted deck); ALIGNED when over the deck,
 //           slow relative to it, at the follow height and seeing it, for aligned_for_s; LOST.
 //   LAND    plan kFinalApproach; the lidar safety check on every sample below safety_below_m
@@ -35,6 +38,7 @@
 #include "agent/landing/platform_config.hpp"
 #include "agent/landing/platform_detector.hpp"
 #include "agent/landing/platform_filter.hpp"
+#include "agent/landing/platform_search.hpp"
 #include "agent/landing/track.hpp"
 #include "agent/navigation/setpoint.hpp"
 #include "protocol/executor.hpp"
@@ -75,6 +79,8 @@ class PlatformLanding {
   // Frames looked at and frames with a detection, since start().
   int frames() const { return frames_; }
   int detections() const { return detections_; }
+  // The search's current hover point (SEARCH), if any.
+  const std::optional<SearchPoint>& search_point() const;
   // The last safety check (while descending).
   const std::optional<SafetyResult>& last_safety() const { return last_safety_; }
 
@@ -96,6 +102,9 @@ class PlatformLanding {
   Eigen::Vector2d track_centre_ = Eigen::Vector2d::Zero();
   std::optional<Track> track_;
   std::unique_ptr<PlatformFilter> filter_;
+  std::optional<PlatformSearch> search_;
+  std::optional<NadirFootprint> hover_footprint_;  // at the search altitude, for the search
+  std::optional<Time> searched_at_;
   bool active_ = false;
   std::optional<Time> last_frame_, last_seen_, aligned_since_, contact_since_;
   std::vector<std::pair<Time, bool>> window_;  // frames within aligned_for_s: detected?

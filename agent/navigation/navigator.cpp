@@ -86,13 +86,17 @@ void Navigator::start(Phase phase, Time now, std::vector<Leg> legs) {
   last_update_ = now;
 }
 
-void Navigator::takeoff(Time now, const Eigen::Vector3d& from, double altitude_m, double yaw) {
+void Navigator::takeoff(Time now, const Eigen::Vector3d& from, double altitude_m, double yaw,
+                        std::optional<double> climb_speed) {
   require_finite(from, "takeoff start position");
   require_finite(altitude_m, "takeoff altitude");
   require_yaw(yaw, "takeoff yaw");
+  if (climb_speed && !(std::isfinite(*climb_speed) && *climb_speed > 0))
+    throw std::invalid_argument("Navigator: takeoff climb speed must be finite and > 0");
   if (std::isnan(yaw)) yaw = setpoint(now).yaw;
   const Eigen::Vector3d top(from.x(), from.y(), altitude_m);
-  start(Phase::kTakeoff, now, {make_leg(from, top, config_.climb_speed, yaw, Arrival::kStop)});
+  start(Phase::kTakeoff, now,
+        {make_leg(from, top, climb_speed.value_or(config_.climb_speed), yaw, Arrival::kStop)});
 }
 
 void Navigator::fly_path(Time now, const Eigen::Vector3d& from, std::vector<PathWaypoint> path,

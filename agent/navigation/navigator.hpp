@@ -52,8 +52,10 @@ class Navigator {
 
   // Vertical climb (ramp at climb_speed) from `from` to enu z = altitude_m (absolute, not above
   // `from`); done when the estimate is within arrival_radius of the top and slower than
-  // arrival_speed. yaw [rad], NaN: keep.
-  void takeoff(Time now, const Eigen::Vector3d& from, double altitude_m, double yaw);
+  // arrival_speed. yaw [rad], NaN: keep. `climb_speed` [m/s] instead of the config's when
+  // given (@throws std::invalid_argument unless finite and > 0).
+  void takeoff(Time now, const Eigen::Vector3d& from, double altitude_m, double yaw,
+               std::optional<double> climb_speed = std::nullopt);
   // Flies path[start] .. path.back(); path may be empty (done at once, holding at `from`).
   // Legs: from -> path[start] -> ... each rest to rest; an intermediate waypoint is reached
   // within pass_radius, the last one as takeoff's top. A waypoint speed above config.speed is

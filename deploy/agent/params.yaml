@@ -300,13 +300,37 @@ platform:
     reseed_gate_sigma: 6
     # ... this share of the particles at it. (0 .. 1)
     reseed_fraction: 0.3
+  footprint:
+    # Detection footprint: the deck is found at most this far from the camera ... [m] (> 0)
+    max_range_m: 12
+    # ... this far off the optical axis ... [deg] (1 .. 179)
+    max_off_axis_deg: 55
+    # ... with the camera at least this high over the deck ... [m] (>= 0)
+    min_height_m: 1
+    # ... and its centre this far inside the image's border. [px] (>= 0)
+    edge_margin_px: 30
+  search:
+    # Search: hover candidates along the track this far apart. [m] (> 0)
+    candidate_step_m: 4
+    # Search: particles drawn by weight to score them. (1 .. 1e+05)
+    samples: 250
+    # Search: a candidate's mass enters its footprint within this long after arrival ... [s] (> 0)
+    window_s: 4
+    # ... tested this often. [s] (> 0)
+    window_step_s: 0.2
+    # Search: arrival times from the minimum-jerk reach at this peak acceleration ... [m/s^2] (> 0)
+    reach_accel_mps2: 2.5
+    # ... and this peak speed. [m/s] (> 0)
+    reach_speed_mps: 7
+    # Search: a new hover point must score this many times the current one. (1 .. 100)
+    switch_ratio: 1.25
   planner:
-    # Search: hover this high (enu z) over the track centre. [m] (>= 0)
-    search_altitude_m: 10
+    # Search: hover this high (enu z) over the search point. [m] (>= 0)
+    search_altitude_m: 8
     # Follow: ride this high above the deck. [m] (>= 0)
     follow_height_m: 2
     # Final approach: descent speed relative to the deck. [m/s] (> 0)
-    descent_speed_mps: 0.5
+    descent_speed_mps: 0.7
     # Final approach: the descent speed's limit. [m/s] (> 0)
     max_descent_speed_mps: 0.75
     # Final approach: time constant from the present vertical speed to the descent speed. [s] (> 0)
@@ -360,7 +384,7 @@ platform:
     # ... seeing the deck in at least this share of the frames ... (0 .. 1)
     align_detection_rate: 0.2
     # ... for this long. [s] (> 0)
-    aligned_for_s: 0.5
+    aligned_for_s: 0.3
     # LOST: no detection for this long (FOLLOW, LAND above the blind height). [s] (> 0)
     lost_after_s: 1.5
     # LAND: below this over the deck the camera need not see it (the lidar check holds). [m] (>= 0)
@@ -375,6 +399,12 @@ platform:
     unsafe_samples: 3
     # ABORT -> SEARCH: climbed to within this of the follow height. [m] (>= 0)
     climbed_margin_m: 0.3
+    # SEARCH: a frame without a detection keeps this share less of the weight inside the detection footprint. (0 .. 0.99)
+    detection_probability: 0.5
+    # SEARCH: the hover point is chosen again this often. [s] (> 0)
+    search_period_s: 0.2
+    # Take-off climb speed of a landing mission (the task watches from the take-off on). [m/s] (> 0)
+    climb_speed_mps: 2.5
 objects:
   # Detection runs off the control thread, frames arriving while it is busy are dropped (off: in the camera reaction, as lockstep runs do).
   worker_thread: true
