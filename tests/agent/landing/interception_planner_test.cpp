@@ -47,7 +47,7 @@ void expect_all_feasible(const Plan& p, const PlannerConfig& c) {
   EXPECT_EQ(p.segments.front().speed_feasibility(s), Feasibility::kFeasible);
 }
 
-TEST(InterceptionPlanner, SearchHoversOverTheTrackCentre) {
+TEST(InterceptionPlanner, SearchHoversOverTheSearchPoint) {
   const InterceptionPlanner planner;
   PlanRequest r;
   r.mode = PlannerMode::kSearch;
@@ -57,7 +57,8 @@ TEST(InterceptionPlanner, SearchHoversOverTheTrackCentre) {
   ASSERT_TRUE(p.feasible);
   expect_all_feasible(p, planner.config());
   const KinematicState end = p.at(p.intercept_s);
-  EXPECT_LT((end.position - Eigen::Vector3d(5, -3, 10)).norm(), 1e-6);
+  EXPECT_LT((end.position - Eigen::Vector3d(5, -3, planner.config().search_altitude_m)).norm(),
+            1e-6);
   EXPECT_LT(end.velocity.norm(), 1e-6);
   EXPECT_LT(p.intercept_s, 12);  // 26 m at the input limits
   EXPECT_GT(p.intercept_s, 4);
